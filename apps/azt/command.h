@@ -1,0 +1,40 @@
+// The azt command line: one Command per verb (cmd_<verb>.cc), registered in
+// main.cc. A command gets its positional arguments; its options are gflags
+// defined in its own file and listed in Command::flags, so that main.cc can
+// refuse options that do not belong to the verb (usage error, exit 2).
+#ifndef AZT_APPS_AZT_COMMAND_H_
+#define AZT_APPS_AZT_COMMAND_H_
+
+#include <string>
+#include <vector>
+
+namespace azt {
+namespace cli {
+
+// Exit status, SPEC section 4.
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+
+// Thrown by a command for a usage error (wrong number of arguments, an
+// option value out of range); main.cc prints it with the usage line, exit 2.
+struct UsageError {
+  std::string message;
+};
+
+struct Command {
+  const char* name;
+  const char* synopsis;  // "inspect FILE [--json F]"
+  const char* summary;   // one line
+  const char* help;      // a paragraph: what it does, what it writes
+  std::vector<std::string> flags;  // gflags names the verb accepts
+  int (*run)(const std::vector<std::string>& positional);
+};
+
+// True when stderr is a terminal (progress bars only then).
+bool StderrIsTerminal();
+
+}  // namespace cli
+}  // namespace azt
+
+#endif  // AZT_APPS_AZT_COMMAND_H_

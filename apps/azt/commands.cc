@@ -1,0 +1,17 @@
+#include "apps/azt/commands.h"
+
+namespace azt {
+namespace cli {
+
+// Each verb's Command is defined in its cmd_<verb>.cc.
+extern const Command kVersionCommand;
+
+const std::vector<Command>& AllCommands() {
+  static const std::vector<Command> commands = {
+      kVersionCommand,
+  };
+  return commands;
+}
+
+}  // namespace cli
+}  // namespace azt

@@ -1,0 +1,178 @@
+// azt: IMU-based azimuth transfer. Dispatches to the verbs of commands.cc.
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/azt/command.h"
+#include "apps/azt/commands.h"
+#include "io/errors.h"
+
+DEFINE_bool(verbose, false, "Log progress and details to stderr");
+
+namespace azt {
+namespace cli {
+
+bool StderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+namespace {
+
+void PrintOverview(std::ostream& out) {
+  out << "azt - IMU-based high-precision azimuth transfer\n\n"
+      << "usage: azt COMMAND [ARGS] [OPTIONS]\n\ncommands:\n";
+  for (const Command& c : AllCommands()) {
+    std::string name = c.name;
+    name.resize(std::max<size_t>(name.size() + 2, 12), ' ');
+    out << "  " << name << c.summary << "\n";
+  }
+  out << "\n'azt help COMMAND' shows one command. Global options: -v, "
+         "--verbose.\nExit status: 0 success, 1 bad input, 2 usage error.\n";
+}
+
+const Command* FindCommand(const std::string& name) {
+  for (const Command& c : AllCommands()) {
+    if (name == c.name) return &c;
+  }
+  return nullptr;
+}
+
+void PrintCommandHelp(const Command& c, std::ostream& out) {
+  out << "usage: azt " << c.synopsis << "\n\n" << c.help << "\n";
+  if (!c.flags.empty()) {
+    out << "\noptions:\n";
+    for (const std::string& f : c.flags) {
+      gflags::CommandLineFlagInfo info;
+      if (gflags::GetCommandLineFlagInfo(f.c_str(), &info)) {
+        out << "  --" << info.name << " (" << info.type << ", default '"
+            << info.default_value << "')\n      " << info.description << "\n";
+      }
+    }
+  }
+}
+
+int Usage(const Command* c, const std::string& message) {
+  std::cerr << "azt: " << message << "\n";
+  if (c != nullptr) {
+    std::cerr << "usage: azt " << c->synopsis << "\n";
+  } else {
+    std::cerr << "usage: azt COMMAND [ARGS] [OPTIONS]; see 'azt --help'\n";
+  }
+  return kExitUsage;
+}
+
+// Parses the options of one verb with gflags' own value checking; unknown
+// options, options of another verb and malformed values are usage errors.
+bool ParseOptions(const Command& c, const std::vector<std::string>& args,
+                  std::vector<std::string>* positional, std::string* error) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--") {
+      positional->insert(positional->end(), args.begin() + i + 1, args.end());
+      return true;
+    }
+    if (a.size() < 2 || a[0] != '-') {
+      positional->push_back(a);
+      continue;
+    }
+    if (a == "-v" || a == "--verbose") {
+      FLAGS_verbose = true;
+      continue;
+    }
+    std::string body = a.substr(a[1] == '-' ? 2 : 1);
+    std::string name = body, value;
+    bool has_value = false;
+    const size_t eq = body.find('=');
+    if (eq != std::string::npos) {
+      name = body.substr(0, eq);
+      value = body.substr(eq + 1);
+      has_value = true;
+    }
+    gflags::CommandLineFlagInfo info;
+    bool known = std::find(c.flags.begin(), c.flags.end(), name) != c.flags.end();
+    bool negated = false;
+    if (!known && name.rfind("no", 0) == 0 &&
+        std::find(c.flags.begin(), c.flags.end(), name.substr(2)) !=
+            c.flags.end()) {
+      name = name.substr(2);
+      negated = true;
+      known = true;
+    }
+    if (!known || !gflags::GetCommandLineFlagInfo(name.c_str(), &info)) {
+      *error = "unknown option '" + a + "' for 'azt " + c.name + "'";
+      return false;
+    }
+    if (info.type == "bool") {
+      if (!has_value) value = negated ? "false" : "true";
+    } else if (!has_value) {
+      if (i + 1 >= args.size()) {
+        *error = "option --" + name + " needs a value";
+        return false;
+      }
+      value = args[++i];
+    }
+    if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
+      *error = "invalid value '" + value + "' for option --" + name + " (" +
+               info.type + " expected)";
+      return false;
+    }
+  }
+  return true;
+}
+
+int Main(int argc, char** argv) {
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_ERROR;
+  google::InitGoogleLogging(argv[0]);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) return Usage(nullptr, "no command given");
+  const std::string verb = args[0];
+  if (verb == "--help" || verb == "-h" || verb == "help") {
+    if (verb == "help" && args.size() > 1) {
+      const Command* c = FindCommand(args[1]);
+      if (c == nullptr) return Usage(nullptr, "unknown command '" + args[1] + "'");
+      PrintCommandHelp(*c, std::cout);
+      return kExitOk;
+    }
+    PrintOverview(std::cout);
+    return kExitOk;
+  }
+  if (verb == "--version") {
+    std::cout << "azt 0.1.0\n";
+    return kExitOk;
+  }
+  const Command* c = FindCommand(verb);
+  if (c == nullptr) return Usage(nullptr, "unknown command '" + verb + "'");
+  std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (std::find(rest.begin(), rest.end(), "--help") != rest.end() ||
+      std::find(rest.begin(), rest.end(), "-h") != rest.end()) {
+    PrintCommandHelp(*c, std::cout);
+    return kExitOk;
+  }
+  std::vector<std::string> positional;
+  std::string error;
+  if (!ParseOptions(*c, rest, &positional, &error)) return Usage(c, error);
+  if (FLAGS_verbose) FLAGS_minloglevel = google::GLOG_INFO;
+  try {
+    return c->run(positional);
+  } catch (const UsageError& e) {
+    return Usage(c, e.message);
+  } catch (const InputError& e) {
+    std::cerr << "azt " << c->name << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "azt " << c->name << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+}  // namespace cli
+}  // namespace azt
+
+int main(int argc, char** argv) { return azt::cli::Main(argc, argv); }

@@ -1,0 +1,2 @@
+# Benchmarks (Google Benchmark). Figures and how they were measured:
+# benchmarks/README.md.

@@ -1,0 +1,35 @@
+# Helpers that keep each module's CMakeLists.txt to a few lines.
+
+# azt_library(NAME SOURCES a.cc b.cc DEPS other_lib ...)
+# Builds library azt_<NAME>; its headers are included as "<module>/<file>.h".
+function(azt_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(azt_${name} ${ARG_SOURCES})
+  target_include_directories(azt_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:include>)
+  target_link_libraries(azt_${name} PUBLIC ${ARG_DEPS})
+  add_library(azt::${name} ALIAS azt_${name})
+endfunction()
+
+# azt_test(MODULE NAME [DEPS ...]): tests/<MODULE>/<NAME>_test.cc -> ctest
+# test "<MODULE>.<NAME>". Tests run from the source tree's tests/ folder so
+# that ../../shared/data resolves as in CI (AZT_SHARED_DIR overrides).
+function(azt_test module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  set(target ${module}_${name}_test)
+  add_executable(${target} ${name}_test.cc)
+  target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest
+                        GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${module}.${name} COMMAND ${target})
+endfunction()
+
+# azt_benchmark(NAME [DEPS ...]): benchmarks/<NAME>_benchmark.cc
+function(azt_benchmark name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_executable(${name}_benchmark ${name}_benchmark.cc)
+  target_link_libraries(${name}_benchmark PRIVATE ${ARG_DEPS}
+                        benchmark::benchmark)
+endfunction()

@@ -1,0 +1,44 @@
+// Writers of the canonical file forms (SPEC 3.1 KVH CSV, SPEC 3.3 TPS
+// text). The simulator writes through these, so simulated data take the same
+// path through the readers as real data.
+#ifndef AZT_IO_LOG_WRITER_H_
+#define AZT_IO_LOG_WRITER_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.h"
+#include "io/imu_sample.h"
+#include "io/tps_reading.h"
+
+namespace azt {
+
+// Streams samples into the canonical KVH 1750 CSV form:
+//   KVH 1750 IMU / Data rate (Hz): R / Rotation format: RATE, then
+//   Time (s),Sequence,Gyro X (deg/s),...,Accel Z (g),Temperature (C),Status
+// Gyro rates are written in deg/s with 9 decimals (quantisation 1e-9 deg/s,
+// far below any gyro noise), accelerations in g with 9 decimals. The
+// sequence counter is written as the sample index modulo 128 unless the
+// sample carries its own. Nothing appears at the path before Commit().
+class KvhCsvWriter {
+ public:
+  KvhCsvWriter(const std::string& path, double nominal_rate_hz);
+  void Write(const ImuSample& sample);
+  void Commit();
+  long samples_written() const { return count_; }
+
+ private:
+  AtomicOutputFile file_;
+  std::string buffer_;
+  long count_ = 0;
+};
+
+// Writes TPS readings (SPEC 3.3). Readings hold face-I values; a reading
+// with face 2 is written as a face-II reading (Hz + 200 gon, 400 gon - V).
+void WriteTpsText(const std::string& path,
+                  const std::vector<TpsReading>& readings);
+
+}  // namespace azt
+
+#endif  // AZT_IO_LOG_WRITER_H_

@@ -1,0 +1,3 @@
+add_subdirectory(models)
+add_subdirectory(io)
+add_subdirectory(apps)

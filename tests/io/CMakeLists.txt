@@ -1,0 +1,1 @@
+azt_test(io log_writer DEPS azt::io)

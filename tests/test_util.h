@@ -1,0 +1,63 @@
+// Shared test tolerances (named, in physical units, with their reason) and
+// helpers. Tests that need ../shared/data skip with a message where absent.
+#ifndef AZT_TESTS_TEST_UTIL_H_
+#define AZT_TESTS_TEST_UTIL_H_
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace azt {
+namespace test {
+
+// Numerical round-off of double-precision rotation algebra.
+constexpr double kRotationTolRad = 1e-12;
+// Azimuth agreement where only numerics differ, not noise.
+constexpr double kAzimuthTolMgon = 0.01;
+// Angle conversions are exact up to a few ulps.
+constexpr double kAngleTolRad = 1e-14;
+// GeographicLib normal gravity vs. published WGS84 values (7-8 digits given).
+constexpr double kGravityTolMPerS2 = 1e-7;
+
+// Folder that holds SPEC.md, data/ and paper/ (the ../shared beside the
+// checkout, or $AZT_SHARED_DIR).
+inline std::string SharedDir() {
+  if (const char* env = std::getenv("AZT_SHARED_DIR")) return env;
+  return std::string(AZT_SOURCE_DIR) + "/../shared";
+}
+
+// Path of a file in shared/data, or "" when absent (then skip).
+inline std::string SharedDataFile(const std::string& name) {
+  const std::string path = SharedDir() + "/data/" + name;
+  std::ifstream f(path);
+  return f.good() ? path : std::string();
+}
+
+// A scratch folder for this test, under the build tree's temp space.
+inline std::string TempDir() {
+  const char* t = std::getenv("TMPDIR");
+  std::string base = t ? t : "/tmp";
+  const testing::TestInfo* info =
+      testing::UnitTest::GetInstance()->current_test_info();
+  std::string dir = base + "/azt_test_" + info->test_suite_name() + "_" +
+                    info->name() + "_" + std::to_string(::getpid());
+  std::string cmd = "mkdir -p '" + dir + "'";
+  if (std::system(cmd.c_str()) != 0) ADD_FAILURE() << "cannot create " << dir;
+  return dir;
+}
+
+}  // namespace test
+}  // namespace azt
+
+#define AZT_SKIP_WITHOUT_SHARED_DATA(path, name)                        \
+  const std::string path = ::azt::test::SharedDataFile(name);           \
+  if (path.empty()) {                                                   \
+    GTEST_SKIP() << "../shared/data/" << name                           \
+                 << " is absent (users don't have it); test skipped";   \
+  }
+
+#endif  // AZT_TESTS_TEST_UTIL_H_
