@@ -1,0 +1,70 @@
+// What the estimators (Euler baseline and batch adjustment) take in: the
+// campaign's data after reading, with static periods found and every
+// autocollimation reading tied to the static period that contains it.
+// Built from a Campaign by the processing pipeline, or directly by tests.
+#ifndef AZT_ESTIMATOR_SET_DATA_H_
+#define AZT_ESTIMATOR_SET_DATA_H_
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/imu_sample.h"
+#include "models/earth.h"
+#include "models/imu_error_model.h"
+
+namespace azt {
+
+// A period in which the platform is at rest (readings or not).
+struct StaticPeriod {
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+  std::size_t begin = 0;  // first sample index
+  std::size_t end = 0;    // one past the last sample index
+};
+
+// One AC reading, face I, tied to a static period of its set.
+struct AcObservation {
+  std::string station;
+  double time_s = 0.0;  // IMU time scale, tps_time_offset_s applied
+  double hz_rad = 0.0;
+  double v_rad = 0.0;
+  int face = 1;          // as read
+  int period = -1;       // index into SetData::static_periods
+  std::string source_file;
+  int source_line = 0;
+};
+
+struct SetData {
+  std::string name;
+  std::vector<ImuSample> samples;  // case frame, SI
+  double rate_hz = 0.0;            // measured
+  std::vector<StaticPeriod> static_periods;
+  std::vector<AcObservation> ac;   // in time order
+};
+
+struct StationPrior {
+  std::string name;
+  bool known = false;            // orientation given in the campaign
+  double orientation_rad = 0.0;  // when known
+  double sigma_rad = 0.0;        // 0: fixed datum
+};
+
+// The whole input of a campaign adjustment.
+struct CampaignData {
+  std::string name;
+  GeodeticPosition site;
+  ImuErrorModel imu;
+  double ac_sigma_rad = 0.0;
+  std::optional<double> delta_rad;    // IMU-to-GAP1 offset; nullopt: estimate
+  std::optional<double> epsilon_rad;  // edge tilt; nullopt: estimate
+  std::vector<StationPrior> stations;
+  std::vector<SetData> sets;
+};
+
+}  // namespace azt
+
+#endif  // AZT_ESTIMATOR_SET_DATA_H_
