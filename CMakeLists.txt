@@ -52,6 +52,19 @@ add_subdirectory(apps)
 if(AZT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Installation: the azt binary, the libraries, their headers and a CMake
+# package so that other projects can find_package(azt) and link azt::<module>.
+include(CMakePackageConfigHelpers)
+install(EXPORT aztTargets NAMESPACE azt:: DESTINATION lib/cmake/azt)
+configure_package_config_file(cmake/aztConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/aztConfig.cmake
+  INSTALL_DESTINATION lib/cmake/azt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aztConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aztConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/aztConfigVersion.cmake
+        DESTINATION lib/cmake/azt)
 if(AZT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)

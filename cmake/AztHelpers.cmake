@@ -9,7 +9,13 @@ function(azt_library name)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:include>)
   target_link_libraries(azt_${name} PUBLIC ${ARG_DEPS})
+  set_target_properties(azt_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(azt::${name} ALIAS azt_${name})
+  install(TARGETS azt_${name} EXPORT aztTargets
+          ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/
+          DESTINATION include/${name}
+          FILES_MATCHING PATTERN "*.h")
 endfunction()
 
 # azt_test(MODULE NAME [DEPS ...]): tests/<MODULE>/<NAME>_test.cc -> ctest

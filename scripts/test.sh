@@ -13,6 +13,14 @@ echo "== normal build =="
 scripts/build.sh build -DAZT_WERROR=ON
 (cd build && ctest -j "$jobs" --timeout 900)
 
+echo "== install, then build an example outside the tree against it =="
+rm -rf build/install-root build/consumer
+cmake --install build --prefix "$PWD/build/install-root" >/dev/null
+cmake -S examples/consumer -B build/consumer \
+  -DCMAKE_PREFIX_PATH="$PWD/build/install-root" >/dev/null
+cmake --build build/consumer -j "$jobs" >/dev/null
+build/consumer/azt_consumer
+
 if [ "${AZT_SKIP_SANITIZERS:-0}" != "1" ]; then
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer build =="
   scripts/build.sh build-asan -DAZT_WERROR=ON -DAZT_SANITIZE=ON \
