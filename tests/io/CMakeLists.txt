@@ -1,1 +1,2 @@
 azt_test(io log_writer DEPS azt::io)
+azt_test(io gnuplot DEPS azt::io)
