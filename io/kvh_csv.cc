@@ -1,0 +1,676 @@
+#include "io/kvh_csv.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
+#include "io/errors.h"
+#include "models/angle.h"
+#include "models/imu_noise.h"
+
+namespace azt {
+namespace {
+
+constexpr size_t kBlockBytes = 4u << 20;  // read size; also max line length
+constexpr int kMaxPreambleLines = 1000;
+
+enum Role : signed char {
+  kIgnore = 0,
+  kTime,
+  kSequence,
+  kGyroX,
+  kGyroY,
+  kGyroZ,
+  kAccelX,
+  kAccelY,
+  kAccelZ,
+  kTemperature,
+  kStatus
+};
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::string Trim(const std::string& s) {
+  size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+// Lower case without blanks, underscores and hyphens: "Gyro X" -> "gyrox".
+std::string Squeeze(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (!std::isspace(c) && c != '_' && c != '-') out += std::tolower(c);
+  }
+  return out;
+}
+
+Role RoleOfName(const std::string& squeezed) {
+  static const struct {
+    const char* name;
+    Role role;
+  } kNames[] = {
+      {"time", kTime},          {"timestamp", kTime},
+      {"sequence", kSequence},  {"seq", kSequence},
+      {"gyrox", kGyroX},        {"gyroy", kGyroY},
+      {"gyroz", kGyroZ},        {"accelx", kAccelX},
+      {"accely", kAccelY},      {"accelz", kAccelZ},
+      {"accx", kAccelX},        {"accy", kAccelY},
+      {"accz", kAccelZ},        {"temperature", kTemperature},
+      {"temp", kTemperature},   {"status", kStatus},
+  };
+  for (const auto& n : kNames) {
+    if (squeezed == n.name) return n.role;
+  }
+  return kIgnore;
+}
+
+const char* const kRoleNames[] = {"",        "Time",    "Sequence",
+                                  "Gyro X",  "Gyro Y",  "Gyro Z",
+                                  "Accel X", "Accel Y", "Accel Z",
+                                  "Temperature", "Status"};
+
+bool ContainsNoCase(const char* b, const char* e, const char* word) {
+  const size_t n = std::strlen(word);
+  for (const char* p = b; p + n <= e; ++p) {
+    size_t k = 0;
+    while (k < n && std::tolower(static_cast<unsigned char>(p[k])) == word[k]) {
+      ++k;
+    }
+    if (k == n) return true;
+  }
+  return false;
+}
+
+inline const char* SkipBlanks(const char* p, const char* e) {
+  while (p < e && (*p == ' ' || *p == '\t')) ++p;
+  return p;
+}
+
+// Decimal number "[+-]digits[.digits]" with at most 19 significant digits
+// and at most 22 decimals: mantissa and 10^k are then exact doubles as long
+// as the mantissa is below 2^53, and one IEEE division gives the correctly
+// rounded value, the same as std::from_chars (Clinger's fast path). Anything
+// else (exponents, long mantissas, nan, inf) goes to std::from_chars.
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                               1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                               1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// True when the 8 bytes of x (little-endian load) are all ASCII digits:
+// each byte's high nibble is 3, and adding 6 does not carry out of the low
+// nibble (so the low nibble is at most 9).
+inline bool AllEightDigits(std::uint64_t x) {
+  return (((x & 0xF0F0F0F0F0F0F0F0ull) |
+           (((x + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ==
+          0x3333333333333333ull);
+}
+
+// The value of 8 ASCII digits loaded little-endian (first digit in the low
+// byte): pairs of digits are combined into 2-digit, then 4-digit, then the
+// 8-digit number by multiply-and-shift, each step merging neighbouring
+// lanes (10 * low + high, 100 * ..., 10000 * ...).
+inline std::uint32_t EightDigitsValue(std::uint64_t x) {
+  x &= 0x0F0F0F0F0F0F0F0Full;
+  x = (x * (10 + (1ull << 8))) >> 8;
+  x = ((x & 0x00FF00FF00FF00FFull) * (100 + (1ull << 16))) >> 16;
+  return static_cast<std::uint32_t>(
+      ((x & 0x0000FFFF0000FFFFull) * (10000 + (1ull << 32))) >> 32);
+}
+
+// Appends the digits at q to *mantissa; returns the end of the digits.
+inline const char* AccumulateDigits(const char* q, const char* e,
+                                    std::uint64_t* mantissa) {
+  std::uint64_t m = *mantissa;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  while (e - q >= 8) {
+    std::uint64_t x;
+    std::memcpy(&x, q, 8);
+    if (!AllEightDigits(x)) break;
+    m = m * 100000000ull + EightDigitsValue(x);
+    q += 8;
+  }
+#endif
+  while (q < e && static_cast<unsigned>(*q - '0') < 10u) {
+    m = m * 10 + static_cast<unsigned>(*q - '0');
+    ++q;
+  }
+  *mantissa = m;
+  return q;
+}
+
+__attribute__((always_inline)) inline const char* ParseNumber(
+    const char* p, const char* e, double* v) {
+  const char* const start = p;
+  bool negative = false;
+  if (p < e && (*p == '-' || *p == '+')) {
+    negative = *p == '-';
+    ++p;
+  }
+  std::uint64_t mantissa = 0;
+  int digits = 0;
+  int decimals = 0;
+  const char* q = AccumulateDigits(p, e, &mantissa);
+  digits = static_cast<int>(q - p);
+  if (q < e && *q == '.') {
+    const char* f = ++q;
+    q = AccumulateDigits(q, e, &mantissa);
+    decimals = static_cast<int>(q - f);
+    digits += decimals;
+  }
+  const bool exponent = q < e && (*q == 'e' || *q == 'E');
+  if (digits > 0 && digits <= 19 && decimals <= 22 && !exponent &&
+      mantissa < (std::uint64_t{1} << 53)) {
+    const double m = static_cast<double>(mantissa);
+    *v = negative ? -(m / kPow10[decimals]) : m / kPow10[decimals];
+    return q;
+  }
+  // General case.
+  const char* s = start;
+  if (s < e && *s == '+') ++s;
+  const auto r = std::from_chars(s, e, *v);
+  return r.ec == std::errc() ? r.ptr : nullptr;
+}
+
+inline const char* FieldEnd(const char* p, const char* e) {
+  const void* c = std::memchr(p, ',', static_cast<size_t>(e - p));
+  return c ? static_cast<const char*>(c) : e;
+}
+
+}  // namespace
+
+void AdviseHugePages(std::vector<ImuSample>* samples) {
+#ifdef __linux__
+  // Only a hint: on Linux with transparent huge pages in "madvise" mode the
+  // first touch of a large fresh vector costs one page fault per 2 MiB
+  // instead of per 4 KiB (measured: 190 ms -> 20 ms for 72 MB).
+  constexpr std::uintptr_t kPage = 4096;
+  const auto b = reinterpret_cast<std::uintptr_t>(samples->data());
+  const std::uintptr_t e = b + samples->capacity() * sizeof(ImuSample);
+  const std::uintptr_t ab = (b + kPage - 1) & ~(kPage - 1);
+  if (e > ab + kPage) {
+    ::madvise(reinterpret_cast<void*>(ab), (e - ab) & ~(kPage - 1),
+              MADV_HUGEPAGE);
+  }
+#else
+  (void)samples;
+#endif
+}
+
+KvhCsvReader::KvhCsvReader(const ImuReadOptions& options)
+    : options_(options),
+      identity_remap_(options.C_c_sensor == Eigen::Matrix3d::Identity()) {}
+
+KvhCsvReader::~KvhCsvReader() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void KvhCsvReader::Fail(const char* line_begin, const char* at,
+                        const std::string& message) const {
+  throw InputError(path_, static_cast<int>(line_), message,
+                   static_cast<int>(at - line_begin) + 1);
+}
+
+void KvhCsvReader::FailField(const char* line_begin, const char* field,
+                             const char* line_end, int column,
+                             const char* expected) const {
+  Fail(line_begin, field,
+       column_names_[column] + ": " + expected + " expected, got '" +
+           std::string(field, FieldEnd(field, line_end)) + "'");
+}
+
+bool KvhCsvReader::NextLine(const char** begin, const char** end) {
+  for (;;) {
+    char* data = buffer_.data();
+    char* start = data + pos_;
+    const void* nl = std::memchr(start, '\n', end_ - pos_);
+    const char* line_end = nullptr;
+    if (nl != nullptr) {
+      line_end = static_cast<const char*>(nl);
+      pos_ = static_cast<size_t>(line_end - data) + 1;
+    } else if (eof_) {
+      if (pos_ >= end_) return false;
+      line_end = data + end_;
+      pos_ = end_;
+    }
+    if (line_end != nullptr) {
+      ++line_;
+      if (line_end > start && line_end[-1] == '\r') --line_end;
+      *begin = start;
+      *end = line_end;
+      return true;
+    }
+    // No complete line buffered: keep the partial line, read the next block.
+    const size_t rest = end_ - pos_;
+    std::memmove(data, start, rest);
+    pos_ = 0;
+    end_ = rest;
+    if (end_ == buffer_.size()) {
+      throw InputError(path_, static_cast<int>(line_ + 1),
+                       "line longer than 4 MiB; a KVH CSV row expected");
+    }
+    const size_t n = std::fread(data + end_, 1, buffer_.size() - end_, file_);
+    if (n == 0) {
+      if (std::ferror(file_)) {
+        throw InputError(path_, 0, "read error: " + std::string(std::strerror(errno)));
+      }
+      eof_ = true;
+    }
+    end_ += n;
+  }
+}
+
+void KvhCsvReader::Open(const std::string& path) {
+  path_ = path;
+  file_ = std::fopen(path.c_str(), "rb");
+  if (file_ == nullptr) {
+    throw InputError(path, 0,
+                     "cannot open: " + std::string(std::strerror(errno)));
+  }
+  std::fseek(file_, 0, SEEK_END);
+  const long file_bytes = std::ftell(file_);
+  std::fseek(file_, 0, SEEK_SET);
+  buffer_.resize(kBlockBytes);
+
+  // Preamble: free text; "Data rate (Hz): N" and "Rotation format: X" are
+  // read where present.
+  double preamble_rate_hz = 0.0;
+  std::string preamble_format;
+  int preamble_format_line = 0;
+  const char* b = nullptr;
+  const char* e = nullptr;
+  bool found = false;
+  while (NextLine(&b, &e)) {
+    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel")) {
+      found = true;
+      break;
+    }
+    const std::string text(b, e);
+    const std::string lower = Lower(text);
+    const size_t colon = lower.find(':');
+    if (lower.find("data rate") != std::string::npos &&
+        colon != std::string::npos) {
+      const std::string value = Trim(text.substr(colon + 1));
+      double hz = 0.0;
+      const auto r =
+          std::from_chars(value.data(), value.data() + value.size(), hz);
+      if (r.ec != std::errc() || !(std::isfinite(hz) && hz > 0.0)) {
+        throw InputError(path_, static_cast<int>(line_),
+                         "data rate: a positive number of Hz expected, got '" +
+                             value + "'",
+                         static_cast<int>(colon) + 2);
+      }
+      preamble_rate_hz = hz;
+    } else if (lower.find("rotation format") != std::string::npos &&
+               colon != std::string::npos) {
+      preamble_format = Lower(Trim(text.substr(colon + 1)));
+      preamble_format_line = static_cast<int>(line_);
+    }
+    if (line_ >= kMaxPreambleLines) break;
+  }
+  if (!found) {
+    throw InputError(path_, 0,
+                     "no header row naming the Gyro X/Y/Z and Accel X/Y/Z "
+                     "columns in the first " +
+                         std::to_string(line_) +
+                         " lines; not a KVH 1750 CSV log");
+  }
+  ParseHeader(b, e);
+
+  nominal_rate_hz_ =
+      options_.nominal_rate_hz > 0.0 ? options_.nominal_rate_hz : preamble_rate_hz;
+  if (!preamble_format.empty()) {
+    const bool says_delta = preamble_format.find("delta") != std::string::npos;
+    const bool says_rate = preamble_format.find("rate") != std::string::npos;
+    if ((says_delta && !gyro_delta_) || (says_rate && gyro_delta_)) {
+      throw InputError(
+          path_, preamble_format_line,
+          "rotation format '" + preamble_format +
+              "' contradicts the gyro units of the header (line " +
+              std::to_string(line_) + ": " +
+              (gyro_delta_ ? "angles per sample" : "rates") + ")");
+    }
+  }
+  if (col_time_ < 0 && !(nominal_rate_hz_ > 0.0)) {
+    throw InputError(path_, static_cast<int>(line_),
+                     "no Time column and no data rate: the preamble line "
+                     "'Data rate (Hz): N' or the campaign's imu.rate_hz is "
+                     "needed to time the samples");
+  }
+  if (gyro_delta_ && !(nominal_rate_hz_ > 0.0)) {
+    throw InputError(path_, static_cast<int>(line_),
+                     "gyro delta angles need the data rate to become rates: "
+                     "give 'Data rate (Hz): N' in the preamble or the "
+                     "campaign's imu.rate_hz");
+  }
+
+  // Row count estimate from the buffered rows' mean length.
+  size_t lines = 0;
+  size_t last_nl = pos_;
+  for (size_t i = pos_; i < end_; ++i) {
+    if (buffer_[i] == '\n') {
+      ++lines;
+      last_nl = i;
+    }
+  }
+  const double consumed =
+      static_cast<double>(std::ftell(file_)) - static_cast<double>(end_ - pos_);
+  const double remaining = std::max(0.0, static_cast<double>(file_bytes) - consumed);
+  if (lines > 0) {
+    const double mean_row = static_cast<double>(last_nl + 1 - pos_) / lines;
+    estimated_rows_ = static_cast<size_t>(remaining / mean_row * 1.02) + 16;
+  } else {
+    estimated_rows_ = 16;
+  }
+}
+
+void KvhCsvReader::ParseHeader(const char* b, const char* e) {
+  const char* p = b;
+  int index = 0;
+  for (;;) {
+    const char* fe = FieldEnd(p, e);
+    const std::string field = Trim(std::string(p, fe));
+    std::string name = field, unit;
+    const size_t open = field.find('(');
+    if (open != std::string::npos) {
+      const size_t close = field.find(')', open);
+      if (close == std::string::npos) {
+        Fail(b, p, "header column '" + field + "': ')' expected after the unit");
+      }
+      name = field.substr(0, open);
+      unit = Squeeze(field.substr(open + 1, close - open - 1));
+    }
+    const Role role = RoleOfName(Squeeze(name));
+    column_names_.push_back(field);
+    role_.push_back(role);
+    auto fail_unit = [&](const char* expected) {
+      Fail(b, p, "header column '" + field + "': unit " + expected +
+                     " expected in parentheses");
+    };
+    auto set = [&](int* col) {
+      if (*col >= 0) {
+        Fail(b, p, std::string("header names the ") + kRoleNames[role] +
+                       " column twice (columns " + std::to_string(*col + 1) +
+                       " and " + std::to_string(index + 1) + ")");
+      }
+      *col = index;
+    };
+    switch (role) {
+      case kTime:
+        set(&col_time_);
+        if (unit.empty() || unit == "s" || unit == "sec") {
+          time_to_s_ = 1.0;
+        } else if (unit == "ms") {
+          time_to_s_ = 1e-3;
+        } else if (unit == "us" || unit == "\xc2\xb5s" || unit == "\xce\xbcs") {
+          time_to_s_ = 1e-6;
+        } else {
+          fail_unit("s, ms or us");
+        }
+        break;
+      case kSequence:
+        set(&col_sequence_);
+        break;
+      case kGyroX:
+      case kGyroY:
+      case kGyroZ: {
+        set(&col_gyro_[role - kGyroX]);
+        bool delta = false;
+        double to_rad = 1.0;
+        if (unit == "deg/s" || unit == "\xc2\xb0/s" || unit == "dps") {
+          to_rad = kRadPerDeg;
+        } else if (unit == "rad/s") {
+          to_rad = 1.0;
+        } else if (unit == "deg" || unit == "\xc2\xb0") {
+          to_rad = kRadPerDeg;
+          delta = true;
+        } else if (unit == "rad") {
+          delta = true;
+        } else {
+          fail_unit("deg/s, rad/s, deg or rad");
+        }
+        if (role != kGyroX && (delta != gyro_delta_ || to_rad != gyro_to_rad_) &&
+            col_gyro_[0] >= 0) {
+          Fail(b, p, "header column '" + field +
+                         "': all gyro columns must have the same unit");
+        }
+        gyro_delta_ = delta;
+        gyro_to_rad_ = to_rad;
+        break;
+      }
+      case kAccelX:
+      case kAccelY:
+      case kAccelZ: {
+        set(&col_accel_[role - kAccelX]);
+        double to_m_s2 = 1.0;
+        if (unit == "g") {
+          to_m_s2 = kStandardGravityMPerS2;
+        } else if (unit == "m/s^2" || unit == "m/s2" || unit == "m/s\xc2\xb2" ||
+                   unit == "m/s/s") {
+          to_m_s2 = 1.0;
+        } else {
+          fail_unit("g or m/s^2");
+        }
+        if (role != kAccelX && to_m_s2 != accel_to_m_s2_ && col_accel_[0] >= 0) {
+          Fail(b, p, "header column '" + field +
+                         "': all accelerometer columns must have the same unit");
+        }
+        accel_to_m_s2_ = to_m_s2;
+        break;
+      }
+      case kTemperature:
+        set(&col_temperature_);
+        break;
+      case kStatus:
+        set(&col_status_);
+        break;
+      case kIgnore:
+        break;
+    }
+    ++index;
+    if (fe == e) break;
+    p = fe + 1;
+  }
+  n_columns_ = index;
+  std::string missing;
+  for (int k = 0; k < 3; ++k) {
+    if (col_gyro_[k] < 0) missing += std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
+    if (col_accel_[k] < 0) missing += std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
+  }
+  if (col_time_ < 0 && col_sequence_ < 0) {
+    missing += std::string(missing.empty() ? "" : ", ") + "Time or Sequence";
+  }
+  if (!missing.empty()) {
+    throw InputError(path_, static_cast<int>(line_),
+                     "header row lacks the column(s) " + missing +
+                         "; required: Gyro X/Y/Z, Accel X/Y/Z and Time or "
+                         "Sequence");
+  }
+}
+
+bool KvhCsvReader::Next(ImuSample* sample) {
+  const char* b = nullptr;
+  const char* e = nullptr;
+  do {
+    if (!NextLine(&b, &e)) return false;
+  } while (SkipBlanks(b, e) == e);  // blank lines hold no data
+
+  double gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0};
+  double time_value = 0.0;
+  const char* time_field = b;
+  long sequence = -1;
+  double temperature = std::numeric_limits<double>::quiet_NaN();
+  long status = -1;
+
+  auto fail_count = [&]() {
+    const long fields = 1 + std::count(b, e, ',');
+    Fail(b, b, "row has " + std::to_string(fields) + " fields; the header (" +
+                   std::to_string(n_columns_) + " columns) expects " +
+                   std::to_string(n_columns_));
+  };
+  // Error paths are out of line (FailField) so the fast path stays small.
+  auto parse_double = [&](const char* p, int c, double* v) -> const char* {
+    const char* q = ParseNumber(SkipBlanks(p, e), e, v);
+    if (q != nullptr) q = SkipBlanks(q, e);
+    if (__builtin_expect(q == nullptr || (q != e && *q != ','), 0)) {
+      FailField(b, p, e, c, "a number");
+    }
+    if (__builtin_expect(!std::isfinite(*v), 0)) {
+      FailField(b, p, e, c, "a finite number");
+    }
+    return q;
+  };
+  auto parse_int = [&](const char* p, int c, long lo, long hi,
+                       long* v) -> const char* {
+    const char* q = SkipBlanks(p, e);
+    int base = 10;
+    if (e - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
+      q += 2;
+      base = 16;
+    }
+    const auto r = std::from_chars(q, e, *v, base);
+    const char* fe = FieldEnd(p, e);
+    if (r.ec != std::errc() || SkipBlanks(r.ptr, e) != fe || *v < lo ||
+        *v > hi) {
+      Fail(b, p, column_names_[c] + ": an integer in " + std::to_string(lo) +
+                     ".." + std::to_string(hi) + " expected, got '" +
+                     std::string(p, fe) + "'");
+    }
+    return fe;
+  };
+
+  const char* p = b;
+  for (int c = 0; c < n_columns_; ++c) {
+    if (c > 0) {
+      if (p >= e) fail_count();
+      ++p;  // the comma
+    }
+    switch (role_[c]) {
+      case kTime:
+        time_field = p;
+        p = parse_double(p, c, &time_value);
+        break;
+      case kSequence:
+        p = parse_int(p, c, 0, 127, &sequence);
+        break;
+      case kGyroX:
+      case kGyroY:
+      case kGyroZ:
+        p = parse_double(p, c, &gyro[role_[c] - kGyroX]);
+        break;
+      case kAccelX:
+      case kAccelY:
+      case kAccelZ:
+        p = parse_double(p, c, &accel[role_[c] - kAccelX]);
+        break;
+      case kTemperature:
+        p = parse_double(p, c, &temperature);
+        break;
+      case kStatus:
+        p = parse_int(p, c, 0, 255, &status);
+        break;
+      default:
+        p = FieldEnd(p, e);
+        break;
+    }
+  }
+  if (p != e) fail_count();
+
+  const bool first = stats_.samples() == 0;
+  double t_s = 0.0;
+  if (col_time_ >= 0) {
+    t_s = time_value * time_to_s_;
+    if (!first && !(t_s > last_time_s_)) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf),
+                    "time %.6f s is not after the previous row's %.6f s "
+                    "(times must increase)",
+                    t_s, last_time_s_);
+      Fail(b, time_field, buf);
+    }
+  }
+  if (col_sequence_ >= 0) {
+    const double steps = (col_time_ >= 0 && !first && nominal_rate_hz_ > 0.0)
+                             ? (t_s - last_time_s_) * nominal_rate_hz_
+                             : 0.0;
+    stats_.ObserveSequence(static_cast<int>(sequence), steps);
+  } else if (!first && nominal_rate_hz_ > 0.0) {
+    const double steps = (t_s - last_time_s_) * nominal_rate_hz_;
+    if (steps >= 3.0) stats_.RecordGap(std::lround(steps) - 1);
+  }
+  if (col_time_ < 0) {
+    t_s = static_cast<double>(stats_.samples() + stats_.missing()) /
+          nominal_rate_hz_;
+  }
+  last_time_s_ = t_s;
+
+  const double gyro_factor =
+      gyro_delta_ ? gyro_to_rad_ * nominal_rate_hz_ : gyro_to_rad_;
+  sample->time_s = t_s;
+  Eigen::Vector3d w(gyro[0] * gyro_factor, gyro[1] * gyro_factor,
+                    gyro[2] * gyro_factor);
+  Eigen::Vector3d f(accel[0] * accel_to_m_s2_, accel[1] * accel_to_m_s2_,
+                    accel[2] * accel_to_m_s2_);
+  if (identity_remap_) {
+    sample->omega_ib_c_rad_s = w;
+    sample->f_ib_c_m_s2 = f;
+  } else {
+    sample->omega_ib_c_rad_s = options_.C_c_sensor * w;
+    sample->f_ib_c_m_s2 = options_.C_c_sensor * f;
+  }
+  sample->temperature_c = static_cast<float>(temperature);
+  sample->status = static_cast<std::int16_t>(status);
+  sample->sequence = static_cast<std::int16_t>(sequence);
+  stats_.Add(*sample);
+  return true;
+}
+
+ImuLog KvhCsvReader::Summary() const {
+  ImuLog log;
+  log.source_path = path_;
+  log.kind = ImuLogKind::kKvhCsv;
+  stats_.Finish(nominal_rate_hz_, col_time_ >= 0, &log);
+  return log;
+}
+
+ImuLog ReadKvhCsv(const std::string& path, const ImuReadOptions& options) {
+  KvhCsvReader reader(options);
+  reader.Open(path);
+  std::vector<ImuSample> samples;
+  samples.reserve(reader.EstimatedRows());
+  AdviseHugePages(&samples);
+  ImuSample s;
+  while (reader.Next(&s)) {
+    // Grow by 1/8 rather than doubling when the estimate was short, so that
+    // memory stays near the samples' own size.
+    if (samples.size() == samples.capacity()) {
+      samples.reserve(samples.capacity() + samples.capacity() / 8 + 1024);
+      AdviseHugePages(&samples);
+    }
+    samples.push_back(s);
+  }
+  ImuLog log = reader.Summary();
+  if (reader.delta_angles() && reader.has_time_column() &&
+      log.measured_rate_hz > 0.0) {
+    // The streaming reader scaled delta angles with the nominal rate.
+    const double rescale = log.measured_rate_hz / reader.nominal_rate_hz();
+    for (ImuSample& x : samples) x.omega_ib_c_rad_s *= rescale;
+  }
+  log.samples = std::move(samples);
+  return log;
+}
+
+}  // namespace azt

@@ -1,0 +1,121 @@
+// Reader of KVH 1750 logs in CSV form (SPEC 3.1).
+//
+// Free-text preamble lines, one header row, data rows. The header row is
+// the first row that names gyro and accelerometer columns; columns are
+// found by name (case-insensitive: Time, Sequence, Gyro X/Y/Z, Accel X/Y/Z,
+// Temperature, Status; other columns are ignored), units from the
+// parentheses:
+//   gyro   deg/s, rad/s (rates) or deg, rad (delta angles per sample)
+//   accel  g (standard gravity 9.80665 m/s^2), m/s^2 (m/s2, m/s²)
+//   time   s (also ms, us)
+// Times come from the Time column as written (absolute Unix times stay
+// absolute); without one from the Sequence counter (0-127, wrapping) and the
+// nominal rate: t = (received + missing samples before) / rate, from 0.
+// The preamble line "Data rate (Hz): N" gives the nominal rate unless
+// ImuReadOptions::nominal_rate_hz overrides it.
+//
+// Delta angles are turned into rates: omega = delta * f. The streaming
+// reader uses the nominal rate f; ReadKvhCsv rescales to the measured rate
+// when the log has a Time column, so that integrating omega over the
+// measured sample interval 1/f returns exactly the logged delta angles.
+//
+// Rate measurement: f_measured = (N - 1 + missing) / (t_last - t_first),
+// gaps from the Sequence counter (a step of more than 128 samples resolved
+// with the time step). Without a Sequence column a gap is recognised only
+// from a time step of 3 or more nominal intervals (PC time stamps jitter by
+// up to one interval; smaller losses then show only as a lower measured
+// rate).
+//
+// Any broken row (wrong field count, not a number, NaN/inf, time not
+// increasing, sequence outside 0-127) is an InputError naming the file,
+// the physical line (1-based), the character column and what was expected.
+//
+// Performance: the file is read in 4 MiB blocks, numbers with
+// std::from_chars, one pass, no copy of the rows; ReadKvhCsv reserves the
+// sample vector from the file size (see benchmarks/README.md).
+#ifndef AZT_IO_KVH_CSV_H_
+#define AZT_IO_KVH_CSV_H_
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "io/imu_log.h"
+#include "io/imu_sample.h"
+
+namespace azt {
+
+class KvhCsvReader {
+ public:
+  explicit KvhCsvReader(const ImuReadOptions& options = ImuReadOptions());
+  ~KvhCsvReader();
+  KvhCsvReader(const KvhCsvReader&) = delete;
+  KvhCsvReader& operator=(const KvhCsvReader&) = delete;
+
+  // Opens the file and reads preamble and header; throws InputError.
+  void Open(const std::string& path);
+  // The next data row as a sample (case frame, SI); false at the end of the
+  // file. Throws InputError on a broken row.
+  bool Next(ImuSample* sample);
+  // Statistics of the rows read so far (samples left empty).
+  ImuLog Summary() const;
+
+  // Rows to expect, from the file size and the first rows' length (an
+  // estimate within a few per cent on a regular log).
+  size_t EstimatedRows() const { return estimated_rows_; }
+  double nominal_rate_hz() const { return nominal_rate_hz_; }
+  bool has_time_column() const { return col_time_ >= 0; }
+  bool has_sequence_column() const { return col_sequence_ >= 0; }
+  bool delta_angles() const { return gyro_delta_; }
+  // Physical line number of the last line read (1-based).
+  long line() const { return line_; }
+
+ private:
+  bool NextLine(const char** begin, const char** end);
+  void ParseHeader(const char* begin, const char* end);
+  [[noreturn]] void Fail(const char* line_begin, const char* at,
+                         const std::string& message) const;
+  [[noreturn]] __attribute__((noinline, cold)) void FailField(
+      const char* line_begin, const char* field, const char* line_end,
+      int column, const char* expected) const;
+
+  ImuReadOptions options_;
+  bool identity_remap_ = true;
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::vector<char> buffer_;
+  size_t pos_ = 0;  // next unread byte in buffer_
+  size_t end_ = 0;  // end of valid bytes in buffer_
+  bool eof_ = false;
+  long line_ = 0;
+  size_t estimated_rows_ = 0;
+
+  // Columns (index in the row; -1 absent) and unit factors.
+  int n_columns_ = 0;
+  int col_time_ = -1, col_sequence_ = -1, col_temperature_ = -1,
+      col_status_ = -1;
+  int col_gyro_[3] = {-1, -1, -1};
+  int col_accel_[3] = {-1, -1, -1};
+  std::vector<signed char> role_;  // per column: what it holds
+  std::vector<std::string> column_names_;
+  double time_to_s_ = 1.0;
+  double gyro_to_rad_ = 1.0;  // deg or rad -> rad (per s or per sample)
+  bool gyro_delta_ = false;
+  double accel_to_m_s2_ = 1.0;
+  double nominal_rate_hz_ = 0.0;
+
+  ImuLogStatistics stats_{128};
+  double last_time_s_ = 0.0;
+};
+
+// Hints the kernel to back a large sample vector with huge pages (Linux;
+// a no-op elsewhere); speeds up the first touch of fresh memory.
+void AdviseHugePages(std::vector<ImuSample>* samples);
+
+// Reads a whole log; throws InputError.
+ImuLog ReadKvhCsv(const std::string& path,
+                  const ImuReadOptions& options = ImuReadOptions());
+
+}  // namespace azt
+
+#endif  // AZT_IO_KVH_CSV_H_
