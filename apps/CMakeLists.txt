@@ -1,6 +1,8 @@
 add_executable(azt
   azt/main.cc
   azt/commands.cc
+  azt/common_flags.cc
+  azt/cmd_inspect.cc
   azt/cmd_version.cc)
 target_link_libraries(azt PRIVATE azt::sim azt::estimator azt::io azt::models
                       gflags glog::glog)

@@ -119,16 +119,17 @@ inline bool AllEightDigits(std::uint64_t x) {
           0x3333333333333333ull);
 }
 
-// The value of 8 ASCII digits loaded little-endian (first digit in the low
-// byte): pairs of digits are combined into 2-digit, then 4-digit, then the
-// 8-digit number by multiply-and-shift, each step merging neighbouring
-// lanes (10 * low + high, 100 * ..., 10000 * ...).
+// The value of 8 ASCII digits loaded little-endian (first, most
+// significant digit in the low byte): neighbouring lanes are merged by
+// multiply-and-shift, the lower lane (the more significant digits) scaled:
+// 2-digit lanes 10 * low + high, then 4-digit lanes 100 * low + high, then
+// 10000 * low + high.
 inline std::uint32_t EightDigitsValue(std::uint64_t x) {
   x &= 0x0F0F0F0F0F0F0F0Full;
-  x = (x * (10 + (1ull << 8))) >> 8;
-  x = ((x & 0x00FF00FF00FF00FFull) * (100 + (1ull << 16))) >> 16;
+  x = (x * (1 + (10ull << 8))) >> 8;
+  x = ((x & 0x00FF00FF00FF00FFull) * (1 + (100ull << 16))) >> 16;
   return static_cast<std::uint32_t>(
-      ((x & 0x0000FFFF0000FFFFull) * (10000 + (1ull << 32))) >> 32);
+      ((x & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
 }
 
 // Appends the digits at q to *mantissa; returns the end of the digits.

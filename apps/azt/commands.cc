@@ -5,9 +5,11 @@ namespace cli {
 
 // Each verb's Command is defined in its cmd_<verb>.cc.
 extern const Command kVersionCommand;
+extern const Command kInspectCommand;
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
+      kInspectCommand,
       kVersionCommand,
   };
   return commands;

@@ -5,3 +5,52 @@ add_test(NAME apps.unknown_command COMMAND azt frobnicate)
 set_tests_properties(apps.unknown_command PROPERTIES WILL_FAIL TRUE)
 add_test(NAME apps.unknown_command_exit2 COMMAND sh -c "$<TARGET_FILE:azt> frobnicate; test $? -eq 2")
 add_test(NAME apps.unknown_option_exit2 COMMAND sh -c "$<TARGET_FILE:azt> version --bogus; test $? -eq 2")
+
+# azt inspect (issue 2, "Must show"). Tests with a PASS_REGULAR_EXPRESSION
+# ignore the exit code, so their shell checks print AZT_CHECK_FAILED (a
+# FAIL_REGULAR_EXPRESSION) when one fails. make_test_files writes the inputs into
+# a scratch folder of the build tree.
+add_executable(make_test_files make_test_files.cc)
+target_link_libraries(make_test_files PRIVATE azt::io)
+set(AZT_INSPECT_DIR "${CMAKE_CURRENT_BINARY_DIR}/inspect")
+file(MAKE_DIRECTORY "${AZT_INSPECT_DIR}")
+set(MK "$<TARGET_FILE:make_test_files>")
+set(AZT "$<TARGET_FILE:azt>")
+set(D "${AZT_INSPECT_DIR}")
+
+# 250 Hz, 270 s canonical CSV: 67 501 samples, 250 Hz, 270 s; JSON keys.
+add_test(NAME apps.inspect_csv_250hz COMMAND sh -c
+  "( ${MK} csv_250hz_270s ${D}/log.csv && rm -f ${D}/log.json && ${AZT} inspect ${D}/log.csv --json ${D}/log.json && grep -q '\"samples\": 67501' ${D}/log.json && grep -q '\"rate_hz\": 250.0' ${D}/log.json && grep -q '\"duration_s\": 270.0' ${D}/log.json && grep -q '\"static_periods\": \\[\\]' ${D}/log.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_csv_250hz PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "samples: +67501.*rate: +250\\.000 Hz measured, 250\\.000 Hz nominal.*duration: +270\\.000 s")
+
+# 100 format-A messages, one CRC flipped, one missing: 98 samples, 1 CRC
+# error, 2 sequence gaps, 2 missing samples.
+add_test(NAME apps.inspect_binary_a COMMAND sh -c
+  "( ${MK} bin_a_100 ${D}/log.bin && ${AZT} inspect ${D}/log.bin --rate_hz 1000 --json ${D}/bin.json && grep -q '\"crc_errors\": 1' ${D}/bin.json && grep -q '\"missing_samples\": 2' ${D}/bin.json && grep -q '\"sequence_gaps\": 2' ${D}/bin.json && grep -q '\"samples\": 98' ${D}/bin.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_binary_a PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "samples: +98\n.*sequence gaps: +2 \\(2 missing samples\\).*CRC errors: +1\n")
+# Without a rate the messages are still counted (times unknown).
+add_test(NAME apps.inspect_binary_a_no_rate COMMAND sh -c "( ${MK} bin_a_100 ${D}/log2.bin && ${AZT} inspect ${D}/log2.bin ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_binary_a_no_rate PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "samples: +98\n.*rate: +unknown Hz measured")
+
+add_test(NAME apps.inspect_gsi16 COMMAND sh -c
+  "( ${MK} gsi16 ${D}/top.gsi && ${AZT} inspect ${D}/top.gsi --json ${D}/gsi.json && grep -q '\"readings\": 3' ${D}/gsi.json && grep -q '\"kind\": \"tps\"' ${D}/gsi.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_gsi16 PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "Leica GSI-16.*readings: +3\n.*top: 3 readings \\(face I 2, face II 1\\), t = 36000\\.00 \\.\\. 36120\\.00 s")
+
+add_test(NAME apps.inspect_tps COMMAND sh -c
+  "( ${MK} tps ${D}/tps.txt && ${AZT} inspect ${D}/tps.txt --json ${D}/tps.json && grep -q '\"readings\": 5' ${D}/tps.json && tr -d ' \\n' < ${D}/tps.json | grep -q '\"stations\":\\[\"TOP\",\"BOTTOM\"\\]' ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_tps PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "readings: +5\n.*TOP: 2 readings \\(face I 1, face II 1\\).*BOTTOM: 3 readings \\(face I 2, face II 1\\)")
+
+# A broken row at line 2001: exit 1, the message names file and line, and
+# no JSON is left behind.
+add_test(NAME apps.inspect_broken_csv COMMAND sh -c
+  "( ${MK} csv_broken_2001 ${D}/broken.csv && rm -f ${D}/broken.json; ${AZT} inspect ${D}/broken.csv --json ${D}/broken.json; rc=$?; test $rc -eq 1 && test ! -e ${D}/broken.json && ! ls ${D} | grep -q broken.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_broken_csv PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "broken\\.csv:2001:[0-9]+: Gyro X \\(deg/s\\): a number expected, got 'abc'")
+
+add_test(NAME apps.inspect_usage_exit2 COMMAND sh -c "${AZT} inspect; test $? -eq 2")
+add_test(NAME apps.inspect_missing_file_exit1 COMMAND sh -c "${AZT} inspect ${D}/does-not-exist.csv; test $? -eq 1")

@@ -1,0 +1,12 @@
+// Options shared by several azt verbs; each is DEFINEd once, in
+// common_flags.cc, and listed in the Command::flags of the verbs that take it.
+#ifndef AZT_APPS_AZT_COMMON_FLAGS_H_
+#define AZT_APPS_AZT_COMMON_FLAGS_H_
+
+#include <gflags/gflags.h>
+
+// Path of the machine-readable result (SPEC 5); empty: none. Written
+// atomically, and never when the input is bad.
+DECLARE_string(json);
+
+#endif  // AZT_APPS_AZT_COMMON_FLAGS_H_

@@ -1,0 +1,439 @@
+#include "io/kvh_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "io/errors.h"
+#include "io/log_writer.h"
+#include "models/angle.h"
+#include "models/imu_noise.h"
+#include "tests/test_util.h"
+
+namespace azt {
+namespace {
+
+// The writer's quantisation: 9 decimals of deg/s and of g, 6 of s.
+constexpr double kGyroQuantRadS = 0.5e-9 * kRadPerDeg * 1.001;
+constexpr double kAccelQuantMS2 = 0.5e-9 * kStandardGravityMPerS2 * 1.001;
+constexpr double kTimeQuantS = 0.5e-6 * 1.001;
+
+std::vector<ImuSample> MakeSamples(long n, double rate_hz, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gyro(0.0, 0.01), accel(0.0, 0.5);
+  std::vector<ImuSample> v(n);
+  for (long i = 0; i < n; ++i) {
+    v[i].time_s = i / rate_hz;
+    v[i].omega_ib_c_rad_s = Eigen::Vector3d(gyro(rng), gyro(rng), gyro(rng));
+    v[i].f_ib_c_m_s2 = Eigen::Vector3d(accel(rng), accel(rng), 9.8 + accel(rng));
+    v[i].temperature_c = 30.0f + 0.01f * static_cast<float>(i % 100);
+    v[i].status = kKvhStatusValid;
+  }
+  return v;
+}
+
+void WriteLog(const std::string& path, const std::vector<ImuSample>& v,
+              double rate_hz) {
+  KvhCsvWriter w(path, rate_hz);
+  for (const ImuSample& s : v) w.Write(s);
+  w.Commit();
+}
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string l;
+  while (std::getline(in, l)) lines.push_back(l);
+  return lines;
+}
+
+void WriteLines(const std::string& path, const std::vector<std::string>& lines) {
+  std::ofstream out(path);
+  for (const std::string& l : lines) out << l << "\n";
+}
+
+std::vector<std::string> SplitComma(const std::string& l) {
+  std::vector<std::string> f;
+  std::stringstream ss(l);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  return f;
+}
+
+// Runs ReadKvhCsv and returns the InputError it throws.
+InputError ReadError(const std::string& path, const ImuReadOptions& o = {}) {
+  try {
+    ReadKvhCsv(path, o);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError for " << path;
+  return InputError(path, 0, "none");
+}
+
+void ExpectSame(const std::vector<ImuSample>& want, const ImuLog& got,
+                double gyro_tol, double accel_tol) {
+  ASSERT_EQ(got.samples.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    ASSERT_NEAR(got.samples[i].time_s, want[i].time_s, kTimeQuantS) << i;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_NEAR(got.samples[i].omega_ib_c_rad_s[k], want[i].omega_ib_c_rad_s[k],
+                  gyro_tol) << i;
+      ASSERT_NEAR(got.samples[i].f_ib_c_m_s2[k], want[i].f_ib_c_m_s2[k], accel_tol) << i;
+    }
+  }
+}
+
+TEST(KvhCsv, CanonicalRoundTrip) {
+  const std::string path = test::TempDir() + "/log.csv";
+  const auto want = MakeSamples(5000, 250.0, 1);
+  WriteLog(path, want, 250.0);
+  const ImuLog log = ReadKvhCsv(path);
+  ExpectSame(want, log, kGyroQuantRadS, kAccelQuantMS2);
+  EXPECT_EQ(log.nominal_rate_hz, 250.0);
+  EXPECT_NEAR(log.measured_rate_hz, 250.0, 1e-6);
+  EXPECT_TRUE(log.rate_warning.empty());
+  EXPECT_EQ(log.sequence_gaps, 0);
+  EXPECT_EQ(log.bad_status_samples, 0);
+  EXPECT_TRUE(log.has_temperature);
+  EXPECT_NEAR(log.temperature_min_c, 30.0, 1e-6);
+  EXPECT_NEAR(log.temperature_max_c, 30.99, 1e-3);
+  EXPECT_EQ(log.samples[3].sequence, 3);
+  EXPECT_EQ(log.samples[200].sequence, 200 % 128);
+}
+
+// The fast decimal path must give exactly what std::from_chars gives, for
+// every textual form a log may hold.
+TEST(KvhCsv, NumbersExactlyAsFromChars) {
+  const std::string path = test::TempDir() + "/numbers.csv";
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  std::vector<std::string> texts;
+  const char* fmts[] = {"%.9f", "%.6f", "%.17g", "%.3e", "%.20f", "%.0f", "%g"};
+  for (int i = 0; i < 3000; ++i) {
+    char buf[64];
+    const double v = u(rng) * std::pow(10.0, static_cast<int>(rng() % 9) - 4);
+    std::snprintf(buf, sizeof(buf), fmts[i % 7], v);
+    texts.push_back(buf);
+  }
+  texts.insert(texts.end(), {"+1.5", "0", "-0.0", "123456789012345678", "1e-300",
+                             "9007199254740993", "0.1234567890123456789", ".5", "5."});
+  std::vector<std::string> lines = {"Time (s),Gyro X (rad/s),Gyro Y (rad/s),Gyro Z "
+                                    "(rad/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)"};
+  for (size_t i = 0; i < texts.size(); ++i) {
+    lines.push_back(std::to_string(i) + "," + texts[i] + ",0,0,0,0," + texts[i]);
+  }
+  WriteLines(path, lines);
+  const ImuLog log = ReadKvhCsv(path);
+  ASSERT_EQ(log.samples.size(), texts.size());
+  for (size_t i = 0; i < texts.size(); ++i) {
+    const std::string& t = texts[i];
+    const char* b = t.data() + (t[0] == '+' ? 1 : 0);
+    double want = 0.0;
+    std::from_chars(b, t.data() + t.size(), want);
+    EXPECT_EQ(log.samples[i].omega_ib_c_rad_s.x(), want) << t;
+    EXPECT_EQ(log.samples[i].f_ib_c_m_s2.z(), want) << t;
+  }
+}
+
+// Other units, made from the writer's canonical file by converting its
+// numbers: rad/s, delta deg, delta rad, m/s^2 in all three spellings.
+TEST(KvhCsv, UnitConversionsRoundTripAgainstWriter) {
+  const std::string dir = test::TempDir();
+  const double rate_hz = 200.0;
+  const auto want = MakeSamples(2000, rate_hz, 3);
+  WriteLog(dir + "/canonical.csv", want, rate_hz);
+  const std::vector<std::string> canonical = Lines(dir + "/canonical.csv");
+  struct Case {
+    const char* gyro_unit;
+    double from_deg_s;  // factor on the deg/s value
+    const char* accel_unit;
+    double from_g;
+  };
+  const double g = kStandardGravityMPerS2;
+  const Case cases[] = {
+      {"rad/s", kRadPerDeg, "m/s^2", g},
+      {"deg", 1.0 / rate_hz, "m/s2", g},
+      {"rad", kRadPerDeg / rate_hz, "m/s\xc2\xb2", g},
+      {"deg/s", 1.0, "g", 1.0},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> lines(canonical.begin(), canonical.begin() + 2);
+    lines.push_back(std::string("Rotation format: ") +
+                    (std::string(c.gyro_unit).find("/s") == std::string::npos ? "DELTA" : "RATE"));
+    std::string header = "Time (s),Sequence";
+    for (const char* a : {"X", "Y", "Z"}) header += std::string(",Gyro ") + a + " (" + c.gyro_unit + ")";
+    for (const char* a : {"X", "Y", "Z"}) header += std::string(",Accel ") + a + " (" + c.accel_unit + ")";
+    lines.push_back(header + ",Temperature (C),Status");
+    for (size_t i = 4; i < canonical.size(); ++i) {
+      std::vector<std::string> f = SplitComma(canonical[i]);
+      std::string row = f[0] + "," + f[1];
+      char buf[64];
+      for (int k = 2; k < 5; ++k) {
+        std::snprintf(buf, sizeof(buf), ",%.17g", std::stod(f[k]) * c.from_deg_s);
+        row += buf;
+      }
+      for (int k = 5; k < 8; ++k) {
+        std::snprintf(buf, sizeof(buf), ",%.17g", std::stod(f[k]) * c.from_g);
+        row += buf;
+      }
+      lines.push_back(row + "," + f[8] + "," + f[9]);
+    }
+    const std::string path = dir + "/units.csv";
+    WriteLines(path, lines);
+    const ImuLog log = ReadKvhCsv(path);
+    SCOPED_TRACE(c.gyro_unit);
+    // Conversion round-off on top of the writer's quantisation.
+    ExpectSame(want, log, kGyroQuantRadS * 1.01, kAccelQuantMS2 * 1.01);
+  }
+}
+
+TEST(KvhCsv, SequenceOnlyLogTimesFromCounterAndRate) {
+  const std::string path = test::TempDir() + "/seq.csv";
+  std::vector<std::string> lines = {"KVH 1750 IMU", "Data rate (Hz): 100",
+                                    "Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
+                                    "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"};
+  // 300 samples with counter wrap at 128; samples 150..152 lost.
+  for (int i = 0; i < 300; ++i) {
+    if (i >= 150 && i <= 152) continue;
+    lines.push_back(std::to_string(i % 128) + ",0.1,0,0,0,0,1");
+  }
+  WriteLines(path, lines);
+  const ImuLog log = ReadKvhCsv(path);
+  ASSERT_EQ(log.samples.size(), 297u);
+  EXPECT_EQ(log.sequence_gaps, 1);
+  EXPECT_EQ(log.missing_samples, 3);
+  ASSERT_EQ(log.gaps.size(), 1u);
+  EXPECT_DOUBLE_EQ(log.gaps[0].time_s, 1.49);
+  // Times from 0 at 1/rate, the lost samples keep their slots.
+  EXPECT_DOUBLE_EQ(log.samples[0].time_s, 0.0);
+  EXPECT_DOUBLE_EQ(log.samples[149].time_s, 1.49);
+  EXPECT_DOUBLE_EQ(log.samples[150].time_s, 1.53);
+  EXPECT_DOUBLE_EQ(log.measured_rate_hz, 100.0);
+  EXPECT_NEAR(log.samples[0].omega_ib_c_rad_s.x(), DegToRad(0.1), 1e-18);
+
+  // The campaign rate overrides the preamble.
+  ImuReadOptions o;
+  o.nominal_rate_hz = 50.0;
+  EXPECT_DOUBLE_EQ(ReadKvhCsv(path, o).samples[1].time_s, 0.02);
+}
+
+TEST(KvhCsv, SequenceOnlyWithoutRateIsAnError) {
+  const std::string path = test::TempDir() + "/seq.csv";
+  WriteLines(path, {"Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+                    "(g),Accel Y (g),Accel Z (g)",
+                    "0,0,0,0,0,0,1"});
+  const InputError e = ReadError(path);
+  EXPECT_NE(e.message().find("no Time column and no data rate"), std::string::npos)
+      << e.what();
+}
+
+// A unit delivering 962.4 Hz at a nominal 1000 Hz (issue 2).
+TEST(KvhCsv, MeasuredRateDiffersFromNominal) {
+  const std::string path = test::TempDir() + "/slow.csv";
+  auto v = MakeSamples(9625, 962.4, 5);
+  WriteLog(path, v, 1000.0);
+  const ImuLog log = ReadKvhCsv(path);
+  EXPECT_EQ(log.nominal_rate_hz, 1000.0);
+  // Quantisation of the 6-decimal times over a 10 s span.
+  EXPECT_NEAR(log.measured_rate_hz, 962.4, 962.4 * 1e-6);
+  EXPECT_EQ(log.rate_warning, "measured 962.4 Hz differs from nominal 1000 Hz by -3.76 %");
+  EXPECT_EQ(log.sequence_gaps, 0);
+}
+
+TEST(KvhCsv, GapsCountedAndLongGapResolvedByTime) {
+  const std::string path = test::TempDir() + "/gaps.csv";
+  auto all = MakeSamples(2000, 250.0, 9);
+  std::vector<ImuSample> kept;
+  for (long i = 0; i < 2000; ++i) {
+    all[i].sequence = static_cast<std::int16_t>(i % 128);
+    if (i == 100 || (i >= 500 && i < 800)) continue;  // 1 and 300 lost
+    kept.push_back(all[i]);
+  }
+  WriteLog(path, kept, 250.0);
+  const ImuLog log = ReadKvhCsv(path);
+  EXPECT_EQ(log.sequence_gaps, 2);
+  EXPECT_EQ(log.missing_samples, 301);
+  ASSERT_EQ(log.gaps.size(), 2u);
+  EXPECT_NEAR(log.gaps[1].time_s, 499 / 250.0, kTimeQuantS);
+  EXPECT_EQ(log.gaps[1].count, 300);
+  EXPECT_NEAR(log.measured_rate_hz, 250.0, 1e-6);
+}
+
+TEST(KvhCsv, BadStatusFlaggedNotDropped) {
+  const std::string path = test::TempDir() + "/status.csv";
+  auto v = MakeSamples(100, 100.0, 2);
+  v[10].status = 0x33;
+  v[20].status = 0;
+  WriteLog(path, v, 100.0);
+  const ImuLog log = ReadKvhCsv(path);
+  EXPECT_EQ(log.samples.size(), 100u);
+  EXPECT_EQ(log.bad_status_samples, 2);
+  ASSERT_EQ(log.bad_status_times_s.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.bad_status_times_s[0], 0.1);
+  EXPECT_EQ(log.samples[10].status, 0x33);
+}
+
+TEST(KvhCsv, AxisRemapApplied) {
+  const std::string path = test::TempDir() + "/remap.csv";
+  const auto v = MakeSamples(10, 100.0, 4);
+  WriteLog(path, v, 100.0);
+  ImuReadOptions o;
+  o.C_c_sensor = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  const ImuLog log = ReadKvhCsv(path, o);
+  EXPECT_NEAR(log.samples[3].f_ib_c_m_s2.z(), -v[3].f_ib_c_m_s2.z(), kAccelQuantMS2);
+  EXPECT_NEAR(log.samples[3].omega_ib_c_rad_s.y(), -v[3].omega_ib_c_rad_s.y(),
+              kGyroQuantRadS);
+  EXPECT_NEAR(log.samples[3].omega_ib_c_rad_s.x(), v[3].omega_ib_c_rad_s.x(),
+              kGyroQuantRadS);
+}
+
+TEST(KvhCsv, HeaderByContentColumnsByNameAnyOrder) {
+  const std::string path = test::TempDir() + "/order.csv";
+  WriteLines(path, {"Some free text, with commas", "Operator: X", "",
+                    "STATUS, accel z (G),ACCEL Y (g), Accel X (g),gyro_z (DEG/S),Gyro "
+                    "Y (deg/s),Gyro X (deg/s),Magnetometer,TIME (s)",
+                    "119,1,0,0,0.001,0,0,5,1681574030.290810",
+                    "119,1,0,0,0.001,0,0,5,1681574030.294810"});
+  const ImuLog log = ReadKvhCsv(path);
+  ASSERT_EQ(log.samples.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.samples[0].time_s, 1681574030.290810);  // stays absolute
+  EXPECT_NEAR(log.samples[0].f_ib_c_m_s2.z(), kStandardGravityMPerS2, 1e-15);
+  EXPECT_NEAR(log.samples[0].omega_ib_c_rad_s.z(), DegToRad(0.001), 1e-18);
+  // A double near 1.7e9 s resolves 2.4e-7 s: over one 4 ms interval that is
+  // 6e-5 of the rate.
+  EXPECT_NEAR(log.measured_rate_hz, 250.0, 0.02);
+}
+
+TEST(KvhCsv, BrokenRowsNameFileLineColumn) {
+  const std::string dir = test::TempDir();
+  const std::string head =
+      "Time (s),Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+      "(g),Accel Y (g),Accel Z (g)";
+  struct Case {
+    std::string row;
+    int column;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"0.01,1,0,0,0,0,0", 1, "row has 7 fields"},
+      {"0.01,1,0,0,0,0,0,1,9", 1, "row has 9 fields"},
+      {"0.01,1,0,x,0,0,0,1", 10, "Gyro Y (deg/s): a number expected, got 'x'"},
+      {"0.01,1,0,0,nan,0,0,1", 12, "a finite number expected"},
+      {"0.01,1,0,0,inf,0,0,1", 12, "a finite number expected"},
+      {"0.01,1,0,0,0,0,0,", 18, "Accel Z (g): a number expected"},
+      {"0.00,1,0,0,0,0,0,1", 1, "is not after the previous row"},
+      {"0.01,128,0,0,0,0,0,1", 6, "Sequence: an integer in 0..127"},
+      {"0.01,1,0,0,0,0,0,1.0.0", 18, "a number expected"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir + "/bad.csv";
+    WriteLines(path, {"KVH 1750 IMU", "Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1", c.row});
+    const InputError e = ReadError(path);
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 5) << c.row;  // physical line: preamble counted
+    EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
+    EXPECT_NE(e.message().find(c.says), std::string::npos) << e.what();
+  }
+}
+
+TEST(KvhCsv, BadHeadersAndPreamble) {
+  const std::string dir = test::TempDir();
+  const std::string path = dir + "/bad.csv";
+  WriteLines(path, {"just text", "more text"});
+  EXPECT_NE(ReadError(path).message().find("no header row"), std::string::npos);
+  WriteLines(path, {"Time (s),Gyro X (deg/s),Gyro Y (deg/s),Accel X (g),Accel Y (g),Accel Z (g)"});
+  EXPECT_NE(ReadError(path).message().find("lacks the column(s) Gyro Z"), std::string::npos);
+  WriteLines(path, {"Time (s),Gyro X (deg/h),Gyro Y (deg/h),Gyro Z (deg/h),Accel X "
+                    "(g),Accel Y (g),Accel Z (g)"});
+  const InputError e = ReadError(path);
+  EXPECT_NE(e.message().find("unit deg/s, rad/s, deg or rad expected"), std::string::npos);
+  EXPECT_EQ(e.column(), 10);
+  WriteLines(path, {"Data rate (Hz): fast", "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
+                    "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"});
+  EXPECT_EQ(ReadError(path).line(), 1);
+  WriteLines(path, {"Rotation format: DELTA", "Data rate (Hz): 10",
+                    "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
+                    "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"});
+  EXPECT_NE(ReadError(path).message().find("contradicts"), std::string::npos);
+}
+
+TEST(KvhCsv, DeltaAnglesUseMeasuredRate) {
+  // Delta angles of a unit at 962.4 Hz with a nominal 1000 Hz: the rate must
+  // come out as delta * 962.4, not * 1000.
+  const std::string path = test::TempDir() + "/delta.csv";
+  std::vector<std::string> lines = {"Data rate (Hz): 1000",
+                                    "Time (s),Gyro X (rad),Gyro Y (rad),Gyro Z (rad),Accel "
+                                    "X (g),Accel Y (g),Accel Z (g)"};
+  const double true_rate_rad_s = 1e-3;
+  char buf[128];
+  for (int i = 0; i < 9625; ++i) {
+    std::snprintf(buf, sizeof(buf), "%.9f,%.12e,0,0,0,0,1", i / 962.4,
+                  true_rate_rad_s / 962.4);
+    lines.push_back(buf);
+  }
+  WriteLines(path, lines);
+  const ImuLog log = ReadKvhCsv(path);
+  // Time quantisation (1e-9 s over 10 s) bounds the rate error.
+  EXPECT_NEAR(log.samples[100].omega_ib_c_rad_s.x(), true_rate_rad_s, 1e-9);
+}
+
+TEST(KvhCsv, StreamingReaderMatchesWholeRead) {
+  const std::string path = test::TempDir() + "/stream.csv";
+  WriteLog(path, MakeSamples(3000, 250.0, 11), 250.0);
+  KvhCsvReader reader;
+  reader.Open(path);
+  EXPECT_GE(reader.EstimatedRows(), 3000u);
+  EXPECT_LE(reader.EstimatedRows(), 3000u * 1.1);
+  ImuSample s;
+  long n = 0;
+  while (reader.Next(&s)) ++n;
+  EXPECT_EQ(n, 3000);
+  EXPECT_NEAR(reader.Summary().measured_rate_hz, 250.0, 1e-6);
+}
+
+// The real KVH 1750 record of shared/data, turned into the CSV form.
+TEST(KvhCsv, RealKvhRecord) {
+  AZT_SKIP_WITHOUT_SHARED_DATA(jsonl, "kvh1750_static_250hz.jsonl");
+  std::ifstream in(jsonl);
+  const std::string path = test::TempDir() + "/real.csv";
+  std::ofstream out(path);
+  out << "KVH 1750 IMU\nData rate (Hz): 250\nTime (s),Sequence,Gyro X (deg/s),Gyro Y "
+         "(deg/s),Gyro Z (deg/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)\n";
+  std::string line;
+  long rows = 0;
+  auto value = [&](const std::string& key) {
+    const size_t at = line.find("\"" + key + "\":");
+    EXPECT_NE(at, std::string::npos) << key;
+    return line.substr(at + key.size() + 3, line.find_first_of(",}", at) - at - key.size() - 3);
+  };
+  while (std::getline(in, line)) {
+    out << value("stamp") << "," << std::stol(value("seq")) % 128 << "," << value("wx") << ","
+        << value("wy") << "," << value("wz") << "," << value("ax") << "," << value("ay") << ","
+        << value("az") << "\n";
+    ++rows;
+  }
+  out.close();
+  const ImuLog log = ReadKvhCsv(path);
+  EXPECT_EQ(static_cast<long>(log.samples.size()), rows);
+  EXPECT_EQ(log.missing_samples, 0);
+  // PC time stamps jitter by up to one interval; over 30 s that is < 0.1 %.
+  EXPECT_NEAR(log.measured_rate_hz, 250.0, 0.25);
+  EXPECT_TRUE(log.rate_warning.empty()) << log.rate_warning;
+  double az = 0.0;
+  for (const ImuSample& s : log.samples) az += s.f_ib_c_m_s2.z();
+  az /= static_cast<double>(log.samples.size());
+  // About +1 g up (z up); the record's 9.75 m/s^2 holds tilt and accel bias.
+  EXPECT_NEAR(az / kStandardGravityMPerS2, 1.0, 0.01);
+  EXPECT_GT(log.samples.front().time_s, 1.6e9);  // absolute Unix time kept
+}
+
+}  // namespace
+}  // namespace azt
