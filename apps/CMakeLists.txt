@@ -1,7 +1,8 @@
 add_executable(azt
   azt/main.cc
   azt/commands.cc
-  azt/cmd_version.cc)
+  azt/cmd_version.cc
+  azt/cmd_simulate.cc)
 target_link_libraries(azt PRIVATE azt::sim azt::estimator azt::io azt::models
                       gflags glog::glog)
 install(TARGETS azt RUNTIME DESTINATION bin)

@@ -1,4 +1,5 @@
 # The simulator and Monte Carlo; drives the estimator, never the reverse.
 azt_library(sim
-  SOURCES sim_version.cc
-  DEPS azt::estimator azt::io azt::models)
+  SOURCES scenario.cc trajectory.cc imu_errors.cc simulator.cc
+  DEPS azt::estimator azt::io azt::models yaml-cpp
+       nlohmann_json::nlohmann_json glog::glog)

@@ -5,10 +5,12 @@ namespace cli {
 
 // Each verb's Command is defined in its cmd_<verb>.cc.
 extern const Command kVersionCommand;
+extern const Command kSimulateCommand;
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
       kVersionCommand,
+      kSimulateCommand,
   };
   return commands;
 }

@@ -1,0 +1,69 @@
+// azt simulate SCENARIO.yaml --out DIR [--seed N] [--sets N] (SPEC 4, 6).
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "apps/azt/command.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
+
+DEFINE_string(out, "", "Output folder (created if needed)");
+DEFINE_int64(seed, -1, "Random seed; -1: the scenario's seed");
+DEFINE_int32(sets, 0, "Number of sets; 0: the scenario's count");
+
+namespace azt {
+namespace cli {
+namespace {
+
+// A one-line progress bar on stderr (only used when it is a terminal).
+void DrawProgress(double fraction) {
+  constexpr int kWidth = 40;
+  const int filled = static_cast<int>(fraction * kWidth + 0.5);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  std::fprintf(stderr, "\rsimulating [%s] %3d%%", bar.c_str(),
+               static_cast<int>(fraction * 100.0 + 0.5));
+  if (fraction >= 1.0) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int RunSimulate(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) {
+    throw UsageError{"'simulate' takes exactly one SCENARIO.yaml"};
+  }
+  if (FLAGS_out.empty()) throw UsageError{"--out DIR is required"};
+  if (FLAGS_seed < -1) throw UsageError{"--seed must be >= 0"};
+  if (FLAGS_sets < 0 || FLAGS_sets > 99) {
+    throw UsageError{"--sets must be from 1 to 99"};
+  }
+  const Scenario scenario = LoadScenario(positional[0]);
+  SimulationOptions options;
+  options.out_dir = FLAGS_out;
+  if (FLAGS_seed >= 0) options.seed = static_cast<std::uint64_t>(FLAGS_seed);
+  if (FLAGS_sets > 0) options.sets = FLAGS_sets;
+  if (StderrIsTerminal()) options.progress = &DrawProgress;
+  const SimulationResult result = Simulate(scenario, options);
+  std::cout << "simulated " << result.sets.size() << " set(s), "
+            << result.total_samples << " samples, seed " << result.seed
+            << " -> " << FLAGS_out << "/campaign.yaml, truth.json\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+extern const Command kSimulateCommand = {
+    "simulate",
+    "simulate SCENARIO.yaml --out DIR [--seed N] [--sets N]",
+    "simulate IMU logs and TPS readings of a scenario",
+    "Simulates the scenario (SPEC 6; schema in sim/scenario.h and README.md):\n"
+    "the true trajectory, the IMU output with its errors (paper 2.4) and the\n"
+    "autocollimation readings. Writes into DIR, for each set, setNN_imu.csv\n"
+    "(KVH CSV) and setNN_tps.txt, then campaign.yaml (ready for 'azt\n"
+    "process') and truth.json (true orientations, transfers, drawn biases).\n"
+    "The same seed gives the same bytes.",
+    {"out", "seed", "sets"},
+    &RunSimulate};
+
+}  // namespace cli
+}  // namespace azt

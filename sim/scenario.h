@@ -1,0 +1,185 @@
+// Simulation scenario (SPEC 6): what `azt simulate` reads.
+//
+// A scenario is a YAML file. Units are in the key names; angles in degrees
+// (attitude, site) or gon / mgon (azimuths, station orientations, AC), as
+// everywhere at the file edges (SPEC 1). Unknown keys are errors (typos must
+// not be silently ignored); every error names file:line and what was
+// expected.
+//
+//   name: vertical shaft HIL            # required
+//   seed: 1                             # optional, default 1 (--seed wins)
+//   rate_hz: 250                        # required, sample rate
+//   site: {latitude_deg: 47.408, longitude_deg: 8.507, height_m: 560}
+//   imu:                                # keys of the campaign's imu: (SPEC 3.5)
+//     arw_deg_per_h_per_sqrt_hz: 0.55   # white rate noise (paper eq. 3)
+//     bias_instability_deg_per_h: 0.025 # BI (Allan floor / 0.664)
+//     bias_correlation_time_s: 1000     # > 0: Gauss-Markov; absent: flicker
+//     bias_offset_deg_per_h: 2.0        # switch-on offset bound (eq. 4)
+//     accel_noise_mg_per_sqrt_hz: 0.12  # accelerometer white noise
+//     accel_bias_mg: 0.05               # accelerometer bias, 1 sigma per set
+//     gyro_scale_ppm: 0                 # optional, 1 sigma per instrument
+//     gyro_misalignment_mrad: 0         # optional, 1 sigma per off-diagonal
+//     vibration:                        # optional, only while moving
+//       gyro_deg_per_h_per_sqrt_hz: 30  # in-band amplitude spectral density
+//       accel_mg_per_sqrt_hz: 1.0
+//       band_hz: [5, 50]                # pass band (Butterworth 2nd order)
+//     errors: {white: true, bias_instability: true, bias_offset: true,
+//              scale: true, misalignment: true, vibration: true,
+//              accel_noise: true, accel_bias: true}   # all default true
+//   trajectory:
+//     smoothing_window_s: 2.0           # moving average (paper 2.4.1); 0: none
+//     points:                           # support points, increasing t_s
+//       - [0, 0, 0, 0, 0, 0, 45.0]      # [t_s, east_m, north_m, up_m,
+//                                       #  roll_deg, pitch_deg, yaw_deg]
+//       - {t_s: 70}                     # or a map; missing keys keep the
+//       - {t_s: 100, up_m: -27}         #   previous point's value (first: 0)
+//   stations:                           # TPS occupations, true orientations
+//     TOP:    {orientation_gon: 37.12345}            # first: known datum
+//     BOTTOM: {orientation_gon: 112.5, known: false} # known: default false
+//     # known: true|false overrides; sigma_mgon (default 0) for known ones
+//   tps:
+//     ac_sigma_mgon: 0.5                # AC reading noise, default 0.5
+//     zenith_gon: 100                   # V of the readings, default 100
+//   imu_to_gap1:
+//     offset_gon: 100.4321              # delta (SPEC 1), default 100
+//     tilt_mgon: 0.0                    # epsilon, default 0
+//     estimate_offset: false            # campaign says 'estimate' instead
+//     estimate_tilt: false
+//   static_periods:                     # at least one; each must lie where
+//     - interval: [0, 70]               #   the smoothed trajectory is at rest
+//       station: TOP                    # optional: who reads in this period
+//       readings:                       # optional, defaults shown
+//         count: 4
+//         faces: [1, 2]                 # cycled: I, II, I, II
+//         spacing_s: 5                  # block centred in the period ...
+//         start_s: 10                   # ... or starting t0 + start_s
+//         # times_s: [20, 25, 30]       # or explicit times (count follows)
+//     - [100, 170]                      # a bare interval: static, no readings
+//   sets:                               # or simply  sets: 10
+//     count: 10                         # repetitions of the trajectory
+//     switch_on: each_set               # each_set: new bias offset per set;
+//                                       # once: one offset for all sets
+//     time_step_s: 0                    # set k's clock starts at
+//     time_origin_s: 0                  #   time_origin_s + k * time_step_s
+//
+// Every set repeats the same trajectory with new noise (white, bias
+// instability, vibration, AC) and, with switch_on: each_set, a new switch-on
+// bias offset and accelerometer bias. Scale factor and misalignment belong
+// to the instrument: drawn once per seed, the same in all sets.
+#ifndef AZT_SIM_SCENARIO_H_
+#define AZT_SIM_SCENARIO_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/earth.h"
+#include "models/imu_error_model.h"
+#include "models/rotation.h"
+
+namespace azt {
+
+// Which error contributions the simulator adds; each can be tested alone.
+struct ImuErrorSwitches {
+  bool white = true;             // ARW white rate noise
+  bool bias_instability = true;  // Gauss-Markov or flicker
+  bool bias_offset = true;       // switch-on offset, eq. (4)
+  bool scale = true;             // gyro scale factor
+  bool misalignment = true;      // gyro axis misalignment
+  bool vibration = true;         // band-limited vibration while moving
+  bool accel_noise = true;       // accelerometer white noise
+  bool accel_bias = true;        // accelerometer bias
+};
+
+// Band-limited vibration noise: flat amplitude spectral density inside
+// [band_low_hz, band_high_hz], only while the platform moves.
+struct VibrationModel {
+  double gyro_deg_per_h_per_sqrt_hz = 0.0;
+  double accel_mg_per_sqrt_hz = 0.0;
+  double band_low_hz = 0.0;
+  double band_high_hz = 0.0;
+  bool enabled() const {
+    return gyro_deg_per_h_per_sqrt_hz > 0.0 || accel_mg_per_sqrt_hz > 0.0;
+  }
+};
+
+struct ScenarioImu {
+  ImuErrorModel model;                // SPEC 3.5 keys (and gyro_scale_ppm)
+  double gyro_misalignment_mrad = 0.0;  // 1 sigma of each off-diagonal term
+  VibrationModel vibration;
+  ImuErrorSwitches errors;
+};
+
+// One support point of the trajectory: position in local east-north-up
+// metres relative to the site, attitude as z-y-x angles of SPEC 1.
+struct SupportPoint {
+  double t_s = 0.0;
+  Eigen::Vector3d enu_m = Eigen::Vector3d::Zero();
+  EulerZyx attitude;  // radians
+  int line = 0;       // 1-based line in the scenario file
+};
+
+struct PlannedReading {
+  double time_s = 0.0;  // scenario time (set clock without its origin)
+  int face = 1;
+};
+
+struct ScenarioStaticPeriod {
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+  std::string station;  // empty: no readings
+  std::vector<PlannedReading> readings;
+  int line = 0;
+};
+
+struct ScenarioStation {
+  std::string name;
+  double orientation_rad = 0.0;  // true orientation o_j
+  bool known = false;            // given to the campaign as a datum
+  double sigma_mgon = 0.0;       // campaign sigma of a known station
+};
+
+struct SetRule {
+  int count = 1;
+  bool new_switch_on_per_set = true;
+  double time_origin_s = 0.0;
+  double time_step_s = 0.0;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_file;
+  std::uint64_t seed = 1;
+  double rate_hz = 0.0;
+  GeodeticPosition site;  // radians, metres
+  ScenarioImu imu;
+  double smoothing_window_s = 0.0;
+  std::vector<SupportPoint> points;
+  std::vector<ScenarioStation> stations;
+  double ac_sigma_rad = 0.0;
+  double zenith_rad = 0.0;
+  double delta_rad = 0.0;
+  double epsilon_rad = 0.0;
+  bool estimate_delta = false;
+  bool estimate_epsilon = false;
+  std::vector<ScenarioStaticPeriod> static_periods;
+  SetRule sets;
+
+  double duration_s() const { return points.back().t_s - points.front().t_s; }
+  // Index of the station of that name, or -1.
+  int StationIndex(const std::string& name) const;
+};
+
+// Reads and validates a scenario file; throws InputError (file:line, what
+// was expected) on any problem, including a static period in which the
+// smoothed trajectory moves.
+Scenario LoadScenario(const std::string& path);
+// The same from text; file_name is used in messages and as source_file.
+Scenario ParseScenario(const std::string& yaml_text,
+                       const std::string& file_name);
+
+}  // namespace azt
+
+#endif  // AZT_SIM_SCENARIO_H_

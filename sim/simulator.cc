@@ -1,0 +1,328 @@
+#include "sim/simulator.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <system_error>
+
+#include <glog/logging.h>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/errors.h"
+#include "io/log_writer.h"
+#include "models/ac_observation.h"
+#include "models/angle.h"
+#include "models/imu_noise.h"
+#include "sim/trajectory.h"
+
+namespace azt {
+namespace {
+
+// Seed-sequence word that separates the TPS noise from the IMU streams.
+constexpr std::uint32_t kTpsStreamKind = 1;
+// Temperature written into the simulated log (no thermal model).
+constexpr float kSimulatedTemperatureC = 30.0f;
+constexpr long kProgressEverySamples = 8192;
+
+// 12 significant digits: exact for values given in the scenario with up to
+// 12 digits (gon, mgon, deg/h), far below any noise.
+std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.12g", x);
+  return buf;
+}
+double Round12(double x) { return std::stod(Num(x)) + 0.0; }  // no -0
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string SetName(int index) {
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "set%02d", index + 1);
+  return buf;
+}
+
+nlohmann::json Vec(const Eigen::Vector3d& v, double scale) {
+  return nlohmann::json::array({Round12(v[0] * scale), Round12(v[1] * scale),
+                                Round12(v[2] * scale)});
+}
+
+// Stations that some static period reads from, in scenario order.
+std::vector<const ScenarioStation*> ObservedStations(const Scenario& s) {
+  std::vector<const ScenarioStation*> out;
+  for (const ScenarioStation& st : s.stations) {
+    for (const ScenarioStaticPeriod& p : s.static_periods) {
+      if (p.station == st.name && !p.readings.empty()) {
+        out.push_back(&st);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+std::string CampaignYaml(const Scenario& s, const SimulationResult& r) {
+  const ImuErrorModel& m = s.imu.model;
+  std::string y;
+  y += "# Written by azt simulate from " +
+       Quote(std::filesystem::path(s.source_file).filename().string()) + ", seed " +
+       std::to_string(r.seed) + ". Truth: truth.json.\n";
+  y += "name: " + Quote(s.name) + "\n";
+  y += "site: {latitude_deg: " + Num(RadToDeg(s.site.latitude_rad)) +
+       ", longitude_deg: " + Num(RadToDeg(s.site.longitude_rad)) +
+       ", height_m: " + Num(s.site.height_m) + "}\n";
+  y += "imu:\n";
+  y += "  arw_deg_per_h_per_sqrt_hz: " + Num(m.arw_deg_per_h_per_sqrt_hz) + "\n";
+  y += "  bias_instability_deg_per_h: " + Num(m.bias_instability_deg_per_h) + "\n";
+  if (m.bias_correlation_time_s > 0.0) {
+    y += "  bias_correlation_time_s: " + Num(m.bias_correlation_time_s) + "\n";
+  }
+  if (m.bias_offset_deg_per_h > 0.0) {
+    y += "  bias_offset_deg_per_h: " + Num(m.bias_offset_deg_per_h) + "\n";
+  }
+  if (m.accel_noise_mg_per_sqrt_hz > 0.0) {
+    y += "  accel_noise_mg_per_sqrt_hz: " + Num(m.accel_noise_mg_per_sqrt_hz) + "\n";
+  }
+  if (m.accel_bias_mg > 0.0) y += "  accel_bias_mg: " + Num(m.accel_bias_mg) + "\n";
+  y += "  rate_hz: " + Num(s.rate_hz) + "\n";
+  y += "tps: {ac_sigma_mgon: " + Num(RadToMgon(s.ac_sigma_rad)) + "}\n";
+  y += "imu_to_gap1_offset_gon: " +
+       (s.estimate_delta ? std::string("estimate") : Num(RadToGon(s.delta_rad))) +
+       "\n";
+  y += "imu_to_gap1_tilt_mgon: " +
+       (s.estimate_epsilon ? std::string("estimate")
+                           : Num(RadToMgon(s.epsilon_rad))) +
+       "\n";
+  y += "stations:\n";
+  for (const ScenarioStation* st : ObservedStations(s)) {
+    y += "  " + st->name + ": ";
+    if (st->known) {
+      y += "{orientation_gon: " + Num(WrapGon0To400(RadToGon(st->orientation_rad))) +
+           ", sigma_mgon: " + Num(st->sigma_mgon) + "}\n";
+    } else {
+      y += "{}\n";
+    }
+  }
+  y += "sets:\n";
+  for (const SimulatedSet& set : r.sets) {
+    y += "  - {name: " + set.name + ", imu: " + set.imu_file +
+         ", tps: " + set.tps_file + "}\n";
+  }
+  y += "processing:\n  method: batch\n  static_intervals: auto\n";
+  return y;
+}
+
+std::string TruthJson(const Scenario& s, const SimulationResult& r) {
+  using nlohmann::json;
+  json j;
+  j["scenario"] = s.name;
+  j["seed"] = r.seed;
+  j["rate_hz"] = s.rate_hz;
+  json stations = json::object();
+  for (const ScenarioStation& st : s.stations) {
+    stations[st.name] = {
+        {"orientation_gon", Round12(WrapGon0To400(RadToGon(st.orientation_rad)))},
+        {"known", st.known}};
+  }
+  j["stations"] = stations;
+  j["imu_to_gap1_offset_gon"] = Round12(RadToGon(s.delta_rad));
+  j["imu_to_gap1_tilt_mgon"] = Round12(RadToMgon(s.epsilon_rad));
+  const ImuErrorSwitches& e = s.imu.errors;
+  j["errors"] = {{"white", e.white},
+                 {"bias_instability", e.bias_instability},
+                 {"bias_offset", e.bias_offset},
+                 {"scale", e.scale},
+                 {"misalignment", e.misalignment},
+                 {"vibration", e.vibration},
+                 {"accel_noise", e.accel_noise},
+                 {"accel_bias", e.accel_bias}};
+  j["bias_model"] = s.imu.model.bias_instability_deg_per_h <= 0.0 ? "none"
+                    : s.imu.model.bias_correlation_time_s > 0.0   ? "gauss_markov"
+                                                                  : "flicker";
+  if (!r.sets.empty()) {
+    const DrawnImuErrors& d = r.sets.front().drawn;
+    j["gyro_scale_ppm"] = Vec(d.gyro_scale, 1e6);
+    json mis = json::array();
+    for (int k = 0; k < 3; ++k) {
+      mis.push_back(Vec(d.gyro_misalignment_rad.row(k).transpose(), 1e3));
+    }
+    j["gyro_misalignment_mrad"] = mis;
+  }
+  json sets = json::array();
+  for (const SimulatedSet& set : r.sets) {
+    json intervals = json::array();
+    for (const auto& iv : set.static_intervals_s) {
+      intervals.push_back({Round12(iv.first), Round12(iv.second)});
+    }
+    sets.push_back({{"name", set.name},
+                    {"imu", set.imu_file},
+                    {"tps", set.tps_file},
+                    {"samples", set.num_samples},
+                    {"readings", set.readings.size()},
+                    {"time_origin_s", set.time_origin_s},
+                    {"static_intervals", intervals},
+                    {"bias_offset_deg_per_h",
+                     Vec(set.drawn.gyro_bias_offset_rad_s, RadPerSToDegPerH(1.0))},
+                    {"gyro_scale_ppm", Vec(set.drawn.gyro_scale, 1e6)},
+                    {"accel_bias_mg",
+                     Vec(set.drawn.accel_bias_m_s2, 1e3 / kStandardGravityMPerS2)}});
+  }
+  j["sets"] = sets;
+  json transfers = json::array();
+  for (const TrueTransfer& t : r.transfers) {
+    transfers.push_back({{"set", t.set},
+                         {"from", t.from},
+                         {"to", t.to},
+                         {"from_period", t.from_period},
+                         {"to_period", t.to_period},
+                         {"orientation_offset_gon",
+                          Round12(RadToGon(t.orientation_offset_rad))}});
+  }
+  j["transfers"] = transfers;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+SimulationResult Simulate(const Scenario& scenario,
+                          const SimulationOptions& options) {
+  const Scenario& s = scenario;
+  SimulationResult r;
+  r.seed = options.seed.value_or(s.seed);
+  const int num_sets = options.sets.value_or(s.sets.count);
+  if (num_sets < 1 || num_sets > 99) {
+    throw InputError(s.source_file, 0,
+                     "number of sets from 1 to 99 expected, got " +
+                         std::to_string(num_sets));
+  }
+  namespace fs = std::filesystem;
+  if (options.write_files) {
+    std::error_code ec;
+    fs::create_directories(options.out_dir, ec);
+    if (ec || !fs::is_directory(options.out_dir)) {
+      throw InputError(options.out_dir, 0,
+                       "cannot create the output folder: " + ec.message());
+    }
+  }
+  auto out_path = [&](const std::string& name) {
+    return (fs::path(options.out_dir) / name).string();
+  };
+
+  const Trajectory traj(s);
+  const std::size_t n = traj.num_samples();
+  const long total = static_cast<long>(n) * num_sets;
+  long done = 0;
+  if (options.progress) options.progress(0.0);
+
+  for (int i = 0; i < num_sets; ++i) {
+    SimulatedSet set;
+    set.name = SetName(i);
+    set.imu_file = set.name + "_imu.csv";
+    set.tps_file = set.name + "_tps.txt";
+    set.time_origin_s = s.sets.time_origin_s + i * s.sets.time_step_s;
+    for (const ScenarioStaticPeriod& p : s.static_periods) {
+      set.static_intervals_s.emplace_back(p.t0_s + set.time_origin_s,
+                                          p.t1_s + set.time_origin_s);
+    }
+    ImuErrorGenerator errors(s.imu, s.rate_hz, r.seed, i,
+                             s.sets.new_switch_on_per_set);
+    set.drawn = errors.drawn();
+
+    std::unique_ptr<KvhCsvWriter> writer;
+    if (options.write_files) {
+      writer = std::make_unique<KvhCsvWriter>(out_path(set.imu_file), s.rate_hz);
+    }
+    if (options.keep_samples) set.samples.reserve(n);
+    ImuSample sample;
+    sample.temperature_c = kSimulatedTemperatureC;
+    sample.status = kKvhStatusValid;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double t_s = traj.SampleTime(k);
+      const TrajectoryState x = traj.At(t_s);
+      const bool moving =
+          !x.v_n_m_s.isZero(0.0) || !x.euler_rate_rad_s.isZero(0.0);
+      errors.Apply(x.omega_ib_c_rad_s, x.f_ib_c_m_s2, moving,
+                   &sample.omega_ib_c_rad_s, &sample.f_ib_c_m_s2);
+      sample.time_s = t_s + set.time_origin_s;
+      sample.sequence = static_cast<std::int16_t>(k % 128);
+      if (writer) writer->Write(sample);
+      if (options.keep_samples) set.samples.push_back(sample);
+      if (options.progress && (++done % kProgressEverySamples) == 0) {
+        options.progress(static_cast<double>(done) / static_cast<double>(total));
+      }
+    }
+    if (!options.progress) done += static_cast<long>(n);
+    set.num_samples = static_cast<long>(n);
+
+    // Autocollimation readings at the true attitude (SPEC 2).
+    NormalRng tps_rng(r.seed, kTpsStreamKind, static_cast<std::uint32_t>(i) + 1,
+                      0, 0);
+    std::vector<int> read_periods;
+    for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+      const ScenarioStaticPeriod& period = s.static_periods[p];
+      if (period.readings.empty()) continue;
+      read_periods.push_back(static_cast<int>(p));
+      const ScenarioStation& st =
+          s.stations[static_cast<std::size_t>(s.StationIndex(period.station))];
+      for (const PlannedReading& pr : period.readings) {
+        const TrajectoryState x = traj.At(pr.time_s);
+        double azimuth_rad = 0.0;
+        if (!AutocollimationAzimuth(x.C_n_b, s.delta_rad, s.epsilon_rad,
+                                    s.zenith_rad, &azimuth_rad)) {
+          throw InputError(s.source_file, period.line,
+                           "no autocollimation possible at zenith angle " +
+                               Num(RadToGon(s.zenith_rad)) +
+                               " gon with the platform's tilt in this period");
+        }
+        TpsReading reading;
+        reading.station = st.name;
+        reading.time_s = pr.time_s + set.time_origin_s;
+        reading.hz_rad = WrapRad0To2Pi(azimuth_rad - st.orientation_rad +
+                                       s.ac_sigma_rad * tps_rng.Normal());
+        reading.v_rad = s.zenith_rad;
+        reading.face = pr.face;
+        set.readings.push_back(reading);
+      }
+    }
+    for (std::size_t q = 1; q < read_periods.size(); ++q) {
+      const ScenarioStaticPeriod& a =
+          s.static_periods[static_cast<std::size_t>(read_periods[q - 1])];
+      const ScenarioStaticPeriod& b =
+          s.static_periods[static_cast<std::size_t>(read_periods[q])];
+      TrueTransfer t;
+      t.set = i + 1;
+      t.from = a.station;
+      t.to = b.station;
+      t.from_period = read_periods[q - 1] + 1;
+      t.to_period = read_periods[q] + 1;
+      const double o_from =
+          s.stations[static_cast<std::size_t>(s.StationIndex(a.station))].orientation_rad;
+      const double o_to =
+          s.stations[static_cast<std::size_t>(s.StationIndex(b.station))].orientation_rad;
+      t.orientation_offset_rad = GonToRad(WrapGonSymmetric(RadToGon(o_to - o_from)));
+      r.transfers.push_back(t);
+    }
+    if (writer) writer->Commit();
+    if (options.write_files) WriteTpsText(out_path(set.tps_file), set.readings);
+    r.total_samples += set.num_samples;
+    r.sets.push_back(std::move(set));
+  }
+  r.campaign_yaml = CampaignYaml(s, r);
+  r.truth_json = TruthJson(s, r);
+  if (options.write_files) {
+    WriteFileAtomically(out_path("campaign.yaml"), r.campaign_yaml);
+    WriteFileAtomically(out_path("truth.json"), r.truth_json);
+  }
+  if (options.progress) options.progress(1.0);
+  return r;
+}
+
+}  // namespace azt

@@ -1,0 +1,162 @@
+#include "sim/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glog/logging.h>
+
+#include "models/conventions.h"
+
+namespace azt {
+
+Trajectory::Trajectory(const Scenario& scenario)
+    : window_s_(scenario.smoothing_window_s),
+      rate_hz_(scenario.rate_hz),
+      site_(scenario.site) {
+  CHECK_GE(scenario.points.size(), 2u);
+  CHECK_GT(rate_hz_, 0.0);
+  for (const SupportPoint& p : scenario.points) {
+    t_s_.push_back(p.t_s);
+    TrajectoryCoordinates y;
+    y << p.enu_m, p.attitude.roll_rad, p.attitude.pitch_rad,
+        p.attitude.yaw_rad;
+    y_.push_back(y);
+  }
+  const double span_s = t_s_.back() - t_s_.front();
+  num_samples_ =
+      static_cast<std::size_t>(std::floor(span_s * rate_hz_ + 1e-9)) + 1;
+  site_ecef_m_ = GeodeticToEcef(site_);
+  // Columns: east, north, up unit vectors in ECEF.
+  const double sl = std::sin(site_.latitude_rad), cl = std::cos(site_.latitude_rad);
+  const double so = std::sin(site_.longitude_rad), co = std::cos(site_.longitude_rad);
+  C_e_l_ << -so, -sl * co, cl * co,  //
+      co, -sl * so, cl * so,         //
+      0.0, cl, sl;
+}
+
+std::size_t Trajectory::Segment(double t_s) const {
+  // Largest i with t_i <= t, clamped to [0, n - 2].
+  const auto it = std::upper_bound(t_s_.begin(), t_s_.end(), t_s);
+  std::size_t i = it == t_s_.begin() ? 0 : static_cast<std::size_t>(it - t_s_.begin()) - 1;
+  return std::min(i, t_s_.size() - 2);
+}
+
+TrajectoryCoordinates Trajectory::Interpolated(double t_s) const {
+  if (t_s <= t_s_.front()) return y_.front();
+  if (t_s >= t_s_.back()) return y_.back();
+  const std::size_t i = Segment(t_s);
+  const double u = (t_s - t_s_[i]) / (t_s_[i + 1] - t_s_[i]);
+  TrajectoryCoordinates y;
+  for (int c = 0; c < 6; ++c) {
+    // Equal end values give that value exactly.
+    y[c] = y_[i][c] == y_[i + 1][c] ? y_[i][c]
+                                    : y_[i][c] + u * (y_[i + 1][c] - y_[i][c]);
+  }
+  return y;
+}
+
+TrajectoryCoordinates Trajectory::Integral(double a_s, double b_s) const {
+  TrajectoryCoordinates sum = TrajectoryCoordinates::Zero();
+  double a = a_s;
+  if (a < t_s_.front()) {
+    const double e = std::min(b_s, t_s_.front());
+    sum += (e - a) * y_.front();
+    a = e;
+  }
+  if (a >= b_s) return sum;
+  std::size_t i = Segment(a);
+  while (i + 1 < t_s_.size() && t_s_[i] < b_s) {
+    const double lo = std::max(a, t_s_[i]);
+    const double hi = std::min(b_s, t_s_[i + 1]);
+    if (hi > lo) sum += 0.5 * (hi - lo) * (Interpolated(lo) + Interpolated(hi));
+    ++i;
+  }
+  if (b_s > t_s_.back()) sum += (b_s - std::max(a, t_s_.back())) * y_.back();
+  return sum;
+}
+
+TrajectoryCoordinates Trajectory::Smoothed(double t_s) const {
+  if (!(window_s_ > 0.0)) return Interpolated(t_s);
+  const double a = t_s - 0.5 * window_s_, b = t_s + 0.5 * window_s_;
+  TrajectoryCoordinates s = Integral(a, b) / window_s_;
+  // Coordinates constant over the window return the constant exactly.
+  const TrajectoryCoordinates ya = Interpolated(a), yb = Interpolated(b);
+  TrajectoryCoordinates constant = (ya.array() == yb.array()).cast<double>();
+  const auto first = std::upper_bound(t_s_.begin(), t_s_.end(), a);
+  const auto last = std::lower_bound(first, t_s_.end(), b);
+  for (auto it = first; it != last; ++it) {
+    const std::size_t i = static_cast<std::size_t>(it - t_s_.begin());
+    for (int c = 0; c < 6; ++c) {
+      if (y_[i][c] != ya[c]) constant[c] = 0.0;
+    }
+  }
+  for (int c = 0; c < 6; ++c) {
+    if (constant[c] != 0.0) s[c] = ya[c];
+  }
+  return s;
+}
+
+bool Trajectory::IsAtRest(double t0_s, double t1_s, double* moving_at_s) const {
+  const double half = window_s_ > 0.0 ? 0.5 * window_s_ : 0.0;
+  const double a = t0_s - half, b = t1_s + half;
+  const TrajectoryCoordinates ya = Interpolated(a);
+  std::vector<double> probes = {b};
+  for (double t : t_s_) {
+    if (t > a && t < b) probes.push_back(t);
+  }
+  std::sort(probes.begin(), probes.end());
+  for (double t : probes) {
+    if (Interpolated(t) != ya) {
+      // The interpolant leaves ya somewhere before t; report that knot.
+      *moving_at_s = std::clamp(t - half, t0_s, t1_s);
+      return false;
+    }
+  }
+  return true;
+}
+
+TrajectoryState Trajectory::At(double t_s) const {
+  const double h = 1.0 / rate_hz_;
+  const TrajectoryCoordinates s0 = Smoothed(t_s);
+  const TrajectoryCoordinates sp = Smoothed(t_s + h);
+  const TrajectoryCoordinates sm = Smoothed(t_s - h);
+  const TrajectoryCoordinates ds = (sp - sm) / (2.0 * h);
+  const TrajectoryCoordinates dds = (sp - 2.0 * s0 + sm) / (h * h);
+
+  TrajectoryState x;
+  x.t_s = t_s;
+  x.p_l_m = s0.head<3>();
+  // ENU -> NED.
+  x.v_n_m_s = Eigen::Vector3d(ds[1], ds[0], -ds[2]);
+  x.a_n_m_s2 = Eigen::Vector3d(dds[1], dds[0], -dds[2]);
+  if (x.p_l_m.isZero(0.0)) {
+    x.position = site_;
+  } else {
+    x.position = EcefToGeodetic(site_ecef_m_ + C_e_l_ * x.p_l_m);
+  }
+  x.attitude.roll_rad = s0[3];
+  x.attitude.pitch_rad = s0[4];
+  x.attitude.yaw_rad = s0[5];
+  x.euler_rate_rad_s = ds.tail<3>();
+  x.C_n_b = EulerToRotation(x.attitude);
+  x.omega_nb_b_rad_s =
+      EulerRateMatrixInverse(x.attitude.roll_rad, x.attitude.pitch_rad) *
+      x.euler_rate_rad_s;
+  x.omega_ie_n_rad_s = EarthRateNed(x.position.latitude_rad);
+  x.omega_en_n_rad_s =
+      TransportRateNed(x.position.latitude_rad, x.position.height_m,
+                       x.v_n_m_s[0], x.v_n_m_s[1]);
+  const Eigen::Matrix3d C_b_n = x.C_n_b.transpose();
+  x.omega_ib_b_rad_s =
+      x.omega_nb_b_rad_s + C_b_n * (x.omega_ie_n_rad_s + x.omega_en_n_rad_s);
+  x.g_n_m_s2 = NormalGravityNed(x.position.latitude_rad, x.position.height_m);
+  const Eigen::Vector3d coriolis_n =
+      (2.0 * x.omega_ie_n_rad_s + x.omega_en_n_rad_s).cross(x.v_n_m_s);
+  x.f_ib_b_m_s2 = C_b_n * (x.a_n_m_s2 + coriolis_n - x.g_n_m_s2);
+  const Eigen::Matrix3d C_c_b = CaseToBody();
+  x.omega_ib_c_rad_s = C_c_b * x.omega_ib_b_rad_s;
+  x.f_ib_c_m_s2 = C_c_b * x.f_ib_b_m_s2;
+  return x;
+}
+
+}  // namespace azt
