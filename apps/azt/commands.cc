@@ -6,10 +6,12 @@ namespace cli {
 // Each verb's Command is defined in its cmd_<verb>.cc.
 extern const Command kVersionCommand;
 extern const Command kInspectCommand;
+extern const Command kSimulateCommand;
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
       kInspectCommand,
+      kSimulateCommand,
       kVersionCommand,
   };
   return commands;
