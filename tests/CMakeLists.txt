@@ -1,4 +1,5 @@
 add_subdirectory(models)
 add_subdirectory(io)
+add_subdirectory(estimator)
 add_subdirectory(apps)
 add_subdirectory(sim)
