@@ -1,5 +1,6 @@
 # The estimator: Euler baseline, Ceres batch adjustment, statistics, Allan
 # deviation. Depends on io and models, never on sim.
 azt_library(estimator
-  SOURCES estimator_version.cc
+  SOURCES
+    result.cc
   DEPS azt::io azt::models Ceres::ceres)

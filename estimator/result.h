@@ -1,0 +1,134 @@
+// What the processing of a campaign gives out: per set the static periods
+// with their mean rates and specific force, the alignment, the transfers
+// (each from its own ride), closed-loop misclosures; over the campaign the
+// station orientations from the joint combination of all transfers and the
+// per-direction summary of the paper's Figs. 5 and 7. Filled by the Euler
+// baseline (estimator/pipeline.h) and by the batch adjustment alike.
+//
+// Radians and SI inside; gon/mgon only when printing (estimator/report.h,
+// apps/azt/cmd_process.cc).
+#ifndef AZT_ESTIMATOR_RESULT_H_
+#define AZT_ESTIMATOR_RESULT_H_
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace azt {
+
+enum class Method { kEuler1d, kEuler3d, kBatch };
+
+// "euler1d", "euler3d", "batch".
+const char* MethodName(Method method);
+// Parses a method name; false when unknown.
+bool ParseMethod(const std::string& name, Method* method);
+
+// One static period as processed, with the statistics the paper's
+// alignment uses (SPEC 3.5: static means at rest, readings or not).
+struct StaticPeriodReport {
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+  std::size_t samples = 0;
+  Eigen::Vector3d mean_omega_ib_c_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_f_ib_c_m_s2 = Eigen::Vector3d::Zero();
+  int readings = 0;
+  std::vector<std::string> stations;  // occupied in this period
+};
+
+// The once-per-set alignment on the first static period (paper 2.3.2).
+struct AlignmentReport {
+  int period = 0;                 // index of the static period used
+  double duration_s = 0.0;
+  // Gyro bias in the case frame: 1D only z is used (earth rate included);
+  // 3D after removing C_b_n omega_ie_n.
+  Eigen::Vector3d gyro_bias_c_rad_s = Eigen::Vector3d::Zero();
+  double roll_rad = 0.0;          // 3D only
+  double pitch_rad = 0.0;         // 3D only
+  double heading_rad = 0.0;       // 3D only
+  // "external azimuth (station X)" or "gyrocompassing"; "" for 1D.
+  std::string heading_source;
+};
+
+// One transfer between two consecutive occupations (static periods with
+// readings) of a set, estimated from its own ride: the set's first
+// occupation is its only datum.
+struct TransferResult {
+  std::string set;
+  std::string from;
+  std::string to;
+  int from_period = -1;
+  int to_period = -1;
+  double t_from_s = 0.0;  // mean epoch of the readings at `from`
+  double t_to_s = 0.0;    // mean epoch of the readings at `to`
+  int readings_from = 0;
+  int readings_to = 0;
+  double heading_change_rad = 0.0;      // integrated, t_from -> t_to
+  double orientation_offset_rad = 0.0;  // o_to - o_from, (-pi, pi]
+  double sigma_rad = 0.0;               // a priori, see transfer.h
+};
+
+// Station orientation from the joint combination of all transfers.
+struct StationResult {
+  std::string name;
+  bool known = false;            // given in the campaign (datum)
+  bool determined = true;        // false: not connected to any datum
+  double orientation_rad = 0.0;  // [0, 2 pi)
+  double sigma_rad = 0.0;        // 0 for a fixed datum
+};
+
+// Sum of the orientation offsets of consecutive transfers of a set that
+// return to their starting station (A -> B -> A): zero without error.
+struct LoopMisclosure {
+  std::string set;
+  std::vector<std::string> stations;  // A, B, ..., A
+  double misclosure_rad = 0.0;
+  double sigma_rad = 0.0;
+};
+
+// Per transfer direction (from, to): the paper's Figs. 5 and 7.
+struct DirectionSummary {
+  std::string from;
+  std::string to;
+  int count = 0;
+  double mean_rad = 0.0;
+  double sd_rad = 0.0;  // empirical, n - 1; 0 for a single transfer
+};
+
+struct PreprocessReport {
+  std::size_t outliers = 0;         // samples replaced by interpolation
+  std::string filter;               // "" when no low-pass filter ran
+};
+
+struct SetResult {
+  std::string name;
+  bool ok = false;
+  std::string error;  // why the set failed (file:line: message)
+  double rate_hz = 0.0;
+  std::size_t samples = 0;
+  PreprocessReport preprocess;
+  std::vector<StaticPeriodReport> static_periods;
+  AlignmentReport alignment;
+  std::vector<TransferResult> transfers;
+  std::vector<LoopMisclosure> loops;
+};
+
+struct ProcessResult {
+  Method method = Method::kEuler3d;
+  std::vector<SetResult> sets;
+  std::vector<TransferResult> transfers;   // all sets, in order
+  std::vector<StationResult> stations;     // joint combination
+  std::vector<LoopMisclosure> loops;       // all sets
+  std::vector<DirectionSummary> summary;   // per direction
+  std::vector<std::string> failed_sets;
+  // Settings as used, for the report ("name: value").
+  std::vector<std::pair<std::string, std::string>> settings;
+
+  bool AllSetsOk() const { return failed_sets.empty(); }
+};
+
+}  // namespace azt
+
+#endif  // AZT_ESTIMATOR_RESULT_H_
