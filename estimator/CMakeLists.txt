@@ -2,5 +2,11 @@
 # deviation. Depends on io and models, never on sim.
 azt_library(estimator
   SOURCES
+    alignment.cc
+    euler_integration.cc
+    motion_detection.cc
+    pipeline.cc
+    preprocess.cc
     result.cc
-  DEPS azt::io azt::models Ceres::ceres)
+    transfer.cc
+  DEPS azt::io azt::models Ceres::ceres glog::glog)

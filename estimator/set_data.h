@@ -40,6 +40,7 @@ struct AcObservation {
 
 struct SetData {
   std::string name;
+  std::string imu_file;            // where the samples came from (messages)
   std::vector<ImuSample> samples;  // case frame, SI
   double rate_hz = 0.0;            // measured
   std::vector<StaticPeriod> static_periods;

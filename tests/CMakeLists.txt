@@ -1,3 +1,4 @@
 add_subdirectory(models)
 add_subdirectory(io)
+add_subdirectory(estimator)
 add_subdirectory(apps)

@@ -1,0 +1,220 @@
+#include "estimator/pipeline.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <queue>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "io/errors.h"
+#include "models/angle.h"
+
+namespace azt {
+namespace {
+
+std::string Num(double v, const char* fmt = "%g") {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<StationResult> CombineStations(
+    const std::vector<StationPrior>& stations,
+    const std::vector<TransferResult>& transfers) {
+  const std::size_t ns = stations.size();
+  std::map<std::string, std::size_t> idx;
+  for (std::size_t i = 0; i < ns; ++i) idx[stations[i].name] = i;
+  std::vector<StationResult> out(ns);
+  for (std::size_t i = 0; i < ns; ++i) {
+    out[i].name = stations[i].name;
+    out[i].known = stations[i].known;
+    out[i].determined = false;
+    out[i].orientation_rad = std::numeric_limits<double>::quiet_NaN();
+    out[i].sigma_rad = std::numeric_limits<double>::quiet_NaN();
+  }
+  // Approximate orientations by breadth-first search from the datum.
+  std::vector<double> approx(ns, 0.0);
+  std::vector<char> reached(ns, 0);
+  std::queue<std::size_t> q;
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (stations[i].known) {
+      approx[i] = stations[i].orientation_rad;
+      reached[i] = 1;
+      q.push(i);
+    }
+  }
+  std::vector<int> from(transfers.size()), to(transfers.size());
+  for (std::size_t k = 0; k < transfers.size(); ++k) {
+    const auto f = idx.find(transfers[k].from), t = idx.find(transfers[k].to);
+    from[k] = f == idx.end() ? -1 : static_cast<int>(f->second);
+    to[k] = t == idx.end() ? -1 : static_cast<int>(t->second);
+  }
+  while (!q.empty()) {
+    const std::size_t i = q.front();
+    q.pop();
+    for (std::size_t k = 0; k < transfers.size(); ++k) {
+      if (from[k] < 0 || to[k] < 0) continue;
+      if (from[k] == static_cast<int>(i) && !reached[to[k]]) {
+        approx[to[k]] = approx[i] + transfers[k].orientation_offset_rad;
+        reached[to[k]] = 1;
+        q.push(to[k]);
+      } else if (to[k] == static_cast<int>(i) && !reached[from[k]]) {
+        approx[from[k]] = approx[i] - transfers[k].orientation_offset_rad;
+        reached[from[k]] = 1;
+        q.push(from[k]);
+      }
+    }
+  }
+  // Parameters: reached stations that are not fixed.
+  std::vector<int> param(ns, -1);
+  int np = 0;
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (!reached[i]) continue;
+    const bool fixed = stations[i].known && !(stations[i].sigma_rad > 0.0);
+    if (!fixed) param[i] = np++;
+  }
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(np, np);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(np);
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (param[i] >= 0 && stations[i].known) {
+      const double w = 1.0 / (stations[i].sigma_rad * stations[i].sigma_rad);
+      N(param[i], param[i]) += w;
+      b(param[i]) +=
+          w * AngleDifferenceRad(stations[i].orientation_rad, approx[i]);
+    }
+  }
+  for (std::size_t k = 0; k < transfers.size(); ++k) {
+    const int a = from[k], c = to[k];
+    if (a < 0 || c < 0 || !reached[a] || !reached[c] || a == c) continue;
+    const double s = transfers[k].sigma_rad;
+    const double w = s > 0.0 ? 1.0 / (s * s) : 1.0;
+    // Reduced observation: do_k - (approx_c - approx_a).
+    const double l = AngleDifferenceRad(transfers[k].orientation_offset_rad,
+                                        approx[c] - approx[a]);
+    const int pa = param[a], pc = param[c];
+    if (pc >= 0) {
+      N(pc, pc) += w;
+      b(pc) += w * l;
+    }
+    if (pa >= 0) {
+      N(pa, pa) += w;
+      b(pa) -= w * l;
+    }
+    if (pa >= 0 && pc >= 0) {
+      N(pa, pc) -= w;
+      N(pc, pa) -= w;
+    }
+  }
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(np);
+  Eigen::MatrixXd Qxx = Eigen::MatrixXd::Zero(np, np);
+  if (np > 0) {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(N);
+    dx = ldlt.solve(b);
+    Qxx = ldlt.solve(Eigen::MatrixXd::Identity(np, np));
+  }
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (!reached[i]) continue;
+    out[i].determined = true;
+    if (param[i] < 0) {
+      out[i].orientation_rad = WrapRad0To2Pi(stations[i].orientation_rad);
+      out[i].sigma_rad = 0.0;
+    } else {
+      out[i].orientation_rad = WrapRad0To2Pi(approx[i] + dx(param[i]));
+      out[i].sigma_rad = std::sqrt(std::max(0.0, Qxx(param[i], param[i])));
+    }
+  }
+  return out;
+}
+
+std::vector<DirectionSummary> SummarizeByDirection(
+    const std::vector<TransferResult>& transfers) {
+  std::vector<DirectionSummary> out;
+  std::vector<std::vector<double>> values;
+  for (const TransferResult& t : transfers) {
+    std::size_t j = 0;
+    while (j < out.size() && !(out[j].from == t.from && out[j].to == t.to)) {
+      ++j;
+    }
+    if (j == out.size()) {
+      DirectionSummary d;
+      d.from = t.from;
+      d.to = t.to;
+      out.push_back(d);
+      values.emplace_back();
+    }
+    values[j].push_back(t.orientation_offset_rad);
+  }
+  for (std::size_t j = 0; j < out.size(); ++j) {
+    const std::vector<double>& v = values[j];
+    // Mean relative to the first value so that the +-pi wrap is harmless.
+    double sum = 0.0;
+    for (double x : v) sum += AngleDifferenceRad(x, v[0]);
+    const double mean_rel = sum / static_cast<double>(v.size());
+    double ss = 0.0;
+    for (double x : v) {
+      const double d = AngleDifferenceRad(x, v[0]) - mean_rel;
+      ss += d * d;
+    }
+    out[j].count = static_cast<int>(v.size());
+    out[j].mean_rad = WrapRadSymmetric(v[0] + mean_rel);
+    out[j].sd_rad =
+        v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  }
+  return out;
+}
+
+ProcessResult ProcessCampaignData(const CampaignData& data,
+                                  const ProcessOptions& options) {
+  if (options.method == Method::kBatch) {
+    throw std::invalid_argument(
+        "ProcessCampaignData: the Euler pipeline has no batch method");
+  }
+  ProcessResult result;
+  result.method = options.method;
+  TransferOptions topt;
+  topt.method = options.method;
+  topt.min_alignment_s = options.min_alignment_s;
+  for (const SetData& set : data.sets) {
+    SetResult r;
+    try {
+      r = ProcessSet(data, set, topt);
+    } catch (const InputError& e) {
+      r = SetResult();
+      r.name = set.name;
+      r.rate_hz = set.rate_hz;
+      r.samples = set.samples.size();
+      r.ok = false;
+      r.error = e.what();
+    }
+    if (!r.ok) result.failed_sets.push_back(r.name);
+    for (const TransferResult& t : r.transfers) result.transfers.push_back(t);
+    for (const LoopMisclosure& l : r.loops) result.loops.push_back(l);
+    result.sets.push_back(std::move(r));
+  }
+  result.stations = CombineStations(data.stations, result.transfers);
+  result.summary = SummarizeByDirection(result.transfers);
+
+  auto& st = result.settings;
+  st.emplace_back("method", MethodName(options.method));
+  st.emplace_back("alignment", "once per set, first static period (>= " +
+                                   Num(options.min_alignment_s) + " s)");
+  st.emplace_back("integration", options.method == Method::kEuler1d
+                                     ? "1D Euler per axis (case z)"
+                                     : "3D Euler angles, paper eq. (1), "
+                                       "earth rate removed");
+  st.emplace_back("latitude_deg", Num(RadToDeg(data.site.latitude_rad), "%.6f"));
+  st.emplace_back("arw_deg_per_h_per_sqrt_hz",
+                  Num(data.imu.arw_deg_per_h_per_sqrt_hz));
+  st.emplace_back("ac_sigma_mgon", Num(RadToMgon(data.ac_sigma_rad)));
+  st.emplace_back("imu_to_gap1_offset_gon",
+                  data.delta_rad ? Num(RadToGon(*data.delta_rad), "%.5f")
+                                 : std::string("estimate (0 used; cancels)"));
+  return result;
+}
+
+}  // namespace azt

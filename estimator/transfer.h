@@ -1,0 +1,78 @@
+// One set of a campaign through the Euler baseline (paper 2.3): alignment
+// on the first static period, 1D or 3D Euler integration, and the
+// transfers between consecutive occupations (static periods with AC
+// readings, SPEC 3.5), each from its own ride.
+//
+// Orientation of an occupation (SPEC 1: Hz + o = heading + delta):
+//   o_j = mean over its readings i of (A_i - Hz_i),
+// A_i the azimuth of the line of sight in autocollimation at the reading's
+// epoch t_i: for 1D A_i = heading(t_i) + delta (level platform); for 3D
+// A_i from the GAP1 model of SPEC 2 (models/ac_observation.h) with the
+// integrated attitude at t_i, delta and eps (heading + delta when level).
+// Readings are face-I reduced by the readers; the heading is taken at each
+// reading's own epoch, so the time between readings is integrated too.
+// delta cancels in o_B - o_A (it is 0 in 1D when the campaign says
+// 'estimate').
+//
+// Orientation offset of a transfer A -> B: o_B - o_A = (heading_B -
+// heading_A) - (Hz_B - Hz_A), wrapped to (-pi, pi].
+//
+// A priori sigma of a transfer (white gyro noise and AC readings only).
+// The heading error is e = int_{t_A}^{t_B} n dt - T b^, with n the white
+// rate noise of PSD q = ARW^2 (rad^2/s) and b^ = (1/T_al) int_al n dt the
+// bias error of the alignment mean over [a0, a1], T_al = a1 - a0,
+// T = t_B - t_A (mean reading epochs). With L the overlap of [t_A, t_B]
+// and [a0, a1] (the readings of the first rest lie inside the alignment):
+//   sigma^2 = q (T + T^2 / T_al - 2 T L / T_al)
+//             + sigma_ac^2 (1/n_A + 1/n_B),
+// n_A, n_B the readings. Bias instability over a ride of a minute (0.025
+// deg/h) adds < 0.1 mgon and is left out.
+#ifndef AZT_ESTIMATOR_TRANSFER_H_
+#define AZT_ESTIMATOR_TRANSFER_H_
+
+#include <string>
+#include <vector>
+
+#include "estimator/result.h"
+#include "estimator/set_data.h"
+
+namespace azt {
+
+struct TransferOptions {
+  Method method = Method::kEuler3d;
+  // The first static period must last this long for the alignment (s).
+  double min_alignment_s = 10.0;
+};
+
+// Readings of one station in one static period.
+struct Occupation {
+  std::string station;
+  int period = -1;
+  std::vector<int> readings;  // indices into SetData::ac
+  double mean_time_s = 0.0;
+};
+
+// Occupations of a set in time order. Throws InputError (the reading's
+// file and line) for a reading outside every static period.
+std::vector<Occupation> FindOccupations(const SetData& set);
+
+// A priori sigma (rad) of a transfer, formula above.
+double TransferSigmaRad(double arw_deg_per_h_per_sqrt_hz, double t_from_s,
+                        double t_to_s, double alignment_t0_s,
+                        double alignment_t1_s, double ac_sigma_rad,
+                        int n_from, int n_to);
+
+// Processes one set. Throws InputError for bad input of the set (no static
+// period, reading outside every static period, station unknown to the
+// campaign, first static period too short, fewer than two occupations).
+// Method::kBatch is not handled here (std::invalid_argument).
+SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
+                     const TransferOptions& options);
+
+// Sums of the orientation offsets of consecutive transfers that return to
+// their start (A -> B -> A), non-overlapping, in order.
+std::vector<LoopMisclosure> FindLoops(const std::vector<TransferResult>& t);
+
+}  // namespace azt
+
+#endif  // AZT_ESTIMATOR_TRANSFER_H_

@@ -1,0 +1,5 @@
+azt_test(estimator preprocess DEPS azt::estimator)
+azt_test(estimator motion_detection DEPS azt::estimator)
+azt_test(estimator alignment DEPS azt::estimator)
+azt_test(estimator euler_integration DEPS azt::estimator)
+azt_test(estimator transfer DEPS azt::estimator)

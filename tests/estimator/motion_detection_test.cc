@@ -1,0 +1,101 @@
+#include "estimator/motion_detection.h"
+
+#include <gtest/gtest.h>
+
+#include "models/angle.h"
+#include "models/imu_noise.h"
+#include "tests/estimator/synthetic.h"
+
+namespace azt {
+namespace {
+
+constexpr double kRateHz = 250.0;
+const double kLat = DegToRad(47.4);
+// A detected period lies inside the true rest and misses at most the edge
+// margin plus the window half-width (0.5 s + 0.5 s) at each end.
+constexpr double kEdgeTolS = 1.1;
+
+void ExpectPeriods(const std::vector<StaticPeriod>& got,
+                   const std::vector<std::array<double, 2>>& truth,
+                   double last_t) {
+  ASSERT_EQ(got.size(), truth.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_GE(got[i].t0_s, truth[i][0] - 1e-9) << i;
+    EXPECT_LE(got[i].t1_s, truth[i][1] + 1e-9) << i;
+    EXPECT_LT(got[i].t0_s - truth[i][0], kEdgeTolS) << i;
+    if (truth[i][1] < last_t) {
+      EXPECT_LT(truth[i][1] - got[i].t1_s, kEdgeTolS) << i;
+    }
+    EXPECT_LT(got[i].begin, got[i].end);
+  }
+}
+
+TEST(MotionDetection, VerticalShaftByVelocity) {
+  // No rotation at all: only the vertical velocity tells rest from ride
+  // (5 s at 0.4 m/s^2, 20 s at 2 m/s, 5 s braking). KVH noise.
+  const double sigma = WhiteRateSigmaPerSampleRadPerS(0.55, kRateHz);
+  const test::SyntheticLog log = test::MakeLog(
+      EulerZyx{},
+      {test::Rest(70), test::Lift(5, -0.4), test::Rest(20), test::Lift(5, 0.4),
+       test::Rest(70), test::Lift(5, 0.4), test::Rest(20), test::Lift(5, -0.4),
+       test::Rest(70)},
+      kRateHz, kLat, sigma);
+  const std::vector<StaticPeriod> p =
+      DetectStaticPeriods(log.samples, kRateHz, {});
+  ExpectPeriods(p, {{0, 70}, {100, 170}, {200, 270}}, 270 - 1 / kRateHz);
+}
+
+TEST(MotionDetection, TurningTableByRotation) {
+  const double sigma = WhiteRateSigmaPerSampleRadPerS(0.55, kRateHz);
+  const test::SyntheticLog log = test::MakeLog(
+      EulerZyx{},
+      {test::Rest(120), test::Turn(35, {0, 0, 2 * kPi / 35}), test::Rest(120)},
+      kRateHz, kLat, sigma, Eigen::Vector3d(5e-6, 5e-6, 5e-6));
+  const std::vector<StaticPeriod> p =
+      DetectStaticPeriods(log.samples, kRateHz, {});
+  ExpectPeriods(p, {{0, 120}, {155, 275}}, 275 - 1 / kRateHz);
+}
+
+TEST(MotionDetection, ShortRestsAreDropped) {
+  const test::SyntheticLog log = test::MakeLog(
+      EulerZyx{},
+      {test::Rest(30), test::Turn(5, {0.1, 0, 0}), test::Rest(3),
+       test::Turn(5, {-0.1, 0, 0}), test::Rest(30)},
+      kRateHz, kLat);
+  EXPECT_EQ(DetectStaticPeriods(log.samples, kRateHz, {}).size(), 2u);
+  MotionDetectionOptions opt;
+  opt.min_static_s = 1.0;
+  EXPECT_EQ(DetectStaticPeriods(log.samples, kRateHz, opt).size(), 3u);
+}
+
+TEST(MotionDetection, NoRestInAContinuousMotion) {
+  const test::SyntheticLog log = test::MakeLog(
+      EulerZyx{}, {test::Turn(60, {0, 0, 0.1})}, kRateHz, kLat);
+  EXPECT_TRUE(DetectStaticPeriods(log.samples, kRateHz, {}).empty());
+  EXPECT_TRUE(DetectStaticPeriods({}, kRateHz, {}).empty());
+}
+
+TEST(MotionDetection, ManualIntervals) {
+  const test::SyntheticLog log =
+      test::MakeLog(EulerZyx{}, {test::Rest(100)}, kRateHz, kLat);
+  std::vector<StaticPeriod> p;
+  std::string err;
+  ASSERT_TRUE(StaticPeriodsFromIntervals(log.samples, {{{0, 10}}, {{20.002, 30}}},
+                                         &p, &err));
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].begin, 0u);
+  EXPECT_EQ(p[0].end, 2501u);
+  EXPECT_EQ(p[1].begin, 5001u);  // first sample at or after 20.002 s
+  EXPECT_DOUBLE_EQ(p[1].t1_s, 30.0);
+  EXPECT_FALSE(StaticPeriodsFromIntervals(log.samples, {{{10, 5}}}, &p, &err));
+  EXPECT_NE(err.find("t0 < t1"), std::string::npos);
+  EXPECT_FALSE(
+      StaticPeriodsFromIntervals(log.samples, {{{0, 10}}, {{5, 20}}}, &p, &err));
+  EXPECT_NE(err.find("overlaps"), std::string::npos);
+  EXPECT_FALSE(
+      StaticPeriodsFromIntervals(log.samples, {{{200, 300}}}, &p, &err));
+  EXPECT_NE(err.find("no IMU sample"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace azt
