@@ -7,6 +7,7 @@ azt_library(estimator
     motion_detection.cc
     pipeline.cc
     preprocess.cc
+    process_report.cc
     result.cc
     transfer.cc
   DEPS azt::io azt::models Ceres::ceres glog::glog)

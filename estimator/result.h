@@ -113,6 +113,10 @@ struct SetResult {
   AlignmentReport alignment;
   std::vector<TransferResult> transfers;
   std::vector<LoopMisclosure> loops;
+  // The integrated heading, decimated to about 10 Hz, for plots (paper
+  // Fig. 5, left); continuous (not wrapped), rad.
+  std::vector<double> track_time_s;
+  std::vector<double> track_heading_rad;
 };
 
 struct ProcessResult {

@@ -265,6 +265,12 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
     r.transfers.push_back(t);
   }
   r.loops = FindLoops(r.transfers);
+  const std::size_t step = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::lround(set.rate_hz / 10.0)));
+  for (std::size_t k = 0; k < track.time_s.size(); k += step) {
+    r.track_time_s.push_back(track.time_s[k]);
+    r.track_heading_rad.push_back(track.heading_rad[k]);
+  }
   r.ok = true;
   return r;
 }

@@ -1,0 +1,239 @@
+#include "estimator/process_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "models/angle.h"
+#include "models/imu_noise.h"
+
+namespace azt {
+namespace {
+
+std::string Fmt(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+std::string Join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) s += sep;
+    s += v[i];
+  }
+  return s;
+}
+
+nlohmann::json Vec(const Eigen::Vector3d& v, double scale) {
+  return nlohmann::json::array({v.x() * scale, v.y() * scale, v.z() * scale});
+}
+
+}  // namespace
+
+void WriteProcessReport(const ProcessResult& r, std::ostream& out) {
+  out << "azimuth transfer, method " << MethodName(r.method) << "\n";
+  for (const SetResult& s : r.sets) {
+    out << "\nset " << s.name << ": ";
+    if (!s.ok) {
+      out << "FAILED\n  " << s.error << "\n";
+      continue;
+    }
+    out << s.samples << " samples at " << Fmt("%.3f", s.rate_hz) << " Hz";
+    if (s.preprocess.outliers > 0 || !s.preprocess.filter.empty()) {
+      out << "; " << s.preprocess.outliers << " outliers replaced";
+      if (!s.preprocess.filter.empty()) out << "; " << s.preprocess.filter;
+    }
+    out << "\n  static periods (mean rate case x y z deg/h; mean specific "
+           "force m/s^2):\n";
+    for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+      const StaticPeriodReport& sp = s.static_periods[p];
+      const Eigen::Vector3d w = sp.mean_omega_ib_c_rad_s / DegPerHToRadPerS(1.0);
+      out << "    " << p + 1 << "  [" << Fmt("%.2f", sp.t0_s) << ", "
+          << Fmt("%.2f", sp.t1_s) << "] s  rate " << Fmt("%8.3f", w.x()) << " "
+          << Fmt("%8.3f", w.y()) << " " << Fmt("%8.3f", w.z()) << "  f "
+          << Fmt("%.5f", sp.mean_f_ib_c_m_s2.x()) << " "
+          << Fmt("%.5f", sp.mean_f_ib_c_m_s2.y()) << " "
+          << Fmt("%.5f", sp.mean_f_ib_c_m_s2.z());
+      if (sp.readings > 0) {
+        out << "  " << sp.readings << " readings (" << Join(sp.stations, ", ")
+            << ")";
+      }
+      out << "\n";
+    }
+    const AlignmentReport& a = s.alignment;
+    out << "  alignment on period " << a.period + 1 << " ("
+        << Fmt("%.1f", a.duration_s) << " s): gyro bias case "
+        << Fmt("%.4f", a.gyro_bias_c_rad_s.x() / DegPerHToRadPerS(1.0)) << " "
+        << Fmt("%.4f", a.gyro_bias_c_rad_s.y() / DegPerHToRadPerS(1.0)) << " "
+        << Fmt("%.4f", a.gyro_bias_c_rad_s.z() / DegPerHToRadPerS(1.0))
+        << " deg/h";
+    if (r.method == Method::kEuler1d) {
+      out << " (z only, earth rotation included)\n";
+    } else {
+      out << "\n    roll " << Fmt("%.4f", RadToDeg(a.roll_rad)) << " deg, pitch "
+          << Fmt("%.4f", RadToDeg(a.pitch_rad)) << " deg, heading "
+          << Fmt("%.5f", RadToGon(a.heading_rad)) << " gon from "
+          << a.heading_source << "\n";
+    }
+    out << "  transfers:\n";
+    for (const TransferResult& t : s.transfers) {
+      out << "    " << t.from << " -> " << t.to << "  ["
+          << Fmt("%.2f", t.t_from_s) << " -> " << Fmt("%.2f", t.t_to_s)
+          << " s]  heading change " << Fmt("%.5f", RadToGon(t.heading_change_rad))
+          << " gon  offset " << Fmt("%.5f", RadToGon(t.orientation_offset_rad))
+          << " gon  sigma " << Fmt("%.2f", RadToMgon(t.sigma_rad)) << " mgon\n";
+    }
+    for (const LoopMisclosure& l : s.loops) {
+      out << "  loop " << Join(l.stations, " -> ") << ": misclosure "
+          << Fmt("%.2f", RadToMgon(l.misclosure_rad)) << " mgon (sigma "
+          << Fmt("%.2f", RadToMgon(l.sigma_rad)) << ")\n";
+    }
+  }
+  out << "\nsummary per direction (orientation offset):\n";
+  for (const DirectionSummary& d : r.summary) {
+    out << "  " << d.from << " -> " << d.to << ": n " << d.count << ", mean "
+        << Fmt("%.5f", RadToGon(d.mean_rad)) << " gon, SD "
+        << Fmt("%.2f", RadToMgon(d.sd_rad)) << " mgon\n";
+  }
+  if (!r.loops.empty()) {
+    double sum = 0.0, ss = 0.0;
+    for (const LoopMisclosure& l : r.loops) sum += l.misclosure_rad;
+    const double mean = sum / static_cast<double>(r.loops.size());
+    for (const LoopMisclosure& l : r.loops) {
+      ss += (l.misclosure_rad - mean) * (l.misclosure_rad - mean);
+    }
+    out << "  closed loops: n " << r.loops.size() << ", mean misclosure "
+        << Fmt("%.2f", RadToMgon(mean)) << " mgon";
+    if (r.loops.size() > 1) {
+      out << ", SD "
+          << Fmt("%.2f", RadToMgon(std::sqrt(
+                             ss / static_cast<double>(r.loops.size() - 1))))
+          << " mgon";
+    }
+    out << "\n";
+  }
+  out << "\nstations (joint combination of all transfers):\n";
+  for (const StationResult& st : r.stations) {
+    out << "  " << st.name << ": ";
+    if (!st.determined) {
+      out << "not determined (no transfer connects it to a known station)\n";
+      continue;
+    }
+    out << Fmt("%.5f", RadToGon(st.orientation_rad)) << " gon";
+    if (st.known && st.sigma_rad == 0.0) {
+      out << " (fixed datum)\n";
+    } else {
+      out << " +- " << Fmt("%.2f", RadToMgon(st.sigma_rad)) << " mgon"
+          << (st.known ? " (known, adjusted)" : "") << "\n";
+    }
+  }
+  out << "\nsettings:\n";
+  for (const auto& kv : r.settings) {
+    out << "  " << kv.first << ": " << kv.second << "\n";
+  }
+  if (!r.failed_sets.empty()) {
+    out << "\nFAILED sets: " << Join(r.failed_sets, ", ") << "\n";
+  }
+}
+
+nlohmann::json ProcessResultToJson(const ProcessResult& r) {
+  using nlohmann::json;
+  json j;
+  j["method"] = MethodName(r.method);
+  json stations = json::object();
+  for (const StationResult& s : r.stations) {
+    json st;
+    st["known"] = s.known;
+    st["determined"] = s.determined;
+    if (s.determined) {
+      st["orientation_gon"] = RadToGon(s.orientation_rad);
+      st["sigma_mgon"] = RadToMgon(s.sigma_rad);
+    } else {
+      st["orientation_gon"] = nullptr;
+      st["sigma_mgon"] = nullptr;
+    }
+    stations[s.name] = st;
+  }
+  j["stations"] = stations;
+  json transfers = json::array();
+  for (const TransferResult& t : r.transfers) {
+    transfers.push_back({{"set", t.set},
+                         {"from", t.from},
+                         {"to", t.to},
+                         {"orientation_offset_gon",
+                          RadToGon(t.orientation_offset_rad)},
+                         {"sigma_mgon", RadToMgon(t.sigma_rad)},
+                         {"heading_change_gon", RadToGon(t.heading_change_rad)},
+                         {"t_from_s", t.t_from_s},
+                         {"t_to_s", t.t_to_s},
+                         {"readings_from", t.readings_from},
+                         {"readings_to", t.readings_to},
+                         {"from_period", t.from_period + 1},
+                         {"to_period", t.to_period + 1}});
+  }
+  j["transfers"] = transfers;
+  json loops = json::array();
+  for (const LoopMisclosure& l : r.loops) {
+    loops.push_back({{"set", l.set},
+                     {"stations", l.stations},
+                     {"misclosure_mgon", RadToMgon(l.misclosure_rad)},
+                     {"sigma_mgon", RadToMgon(l.sigma_rad)}});
+  }
+  j["loops"] = loops;
+  json summary = json::array();
+  for (const DirectionSummary& d : r.summary) {
+    summary.push_back({{"from", d.from},
+                       {"to", d.to},
+                       {"count", d.count},
+                       {"mean_gon", RadToGon(d.mean_rad)},
+                       {"sd_mgon", RadToMgon(d.sd_rad)}});
+  }
+  j["summary"] = summary;
+  json sets = json::array();
+  const double deg_h = DegPerHToRadPerS(1.0);
+  for (const SetResult& s : r.sets) {
+    json js;
+    js["name"] = s.name;
+    js["ok"] = s.ok;
+    if (!s.ok) js["error"] = s.error;
+    js["samples"] = s.samples;
+    js["rate_hz"] = s.rate_hz;
+    js["outliers"] = s.preprocess.outliers;
+    if (!s.preprocess.filter.empty()) js["filter"] = s.preprocess.filter;
+    json periods = json::array();
+    for (const StaticPeriodReport& p : s.static_periods) {
+      periods.push_back(
+          {{"t0_s", p.t0_s},
+           {"t1_s", p.t1_s},
+           {"samples", p.samples},
+           {"mean_rate_c_deg_per_h", Vec(p.mean_omega_ib_c_rad_s, 1.0 / deg_h)},
+           {"mean_specific_force_c_m_s2", Vec(p.mean_f_ib_c_m_s2, 1.0)},
+           {"readings", p.readings},
+           {"stations", p.stations}});
+    }
+    js["static_periods"] = periods;
+    if (s.ok) {
+      json a;
+      a["period"] = s.alignment.period + 1;
+      a["duration_s"] = s.alignment.duration_s;
+      a["gyro_bias_c_deg_per_h"] = Vec(s.alignment.gyro_bias_c_rad_s, 1.0 / deg_h);
+      if (r.method != Method::kEuler1d) {
+        a["roll_deg"] = RadToDeg(s.alignment.roll_rad);
+        a["pitch_deg"] = RadToDeg(s.alignment.pitch_rad);
+        a["heading_gon"] = RadToGon(s.alignment.heading_rad);
+        a["heading_source"] = s.alignment.heading_source;
+      }
+      js["alignment"] = a;
+    }
+    sets.push_back(js);
+  }
+  j["sets"] = sets;
+  j["failed_sets"] = r.failed_sets;
+  json settings = json::object();
+  for (const auto& kv : r.settings) settings[kv.first] = kv.second;
+  j["settings"] = settings;
+  return j;
+}
+
+}  // namespace azt

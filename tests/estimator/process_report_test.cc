@@ -1,0 +1,80 @@
+// The SPEC 5 keys of the `process` JSON and the readable report.
+#include "estimator/process_report.h"
+
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "models/angle.h"
+
+namespace azt {
+namespace {
+
+ProcessResult Sample() {
+  ProcessResult r;
+  r.method = Method::kEuler1d;
+  SetResult s;
+  s.name = "set01";
+  s.ok = true;
+  TransferResult t;
+  t.set = "set01";
+  t.from = "TOP";
+  t.to = "BOTTOM";
+  t.orientation_offset_rad = GonToRad(75.75309);
+  t.sigma_rad = MgonToRad(1.9);
+  s.transfers.push_back(t);
+  r.transfers.push_back(t);
+  r.sets.push_back(s);
+  SetResult bad;
+  bad.name = "set02";
+  bad.error = "set02_tps.txt:4: reading outside every static period";
+  r.sets.push_back(bad);
+  r.failed_sets.push_back("set02");
+  StationResult top;
+  top.name = "TOP";
+  top.known = true;
+  top.orientation_rad = GonToRad(37.12345);
+  StationResult bottom;
+  bottom.name = "BOTTOM";
+  bottom.orientation_rad = GonToRad(112.87654);
+  bottom.sigma_rad = MgonToRad(1.9);
+  StationResult lost;
+  lost.name = "LOST";
+  lost.determined = false;
+  r.stations = {top, bottom, lost};
+  return r;
+}
+
+TEST(ProcessReport, JsonHasSpecKeys) {
+  const nlohmann::json j = ProcessResultToJson(Sample());
+  EXPECT_EQ(j["method"], "euler1d");
+  EXPECT_NEAR(j["stations"]["TOP"]["orientation_gon"].get<double>(), 37.12345,
+              1e-9);
+  EXPECT_EQ(j["stations"]["TOP"]["sigma_mgon"].get<double>(), 0.0);
+  EXPECT_NEAR(j["stations"]["BOTTOM"]["sigma_mgon"].get<double>(), 1.9, 1e-9);
+  EXPECT_TRUE(j["stations"]["LOST"]["orientation_gon"].is_null());
+  ASSERT_EQ(j["transfers"].size(), 1u);
+  const nlohmann::json& t = j["transfers"][0];
+  EXPECT_EQ(t["set"], "set01");
+  EXPECT_EQ(t["from"], "TOP");
+  EXPECT_EQ(t["to"], "BOTTOM");
+  EXPECT_NEAR(t["orientation_offset_gon"].get<double>(), 75.75309, 1e-9);
+  EXPECT_NEAR(t["sigma_mgon"].get<double>(), 1.9, 1e-9);
+  EXPECT_EQ(j["failed_sets"][0], "set02");
+  EXPECT_EQ(j["sets"][1]["ok"], false);
+}
+
+TEST(ProcessReport, TextNamesFailuresAndStations) {
+  std::ostringstream out;
+  WriteProcessReport(Sample(), out);
+  const std::string s = out.str();
+  EXPECT_NE(s.find("set02_tps.txt:4: reading outside"), std::string::npos);
+  EXPECT_NE(s.find("TOP -> BOTTOM"), std::string::npos);
+  EXPECT_NE(s.find("75.75309 gon"), std::string::npos);
+  EXPECT_NE(s.find("fixed datum"), std::string::npos);
+  EXPECT_NE(s.find("LOST: not determined"), std::string::npos);
+  EXPECT_NE(s.find("FAILED sets: set02"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace azt
