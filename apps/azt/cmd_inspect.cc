@@ -15,6 +15,7 @@
 
 #include "apps/azt/command.h"
 #include "apps/azt/common_flags.h"
+#include "estimator/motion_detection.h"
 #include "io/atomic_file.h"
 #include "io/errors.h"
 #include "io/file_kind.h"
@@ -125,6 +126,23 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
     out << "temperature:      " << Fixed(log.temperature_min_c, 1) << " .. "
         << Fixed(log.temperature_max_c, 1) << " C\n";
   }
+  // Static periods by the motion detection of 'azt process' (paper 2.3.1),
+  // with its default thresholds; a log without time base has none.
+  std::vector<StaticPeriod> static_periods;
+  const bool detected = timed && std::isfinite(rate) && n > 0;
+  if (detected) {
+    static_periods = DetectStaticPeriods(log.samples, rate, MotionDetectionOptions());
+  }
+  out << "static periods:   ";
+  if (!detected) {
+    out << "not detected (no time base)\n";
+  } else {
+    out << static_periods.size() << "\n";
+    for (const StaticPeriod& p : static_periods) {
+      out << "                  " << Fixed(p.t0_s, 3) << " .. " << Fixed(p.t1_s, 3)
+          << " s (" << Fixed(p.t1_s - p.t0_s, 1) << " s)\n";
+    }
+  }
   if (!log.rate_warning.empty()) out << "warning:          " << log.rate_warning << "\n";
   if (!timed && n > 0) {
     out << "note:             format A has no time stamps; --rate_hz gives the "
@@ -163,9 +181,10 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
   if (log.has_temperature) {
     j["temperature_c"] = {{"min", log.temperature_min_c}, {"max", log.temperature_max_c}};
   }
-  // The estimator's motion detection fills these at integration.
-  j["static_periods"] = nlohmann::json::array();
-  j["static_periods_detected"] = false;
+  nlohmann::json periods = nlohmann::json::array();
+  for (const StaticPeriod& p : static_periods) periods.push_back({p.t0_s, p.t1_s});
+  j["static_periods"] = periods;
+  j["static_periods_detected"] = detected;
 }
 
 void InspectTps(const std::string& path, FileKind kind, std::ostream& out,

@@ -20,9 +20,9 @@ set(D "${AZT_INSPECT_DIR}")
 
 # 250 Hz, 270 s canonical CSV: 67 501 samples, 250 Hz, 270 s; JSON keys.
 add_test(NAME apps.inspect_csv_250hz COMMAND sh -c
-  "( ${MK} csv_250hz_270s ${D}/log.csv && rm -f ${D}/log.json && ${AZT} inspect ${D}/log.csv --json ${D}/log.json && grep -q '\"samples\": 67501' ${D}/log.json && grep -q '\"rate_hz\": 250.0' ${D}/log.json && grep -q '\"duration_s\": 270.0' ${D}/log.json && grep -q '\"static_periods\": \\[\\]' ${D}/log.json ) || echo AZT_CHECK_FAILED")
+  "( ${MK} csv_250hz_270s ${D}/log.csv && rm -f ${D}/log.json && ${AZT} inspect ${D}/log.csv --json ${D}/log.json && grep -q '\"samples\": 67501' ${D}/log.json && grep -q '\"rate_hz\": 250.0' ${D}/log.json && grep -q '\"duration_s\": 270.0' ${D}/log.json && grep -q '\"static_periods_detected\": true' ${D}/log.json ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.inspect_csv_250hz PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
-  "samples: +67501.*rate: +250\\.000 Hz measured, 250\\.000 Hz nominal.*duration: +270\\.000 s")
+  "samples: +67501.*rate: +250\\.000 Hz measured, 250\\.000 Hz nominal.*duration: +270\\.000 s.*static periods: +1\n +0\\.000 \\.\\. 270\\.000 s")
 
 # 100 format-A messages, one CRC flipped, one missing: 98 samples, 1 CRC
 # error, 2 sequence gaps, 2 missing samples.
