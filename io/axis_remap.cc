@@ -18,9 +18,10 @@ bool ParseAxisRemap(const std::vector<std::string>& axes,
   int used_by[3] = {-1, -1, -1};
   for (int i = 0; i < 3; ++i) {
     std::string name = axes[i];
-    name.erase(std::remove_if(name.begin(), name.end(),
-                              [](unsigned char ch) { return std::isspace(ch); }),
-               name.end());
+    name.erase(
+        std::remove_if(name.begin(), name.end(),
+                       [](unsigned char ch) { return std::isspace(ch); }),
+        name.end());
     std::transform(name.begin(), name.end(), name.begin(),
                    [](unsigned char ch) { return std::tolower(ch); });
     double sign = 1.0;

@@ -11,11 +11,10 @@
 #ifndef AZT_IO_AXIS_REMAP_H_
 #define AZT_IO_AXIS_REMAP_H_
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <string>
+#include <vector>
 
 namespace azt {
 

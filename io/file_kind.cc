@@ -1,5 +1,7 @@
 #include "io/file_kind.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cctype>
 #include <cerrno>
 #include <cstdint>
@@ -7,8 +9,6 @@
 #include <fstream>
 #include <sstream>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "io/errors.h"
 #include "io/imu_log.h"
@@ -20,7 +20,8 @@ namespace {
 constexpr size_t kProbeBytes = 64 << 10;
 
 std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char& c : s)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
@@ -50,21 +51,31 @@ bool LooksLikeTpsLine(const std::string& line) {
 
 const char* FileKindName(FileKind kind) {
   switch (kind) {
-    case FileKind::kUnknown: return "unknown";
-    case FileKind::kKvhCsv: return "KVH 1750 CSV log";
-    case FileKind::kKvhBinaryA: return "KVH 1750 binary log, format A";
-    case FileKind::kKvhBinaryB: return "KVH 1750 binary log, format B";
-    case FileKind::kTpsText: return "TPS readings, plain text";
-    case FileKind::kGsi8: return "Leica GSI-8";
-    case FileKind::kGsi16: return "Leica GSI-16";
-    case FileKind::kCampaignYaml: return "campaign YAML";
+    case FileKind::kUnknown:
+      return "unknown";
+    case FileKind::kKvhCsv:
+      return "KVH 1750 CSV log";
+    case FileKind::kKvhBinaryA:
+      return "KVH 1750 binary log, format A";
+    case FileKind::kKvhBinaryB:
+      return "KVH 1750 binary log, format B";
+    case FileKind::kTpsText:
+      return "TPS readings, plain text";
+    case FileKind::kGsi8:
+      return "Leica GSI-8";
+    case FileKind::kGsi16:
+      return "Leica GSI-16";
+    case FileKind::kCampaignYaml:
+      return "campaign YAML";
   }
   return "?";
 }
 
 FileKind DetectFileKind(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open: " + std::string(std::strerror(errno)));
+  if (!in)
+    throw InputError(path, 0,
+                     "cannot open: " + std::string(std::strerror(errno)));
   std::vector<char> buf(kProbeBytes);
   in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
   buf.resize(static_cast<size_t>(in.gcount()));
@@ -88,7 +99,9 @@ FileKind DetectFileKind(const std::string& path) {
   int gsi8 = 0, gsi16 = 0, tps = 0, other = 0;
   bool csv = false;
   while (std::getline(lines, line)) {
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    while (!line.empty() &&
+           std::isspace(static_cast<unsigned char>(line.back())))
+      line.pop_back();
     if (line.empty()) continue;
     const std::string lower = Lower(line);
     if (lower.find("gyro") != std::string::npos &&
@@ -112,7 +125,8 @@ FileKind DetectFileKind(const std::string& path) {
     }
   }
   if (csv) return FileKind::kKvhCsv;
-  if (gsi16 > 0 && gsi16 >= gsi8 && other == 0 && tps == 0) return FileKind::kGsi16;
+  if (gsi16 > 0 && gsi16 >= gsi8 && other == 0 && tps == 0)
+    return FileKind::kGsi16;
   if (gsi8 > 0 && other == 0 && tps == 0) return FileKind::kGsi8;
   if (tps > 0 && other == 0) return FileKind::kTpsText;
   try {

@@ -23,14 +23,13 @@ long ImuLogStatistics::ObserveSequence(int sequence, double expected_steps) {
     last_sequence_ = sequence;
     return 0;
   }
-  long missing = ((sequence - last_sequence_ - 1) % modulus_ + modulus_) %
-                 modulus_;
+  long missing =
+      ((sequence - last_sequence_ - 1) % modulus_ + modulus_) % modulus_;
   // A gap longer than the counter's period wraps; the time step, where the
   // log has one, says how many periods were lost.
   if (expected_steps > 0.0 && std::isfinite(expected_steps)) {
-    const double periods =
-        std::round((expected_steps - 1.0 - static_cast<double>(missing)) /
-                   modulus_);
+    const double periods = std::round(
+        (expected_steps - 1.0 - static_cast<double>(missing)) / modulus_);
     if (periods > 0.0) missing += static_cast<long>(periods) * modulus_;
   }
   last_sequence_ = sequence;
@@ -80,8 +79,7 @@ void ImuLogStatistics::Finish(double nominal_rate_hz, bool times_from_file,
   const double span_s = last_time_s_ - first_time_s_;
   if (times_from_file && count_ >= 2 && span_s > 0.0) {
     // Intervals between first and last sample, the lost ones included.
-    log->measured_rate_hz =
-        static_cast<double>(count_ - 1 + missing_) / span_s;
+    log->measured_rate_hz = static_cast<double>(count_ - 1 + missing_) / span_s;
   } else {
     log->measured_rate_hz = nominal_rate_hz;
   }

@@ -4,10 +4,9 @@
 #ifndef AZT_IO_IMU_LOG_H_
 #define AZT_IO_IMU_LOG_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "io/imu_sample.h"
 
@@ -47,7 +46,7 @@ struct ImuLog {
   ImuLogKind kind = ImuLogKind::kKvhCsv;
   std::vector<ImuSample> samples;  // case frame c, SI, in time order
 
-  double nominal_rate_hz = 0.0;   // preamble or option; 0 unknown
+  double nominal_rate_hz = 0.0;  // preamble or option; 0 unknown
   // (N - 1 + missing) / (t_last - t_first) from the file's own times; the
   // nominal rate when the file has no times. This is the rate to use.
   double measured_rate_hz = 0.0;
@@ -58,8 +57,8 @@ struct ImuLog {
   long sequence_gaps = 0;    // gap events
   long missing_samples = 0;  // samples lost in them
   std::vector<SequenceGap> gaps;
-  long crc_errors = 0;       // binary: messages rejected by the CRC
-  long skipped_bytes = 0;    // binary: bytes outside any valid message
+  long crc_errors = 0;            // binary: messages rejected by the CRC
+  long skipped_bytes = 0;         // binary: bytes outside any valid message
   long truncated_tail_bytes = 0;  // binary: incomplete last message
   long bad_status_samples = 0;    // status != 0x77 (kept, flagged)
   std::vector<double> bad_status_times_s;  // the first few of them

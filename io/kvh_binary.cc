@@ -80,7 +80,8 @@ bool IsValidKvhMessage(const std::uint8_t* data, std::size_t available,
 ImuLog ReadKvhBinary(const std::string& path, const ImuReadOptions& options) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) {
-    throw InputError(path, 0, "cannot open: " + std::string(std::strerror(errno)));
+    throw InputError(path, 0,
+                     "cannot open: " + std::string(std::strerror(errno)));
   }
   std::fseek(file, 0, SEEK_END);
   const long file_bytes = std::ftell(file);
@@ -98,7 +99,7 @@ ImuLog ReadKvhBinary(const std::string& path, const ImuReadOptions& options) {
   std::vector<std::uint8_t> buf(kBlockBytes);
   std::size_t pos = 0, end = 0;
   bool eof = false;
-  long offset_of_buf = 0;  // file offset of buf[0]
+  long offset_of_buf = 0;    // file offset of buf[0]
   long protected_until = 0;  // bytes of a rejected message: not "skipped"
   std::uint64_t wraps = 0;
   std::uint32_t last_stamp_us = 0;
@@ -114,11 +115,13 @@ ImuLog ReadKvhBinary(const std::string& path, const ImuReadOptions& options) {
       offset_of_buf += static_cast<long>(pos);
       end -= pos;
       pos = 0;
-      const std::size_t n = std::fread(buf.data() + end, 1, buf.size() - end, file);
+      const std::size_t n =
+          std::fread(buf.data() + end, 1, buf.size() - end, file);
       if (n == 0) {
         if (std::ferror(file)) {
           std::fclose(file);
-          throw InputError(path, 0, "read error: " + std::string(std::strerror(errno)));
+          throw InputError(path, 0,
+                           "read error: " + std::string(std::strerror(errno)));
         }
         eof = true;
       }
@@ -150,7 +153,8 @@ ImuLog ReadKvhBinary(const std::string& path, const ImuReadOptions& options) {
     }
     if (Crc32Mpeg2(p, len - 4) != Be32(p + len - 4)) {
       ++log.crc_errors;
-      protected_until = std::max(protected_until, here + static_cast<long>(len));
+      protected_until =
+          std::max(protected_until, here + static_cast<long>(len));
       ++pos;  // resynchronise on the next header
       continue;
     }
@@ -184,8 +188,8 @@ ImuLog ReadKvhBinary(const std::string& path, const ImuReadOptions& options) {
     } else {
       stats.ObserveSequence(s.sequence, 0.0);
       if (rate_a_hz > 0.0) {
-        s.time_s = static_cast<double>(stats.samples() + stats.missing()) /
-                   rate_a_hz;
+        s.time_s =
+            static_cast<double>(stats.samples() + stats.missing()) / rate_a_hz;
       } else if (options.require_time) {
         std::fclose(file);
         throw InputError(path, 0,

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -64,14 +64,14 @@ Role RoleOfName(const std::string& squeezed) {
     const char* name;
     Role role;
   } kNames[] = {
-      {"time", kTime},          {"timestamp", kTime},
-      {"sequence", kSequence},  {"seq", kSequence},
-      {"gyrox", kGyroX},        {"gyroy", kGyroY},
-      {"gyroz", kGyroZ},        {"accelx", kAccelX},
-      {"accely", kAccelY},      {"accelz", kAccelZ},
-      {"accx", kAccelX},        {"accy", kAccelY},
-      {"accz", kAccelZ},        {"temperature", kTemperature},
-      {"temp", kTemperature},   {"status", kStatus},
+      {"time", kTime},         {"timestamp", kTime},
+      {"sequence", kSequence}, {"seq", kSequence},
+      {"gyrox", kGyroX},       {"gyroy", kGyroY},
+      {"gyroz", kGyroZ},       {"accelx", kAccelX},
+      {"accely", kAccelY},     {"accelz", kAccelZ},
+      {"accx", kAccelX},       {"accy", kAccelY},
+      {"accz", kAccelZ},       {"temperature", kTemperature},
+      {"temp", kTemperature},  {"status", kStatus},
   };
   for (const auto& n : kNames) {
     if (squeezed == n.name) return n.role;
@@ -79,10 +79,9 @@ Role RoleOfName(const std::string& squeezed) {
   return kIgnore;
 }
 
-const char* const kRoleNames[] = {"",        "Time",    "Sequence",
-                                  "Gyro X",  "Gyro Y",  "Gyro Z",
-                                  "Accel X", "Accel Y", "Accel Z",
-                                  "Temperature", "Status"};
+const char* const kRoleNames[] = {
+    "",        "Time",    "Sequence", "Gyro X",      "Gyro Y", "Gyro Z",
+    "Accel X", "Accel Y", "Accel Z",  "Temperature", "Status"};
 
 bool ContainsNoCase(const char* b, const char* e, const char* word) {
   const size_t n = std::strlen(word);
@@ -153,8 +152,9 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   return q;
 }
 
-__attribute__((always_inline)) inline const char* ParseNumber(
-    const char* p, const char* e, double* v) {
+__attribute__((always_inline)) inline const char* ParseNumber(const char* p,
+                                                              const char* e,
+                                                              double* v) {
   const char* const start = p;
   bool negative = false;
   if (p < e && (*p == '-' || *p == '+')) {
@@ -266,7 +266,8 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
     const size_t n = std::fread(data + end_, 1, buffer_.size() - end_, file_);
     if (n == 0) {
       if (std::ferror(file_)) {
-        throw InputError(path_, 0, "read error: " + std::string(std::strerror(errno)));
+        throw InputError(path_, 0,
+                         "read error: " + std::string(std::strerror(errno)));
       }
       eof_ = true;
     }
@@ -309,10 +310,10 @@ void KvhCsvReader::Open(const std::string& path) {
       const auto r =
           std::from_chars(value.data(), value.data() + value.size(), hz);
       if (r.ec != std::errc() || !(std::isfinite(hz) && hz > 0.0)) {
-        throw InputError(path_, static_cast<int>(line_),
-                         "data rate: a positive number of Hz expected, got '" +
-                             value + "'",
-                         static_cast<int>(colon) + 2);
+        throw InputError(
+            path_, static_cast<int>(line_),
+            "data rate: a positive number of Hz expected, got '" + value + "'",
+            static_cast<int>(colon) + 2);
       }
       preamble_rate_hz = hz;
     } else if (lower.find("rotation format") != std::string::npos &&
@@ -331,18 +332,17 @@ void KvhCsvReader::Open(const std::string& path) {
   }
   ParseHeader(b, e);
 
-  nominal_rate_hz_ =
-      options_.nominal_rate_hz > 0.0 ? options_.nominal_rate_hz : preamble_rate_hz;
+  nominal_rate_hz_ = options_.nominal_rate_hz > 0.0 ? options_.nominal_rate_hz
+                                                    : preamble_rate_hz;
   if (!preamble_format.empty()) {
     const bool says_delta = preamble_format.find("delta") != std::string::npos;
     const bool says_rate = preamble_format.find("rate") != std::string::npos;
     if ((says_delta && !gyro_delta_) || (says_rate && gyro_delta_)) {
-      throw InputError(
-          path_, preamble_format_line,
-          "rotation format '" + preamble_format +
-              "' contradicts the gyro units of the header (line " +
-              std::to_string(line_) + ": " +
-              (gyro_delta_ ? "angles per sample" : "rates") + ")");
+      throw InputError(path_, preamble_format_line,
+                       "rotation format '" + preamble_format +
+                           "' contradicts the gyro units of the header (line " +
+                           std::to_string(line_) + ": " +
+                           (gyro_delta_ ? "angles per sample" : "rates") + ")");
     }
   }
   if (col_time_ < 0 && !(nominal_rate_hz_ > 0.0)) {
@@ -369,7 +369,8 @@ void KvhCsvReader::Open(const std::string& path) {
   }
   const double consumed =
       static_cast<double>(std::ftell(file_)) - static_cast<double>(end_ - pos_);
-  const double remaining = std::max(0.0, static_cast<double>(file_bytes) - consumed);
+  const double remaining =
+      std::max(0.0, static_cast<double>(file_bytes) - consumed);
   if (lines > 0) {
     const double mean_row = static_cast<double>(last_nl + 1 - pos_) / lines;
     estimated_rows_ = static_cast<size_t>(remaining / mean_row * 1.02) + 16;
@@ -389,7 +390,8 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     if (open != std::string::npos) {
       const size_t close = field.find(')', open);
       if (close == std::string::npos) {
-        Fail(b, p, "header column '" + field + "': ')' expected after the unit");
+        Fail(b, p,
+             "header column '" + field + "': ')' expected after the unit");
       }
       name = field.substr(0, open);
       unit = Squeeze(field.substr(open + 1, close - open - 1));
@@ -398,14 +400,16 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     column_names_.push_back(field);
     role_.push_back(role);
     auto fail_unit = [&](const char* expected) {
-      Fail(b, p, "header column '" + field + "': unit " + expected +
-                     " expected in parentheses");
+      Fail(b, p,
+           "header column '" + field + "': unit " + expected +
+               " expected in parentheses");
     };
     auto set = [&](int* col) {
       if (*col >= 0) {
-        Fail(b, p, std::string("header names the ") + kRoleNames[role] +
-                       " column twice (columns " + std::to_string(*col + 1) +
-                       " and " + std::to_string(index + 1) + ")");
+        Fail(b, p,
+             std::string("header names the ") + kRoleNames[role] +
+                 " column twice (columns " + std::to_string(*col + 1) +
+                 " and " + std::to_string(index + 1) + ")");
       }
       *col = index;
     };
@@ -443,10 +447,12 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
         } else {
           fail_unit("deg/s, rad/s, deg or rad");
         }
-        if (role != kGyroX && (delta != gyro_delta_ || to_rad != gyro_to_rad_) &&
+        if (role != kGyroX &&
+            (delta != gyro_delta_ || to_rad != gyro_to_rad_) &&
             col_gyro_[0] >= 0) {
-          Fail(b, p, "header column '" + field +
-                         "': all gyro columns must have the same unit");
+          Fail(b, p,
+               "header column '" + field +
+                   "': all gyro columns must have the same unit");
         }
         gyro_delta_ = delta;
         gyro_to_rad_ = to_rad;
@@ -465,9 +471,11 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
         } else {
           fail_unit("g or m/s^2");
         }
-        if (role != kAccelX && to_m_s2 != accel_to_m_s2_ && col_accel_[0] >= 0) {
-          Fail(b, p, "header column '" + field +
-                         "': all accelerometer columns must have the same unit");
+        if (role != kAccelX && to_m_s2 != accel_to_m_s2_ &&
+            col_accel_[0] >= 0) {
+          Fail(b, p,
+               "header column '" + field +
+                   "': all accelerometer columns must have the same unit");
         }
         accel_to_m_s2_ = to_m_s2;
         break;
@@ -488,8 +496,12 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
   n_columns_ = index;
   std::string missing;
   for (int k = 0; k < 3; ++k) {
-    if (col_gyro_[k] < 0) missing += std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
-    if (col_accel_[k] < 0) missing += std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
+    if (col_gyro_[k] < 0)
+      missing +=
+          std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
+    if (col_accel_[k] < 0)
+      missing +=
+          std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
   }
   if (col_time_ < 0 && col_sequence_ < 0) {
     missing += std::string(missing.empty() ? "" : ", ") + "Time or Sequence";
@@ -518,9 +530,10 @@ bool KvhCsvReader::Next(ImuSample* sample) {
 
   auto fail_count = [&]() {
     const long fields = 1 + std::count(b, e, ',');
-    Fail(b, b, "row has " + std::to_string(fields) + " fields; the header (" +
-                   std::to_string(n_columns_) + " columns) expects " +
-                   std::to_string(n_columns_));
+    Fail(b, b,
+         "row has " + std::to_string(fields) + " fields; the header (" +
+             std::to_string(n_columns_) + " columns) expects " +
+             std::to_string(n_columns_));
   };
   // Error paths are out of line (FailField) so the fast path stays small.
   auto parse_double = [&](const char* p, int c, double* v) -> const char* {
@@ -546,9 +559,10 @@ bool KvhCsvReader::Next(ImuSample* sample) {
     const char* fe = FieldEnd(p, e);
     if (r.ec != std::errc() || SkipBlanks(r.ptr, e) != fe || *v < lo ||
         *v > hi) {
-      Fail(b, p, column_names_[c] + ": an integer in " + std::to_string(lo) +
-                     ".." + std::to_string(hi) + " expected, got '" +
-                     std::string(p, fe) + "'");
+      Fail(b, p,
+           column_names_[c] + ": an integer in " + std::to_string(lo) + ".." +
+               std::to_string(hi) + " expected, got '" + std::string(p, fe) +
+               "'");
     }
     return fe;
   };

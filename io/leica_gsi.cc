@@ -41,8 +41,8 @@ bool AngleGon(const Word& w, std::uint64_t d, double* gon, std::string* error) {
                  "' has minutes or seconds of 60 or more";
         return false;
       }
-      value = DegToGon(static_cast<double>(deg) + static_cast<double>(min) / 60.0 +
-                       sec / 3600.0);
+      value = DegToGon(static_cast<double>(deg) +
+                       static_cast<double>(min) / 60.0 + sec / 3600.0);
       break;
     }
     case '5':
@@ -80,7 +80,8 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) {
+    while (!line.empty() &&
+           std::isspace(static_cast<unsigned char>(line.back()))) {
       line.pop_back();
     }
     if (line.empty()) continue;
@@ -98,17 +99,19 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
       if (line.size() - i < word_len) {
         throw InputError(path, number,
                          std::string("word of ") + std::to_string(word_len) +
-                             " characters expected (" + (gsi16 ? "GSI-16" : "GSI-8") +
-                             "), only " + std::to_string(line.size() - i) + " left",
+                             " characters expected (" +
+                             (gsi16 ? "GSI-16" : "GSI-8") + "), only " +
+                             std::to_string(line.size() - i) + " left",
                          column);
       }
       const std::string text = line.substr(i, word_len);
       if (!std::isdigit(static_cast<unsigned char>(text[0])) ||
           !std::isdigit(static_cast<unsigned char>(text[1]))) {
-        throw InputError(path, number,
-                         "word index (2 digits) expected at the start of word '" +
-                             text + "'",
-                         column);
+        throw InputError(
+            path, number,
+            "word index (2 digits) expected at the start of word '" + text +
+                "'",
+            column);
       }
       Word w;
       w.column = column;
@@ -118,9 +121,10 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
       }
       w.unit = text[5];
       if (text[6] != '+' && text[6] != '-') {
-        throw InputError(path, number,
-                         "sign (+ or -) expected at position 7 of word '" + text + "'",
-                         column + 6);
+        throw InputError(
+            path, number,
+            "sign (+ or -) expected at position 7 of word '" + text + "'",
+            column + 6);
       }
       w.negative = text[6] == '-';
       w.data = text.substr(7);
@@ -141,15 +145,16 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
       std::uint64_t d = 0;
       if (!DigitsValue(w.data, &d)) {
         throw InputError(path, number,
-                         "WI " + std::to_string(w.wi) + ": digits expected, got '" +
-                             w.data + "'",
+                         "WI " + std::to_string(w.wi) +
+                             ": digits expected, got '" + w.data + "'",
                          w.column + 7);
       }
       std::string error;
       if (w.wi == 21 || w.wi == 22) {
         double gon = 0.0;
         if (!AngleGon(w, d, &gon, &error)) {
-          throw InputError(path, number, "WI " + std::to_string(w.wi) + ": " + error,
+          throw InputError(path, number,
+                           "WI " + std::to_string(w.wi) + ": " + error,
                            w.column + 5);
         }
         if (w.wi == 21) {
@@ -164,17 +169,19 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
       } else if (w.wi == 31) {
         if (w.unit != '0' && w.unit != '6' && w.unit != '8') {
           throw InputError(path, number,
-                           std::string("WI 31 (slope distance): unit code '") + w.unit +
+                           std::string("WI 31 (slope distance): unit code '") +
+                               w.unit +
                                "' at position 6; expected 0, 6 or 8 (metres)",
                            w.column + 5);
         }
       } else {  // 560: time hhmmss
         const std::uint64_t hh = d / 10000, mm = (d / 100) % 100, ss = d % 100;
         if (hh >= 24 || mm >= 60 || ss >= 60) {
-          throw InputError(path, number,
-                           "WI 560 (time hhmmss): a time of day expected, got '" +
-                               w.data + "'",
-                           w.column + 7);
+          throw InputError(
+              path, number,
+              "WI 560 (time hhmmss): a time of day expected, got '" + w.data +
+                  "'",
+              w.column + 7);
         }
         has_time = true;
         time_s = static_cast<double>(hh * 3600 + mm * 60 + ss);
@@ -196,11 +203,11 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
   }
   if (!options.periods.empty()) {
     if (options.periods.size() != readings.size()) {
-      throw InputError(path, 0,
-                       "the campaign gives " + std::to_string(options.periods.size()) +
-                           " periods but the file holds " +
-                           std::to_string(readings.size()) +
-                           " readings; one 1-based static period per reading expected");
+      throw InputError(
+          path, 0,
+          "the campaign gives " + std::to_string(options.periods.size()) +
+              " periods but the file holds " + std::to_string(readings.size()) +
+              " readings; one 1-based static period per reading expected");
     }
     for (size_t k = 0; k < readings.size(); ++k) {
       if (options.periods[k] < 1) {

@@ -21,11 +21,15 @@ std::vector<Field> Split(const std::string& line) {
   std::vector<Field> fields;
   size_t i = 0;
   while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+      ++i;
     if (i >= line.size()) break;
     const size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    fields.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
+    while (i < line.size() &&
+           !std::isspace(static_cast<unsigned char>(line[i])))
+      ++i;
+    fields.push_back(
+        {line.substr(start, i - start), static_cast<int>(start) + 1});
   }
   return fields;
 }
@@ -62,7 +66,8 @@ bool ReduceToFaceOne(double hz_gon, double v_gon, int face, TpsReading* r,
   }
   if ((face == 1 && v_gon > 200.0) || (face == 2 && v_gon < 200.0)) {
     *error = "face " + std::to_string(face) + " contradicts V " +
-             Format("%.6f", v_gon) + " gon (face I has V < 200 gon, face II V > 200 gon)";
+             Format("%.6f", v_gon) +
+             " gon (face I has V < 200 gon, face II V > 200 gon)";
     return false;
   }
   r->face = face;
@@ -102,10 +107,10 @@ std::vector<TpsReading> ReadTpsText(const std::string& path) {
     double hz_gon = 0.0, v_gon = 100.0;
     auto number_at = [&](size_t i, const char* what, double* v) {
       if (!ParseFinite(f[i].text, v)) {
-        throw InputError(path, number,
-                         std::string(what) + ": a number expected, got '" +
-                             f[i].text + "'",
-                         f[i].column);
+        throw InputError(
+            path, number,
+            std::string(what) + ": a number expected, got '" + f[i].text + "'",
+            f[i].column);
       }
     };
     number_at(1, "time_s", &r.time_s);
@@ -122,7 +127,8 @@ std::vector<TpsReading> ReadTpsText(const std::string& path) {
     }
     std::string error;
     if (!ReduceToFaceOne(hz_gon, v_gon, face, &r, &error)) {
-      const bool about_v = error.rfind("V ", 0) == 0 || error.find("contradicts") != std::string::npos;
+      const bool about_v = error.rfind("V ", 0) == 0 ||
+                           error.find("contradicts") != std::string::npos;
       const int column = error.rfind("Hz", 0) == 0 ? f[2].column
                          : about_v && f.size() > 3 ? f[3].column
                                                    : f[0].column;

@@ -7,15 +7,15 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "apps/azt/command.h"
 #include "apps/azt/common_flags.h"
 #include "io/atomic_file.h"
+#include "io/campaign.h"
 #include "io/errors.h"
 #include "io/file_kind.h"
 #include "io/imu_log.h"
@@ -68,7 +68,8 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
   const ImuLog log = kind == FileKind::kKvhCsv ? ReadKvhCsv(path, options)
                                                : ReadKvhBinary(path, options);
   const size_t n = log.samples.size();
-  Eigen::Vector3d mean_w = Eigen::Vector3d::Zero(), mean_f = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_w = Eigen::Vector3d::Zero(),
+                  mean_f = Eigen::Vector3d::Zero();
   for (const ImuSample& s : log.samples) {
     mean_w += s.omega_ib_c_rad_s;
     mean_f += s.f_ib_c_m_s2;
@@ -89,19 +90,20 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
       << (log.nominal_rate_hz > 0.0 ? Fixed(log.nominal_rate_hz, 3) + " Hz"
                                     : std::string("unknown"))
       << " nominal\n"
-      << "duration:         " << Fixed(duration, 3) << " s (t = " << Fixed(t0, 6)
-      << " .. " << Fixed(t1, 6) << " s)\n"
-      << "sequence gaps:    " << log.sequence_gaps << " (" << log.missing_samples
-      << " missing samples)\n";
+      << "duration:         " << Fixed(duration, 3)
+      << " s (t = " << Fixed(t0, 6) << " .. " << Fixed(t1, 6) << " s)\n"
+      << "sequence gaps:    " << log.sequence_gaps << " ("
+      << log.missing_samples << " missing samples)\n";
   for (size_t k = 0; k < log.gaps.size() && k < 5; ++k) {
-    out << "                  " << log.gaps[k].count << " missing after t = "
-        << Fixed(log.gaps[k].time_s, 6) << " s\n";
+    out << "                  " << log.gaps[k].count
+        << " missing after t = " << Fixed(log.gaps[k].time_s, 6) << " s\n";
   }
   if (log.gaps.size() > 5) out << "                  ...\n";
   if (log.kind != ImuLogKind::kKvhCsv) {
     out << "CRC errors:       " << log.crc_errors << "\n";
     if (log.skipped_bytes > 0) {
-      out << "skipped bytes:    " << log.skipped_bytes << " (outside messages)\n";
+      out << "skipped bytes:    " << log.skipped_bytes
+          << " (outside messages)\n";
     }
     if (log.truncated_tail_bytes > 0) {
       out << "truncated end:    " << log.truncated_tail_bytes
@@ -115,8 +117,8 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
     out << " s)";
   }
   out << "\n"
-      << "mean rate:        x " << Fixed(RadPerSToDegPerH(mean_w.x()), 3) << "  y "
-      << Fixed(RadPerSToDegPerH(mean_w.y()), 3) << "  z "
+      << "mean rate:        x " << Fixed(RadPerSToDegPerH(mean_w.x()), 3)
+      << "  y " << Fixed(RadPerSToDegPerH(mean_w.y()), 3) << "  z "
       << Fixed(RadPerSToDegPerH(mean_w.z()), 3) << " deg/h\n"
       << "mean spec. force: x " << Fixed(mean_f.x() / kStandardGravityMPerS2, 6)
       << "  y " << Fixed(mean_f.y() / kStandardGravityMPerS2, 6) << "  z "
@@ -125,7 +127,8 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
     out << "temperature:      " << Fixed(log.temperature_min_c, 1) << " .. "
         << Fixed(log.temperature_max_c, 1) << " C\n";
   }
-  if (!log.rate_warning.empty()) out << "warning:          " << log.rate_warning << "\n";
+  if (!log.rate_warning.empty())
+    out << "warning:          " << log.rate_warning << "\n";
   if (!timed && n > 0) {
     out << "note:             format A has no time stamps; --rate_hz gives the "
            "time base\n";
@@ -138,8 +141,9 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
                                                       : "kvh_binary_b";
   j["samples"] = n;
   j["rate_hz"] = NumberOrNull(rate);
-  j["nominal_rate_hz"] = log.nominal_rate_hz > 0.0 ? nlohmann::json(log.nominal_rate_hz)
-                                                   : nlohmann::json(nullptr);
+  j["nominal_rate_hz"] = log.nominal_rate_hz > 0.0
+                             ? nlohmann::json(log.nominal_rate_hz)
+                             : nlohmann::json(nullptr);
   j["rate_warning"] = log.rate_warning;
   j["duration_s"] = NumberOrNull(duration);
   j["t0_s"] = NumberOrNull(t0);
@@ -155,13 +159,15 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
   j["skipped_bytes"] = log.skipped_bytes;
   j["truncated_tail_bytes"] = log.truncated_tail_bytes;
   j["bad_status_samples"] = log.bad_status_samples;
-  j["mean_rate_deg_per_h"] = {RadPerSToDegPerH(mean_w.x()), RadPerSToDegPerH(mean_w.y()),
+  j["mean_rate_deg_per_h"] = {RadPerSToDegPerH(mean_w.x()),
+                              RadPerSToDegPerH(mean_w.y()),
                               RadPerSToDegPerH(mean_w.z())};
   j["mean_specific_force_g"] = {mean_f.x() / kStandardGravityMPerS2,
                                 mean_f.y() / kStandardGravityMPerS2,
                                 mean_f.z() / kStandardGravityMPerS2};
   if (log.has_temperature) {
-    j["temperature_c"] = {{"min", log.temperature_min_c}, {"max", log.temperature_max_c}};
+    j["temperature_c"] = {{"min", log.temperature_min_c},
+                          {"max", log.temperature_max_c}};
   }
   // The estimator's motion detection fills these at integration.
   j["static_periods"] = nlohmann::json::array();
@@ -207,8 +213,11 @@ void InspectTps(const std::string& path, FileKind kind, std::ostream& out,
     out << "  " << name << ": " << p.readings << " readings (face I " << p.face1
         << ", face II " << p.face2 << "), t = " << Fixed(p.t0, 2) << " .. "
         << Fixed(p.t1, 2) << " s\n";
-    per[name] = {{"readings", p.readings}, {"face1", p.face1}, {"face2", p.face2},
-                 {"t0_s", NumberOrNull(p.t0)}, {"t1_s", NumberOrNull(p.t1)}};
+    per[name] = {{"readings", p.readings},
+                 {"face1", p.face1},
+                 {"face2", p.face2},
+                 {"t0_s", NumberOrNull(p.t0)},
+                 {"t1_s", NumberOrNull(p.t1)}};
   }
   nlohmann::json& j = *json;
   j["kind"] = "tps";
@@ -218,6 +227,42 @@ void InspectTps(const std::string& path, FileKind kind, std::ostream& out,
   j["readings"] = readings.size();
   j["stations"] = order;
   j["by_station"] = per;
+}
+
+// A campaign file: validated completely (LoadCampaign), then summarised.
+void InspectCampaign(const std::string& path, std::ostream& out,
+                     nlohmann::json* json) {
+  const Campaign c = LoadCampaign(path);
+  out << "kind:             campaign YAML (valid)\n"
+      << "name:             " << c.name << "\n"
+      << "method:           " << ProcessingMethodName(c.processing.method)
+      << "\n"
+      << "stations:         " << c.stations.size() << "\n";
+  nlohmann::json stations = nlohmann::json::array();
+  for (const StationSpec& s : c.stations) {
+    out << "  " << s.name << ": "
+        << (s.orientation_gon
+                ? "known, orientation " + Fixed(*s.orientation_gon, 5) +
+                      " gon, sigma " + Fixed(s.sigma_mgon, 3) + " mgon"
+                : std::string("unknown (estimated)"))
+        << "\n";
+    stations.push_back(s.name);
+  }
+  out << "sets:             " << c.sets.size() << "\n";
+  nlohmann::json sets = nlohmann::json::array();
+  for (const SetSpec& s : c.sets) {
+    size_t readings = 0;
+    for (const TpsFileSpec& f : s.tps) readings += f.readings.size();
+    out << "  " << s.name << ": " << s.imu_path << ", " << s.tps.size()
+        << " TPS file(s), " << readings << " readings\n";
+    sets.push_back(
+        {{"name", s.name}, {"imu", s.imu_path}, {"tps_readings", readings}});
+  }
+  nlohmann::json& j = *json;
+  j["kind"] = "campaign";
+  j["name"] = c.name;
+  j["stations"] = stations;
+  j["sets"] = sets;
 }
 
 int RunInspect(const std::vector<std::string>& positional) {
@@ -240,13 +285,14 @@ int RunInspect(const std::vector<std::string>& positional) {
     case FileKind::kGsi16:
       InspectTps(path, kind, out, &json);
       break;
+    case FileKind::kCampaignYaml:
+      InspectCampaign(path, out, &json);
+      break;
     default:
-      throw InputError(path, 0,
-                       std::string(kind == FileKind::kCampaignYaml
-                                       ? "a campaign file; 'azt process' reads it"
-                                       : "not a file azt knows") +
-                           " (expected a KVH CSV or binary log, TPS text or "
-                           "Leica GSI)");
+      throw InputError(
+          path, 0,
+          "not a file azt knows (expected a KVH CSV or binary log, "
+          "TPS text, Leica GSI or a campaign YAML)");
   }
   json["file"] = path;
   // Everything is read and checked before anything is written.
@@ -266,7 +312,8 @@ extern const Command kInspectCommand = {
     "IMU log samples, nominal and measured rate, duration, sequence gaps,\n"
     "missing samples, CRC errors, bad status, mean rates (deg/h), mean\n"
     "specific force (g) and temperature; for TPS files the readings per\n"
-    "station, faces and time span. --json writes the SPEC 5 keys.",
+    "station, faces and time span; a campaign file is validated and its\n"
+    "stations and sets listed. --json writes the SPEC 5 keys.",
     {"json", "rate_hz", "rotation_format"},
     &RunInspect};
 

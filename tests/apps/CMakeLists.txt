@@ -22,7 +22,7 @@ set(D "${AZT_INSPECT_DIR}")
 add_test(NAME apps.inspect_csv_250hz COMMAND sh -c
   "( ${MK} csv_250hz_270s ${D}/log.csv && rm -f ${D}/log.json && ${AZT} inspect ${D}/log.csv --json ${D}/log.json && grep -q '\"samples\": 67501' ${D}/log.json && grep -q '\"rate_hz\": 250.0' ${D}/log.json && grep -q '\"duration_s\": 270.0' ${D}/log.json && grep -q '\"static_periods\": \\[\\]' ${D}/log.json ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.inspect_csv_250hz PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
-  "samples: +67501.*rate: +250\\.000 Hz measured, 250\\.000 Hz nominal.*duration: +270\\.000 s")
+  "samples: +67501.*rate: +250\\.000 Hz measured, 250\\.000 Hz nominal.*duration: +270\\.000 s.*mean rate: +x 2\\.063  y -4\\.125  z 6\\.188 deg/h")
 
 # 100 format-A messages, one CRC flipped, one missing: 98 samples, 1 CRC
 # error, 2 sequence gaps, 2 missing samples.
@@ -54,3 +54,9 @@ set_tests_properties(apps.inspect_broken_csv PROPERTIES FAIL_REGULAR_EXPRESSION 
 
 add_test(NAME apps.inspect_usage_exit2 COMMAND sh -c "${AZT} inspect; test $? -eq 2")
 add_test(NAME apps.inspect_missing_file_exit1 COMMAND sh -c "${AZT} inspect ${D}/does-not-exist.csv; test $? -eq 1")
+
+# A campaign file is validated: an unknown key is bad input naming its line.
+add_test(NAME apps.inspect_campaign_unknown_key COMMAND sh -c
+  "( printf 'name: x\\nstations: {A: {}}\\nsets: []\\nbogus: 1\\n' > ${D}/c.yaml; ${AZT} inspect ${D}/c.yaml; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.inspect_campaign_unknown_key PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED
+  PASS_REGULAR_EXPRESSION "c\\.yaml:4:1: unknown key 'bogus' in the campaign; valid keys: name, site")

@@ -36,7 +36,8 @@ void WriteCsv(const std::string& path, double rate_hz, double duration_s) {
 }
 
 void PutBe32(std::vector<std::uint8_t>* m, size_t at, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) (*m)[at + k] = static_cast<std::uint8_t>(v >> (24 - 8 * k));
+  for (int k = 0; k < 4; ++k)
+    (*m)[at + k] = static_cast<std::uint8_t>(v >> (24 - 8 * k));
 }
 
 void PutFloat(std::vector<std::uint8_t>* m, size_t at, float f) {
@@ -47,7 +48,10 @@ void PutFloat(std::vector<std::uint8_t>* m, size_t at, float f) {
 
 std::vector<std::uint8_t> FormatA(int sequence) {
   std::vector<std::uint8_t> m(36, 0);
-  m[0] = 0xFE; m[1] = 0x81; m[2] = 0xFF; m[3] = 0x55;
+  m[0] = 0xFE;
+  m[1] = 0x81;
+  m[2] = 0xFF;
+  m[3] = 0x55;
   PutFloat(&m, 4, 1e-5f);
   PutFloat(&m, 8, -2e-5f);
   PutFloat(&m, 12, 3e-5f);
@@ -56,7 +60,8 @@ std::vector<std::uint8_t> FormatA(int sequence) {
   PutFloat(&m, 24, 1.0f);
   m[28] = 0x77;
   m[29] = static_cast<std::uint8_t>(sequence & 0xFF);
-  m[30] = 0; m[31] = 35;
+  m[30] = 0;
+  m[31] = 35;
   PutBe32(&m, 32, azt::Crc32Mpeg2(m.data(), 32));
   return m;
 }
@@ -77,7 +82,9 @@ int main(int argc, char** argv) {
     std::stringstream all;
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
-      if (n == 2001) line = line.substr(0, line.find(',', line.find(',') + 1)) + ",abc,0,0,0,0,1,31.5,119";
+      if (n == 2001)
+        line = line.substr(0, line.find(',', line.find(',') + 1)) +
+               ",abc,0,0,0,0,1,31.5,119";
       all << line << "\n";
     }
     in.close();
@@ -93,13 +100,17 @@ int main(int argc, char** argv) {
   } else if (kind == "gsi16") {
     std::ofstream out(path);
     // Two readings per face at each of 3 times (WI 560 hhmmss).
-    out << "*110001+0000000000000AC1 21.022+0000000003545100 22.022+0000000010000120 "
+    out << "*110001+0000000000000AC1 21.022+0000000003545100 "
+           "22.022+0000000010000120 "
            "560.00+0000000000100000\n"
-        << "*110002+0000000000000AC1 21.022+0000000023545130 22.022+0000000029999870 "
+        << "*110002+0000000000000AC1 21.022+0000000023545130 "
+           "22.022+0000000029999870 "
            "560.00+0000000000100010\n"
-        << "*110003+0000000000000AC2 21.022+0000000003545200 22.022+0000000010000000 "
+        << "*110003+0000000000000AC2 21.022+0000000003545200 "
+           "22.022+0000000010000000 "
            "560.00+0000000000100200\n"
-        << "*410004+0000000000000000 42....+0000000000000000\n";  // a code block
+        << "*410004+0000000000000000 42....+0000000000000000\n";  // a code
+                                                                  // block
   } else if (kind == "tps") {
     std::ofstream out(path);
     out << "# station  time_s   hz_gon      v_gon      face\n"

@@ -1,10 +1,10 @@
 #include "io/kvh_binary.h"
 
+#include <gtest/gtest.h>
+
 #include <cstring>
 #include <fstream>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "io/errors.h"
 #include "models/imu_noise.h"
@@ -22,14 +22,16 @@ Bytes FromHex(const std::string& hex) {
       ++i;
       continue;
     }
-    b.push_back(static_cast<std::uint8_t>(std::stoul(hex.substr(i, 2), nullptr, 16)));
+    b.push_back(
+        static_cast<std::uint8_t>(std::stoul(hex.substr(i, 2), nullptr, 16)));
     i += 2;
   }
   return b;
 }
 
 void PutBe32(Bytes* m, size_t at, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) (*m)[at + k] = static_cast<std::uint8_t>(v >> (24 - 8 * k));
+  for (int k = 0; k < 4; ++k)
+    (*m)[at + k] = static_cast<std::uint8_t>(v >> (24 - 8 * k));
 }
 void PutFloat(Bytes* m, size_t at, float f) {
   std::uint32_t u;
@@ -37,10 +39,14 @@ void PutFloat(Bytes* m, size_t at, float f) {
   PutBe32(m, at, u);
 }
 
-Bytes Message(bool format_b, int sequence, float gyro_x, std::uint32_t stamp_us = 0) {
+Bytes Message(bool format_b, int sequence, float gyro_x,
+              std::uint32_t stamp_us = 0) {
   const size_t len = format_b ? 40 : 36;
   Bytes m(len, 0);
-  m[0] = 0xFE; m[1] = 0x81; m[2] = 0xFF; m[3] = format_b ? 0x56 : 0x55;
+  m[0] = 0xFE;
+  m[1] = 0x81;
+  m[2] = 0xFF;
+  m[3] = format_b ? 0x56 : 0x55;
   PutFloat(&m, 4, gyro_x);
   PutFloat(&m, 24, 1.0f);
   size_t t = 28;
@@ -59,20 +65,25 @@ Bytes Message(bool format_b, int sequence, float gyro_x, std::uint32_t stamp_us 
 std::string WriteBytes(const std::string& name, const Bytes& b) {
   const std::string path = test::TempDir() + "/" + name;
   std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+      .write(reinterpret_cast<const char*>(b.data()),
+             static_cast<std::streamsize>(b.size()));
   return path;
 }
 
-void Append(Bytes* a, const Bytes& b) { a->insert(a->end(), b.begin(), b.end()); }
+void Append(Bytes* a, const Bytes& b) {
+  a->insert(a->end(), b.begin(), b.end());
+}
 
 TEST(KvhBinary, CrcCheckValue) {
   const char* s = "123456789";
-  EXPECT_EQ(Crc32Mpeg2(reinterpret_cast<const std::uint8_t*>(s), 9), 0x0376E6E7u);
+  EXPECT_EQ(Crc32Mpeg2(reinterpret_cast<const std::uint8_t*>(s), 9),
+            0x0376E6E7u);
 }
 
 TEST(KvhBinary, SpecTestVectorDecodesExactly) {
   const Bytes v = FromHex(
-      "FE81FF55 37A96A6E 38586C1F B75BF862 BF803E78 BB650D28 3B0A37AC 77 3D 0028 4BFA34D8");
+      "FE81FF55 37A96A6E 38586C1F B75BF862 BF803E78 BB650D28 3B0A37AC 77 3D "
+      "0028 4BFA34D8");
   ASSERT_EQ(v.size(), 36u);
   ImuReadOptions o;
   o.nominal_rate_hz = 1000.0;
@@ -141,7 +152,8 @@ TEST(KvhBinary, FormatBTimestampsWrapAndDelta) {
   // 1000 Hz; the 32-bit microsecond counter wraps in the middle.
   const std::uint32_t start = 0xFFFFFFFFu - 2500;
   for (int i = 0; i < 10; ++i) {
-    Append(&file, Message(true, i, 2e-6f, start + static_cast<std::uint32_t>(i * 1000)));
+    Append(&file, Message(true, i, 2e-6f,
+                          start + static_cast<std::uint32_t>(i * 1000)));
   }
   ImuReadOptions o;
   o.rotation_format = RotationFormat::kDelta;
@@ -149,7 +161,8 @@ TEST(KvhBinary, FormatBTimestampsWrapAndDelta) {
   ASSERT_EQ(log.samples.size(), 10u);
   EXPECT_EQ(log.kind, ImuLogKind::kKvhBinaryB);
   for (size_t i = 1; i < 10; ++i) {
-    EXPECT_NEAR(log.samples[i].time_s - log.samples[i - 1].time_s, 1e-3, 1e-9) << i;
+    EXPECT_NEAR(log.samples[i].time_s - log.samples[i - 1].time_s, 1e-3, 1e-9)
+        << i;
   }
   EXPECT_NEAR(log.measured_rate_hz, 1000.0, 1e-6);
   // 2e-6 rad per sample at 1000 Hz = 2e-3 rad/s (float32 of 2e-6).
@@ -162,18 +175,21 @@ TEST(KvhBinary, Errors) {
     ReadKvhBinary(WriteBytes("junk.bin", junk));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(e.message().find("no valid KVH message"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("no valid KVH message"), std::string::npos)
+        << e.what();
   }
   Bytes a = Message(false, 0, 0.0f);
   try {
     ReadKvhBinary(WriteBytes("a.bin", a));  // format A without a rate
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(e.message().find("no time stamps"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("no time stamps"), std::string::npos)
+        << e.what();
   }
   ImuReadOptions o;
   o.require_time = false;
-  EXPECT_TRUE(std::isnan(ReadKvhBinary(WriteBytes("a.bin", a), o).samples[0].time_s));
+  EXPECT_TRUE(
+      std::isnan(ReadKvhBinary(WriteBytes("a.bin", a), o).samples[0].time_s));
 }
 
 }  // namespace

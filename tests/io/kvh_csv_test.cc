@@ -1,5 +1,7 @@
 #include "io/kvh_csv.h"
 
+#include <gtest/gtest.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +10,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "io/errors.h"
 #include "io/log_writer.h"
@@ -32,7 +32,8 @@ std::vector<ImuSample> MakeSamples(long n, double rate_hz, unsigned seed) {
   for (long i = 0; i < n; ++i) {
     v[i].time_s = i / rate_hz;
     v[i].omega_ib_c_rad_s = Eigen::Vector3d(gyro(rng), gyro(rng), gyro(rng));
-    v[i].f_ib_c_m_s2 = Eigen::Vector3d(accel(rng), accel(rng), 9.8 + accel(rng));
+    v[i].f_ib_c_m_s2 =
+        Eigen::Vector3d(accel(rng), accel(rng), 9.8 + accel(rng));
     v[i].temperature_c = 30.0f + 0.01f * static_cast<float>(i % 100);
     v[i].status = kKvhStatusValid;
   }
@@ -54,7 +55,8 @@ std::vector<std::string> Lines(const std::string& path) {
   return lines;
 }
 
-void WriteLines(const std::string& path, const std::vector<std::string>& lines) {
+void WriteLines(const std::string& path,
+                const std::vector<std::string>& lines) {
   std::ofstream out(path);
   for (const std::string& l : lines) out << l << "\n";
 }
@@ -84,9 +86,12 @@ void ExpectSame(const std::vector<ImuSample>& want, const ImuLog& got,
   for (size_t i = 0; i < want.size(); ++i) {
     ASSERT_NEAR(got.samples[i].time_s, want[i].time_s, kTimeQuantS) << i;
     for (int k = 0; k < 3; ++k) {
-      ASSERT_NEAR(got.samples[i].omega_ib_c_rad_s[k], want[i].omega_ib_c_rad_s[k],
-                  gyro_tol) << i;
-      ASSERT_NEAR(got.samples[i].f_ib_c_m_s2[k], want[i].f_ib_c_m_s2[k], accel_tol) << i;
+      ASSERT_NEAR(got.samples[i].omega_ib_c_rad_s[k],
+                  want[i].omega_ib_c_rad_s[k], gyro_tol)
+          << i;
+      ASSERT_NEAR(got.samples[i].f_ib_c_m_s2[k], want[i].f_ib_c_m_s2[k],
+                  accel_tol)
+          << i;
     }
   }
 }
@@ -123,12 +128,15 @@ TEST(KvhCsv, NumbersExactlyAsFromChars) {
     std::snprintf(buf, sizeof(buf), fmts[i % 7], v);
     texts.push_back(buf);
   }
-  texts.insert(texts.end(), {"+1.5", "0", "-0.0", "123456789012345678", "1e-300",
-                             "9007199254740993", "0.1234567890123456789", ".5", "5."});
-  std::vector<std::string> lines = {"Time (s),Gyro X (rad/s),Gyro Y (rad/s),Gyro Z "
-                                    "(rad/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)"};
+  texts.insert(texts.end(),
+               {"+1.5", "0", "-0.0", "123456789012345678", "1e-300",
+                "9007199254740993", "0.1234567890123456789", ".5", "5."});
+  std::vector<std::string> lines = {
+      "Time (s),Gyro X (rad/s),Gyro Y (rad/s),Gyro Z "
+      "(rad/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)"};
   for (size_t i = 0; i < texts.size(); ++i) {
-    lines.push_back(std::to_string(i) + "," + texts[i] + ",0,0,0,0," + texts[i]);
+    lines.push_back(std::to_string(i) + "," + texts[i] + ",0,0,0,0," +
+                    texts[i]);
   }
   WriteLines(path, lines);
   const ImuLog log = ReadKvhCsv(path);
@@ -167,17 +175,22 @@ TEST(KvhCsv, UnitConversionsRoundTripAgainstWriter) {
   for (const Case& c : cases) {
     std::vector<std::string> lines(canonical.begin(), canonical.begin() + 2);
     lines.push_back(std::string("Rotation format: ") +
-                    (std::string(c.gyro_unit).find("/s") == std::string::npos ? "DELTA" : "RATE"));
+                    (std::string(c.gyro_unit).find("/s") == std::string::npos
+                         ? "DELTA"
+                         : "RATE"));
     std::string header = "Time (s),Sequence";
-    for (const char* a : {"X", "Y", "Z"}) header += std::string(",Gyro ") + a + " (" + c.gyro_unit + ")";
-    for (const char* a : {"X", "Y", "Z"}) header += std::string(",Accel ") + a + " (" + c.accel_unit + ")";
+    for (const char* a : {"X", "Y", "Z"})
+      header += std::string(",Gyro ") + a + " (" + c.gyro_unit + ")";
+    for (const char* a : {"X", "Y", "Z"})
+      header += std::string(",Accel ") + a + " (" + c.accel_unit + ")";
     lines.push_back(header + ",Temperature (C),Status");
     for (size_t i = 4; i < canonical.size(); ++i) {
       std::vector<std::string> f = SplitComma(canonical[i]);
       std::string row = f[0] + "," + f[1];
       char buf[64];
       for (int k = 2; k < 5; ++k) {
-        std::snprintf(buf, sizeof(buf), ",%.17g", std::stod(f[k]) * c.from_deg_s);
+        std::snprintf(buf, sizeof(buf), ",%.17g",
+                      std::stod(f[k]) * c.from_deg_s);
         row += buf;
       }
       for (int k = 5; k < 8; ++k) {
@@ -197,9 +210,10 @@ TEST(KvhCsv, UnitConversionsRoundTripAgainstWriter) {
 
 TEST(KvhCsv, SequenceOnlyLogTimesFromCounterAndRate) {
   const std::string path = test::TempDir() + "/seq.csv";
-  std::vector<std::string> lines = {"KVH 1750 IMU", "Data rate (Hz): 100",
-                                    "Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
-                                    "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"};
+  std::vector<std::string> lines = {
+      "KVH 1750 IMU", "Data rate (Hz): 100",
+      "Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
+      "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"};
   // 300 samples with counter wrap at 128; samples 150..152 lost.
   for (int i = 0; i < 300; ++i) {
     if (i >= 150 && i <= 152) continue;
@@ -227,11 +241,13 @@ TEST(KvhCsv, SequenceOnlyLogTimesFromCounterAndRate) {
 
 TEST(KvhCsv, SequenceOnlyWithoutRateIsAnError) {
   const std::string path = test::TempDir() + "/seq.csv";
-  WriteLines(path, {"Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
-                    "(g),Accel Y (g),Accel Z (g)",
-                    "0,0,0,0,0,0,1"});
+  WriteLines(path,
+             {"Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+              "(g),Accel Y (g),Accel Z (g)",
+              "0,0,0,0,0,0,1"});
   const InputError e = ReadError(path);
-  EXPECT_NE(e.message().find("no Time column and no data rate"), std::string::npos)
+  EXPECT_NE(e.message().find("no Time column and no data rate"),
+            std::string::npos)
       << e.what();
 }
 
@@ -244,7 +260,8 @@ TEST(KvhCsv, MeasuredRateDiffersFromNominal) {
   EXPECT_EQ(log.nominal_rate_hz, 1000.0);
   // Quantisation of the 6-decimal times over a 10 s span.
   EXPECT_NEAR(log.measured_rate_hz, 962.4, 962.4 * 1e-6);
-  EXPECT_EQ(log.rate_warning, "measured 962.4 Hz differs from nominal 1000 Hz by -3.76 %");
+  EXPECT_EQ(log.rate_warning,
+            "measured 962.4 Hz differs from nominal 1000 Hz by -3.76 %");
   EXPECT_EQ(log.sequence_gaps, 0);
 }
 
@@ -288,7 +305,8 @@ TEST(KvhCsv, AxisRemapApplied) {
   ImuReadOptions o;
   o.C_c_sensor = Eigen::Vector3d(1, -1, -1).asDiagonal();
   const ImuLog log = ReadKvhCsv(path, o);
-  EXPECT_NEAR(log.samples[3].f_ib_c_m_s2.z(), -v[3].f_ib_c_m_s2.z(), kAccelQuantMS2);
+  EXPECT_NEAR(log.samples[3].f_ib_c_m_s2.z(), -v[3].f_ib_c_m_s2.z(),
+              kAccelQuantMS2);
   EXPECT_NEAR(log.samples[3].omega_ib_c_rad_s.y(), -v[3].omega_ib_c_rad_s.y(),
               kGyroQuantRadS);
   EXPECT_NEAR(log.samples[3].omega_ib_c_rad_s.x(), v[3].omega_ib_c_rad_s.x(),
@@ -297,11 +315,12 @@ TEST(KvhCsv, AxisRemapApplied) {
 
 TEST(KvhCsv, HeaderByContentColumnsByNameAnyOrder) {
   const std::string path = test::TempDir() + "/order.csv";
-  WriteLines(path, {"Some free text, with commas", "Operator: X", "",
-                    "STATUS, accel z (G),ACCEL Y (g), Accel X (g),gyro_z (DEG/S),Gyro "
-                    "Y (deg/s),Gyro X (deg/s),Magnetometer,TIME (s)",
-                    "119,1,0,0,0.001,0,0,5,1681574030.290810",
-                    "119,1,0,0,0.001,0,0,5,1681574030.294810"});
+  WriteLines(
+      path, {"Some free text, with commas", "Operator: X", "",
+             "STATUS, accel z (G),ACCEL Y (g), Accel X (g),gyro_z (DEG/S),Gyro "
+             "Y (deg/s),Gyro X (deg/s),Magnetometer,TIME (s)",
+             "119,1,0,0,0.001,0,0,5,1681574030.290810",
+             "119,1,0,0,0.001,0,0,5,1681574030.294810"});
   const ImuLog log = ReadKvhCsv(path);
   ASSERT_EQ(log.samples.size(), 2u);
   EXPECT_DOUBLE_EQ(log.samples[0].time_s, 1681574030.290810);  // stays absolute
@@ -335,7 +354,8 @@ TEST(KvhCsv, BrokenRowsNameFileLineColumn) {
   };
   for (const Case& c : cases) {
     const std::string path = dir + "/bad.csv";
-    WriteLines(path, {"KVH 1750 IMU", "Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1", c.row});
+    WriteLines(path, {"KVH 1750 IMU", "Data rate (Hz): 100", head,
+                      "0.00,0,0,0,0,0,0,1", c.row});
     const InputError e = ReadError(path);
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 5) << c.row;  // physical line: preamble counted
@@ -349,14 +369,19 @@ TEST(KvhCsv, BadHeadersAndPreamble) {
   const std::string path = dir + "/bad.csv";
   WriteLines(path, {"just text", "more text"});
   EXPECT_NE(ReadError(path).message().find("no header row"), std::string::npos);
-  WriteLines(path, {"Time (s),Gyro X (deg/s),Gyro Y (deg/s),Accel X (g),Accel Y (g),Accel Z (g)"});
-  EXPECT_NE(ReadError(path).message().find("lacks the column(s) Gyro Z"), std::string::npos);
-  WriteLines(path, {"Time (s),Gyro X (deg/h),Gyro Y (deg/h),Gyro Z (deg/h),Accel X "
-                    "(g),Accel Y (g),Accel Z (g)"});
+  WriteLines(path, {"Time (s),Gyro X (deg/s),Gyro Y (deg/s),Accel X (g),Accel "
+                    "Y (g),Accel Z (g)"});
+  EXPECT_NE(ReadError(path).message().find("lacks the column(s) Gyro Z"),
+            std::string::npos);
+  WriteLines(path,
+             {"Time (s),Gyro X (deg/h),Gyro Y (deg/h),Gyro Z (deg/h),Accel X "
+              "(g),Accel Y (g),Accel Z (g)"});
   const InputError e = ReadError(path);
-  EXPECT_NE(e.message().find("unit deg/s, rad/s, deg or rad expected"), std::string::npos);
+  EXPECT_NE(e.message().find("unit deg/s, rad/s, deg or rad expected"),
+            std::string::npos);
   EXPECT_EQ(e.column(), 10);
-  WriteLines(path, {"Data rate (Hz): fast", "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
+  WriteLines(path, {"Data rate (Hz): fast",
+                    "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
                     "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"});
   EXPECT_EQ(ReadError(path).line(), 1);
   WriteLines(path, {"Rotation format: DELTA", "Data rate (Hz): 10",
@@ -369,9 +394,10 @@ TEST(KvhCsv, DeltaAnglesUseMeasuredRate) {
   // Delta angles of a unit at 962.4 Hz with a nominal 1000 Hz: the rate must
   // come out as delta * 962.4, not * 1000.
   const std::string path = test::TempDir() + "/delta.csv";
-  std::vector<std::string> lines = {"Data rate (Hz): 1000",
-                                    "Time (s),Gyro X (rad),Gyro Y (rad),Gyro Z (rad),Accel "
-                                    "X (g),Accel Y (g),Accel Z (g)"};
+  std::vector<std::string> lines = {
+      "Data rate (Hz): 1000",
+      "Time (s),Gyro X (rad),Gyro Y (rad),Gyro Z (rad),Accel "
+      "X (g),Accel Y (g),Accel Z (g)"};
   const double true_rate_rad_s = 1e-3;
   char buf[128];
   for (int i = 0; i < 9625; ++i) {
@@ -405,19 +431,22 @@ TEST(KvhCsv, RealKvhRecord) {
   std::ifstream in(jsonl);
   const std::string path = test::TempDir() + "/real.csv";
   std::ofstream out(path);
-  out << "KVH 1750 IMU\nData rate (Hz): 250\nTime (s),Sequence,Gyro X (deg/s),Gyro Y "
-         "(deg/s),Gyro Z (deg/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)\n";
+  out << "KVH 1750 IMU\nData rate (Hz): 250\nTime (s),Sequence,Gyro X "
+         "(deg/s),Gyro Y "
+         "(deg/s),Gyro Z (deg/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z "
+         "(m/s^2)\n";
   std::string line;
   long rows = 0;
   auto value = [&](const std::string& key) {
     const size_t at = line.find("\"" + key + "\":");
     EXPECT_NE(at, std::string::npos) << key;
-    return line.substr(at + key.size() + 3, line.find_first_of(",}", at) - at - key.size() - 3);
+    return line.substr(at + key.size() + 3,
+                       line.find_first_of(",}", at) - at - key.size() - 3);
   };
   while (std::getline(in, line)) {
-    out << value("stamp") << "," << std::stol(value("seq")) % 128 << "," << value("wx") << ","
-        << value("wy") << "," << value("wz") << "," << value("ax") << "," << value("ay") << ","
-        << value("az") << "\n";
+    out << value("stamp") << "," << std::stol(value("seq")) % 128 << ","
+        << value("wx") << "," << value("wy") << "," << value("wz") << ","
+        << value("ax") << "," << value("ay") << "," << value("az") << "\n";
     ++rows;
   }
   out.close();

@@ -1,9 +1,9 @@
 #include "io/leica_gsi.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "io/errors.h"
 #include "models/angle.h"
@@ -31,13 +31,14 @@ InputError Error(const std::string& text, const GsiReadOptions& o = {}) {
 TEST(LeicaGsi, SpecExample) {
   GsiReadOptions o;
   o.station = "TOP";
-  const auto r = ReadLeicaGsi(Write("*110002+00000000GDEM5415 21.022+0000000003545100\n"), o);
+  const auto r = ReadLeicaGsi(
+      Write("*110002+00000000GDEM5415 21.022+0000000003545100\n"), o);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_NEAR(RadToGon(r[0].hz_rad), 35.45100, 1e-12);
   EXPECT_EQ(r[0].station, "TOP");
   EXPECT_EQ(r[0].face, 1);
   EXPECT_NEAR(RadToGon(r[0].v_rad), 100.0, 1e-12);  // no V word
-  EXPECT_TRUE(std::isnan(r[0].time_s));              // no WI 560
+  EXPECT_TRUE(std::isnan(r[0].time_s));             // no WI 560
 }
 
 TEST(LeicaGsi, AllAngleUnitsAndGsi8) {
@@ -57,12 +58,15 @@ TEST(LeicaGsi, AllAngleUnitsAndGsi8) {
 
 TEST(LeicaGsi, FaceTwoTimeDistanceAndPeriods) {
   const std::string text =
-      "*110001+0000000000000AC1 21.022+0000000003545100 22.022+0000000010000120 "
+      "*110001+0000000000000AC1 21.022+0000000003545100 "
+      "22.022+0000000010000120 "
       "31..00+0000000000012345 560.00+0000000000101530\n"
-      "*110002+0000000000000AC1 21.022+0000000023545130 22.022+0000000029999870 "
+      "*110002+0000000000000AC1 21.022+0000000023545130 "
+      "22.022+0000000029999870 "
       "31..06+0000000000123456 560.00+0000000000101545\n"
       "*410003+000000000000CODE 42....+0000000000000007\n"
-      "*110004+0000000000000AC1 21.022+0000000003545200 31..08+0000000001234567\n";
+      "*110004+0000000000000AC1 21.022+0000000003545200 "
+      "31..08+0000000001234567\n";
   GsiReadOptions o;
   o.station = "BOTTOM";
   o.periods = {1, 1, 3};
@@ -75,26 +79,40 @@ TEST(LeicaGsi, FaceTwoTimeDistanceAndPeriods) {
   EXPECT_EQ(r[2].period, 3);
   EXPECT_EQ(r[2].source_line, 4);
   o.periods = {1, 2};
-  EXPECT_NE(Error(text, o).message().find("gives 2 periods but the file holds 3"),
-            std::string::npos);
+  EXPECT_NE(
+      Error(text, o).message().find("gives 2 periods but the file holds 3"),
+      std::string::npos);
 }
 
 TEST(LeicaGsi, Errors) {
-  const InputError unit = Error("*110001+0000000000000001 21.029+0000000003545100\n");
+  const InputError unit =
+      Error("*110001+0000000000000001 21.029+0000000003545100\n");
   EXPECT_EQ(unit.line(), 1);
   EXPECT_EQ(unit.column(), 26 + 5);
-  EXPECT_NE(unit.message().find("angle unit code '9'"), std::string::npos) << unit.what();
-  EXPECT_NE(Error("*110001+0000000000000001 21.022+00000000035451\n").message().find("word of 23"),
+  EXPECT_NE(unit.message().find("angle unit code '9'"), std::string::npos)
+      << unit.what();
+  EXPECT_NE(Error("*110001+0000000000000001 21.022+00000000035451\n")
+                .message()
+                .find("word of 23"),
             std::string::npos);
-  EXPECT_NE(Error("*110001+0000000000000001 21.022+00000000035451X0\n").message().find("digits expected"),
+  EXPECT_NE(Error("*110001+0000000000000001 21.022+00000000035451X0\n")
+                .message()
+                .find("digits expected"),
             std::string::npos);
-  EXPECT_NE(Error("*110001+0000000000000001 21.022+0000000043545100\n").message().find("outside [0, 400)"),
+  EXPECT_NE(Error("*110001+0000000000000001 21.022+0000000043545100\n")
+                .message()
+                .find("outside [0, 400)"),
             std::string::npos);
-  EXPECT_NE(Error("110001+00000001 21.024+11160000\n").message().find("minutes or seconds"),
+  EXPECT_NE(Error("110001+00000001 21.024+11160000\n")
+                .message()
+                .find("minutes or seconds"),
             std::string::npos);
-  EXPECT_NE(Error("110001+00000001 21.022+10000000 560.00+00256000\n").message().find("time of day"),
+  EXPECT_NE(Error("110001+00000001 21.022+10000000 560.00+00256000\n")
+                .message()
+                .find("time of day"),
             std::string::npos);
-  EXPECT_NE(Error("110001+00000001 21.022 10000000\n").message().find("sign"), std::string::npos);
+  EXPECT_NE(Error("110001+00000001 21.022 10000000\n").message().find("sign"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 #include "io/log_writer.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
 
 #include "models/angle.h"
 #include "tests/test_util.h"
@@ -68,7 +68,8 @@ TEST(LogWriter, TpsFaceTwoIsWrittenAsFaceTwo) {
   b.time_s = 41.75;
   WriteTpsText(path, {a, b});
   const std::string text = ReadAll(path);
-  EXPECT_NE(text.find("TOP        35.200 62.561230 100.001200 1"), std::string::npos)
+  EXPECT_NE(text.find("TOP        35.200 62.561230 100.001200 1"),
+            std::string::npos)
       << text;
   EXPECT_NE(text.find("TOP        41.750 262.561230 299.998800 2"),
             std::string::npos)
@@ -76,7 +77,8 @@ TEST(LogWriter, TpsFaceTwoIsWrittenAsFaceTwo) {
 }
 
 TEST(LogWriter, AtomicFileThrowsOnUnwritableFolder) {
-  EXPECT_THROW(AtomicOutputFile("/nonexistent-folder/x.json"), std::runtime_error);
+  EXPECT_THROW(AtomicOutputFile("/nonexistent-folder/x.json"),
+               std::runtime_error);
 }
 
 }  // namespace

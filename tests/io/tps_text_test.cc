@@ -1,8 +1,8 @@
 #include "io/tps_text.h"
 
-#include <fstream>
-
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "io/errors.h"
 #include "io/log_writer.h"
@@ -31,13 +31,13 @@ InputError Error(const std::string& text) {
 }
 
 TEST(TpsText, SpecExampleReducedToFaceOne) {
-  const auto r = ReadTpsText(Write(
-      "# station  time_s   hz_gon      v_gon      face\n"
-      "TOP        35.20    62.56123    100.0012   1\n"
-      "TOP        41.75    262.56131   299.9990   2\n"
-      "\n"
-      "BOTTOM     50       399.99999  # v and face default\n"
-      "BOTTOM     51       100.0      300   2\n"));
+  const auto r =
+      ReadTpsText(Write("# station  time_s   hz_gon      v_gon      face\n"
+                        "TOP        35.20    62.56123    100.0012   1\n"
+                        "TOP        41.75    262.56131   299.9990   2\n"
+                        "\n"
+                        "BOTTOM     50       399.99999  # v and face default\n"
+                        "BOTTOM     51       100.0      300   2\n"));
   ASSERT_EQ(r.size(), 4u);
   EXPECT_EQ(r[0].station, "TOP");
   EXPECT_DOUBLE_EQ(r[0].time_s, 35.2);
@@ -77,16 +77,26 @@ TEST(TpsText, ErrorsNameLineAndColumn) {
   const InputError bad_number = Error("# c\nTOP 1.0 6x2.5\n");
   EXPECT_EQ(bad_number.line(), 2);
   EXPECT_EQ(bad_number.column(), 9);
-  EXPECT_NE(bad_number.message().find("hz_gon: a number expected"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 10 100 3\n").message().find("face: 1 or 2 expected"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 400 100\n").message().find("outside [0, 400)"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 -0.1 100\n").message().find("outside [0, 400)"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 10 0\n").message().find("outside (0, 400)"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 10 400\n").message().find("outside (0, 400)"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 10 300\n").message().find("contradicts"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 10 nan\n").message().find("a number expected"), std::string::npos);
-  EXPECT_NE(Error("TOP 1\n").message().find("expected 3 to 5"), std::string::npos);
-  EXPECT_NE(Error("TOP 1 2 3 1 6\n").message().find("expected 3 to 5"), std::string::npos);
+  EXPECT_NE(bad_number.message().find("hz_gon: a number expected"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 10 100 3\n").message().find("face: 1 or 2 expected"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 400 100\n").message().find("outside [0, 400)"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 -0.1 100\n").message().find("outside [0, 400)"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 10 0\n").message().find("outside (0, 400)"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 10 400\n").message().find("outside (0, 400)"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 10 300\n").message().find("contradicts"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 10 nan\n").message().find("a number expected"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1\n").message().find("expected 3 to 5"),
+            std::string::npos);
+  EXPECT_NE(Error("TOP 1 2 3 1 6\n").message().find("expected 3 to 5"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,533 @@
+#include "io/campaign.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "io/axis_remap.h"
+#include "io/errors.h"
+#include "io/file_kind.h"
+#include "io/leica_gsi.h"
+#include "io/tps_text.h"
+#include "models/angle.h"
+
+namespace azt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Validation helpers bound to one campaign file: every failure names the
+// file and the YAML position of the offending node (yaml-cpp marks are
+// 0-based; InputError lines and columns are 1-based).
+class Checker {
+ public:
+  explicit Checker(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& at,
+                         const std::string& message) const {
+    const YAML::Mark m = at.Mark();
+    if (m.is_null()) throw InputError(file_, 0, message);
+    throw InputError(file_, m.line + 1, message, m.column + 1);
+  }
+
+  // Every key of map must be in valid; keys must be unique.
+  void CheckKeys(const YAML::Node& map, const std::string& where,
+                 const std::vector<std::string>& valid,
+                 bool allow_others = false) const {
+    std::set<std::string> seen;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (!seen.insert(key).second) {
+        Fail(it->first, "key '" + key + "' appears twice in " + where);
+      }
+      if (!allow_others &&
+          std::find(valid.begin(), valid.end(), key) == valid.end()) {
+        std::string list;
+        for (const std::string& v : valid)
+          list += (list.empty() ? "" : ", ") + v;
+        Fail(it->first,
+             "unknown key '" + key + "' in " + where + "; valid keys: " + list);
+      }
+    }
+  }
+
+  void RequireMap(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsMap()) Fail(n, what + ": a mapping {key: value, ...} expected");
+  }
+
+  YAML::Node Required(const YAML::Node& map, const std::string& key,
+                      const std::string& where) const {
+    const YAML::Node n = map[key];
+    if (!n) Fail(map, "missing required key '" + key + "' in " + where);
+    return n;
+  }
+
+  double Number(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) Fail(n, what + ": a number expected");
+    const std::string& s = n.Scalar();
+    double v = 0.0;
+    const char* b = s.data();
+    const char* e = b + s.size();
+    if (b < e && *b == '+') ++b;
+    const auto r = std::from_chars(b, e, v);
+    if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) {
+      Fail(n, what + ": a finite number expected, got '" + s + "'");
+    }
+    return v;
+  }
+
+  double NumberIn(const YAML::Node& n, const std::string& what, double lo,
+                  double hi, bool lo_open, bool hi_open,
+                  const std::string& range) const {
+    const double v = Number(n, what);
+    const bool ok =
+        (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok)
+      Fail(n, what + ": a value in " + range + " expected, got " + n.Scalar());
+    return v;
+  }
+
+  std::string String(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar() || n.Scalar().empty())
+      Fail(n, what + ": a non-empty string expected");
+    return n.Scalar();
+  }
+
+  // A number, or the word 'estimate' (nullopt).
+  std::optional<double> NumberOrEstimate(const YAML::Node& n,
+                                         const std::string& what) const {
+    if (n.IsScalar() && n.Scalar() == "estimate") return std::nullopt;
+    if (!n.IsScalar()) Fail(n, what + ": a number or 'estimate' expected");
+    const std::string& s = n.Scalar();
+    double v = 0.0;
+    const char* b = s.data();
+    const char* e = b + s.size();
+    if (b < e && *b == '+') ++b;
+    const auto r = std::from_chars(b, e, v);
+    if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) {
+      Fail(n, what + ": a number or 'estimate' expected, got '" + s + "'");
+    }
+    return v;
+  }
+
+  std::vector<StaticInterval> Intervals(const YAML::Node& n,
+                                        const std::string& what) const {
+    if (!n.IsSequence())
+      Fail(n, what + ": 'auto' or a list of [t0_s, t1_s] expected");
+    std::vector<StaticInterval> out;
+    for (const YAML::Node& i : n) {
+      if (!i.IsSequence() || i.size() != 2)
+        Fail(i, what + ": [t0_s, t1_s] expected");
+      StaticInterval s{Number(i[0], what + " t0_s"),
+                       Number(i[1], what + " t1_s")};
+      if (!(s.t1_s > s.t0_s)) Fail(i, what + ": t1_s must be after t0_s");
+      if (!out.empty() && !(s.t0_s >= out.back().t1_s)) {
+        Fail(i,
+             what + ": intervals must be in time order and must not overlap");
+      }
+      out.push_back(s);
+    }
+    if (out.empty())
+      Fail(n, what + ": at least one interval expected (or 'auto')");
+    return out;
+  }
+
+  // Path relative to the campaign's folder; must exist as a regular file.
+  std::string ExistingFile(const YAML::Node& n, const std::string& what,
+                           const std::string& folder) const {
+    const std::string written = String(n, what);
+    const fs::path p = fs::path(written).is_absolute()
+                           ? fs::path(written)
+                           : fs::path(folder) / written;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      Fail(n, what + ": file '" + written + "' does not exist (looked for " +
+                  p.string() + "; paths are relative to the campaign file)");
+    }
+    return p.string();
+  }
+
+ private:
+  std::string file_;
+};
+
+bool IsImuLog(FileKind k) {
+  return k == FileKind::kKvhCsv || k == FileKind::kKvhBinaryA ||
+         k == FileKind::kKvhBinaryB;
+}
+
+}  // namespace
+
+const char* ProcessingMethodName(ProcessingMethod m) {
+  switch (m) {
+    case ProcessingMethod::kEuler1d:
+      return "euler1d";
+    case ProcessingMethod::kEuler3d:
+      return "euler3d";
+    case ProcessingMethod::kBatch:
+      return "batch";
+  }
+  return "?";
+}
+
+GeodeticPosition Campaign::site() const {
+  GeodeticPosition p;
+  p.latitude_rad = DegToRad(latitude_deg);
+  p.longitude_rad = DegToRad(longitude_deg);
+  p.height_m = height_m;
+  return p;
+}
+
+ImuReadOptions Campaign::ImuOptions() const {
+  ImuReadOptions o;
+  o.C_c_sensor = C_c_sensor;
+  o.nominal_rate_hz = imu_rate_hz;
+  o.rotation_format = rotation_format;
+  return o;
+}
+
+const StationSpec* Campaign::FindStation(const std::string& name) const {
+  for (const StationSpec& s : stations) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+Campaign LoadCampaign(const std::string& path) {
+  Checker check(path);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(path, 0, "campaign file does not exist");
+  YAML::Node loaded;
+  try {
+    loaded.reset(YAML::LoadFile(path));
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "YAML syntax error: " + e.msg,
+                     e.mark.column + 1);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, 0, std::string("cannot read YAML: ") + e.what());
+  }
+  // Read through a const node: yaml-cpp's non-const operator[] would add
+  // keys, and Node assignment would rewrite the tree.
+  const YAML::Node& root = loaded;
+  if (!root.IsMap())
+    throw InputError(path, 1,
+                     "a campaign mapping (name, site, imu, ...) expected");
+
+  Campaign c;
+  c.path = path;
+  c.folder = fs::path(path).parent_path().string();
+  if (c.folder.empty()) c.folder = ".";
+  check.CheckKeys(root, "the campaign",
+                  {"name", "site", "imu", "tps", "imu_to_gap1_offset_gon",
+                   "imu_to_gap1_tilt_mgon", "calibration", "stations", "sets",
+                   "processing"});
+
+  c.name = root["name"] ? check.String(root["name"], "name")
+                        : fs::path(path).stem().string();
+
+  const YAML::Node site = check.Required(root, "site", "the campaign");
+  check.RequireMap(site, "site");
+  check.CheckKeys(site, "site", {"latitude_deg", "longitude_deg", "height_m"});
+  c.latitude_deg =
+      check.NumberIn(check.Required(site, "latitude_deg", "site"),
+                     "site.latitude_deg", -90, 90, false, false, "[-90, 90]");
+  c.longitude_deg = check.NumberIn(
+      check.Required(site, "longitude_deg", "site"), "site.longitude_deg", -180,
+      360, false, false, "[-180, 360]");
+  if (site["height_m"]) {
+    c.height_m = check.NumberIn(site["height_m"], "site.height_m", -12000,
+                                12000, false, false, "[-12000, 12000] m");
+  }
+
+  const YAML::Node imu = check.Required(root, "imu", "the campaign");
+  check.RequireMap(imu, "imu");
+  check.CheckKeys(imu, "imu",
+                  {"arw_deg_per_h_per_sqrt_hz", "bias_instability_deg_per_h",
+                   "bias_correlation_time_s", "bias_offset_deg_per_h",
+                   "accel_noise_mg_per_sqrt_hz", "accel_bias_mg",
+                   "gyro_scale_ppm", "rate_hz", "rotation_format", "axes"});
+  const double inf = std::numeric_limits<double>::infinity();
+  c.imu.arw_deg_per_h_per_sqrt_hz = check.NumberIn(
+      check.Required(imu, "arw_deg_per_h_per_sqrt_hz", "imu"),
+      "imu.arw_deg_per_h_per_sqrt_hz", 0, inf, true, true, "(0, inf)");
+  c.imu.bias_instability_deg_per_h = check.NumberIn(
+      check.Required(imu, "bias_instability_deg_per_h", "imu"),
+      "imu.bias_instability_deg_per_h", 0, inf, false, true, "[0, inf)");
+  const struct {
+    const char* key;
+    double* value;
+  } optional_nonnegative[] = {
+      {"bias_correlation_time_s", &c.imu.bias_correlation_time_s},
+      {"bias_offset_deg_per_h", &c.imu.bias_offset_deg_per_h},
+      {"accel_noise_mg_per_sqrt_hz", &c.imu.accel_noise_mg_per_sqrt_hz},
+      {"accel_bias_mg", &c.imu.accel_bias_mg},
+      {"gyro_scale_ppm", &c.imu.gyro_scale_ppm},
+  };
+  for (const auto& o : optional_nonnegative) {
+    if (imu[o.key]) {
+      *o.value = check.NumberIn(imu[o.key], std::string("imu.") + o.key, 0, inf,
+                                false, true, "[0, inf)");
+    }
+  }
+  if (imu["rate_hz"]) {
+    c.imu_rate_hz = check.NumberIn(imu["rate_hz"], "imu.rate_hz", 0, inf, true,
+                                   true, "(0, inf) Hz");
+  }
+  if (imu["rotation_format"]) {
+    const std::string f =
+        check.String(imu["rotation_format"], "imu.rotation_format");
+    if (f == "rate") {
+      c.rotation_format = RotationFormat::kRate;
+    } else if (f == "delta") {
+      c.rotation_format = RotationFormat::kDelta;
+    } else {
+      check.Fail(
+          imu["rotation_format"],
+          "imu.rotation_format: 'rate' or 'delta' expected, got '" + f + "'");
+    }
+  }
+  if (imu["axes"]) {
+    const YAML::Node axes = imu["axes"];
+    if (!axes.IsSequence())
+      check.Fail(
+          axes, "imu.axes: a list of 3 axis names, e.g. [x, -y, -z], expected");
+    std::vector<std::string> names;
+    for (const YAML::Node& a : axes)
+      names.push_back(check.String(a, "imu.axes entry"));
+    std::string error;
+    if (!ParseAxisRemap(names, &c.C_c_sensor, &error)) check.Fail(axes, error);
+  }
+
+  if (root["tps"]) {
+    const YAML::Node tps = root["tps"];
+    check.RequireMap(tps, "tps");
+    check.CheckKeys(tps, "tps", {"ac_sigma_mgon"});
+    if (tps["ac_sigma_mgon"]) {
+      c.ac_sigma_mgon =
+          check.NumberIn(tps["ac_sigma_mgon"], "tps.ac_sigma_mgon", 0, inf,
+                         true, true, "(0, inf) mgon");
+    }
+  }
+  c.imu_to_gap1_offset_gon = check.NumberOrEstimate(
+      check.Required(root, "imu_to_gap1_offset_gon", "the campaign"),
+      "imu_to_gap1_offset_gon");
+  c.imu_to_gap1_tilt_mgon = 0.0;
+  if (root["imu_to_gap1_tilt_mgon"]) {
+    c.imu_to_gap1_tilt_mgon = check.NumberOrEstimate(
+        root["imu_to_gap1_tilt_mgon"], "imu_to_gap1_tilt_mgon");
+  }
+  if (root["calibration"]) {
+    c.calibration_path =
+        check.ExistingFile(root["calibration"], "calibration", c.folder);
+  }
+
+  const YAML::Node stations = check.Required(root, "stations", "the campaign");
+  if (!stations.IsMap() || stations.size() == 0) {
+    check.Fail(stations,
+               "stations: a mapping of station names to {orientation_gon, "
+               "sigma_mgon} expected");
+  }
+  check.CheckKeys(stations, "stations", {}, /*allow_others=*/true);
+  for (auto it = stations.begin(); it != stations.end(); ++it) {
+    StationSpec s;
+    s.name = check.String(it->first, "station name");
+    s.yaml_line = it->first.Mark().line + 1;
+    const YAML::Node v = it->second;
+    if (!v.IsNull()) {
+      check.RequireMap(v, "station " + s.name);
+      check.CheckKeys(v, "station " + s.name,
+                      {"orientation_gon", "sigma_mgon"});
+      if (v["orientation_gon"]) {
+        s.orientation_gon =
+            check.NumberIn(v["orientation_gon"], s.name + ".orientation_gon", 0,
+                           400, false, true, "[0, 400) gon");
+      }
+      if (v["sigma_mgon"]) {
+        if (!s.orientation_gon) {
+          check.Fail(v["sigma_mgon"],
+                     s.name +
+                         ".sigma_mgon: given without orientation_gon "
+                         "(an unknown station has no prior)");
+        }
+        s.sigma_mgon = check.NumberIn(v["sigma_mgon"], s.name + ".sigma_mgon",
+                                      0, inf, false, true, "[0, inf) mgon");
+      }
+    }
+    c.stations.push_back(s);
+  }
+
+  const YAML::Node sets = check.Required(root, "sets", "the campaign");
+  if (!sets.IsSequence() || sets.size() == 0) {
+    check.Fail(sets, "sets: a list of sets ({name, imu, tps, ...}) expected");
+  }
+  std::set<std::string> set_names;
+  for (const YAML::Node& sn : sets) {
+    check.RequireMap(sn, "set");
+    check.CheckKeys(
+        sn, "a set",
+        {"name", "imu", "tps", "tps_time_offset_s", "static_intervals"});
+    SetSpec s;
+    s.yaml_line = sn.Mark().line + 1;
+    s.name = check.String(check.Required(sn, "name", "a set"), "set name");
+    if (!set_names.insert(s.name).second)
+      check.Fail(sn["name"], "set name '" + s.name + "' appears twice");
+    const std::string where = "set " + s.name;
+    const YAML::Node imu_node = check.Required(sn, "imu", where);
+    s.imu_path = check.ExistingFile(imu_node, where + ".imu", c.folder);
+    const FileKind imu_kind = DetectFileKind(s.imu_path);
+    if (!IsImuLog(imu_kind)) {
+      check.Fail(imu_node, where + ".imu: '" + imu_node.Scalar() + "' is " +
+                               FileKindName(imu_kind) +
+                               ", not a KVH CSV or binary log");
+    }
+    if (sn["tps_time_offset_s"]) {
+      s.tps_time_offset_s =
+          check.Number(sn["tps_time_offset_s"], where + ".tps_time_offset_s");
+    }
+    if (sn["static_intervals"]) {
+      const YAML::Node si = sn["static_intervals"];
+      if (si.IsScalar() && si.Scalar() == "auto") {
+        s.static_intervals_auto = true;
+      } else {
+        s.static_intervals = check.Intervals(si, where + ".static_intervals");
+      }
+    }
+    const YAML::Node tps = check.Required(sn, "tps", where);
+    std::vector<YAML::Node> entries;
+    if (tps.IsSequence()) {
+      for (const YAML::Node& t : tps) entries.push_back(t);
+      if (entries.empty())
+        check.Fail(tps, where + ".tps: at least one TPS file expected");
+    } else {
+      entries.push_back(tps);
+    }
+    for (const YAML::Node& t : entries) {
+      TpsFileSpec f;
+      f.yaml_line = t.Mark().line + 1;
+      YAML::Node file_node;
+      file_node.reset(t);
+      if (t.IsMap()) {
+        check.CheckKeys(t, where + ".tps entry",
+                        {"file", "station", "periods"});
+        file_node.reset(check.Required(t, "file", where + ".tps entry"));
+        if (t["station"])
+          f.station = check.String(t["station"], where + ".tps station");
+        if (t["periods"]) {
+          const YAML::Node p = t["periods"];
+          if (!p.IsSequence())
+            check.Fail(
+                p,
+                where +
+                    ".tps periods: a list of 1-based static periods expected");
+          for (const YAML::Node& k : p) {
+            const double v = check.NumberIn(k, where + ".tps period", 1, 1e9,
+                                            false, false, "1, 2, ...");
+            if (v != std::floor(v))
+              check.Fail(k, where + ".tps period: an integer expected");
+            f.periods.push_back(static_cast<int>(v));
+          }
+        }
+      } else if (!t.IsScalar()) {
+        check.Fail(
+            t,
+            where + ".tps: a file name or {file, station, periods} expected");
+      }
+      f.path_as_written = check.String(file_node, where + ".tps file");
+      f.path = check.ExistingFile(file_node, where + ".tps file", c.folder);
+      const FileKind kind = DetectFileKind(f.path);
+      if (kind == FileKind::kGsi8 || kind == FileKind::kGsi16) {
+        f.gsi = true;
+        if (f.station.empty()) {
+          check.Fail(file_node,
+                     where + ": the GSI file '" + f.path_as_written +
+                         "' does not name its station; write {file: " +
+                         f.path_as_written + ", station: NAME}");
+        }
+        GsiReadOptions o;
+        o.station = f.station;
+        f.readings = ReadLeicaGsi(f.path, o);
+        if (!f.periods.empty()) {
+          if (f.periods.size() != f.readings.size()) {
+            check.Fail(t["periods"], where + ": periods gives " +
+                                         std::to_string(f.periods.size()) +
+                                         " entries but " + f.path_as_written +
+                                         " holds " +
+                                         std::to_string(f.readings.size()) +
+                                         " readings; one 1-based static period "
+                                         "per reading expected");
+          }
+          for (size_t k = 0; k < f.readings.size(); ++k)
+            f.readings[k].period = f.periods[k];
+        }
+      } else if (kind == FileKind::kTpsText) {
+        if (!f.station.empty() || !f.periods.empty()) {
+          check.Fail(
+              t,
+              where + ": '" + f.path_as_written +
+                  "' is a TPS text file, which names the station and time of "
+                  "each "
+                  "reading itself; 'station' and 'periods' are for GSI files");
+        }
+        f.readings = ReadTpsText(f.path);
+      } else {
+        check.Fail(file_node, where + ".tps: '" + f.path_as_written + "' is " +
+                                  FileKindName(kind) +
+                                  ", not TPS text or Leica GSI");
+      }
+      for (const TpsReading& r : f.readings) {
+        if (c.FindStation(r.station) == nullptr) {
+          std::string list;
+          for (const StationSpec& st : c.stations)
+            list += (list.empty() ? "" : ", ") + st.name;
+          check.Fail(file_node,
+                     where + ": station '" + r.station + "' of " +
+                         r.source_file + ":" + std::to_string(r.source_line) +
+                         " is not listed under 'stations' (" + list + ")");
+        }
+      }
+      s.tps.push_back(std::move(f));
+    }
+    c.sets.push_back(std::move(s));
+  }
+
+  if (root["processing"]) {
+    const YAML::Node p = root["processing"];
+    check.RequireMap(p, "processing");
+    check.CheckKeys(p, "processing", {}, /*allow_others=*/true);
+    for (auto it = p.begin(); it != p.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (key == "method") {
+        const std::string m = check.String(it->second, "processing.method");
+        if (m == "euler1d") {
+          c.processing.method = ProcessingMethod::kEuler1d;
+        } else if (m == "euler3d") {
+          c.processing.method = ProcessingMethod::kEuler3d;
+        } else if (m == "batch") {
+          c.processing.method = ProcessingMethod::kBatch;
+        } else {
+          check.Fail(
+              it->second,
+              "processing.method: euler1d, euler3d or batch expected, got '" +
+                  m + "'");
+        }
+      } else if (key == "static_intervals") {
+        if (it->second.IsScalar() && it->second.Scalar() == "auto") {
+          c.processing.static_intervals_auto = true;
+        } else {
+          c.processing.static_intervals =
+              check.Intervals(it->second, "processing.static_intervals");
+          c.processing.static_intervals_auto = false;
+        }
+      } else {
+        c.processing.extra[key] = it->second;
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace azt

@@ -1,0 +1,109 @@
+// Campaign file (SPEC 3.5): what was measured where, read from YAML and
+// validated completely before any work starts. Values are kept in the
+// file's units (gon, mgon, degrees, as the key names say); the processing
+// pipeline turns them into the SI/radian CampaignData of the estimator.
+//
+// LoadCampaign refuses, each with an InputError naming the campaign file,
+// the YAML line (1-based) and what was expected:
+//   YAML syntax errors; unknown keys (the valid ones are listed), except
+//   under `processing`, whose further keys are kept for later stages in
+//   ProcessingSpec::extra; missing required keys; values of the wrong type
+//   or out of range; duplicate station or set names; a remap with
+//   determinant -1; files that do not exist (paths are relative to the
+//   campaign file) or are not of the kind expected; a GSI file without its
+//   station; a station used by a TPS file but not listed under `stations`.
+// TPS files are small and are read here (their readings are kept in
+// TpsFileSpec::readings); IMU logs are only checked to exist and to be logs.
+#ifndef AZT_IO_CAMPAIGN_H_
+#define AZT_IO_CAMPAIGN_H_
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/imu_log.h"
+#include "io/tps_reading.h"
+#include "models/earth.h"
+#include "models/imu_error_model.h"
+
+namespace azt {
+
+enum class ProcessingMethod { kEuler1d, kEuler3d, kBatch };
+const char* ProcessingMethodName(ProcessingMethod m);
+
+struct StaticInterval {
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+};
+
+struct TpsFileSpec {
+  std::string path;             // resolved against the campaign's folder
+  std::string path_as_written;  // as in the campaign, for messages
+  std::string station;          // GSI: the station it belongs to; text: ""
+  std::vector<int> periods;     // GSI only: 1-based period per reading
+  bool gsi = false;
+  std::vector<TpsReading> readings;  // face I, tps_time_offset_s not applied
+  int yaml_line = 0;
+};
+
+struct SetSpec {
+  std::string name;
+  std::string imu_path;  // resolved
+  std::vector<TpsFileSpec> tps;
+  double tps_time_offset_s = 0.0;
+  // nullopt: the processing default (ProcessingSpec::static_intervals).
+  std::optional<std::vector<StaticInterval>> static_intervals;
+  bool static_intervals_auto = false;  // the set says 'auto' explicitly
+  int yaml_line = 0;
+};
+
+struct StationSpec {
+  std::string name;
+  std::optional<double> orientation_gon;  // nullopt: unknown, estimated
+  double sigma_mgon = 0.0;                // 0: fixed datum (when known)
+  int yaml_line = 0;
+};
+
+struct ProcessingSpec {
+  ProcessingMethod method = ProcessingMethod::kBatch;
+  bool static_intervals_auto = true;
+  std::vector<StaticInterval> static_intervals;  // when not auto
+  // Keys under `processing` other than method and static_intervals, kept
+  // for the stages that define them (a map; null when there are none).
+  YAML::Node extra;
+};
+
+struct Campaign {
+  std::string path;    // the campaign file
+  std::string folder;  // paths in it are relative to this
+  std::string name;
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double height_m = 0.0;
+  ImuErrorModel imu;
+  double imu_rate_hz = 0.0;  // 0: not given
+  RotationFormat rotation_format = RotationFormat::kRate;
+  Eigen::Matrix3d C_c_sensor = Eigen::Matrix3d::Identity();  // imu.axes
+  double ac_sigma_mgon = 0.5;                    // TS60 on GAP1 (paper)
+  std::optional<double> imu_to_gap1_offset_gon;  // delta; nullopt: estimate
+  std::optional<double> imu_to_gap1_tilt_mgon;   // epsilon; nullopt: estimate
+  std::optional<std::string> calibration_path;   // resolved
+  std::vector<StationSpec> stations;
+  std::vector<SetSpec> sets;
+  ProcessingSpec processing;
+
+  GeodeticPosition site() const;  // radians
+  // How the sets' IMU logs are to be read.
+  ImuReadOptions ImuOptions() const;
+  const StationSpec* FindStation(const std::string& name) const;
+};
+
+// Reads and validates; throws InputError.
+Campaign LoadCampaign(const std::string& path);
+
+}  // namespace azt
+
+#endif  // AZT_IO_CAMPAIGN_H_

@@ -1,0 +1,189 @@
+#include "io/campaign.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "io/errors.h"
+#include "io/log_writer.h"
+#include "tests/test_util.h"
+
+namespace azt {
+namespace {
+
+// A folder with the data files a campaign names.
+class CampaignTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::TempDir();
+    KvhCsvWriter w(dir_ + "/set01_imu.csv", 250.0);
+    w.Write(ImuSample());
+    w.Commit();
+    std::ofstream(dir_ + "/set01_tps.txt")
+        << "TOP 1.0 10.0\nBOTTOM 5.0 20.0 100 1\n";
+    std::ofstream(dir_ + "/top.gsi")
+        << "*110001+0000000000000AC1 21.022+0000000003545100\n"
+           "*110002+0000000000000AC1 21.022+0000000023545130 "
+           "22.022+0000000029999870\n";
+    std::ofstream(dir_ + "/calib.yaml") << "x: 1\n";
+  }
+
+  std::string Write(const std::string& text) {
+    const std::string path = dir_ + "/campaign.yaml";
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  InputError Error(const std::string& text) {
+    const std::string path = Write(text);
+    try {
+      LoadCampaign(path);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), path);
+      return e;
+    }
+    ADD_FAILURE() << "no error for\n" << text;
+    return InputError("", 0, "");
+  }
+
+  std::string dir_;
+};
+
+const char kGood[] = R"(name: elevator HIL
+site: {latitude_deg: 47.408, longitude_deg: 8.507, height_m: 560}
+imu:
+  arw_deg_per_h_per_sqrt_hz: 0.55
+  bias_instability_deg_per_h: 0.025
+  bias_correlation_time_s: 1000
+  rate_hz: 250
+  rotation_format: rate
+  axes: [x, -y, -z]
+tps: {ac_sigma_mgon: 0.5}
+imu_to_gap1_offset_gon: 100.4321
+imu_to_gap1_tilt_mgon: estimate
+calibration: calib.yaml
+stations:
+  TOP:    {orientation_gon: 37.12345, sigma_mgon: 0.0}
+  BOTTOM: {}
+  TS2:
+sets:
+  - {name: set01, imu: set01_imu.csv, tps: set01_tps.txt}
+  - {name: set02, imu: set01_imu.csv, tps: [set01_tps.txt, {file: top.gsi, station: TOP, periods: [1, 3]}],
+     tps_time_offset_s: 0.5,
+     static_intervals: [[0, 68.5], [101.2, 170.0]]}
+processing:
+  method: euler3d
+  static_intervals: auto
+  outlier_alpha: 0.001
+)";
+
+TEST_F(CampaignTest, LoadsTheSpecSchema) {
+  const Campaign c = LoadCampaign(Write(kGood));
+  EXPECT_EQ(c.name, "elevator HIL");
+  EXPECT_DOUBLE_EQ(c.latitude_deg, 47.408);
+  EXPECT_DOUBLE_EQ(c.height_m, 560.0);
+  EXPECT_DOUBLE_EQ(c.imu.arw_deg_per_h_per_sqrt_hz, 0.55);
+  EXPECT_DOUBLE_EQ(c.imu.bias_correlation_time_s, 1000.0);
+  EXPECT_DOUBLE_EQ(c.imu_rate_hz, 250.0);
+  EXPECT_EQ(c.C_c_sensor,
+            Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix());
+  EXPECT_EQ(c.ImuOptions().nominal_rate_hz, 250.0);
+  ASSERT_TRUE(c.imu_to_gap1_offset_gon.has_value());
+  EXPECT_DOUBLE_EQ(*c.imu_to_gap1_offset_gon, 100.4321);
+  EXPECT_FALSE(c.imu_to_gap1_tilt_mgon.has_value());  // 'estimate'
+  ASSERT_TRUE(c.calibration_path.has_value());
+  ASSERT_EQ(c.stations.size(), 3u);
+  EXPECT_EQ(c.stations[0].name, "TOP");
+  EXPECT_DOUBLE_EQ(*c.stations[0].orientation_gon, 37.12345);
+  EXPECT_FALSE(c.stations[1].orientation_gon.has_value());
+  EXPECT_FALSE(c.stations[2].orientation_gon.has_value());
+  ASSERT_EQ(c.sets.size(), 2u);
+  EXPECT_EQ(c.sets[0].imu_path, dir_ + "/set01_imu.csv");
+  EXPECT_FALSE(c.sets[0].static_intervals.has_value());
+  ASSERT_EQ(c.sets[1].tps.size(), 2u);
+  EXPECT_TRUE(c.sets[1].tps[1].gsi);
+  EXPECT_EQ(c.sets[1].tps[1].station, "TOP");
+  ASSERT_EQ(c.sets[1].tps[1].readings.size(), 2u);
+  EXPECT_EQ(c.sets[1].tps[1].readings[1].period, 3);
+  EXPECT_EQ(c.sets[1].tps[0].readings.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.sets[1].tps_time_offset_s, 0.5);
+  ASSERT_TRUE(c.sets[1].static_intervals.has_value());
+  EXPECT_DOUBLE_EQ((*c.sets[1].static_intervals)[1].t0_s, 101.2);
+  EXPECT_EQ(c.processing.method, ProcessingMethod::kEuler3d);
+  EXPECT_TRUE(c.processing.static_intervals_auto);
+  ASSERT_TRUE(c.processing.extra["outlier_alpha"]);
+  EXPECT_EQ(c.processing.extra["outlier_alpha"].as<double>(), 0.001);
+}
+
+// Replaces the first occurrence of `from` in the good campaign.
+std::string Edit(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+TEST_F(CampaignTest, ErrorsNameLineAndWhatWasExpected) {
+  struct Case {
+    std::string text;
+    int line;
+    const char* says;
+  };
+  const Case cases[] = {
+      {Edit("tps: {ac_sigma_mgon: 0.5}", "tps: {ac_sigma: 0.5}"), 10,
+       "unknown key 'ac_sigma' in tps; valid keys: ac_sigma_mgon"},
+      {Edit("  rate_hz: 250\n", "  rate_hz: fast\n"), 7,
+       "imu.rate_hz: a finite number expected"},
+      {Edit("  rate_hz: 250\n", "  rate_hz: -1\n"), 7,
+       "imu.rate_hz: a value in (0, inf) Hz"},
+      {Edit("  arw_deg_per_h_per_sqrt_hz: 0.55\n", ""), 4,
+       "missing required key 'arw_deg_per_h_per_sqrt_hz' in imu"},
+      {Edit("  axes: [x, -y, -z]", "  axes: [y, x, z]"), 9, "left-handed"},
+      {Edit("imu_to_gap1_offset_gon: 100.4321", "imu_to_gap1_offset_gon: soon"),
+       11, "a number or 'estimate' expected"},
+      {Edit("calibration: calib.yaml", "calibration: nope.yaml"), 13,
+       "file 'nope.yaml' does not exist"},
+      {Edit("imu: set01_imu.csv, tps: set01_tps.txt}",
+            "imu: missing.csv, tps: set01_tps.txt}"),
+       19, "set set01.imu: file 'missing.csv' does not exist"},
+      {Edit("imu: set01_imu.csv, tps: set01_tps.txt}",
+            "imu: set01_tps.txt, tps: set01_tps.txt}"),
+       19, "not a KVH CSV or binary log"},
+      {Edit("  BOTTOM: {}\n", ""), 18, "station 'BOTTOM' of"},
+      {Edit("{file: top.gsi, station: TOP, periods: [1, 3]}", "top.gsi"), 20,
+       "does not name its station"},
+      {Edit("station: TOP, periods", "station: NORTH, periods"), 20,
+       "station 'NORTH' of"},
+      {Edit("[[0, 68.5], [101.2, 170.0]]", "[[0, 68.5], [60, 170.0]]"), 22,
+       "must not overlap"},
+      {Edit("  method: euler3d", "  method: kalman"), 24,
+       "euler1d, euler3d or batch expected"},
+      {Edit("  - {name: set01,", "  - {nam: set01,"), 19,
+       "unknown key 'nam' in a set"},
+      {Edit("BOTTOM: {}", "BOTTOM: {orientation_gon: 400}"), 16,
+       "[0, 400) gon"},
+      {Edit("name: elevator HIL\n", "name: elevator HIL\nname: again\n"), 2,
+       "appears twice"},
+      {Edit("latitude_deg: 47.408", "latitude_deg: [1, 2]"), 2,
+       "site.latitude_deg: a number expected"},
+      {Edit("tps: {ac_sigma_mgon: 0.5}", "tps: {ac_sigma_mgon: 0.5"), 11,
+       "YAML syntax error"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = Error(c.text);
+    EXPECT_EQ(e.line(), c.line) << c.says << ": " << e.what();
+    EXPECT_NE(e.message().find(c.says), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CampaignTest, GsiPeriodCountMismatchIsAnError) {
+  const InputError e = Error(Edit("periods: [1, 3]", "periods: [1]"));
+  EXPECT_EQ(e.line(), 20);
+  EXPECT_NE(
+      e.message().find("periods gives 1 entries but top.gsi holds 2 readings"),
+      std::string::npos)
+      << e.what();
+}
+
+}  // namespace
+}  // namespace azt
