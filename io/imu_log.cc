@@ -23,11 +23,14 @@ long ImuLogStatistics::ObserveSequence(int sequence, double expected_steps) {
     last_sequence_ = sequence;
     return 0;
   }
-  long missing =
-      ((sequence - last_sequence_ - 1) % modulus_ + modulus_) % modulus_;
+  // Both values lie in [0, modulus): the difference minus one lies in
+  // [-modulus, modulus - 2], one wrap brings it into [0, modulus).
+  long missing = sequence - last_sequence_ - 1;
+  if (missing < 0) missing += modulus_;
   // A gap longer than the counter's period wraps; the time step, where the
-  // log has one, says how many periods were lost.
-  if (expected_steps > 0.0 && std::isfinite(expected_steps)) {
+  // log has one, says how many periods were lost (only a step of half a
+  // period or more can change the count).
+  if (expected_steps >= 0.5 * modulus_ && std::isfinite(expected_steps)) {
     const double periods = std::round(
         (expected_steps - 1.0 - static_cast<double>(missing)) / modulus_);
     if (periods > 0.0) missing += static_cast<long>(periods) * modulus_;

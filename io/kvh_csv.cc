@@ -109,15 +109,6 @@ constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// True when the 8 bytes of x (little-endian load) are all ASCII digits:
-// each byte's high nibble is 3, and adding 6 does not carry out of the low
-// nibble (so the low nibble is at most 9).
-inline bool AllEightDigits(std::uint64_t x) {
-  return (((x & 0xF0F0F0F0F0F0F0F0ull) |
-           (((x + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ==
-          0x3333333333333333ull);
-}
-
 // The value of 8 ASCII digits loaded little-endian (first, most
 // significant digit in the low byte): neighbouring lanes are merged by
 // multiply-and-shift, the lower lane (the more significant digits) scaled:
@@ -131,7 +122,24 @@ inline std::uint32_t EightDigitsValue(std::uint64_t x) {
       ((x & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
 }
 
+// Bytes of x that are not ASCII digits: a byte of the result is non-zero
+// exactly where x has a non-digit (high nibble not 3, or low nibble above
+// 9: adding 6 carries it out of the low nibble). A byte >= 0xFA may carry
+// into the next byte, but only bytes before the first non-digit matter.
+inline std::uint64_t NonDigitBytes(std::uint64_t x) {
+  constexpr std::uint64_t kHigh = 0xF0F0F0F0F0F0F0F0ull;
+  constexpr std::uint64_t kThrees = 0x3030303030303030ull;
+  return ((x & kHigh) ^ kThrees) |
+         (((x + 0x0606060606060606ull) & kHigh) ^ kThrees);
+}
+
+constexpr std::uint64_t kPow10Int[9] = {
+    1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+
 // Appends the digits at q to *mantissa; returns the end of the digits.
+// Eight bytes at a time where the line has them: a full word of digits is
+// converted at once, a word with k < 8 leading digits is shifted so that
+// '0' bytes precede its k digits and converted the same way.
 inline const char* AccumulateDigits(const char* q, const char* e,
                                     std::uint64_t* mantissa) {
   std::uint64_t m = *mantissa;
@@ -139,9 +147,21 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   while (e - q >= 8) {
     std::uint64_t x;
     std::memcpy(&x, q, 8);
-    if (!AllEightDigits(x)) break;
-    m = m * 100000000ull + EightDigitsValue(x);
-    q += 8;
+    const std::uint64_t non_digits = NonDigitBytes(x);
+    if (non_digits == 0) {
+      m = m * 100000000ull + EightDigitsValue(x);
+      q += 8;
+      continue;
+    }
+    const int k = __builtin_ctzll(non_digits) >> 3;  // leading digits
+    if (k > 0) {
+      const std::uint64_t shifted =
+          (x << (8 * (8 - k))) | (0x3030303030303030ull >> (8 * k));
+      m = m * kPow10Int[k] + EightDigitsValue(shifted);
+      q += k;
+    }
+    *mantissa = m;
+    return q;
   }
 #endif
   while (q < e && static_cast<unsigned>(*q - '0') < 10u) {
