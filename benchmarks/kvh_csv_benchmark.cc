@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <string>
@@ -99,9 +100,34 @@ void BM_WcL(benchmark::State& state) {
   SetNsPerRow(state);
 }
 
+// The same floor in process (what wc -l does: read in blocks, count the
+// newlines with memchr), so that its CPU time can be compared directly.
+void BM_LineScan(benchmark::State& state) {
+  const std::string& path = BenchmarkFile();
+  std::vector<char> buf(4u << 20);
+  for (auto _ : state) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    long lines = 0;
+    size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
+      const char* p = buf.data();
+      const char* e = p + n;
+      while ((p = static_cast<const char*>(std::memchr(p, '\n', e - p))) != nullptr) {
+        ++lines;
+        ++p;
+      }
+    }
+    std::fclose(f);
+    benchmark::DoNotOptimize(lines);
+  }
+  state.SetBytesProcessed(state.iterations() * FileBytes(path));
+  SetNsPerRow(state);
+}
+
 }  // namespace
 
 BENCHMARK(BM_ReadKvhCsv)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_KvhCsvReaderStream)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_WcL)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LineScan)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -14,8 +14,10 @@
 // nominal rate). Format A has no time stamps: t = (index + missing before)
 // / nominal rate. A message with a bad CRC is rejected and counted; the
 // reader resynchronises on the next header, and the lost message shows up
-// as a gap of the 8-bit sequence counter (a missing sample). Bytes outside
-// messages and an incomplete last message are counted, never silently
+// as a gap of the 8-bit sequence counter (a missing sample). Format B
+// resolves losses of 256 messages or more with its time stamps (given the
+// nominal rate); in format A such a loss cannot be told from the counter. Bytes
+// outside messages and an incomplete last message are counted, never silently
 // dropped. A file without a single valid message is an InputError.
 #ifndef AZT_IO_KVH_BINARY_H_
 #define AZT_IO_KVH_BINARY_H_

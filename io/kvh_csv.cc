@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -316,7 +317,10 @@ void KvhCsvReader::Open(const std::string& path) {
   const char* e = nullptr;
   bool found = false;
   while (NextLine(&b, &e)) {
-    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel")) {
+    // The header row names gyro and accel columns and has commas; a
+    // preamble sentence that mentions both without commas is skipped.
+    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel") &&
+        std::memchr(b, ',', static_cast<size_t>(e - b)) != nullptr) {
       found = true;
       break;
     }
@@ -535,6 +539,8 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
 }
 
 bool KvhCsvReader::Next(ImuSample* sample) {
+  if (file_ == nullptr)
+    throw std::logic_error("KvhCsvReader::Next before Open");
   const char* b = nullptr;
   const char* e = nullptr;
   do {

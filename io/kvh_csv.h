@@ -30,9 +30,13 @@
 // increasing, sequence outside 0-127) is an InputError naming the file,
 // the physical line (1-based), the character column and what was expected.
 //
-// Performance: the file is read in 4 MiB blocks, numbers with
-// std::from_chars, one pass, no copy of the rows; ReadKvhCsv reserves the
-// sample vector from the file size (see benchmarks/README.md).
+// Performance: the file is read in 4 MiB blocks in one pass, without a
+// copy of the rows. Plain decimals ("-0.001320000", up to 19 digits) are
+// converted eight digits at a time and divided once by a power of ten,
+// which is correctly rounded and so equal to std::from_chars (tested);
+// anything else (exponents, long mantissas) goes to std::from_chars.
+// ReadKvhCsv reserves the sample vector from the file size, so memory stays
+// near the samples' own size (72 B each). Figures: benchmarks/README.md.
 #ifndef AZT_IO_KVH_CSV_H_
 #define AZT_IO_KVH_CSV_H_
 
