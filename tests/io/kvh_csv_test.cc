@@ -316,7 +316,7 @@ TEST(KvhCsv, AxisRemapApplied) {
 TEST(KvhCsv, HeaderByContentColumnsByNameAnyOrder) {
   const std::string path = test::TempDir() + "/order.csv";
   WriteLines(
-      path, {"Some free text, with commas", "Operator: X", "",
+      path, {"Some free text, with commas", "Gyro and accel self test passed", "",
              "STATUS, accel z (G),ACCEL Y (g), Accel X (g),gyro_z (DEG/S),Gyro "
              "Y (deg/s),Gyro X (deg/s),Magnetometer,TIME (s)",
              "119,1,0,0,0.001,0,0,5,1681574030.290810",
