@@ -14,15 +14,15 @@
 //            0.6166 sigma_GM near tau = 1.89 tau_c (models/imu_noise.h);
 //            we put that peak at the flicker floor 0.664 BI of IEEE 952:
 //              sigma_GM = BI * 0.664 / 0.6166 (= 1.077 BI);
-//          - without: flicker (1/f) noise as a sum of K = 16 stationary
-//            Gauss-Markov processes with tau_i = 10^(i/3) s, i = 0..15
-//            (three per decade, 1 s .. 1e5 s). A GM term of variance q and
+//          - without: flicker (1/f) noise as a sum of K = 19 stationary
+//            Gauss-Markov processes with tau_i = 0.1 s 10^(i/3), i = 0..18
+//            (three per decade, 0.1 s .. 1e5 s). A GM term of variance q and
 //            time tau has the two-sided PSD 2 q tau / (1 + (2 pi f tau)^2);
 //            summed over log-spaced tau (spacing d = ln 10^(1/3)) this
 //            approximates q / (2 d f). IEEE 952 models bias instability as
 //            S(f) = (BI^2 / (2 pi)) / f, whose Allan floor is
 //            sqrt(2 ln 2 / pi) BI = 0.664 BI; hence q_i = BI^2 d / pi.
-//            Valid as 1/f for 1/(2 pi 1e5 s) << f << 1/(2 pi 1 s);
+//            Valid as 1/f for 1/(2 pi 1e5 s) << f << 1/(2 pi 0.1 s);
 //   b0     switch-on bias offset, uniform in [-D0, +D0] per set and axis
 //          (paper eq. 4: alpha_0 = 2 D0 U(0,1) - D0);
 //   s      gyro scale-factor errors, N(0, gyro_scale_ppm 1e-6) per axis;
@@ -106,8 +106,8 @@ struct DrawnImuErrors {
 };
 
 // Flicker-noise components (see the header comment).
-constexpr int kFlickerComponents = 16;
-constexpr double kFlickerTauMinS = 1.0;
+constexpr int kFlickerComponents = 19;
+constexpr double kFlickerTauMinS = 0.1;
 constexpr double kFlickerComponentsPerDecade = 3.0;
 // sigma_GM = BI * kGaussMarkovSigmaPerBi (Allan peak at the 0.664 BI floor).
 double GaussMarkovSigmaPerBi();

@@ -1,2 +1,14 @@
 azt_test(sim trajectory DEPS azt::sim)
 azt_test(sim imu_errors DEPS azt::sim)
+azt_test(sim scenario DEPS azt::sim)
+azt_test(sim simulator DEPS azt::sim)
+
+# The command line: azt simulate writes the files; bad input exits 1, a
+# usage error 2.
+set(sim_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_vertical_shaft)
+add_test(NAME sim.cli_simulate
+  COMMAND sh -c "rm -rf '${sim_cli_out}' && $<TARGET_FILE:azt> simulate '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml' --out '${sim_cli_out}' --sets 2 --seed 3 && for f in set01_imu.csv set01_tps.txt set02_imu.csv set02_tps.txt campaign.yaml truth.json; do test -s '${sim_cli_out}'/$f || exit 1; done && test ! -e '${sim_cli_out}'/set03_imu.csv && grep -q '\"seed\": 3' '${sim_cli_out}'/truth.json")
+add_test(NAME sim.cli_simulate_bad_scenario_exit1
+  COMMAND sh -c "printf 'name: x\\nrate_hz: abc\\n' > '${CMAKE_CURRENT_BINARY_DIR}/bad_scenario.yaml'; $<TARGET_FILE:azt> simulate '${CMAKE_CURRENT_BINARY_DIR}/bad_scenario.yaml' --out '${CMAKE_CURRENT_BINARY_DIR}/bad_out' 2> '${CMAKE_CURRENT_BINARY_DIR}/bad_err.txt'; test $? -eq 1 && grep -q 'bad_scenario.yaml:' '${CMAKE_CURRENT_BINARY_DIR}/bad_err.txt' && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/bad_out/campaign.yaml'")
+add_test(NAME sim.cli_simulate_no_out_exit2
+  COMMAND sh -c "$<TARGET_FILE:azt> simulate '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml'; test $? -eq 2")

@@ -170,10 +170,10 @@ TEST(ImuErrors, FlickerAllanFloorIs0664Bi) {
     const std::vector<double>& e = errors[axis];
     // Flat within the 1/f range; tolerance from the few clusters (1e5 s /
     // 2 tau; flicker has fewer degrees of freedom than white noise) and
-    // the 3-per-decade ripple (< 2 %).
+    // the 3-per-decade ripple (< 2 %); measured within 2 % (seed 9).
     for (std::size_t m : {100u, 1000u}) {  // tau = 10 s, 100 s
       const double adev = OverlappingAdev(e, rate_hz, m);
-      EXPECT_NEAR(adev / floor_rad_s, 1.0, 0.15) << axis << " tau " << m / rate_hz;
+      EXPECT_NEAR(adev / floor_rad_s, 1.0, 0.10) << axis << " tau " << m / rate_hz;
       std::printf("flicker axis %d: adev(%g s) / (0.664 BI) = %.3f\n", axis,
                   m / rate_hz, adev / floor_rad_s);
     }
