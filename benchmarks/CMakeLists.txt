@@ -1,3 +1,6 @@
 # Benchmarks (Google Benchmark). Figures and how they were measured:
 # benchmarks/README.md.
 azt_benchmark(kvh_csv DEPS azt::io)
+azt_benchmark(simulator DEPS azt::sim)
+target_compile_definitions(simulator_benchmark PRIVATE
+  AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

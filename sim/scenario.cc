@@ -57,11 +57,16 @@ class Parser {
     }
   }
 
+  // "site" + "height_m" -> "site.height_m"; top level: just the key.
+  static std::string Join(const std::string& what, const std::string& key) {
+    return what.empty() ? key : what + "." + key;
+  }
+
   double RequiredNumber(const YAML::Node& map, const std::string& key,
                         const std::string& what) const {
     const YAML::Node n = map[key];
-    if (!n) Fail(map, what + ": key '" + key + "' (a number) is required");
-    return Number(n, what + "." + key);
+    if (!n) Fail(map, Join(what, key) + ": a number is required");
+    return Number(n, Join(what, key));
   }
 
   double OptionalNumber(const YAML::Node& map, const std::string& key,
@@ -455,7 +460,7 @@ Scenario ParseScenario(const std::string& yaml_text,
     }
     s.seed = static_cast<std::uint64_t>(v);
   }
-  s.rate_hz = p.RequiredNumber(root, "rate_hz", "the scenario");
+  s.rate_hz = p.RequiredNumber(root, "rate_hz", "");
   if (!(s.rate_hz > 0.0 && s.rate_hz <= 10000.0)) {
     p.Fail(root["rate_hz"], "rate_hz: a rate in (0, 10000] Hz expected");
   }

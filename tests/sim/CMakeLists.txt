@@ -2,6 +2,7 @@ azt_test(sim trajectory DEPS azt::sim)
 azt_test(sim imu_errors DEPS azt::sim)
 azt_test(sim scenario DEPS azt::sim)
 azt_test(sim simulator DEPS azt::sim)
+azt_test(sim io_roundtrip DEPS azt::sim)
 
 # The command line: azt simulate writes the files; bad input exits 1, a
 # usage error 2.
