@@ -1,0 +1,144 @@
+// The simulator as the oracle of the Euler baseline (estimator/): simulate
+// from known truth, process, compare with truth.json's transfers. Also the
+// paper's 1D-vs-3D contrast on the tilted turning table.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "estimator/pipeline.h"
+#include "estimator/set_data.h"
+#include "models/angle.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
+#include "tests/test_util.h"
+
+namespace azt {
+namespace {
+
+Scenario Example(const std::string& name) {
+  return LoadScenario(std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" + name);
+}
+
+// Campaign data straight from the simulator (no files): the static periods
+// of the scenario, every reading tied to the period that contains it.
+CampaignData ToCampaign(const Scenario& s, SimulationResult* r) {
+  CampaignData c;
+  c.name = s.name;
+  c.site = s.site;
+  c.imu = s.imu.model;
+  c.ac_sigma_rad = s.ac_sigma_rad;
+  c.delta_rad = s.delta_rad;
+  c.epsilon_rad = s.epsilon_rad;
+  for (const ScenarioStation& st : s.stations) {
+    StationPrior p;
+    p.name = st.name;
+    p.known = st.known;
+    p.orientation_rad = st.orientation_rad;
+    c.stations.push_back(p);
+  }
+  for (SimulatedSet& set : r->sets) {
+    SetData d;
+    d.name = set.name;
+    d.rate_hz = s.rate_hz;
+    d.samples = std::move(set.samples);
+    for (const auto& iv : set.static_intervals_s) {
+      StaticPeriod p;
+      p.t0_s = iv.first;
+      p.t1_s = iv.second;
+      p.begin = static_cast<std::size_t>(std::ceil((iv.first - set.time_origin_s) * s.rate_hz - 1e-9));
+      p.end = static_cast<std::size_t>(std::floor((iv.second - set.time_origin_s) * s.rate_hz + 1e-9)) + 1;
+      d.static_periods.push_back(p);
+    }
+    for (const TpsReading& rd : set.readings) {
+      AcObservation o;
+      o.station = rd.station;
+      o.time_s = rd.time_s;
+      o.hz_rad = rd.hz_rad;
+      o.v_rad = rd.v_rad;
+      o.face = rd.face;
+      for (std::size_t p = 0; p < d.static_periods.size(); ++p) {
+        if (rd.time_s >= d.static_periods[p].t0_s && rd.time_s <= d.static_periods[p].t1_s) {
+          o.period = static_cast<int>(p);
+        }
+      }
+      d.ac.push_back(o);
+    }
+    c.sets.push_back(std::move(d));
+  }
+  return c;
+}
+
+ProcessResult SimulateAndProcess(const Scenario& s, Method m, int sets, bool noise_free) {
+  Scenario sc = s;
+  if (noise_free) {
+    sc.imu.errors = ImuErrorSwitches{false, false, false, false,
+                                     false, false, false, false};
+    sc.ac_sigma_rad = 0.0;
+  }
+  SimulationOptions opt;
+  opt.write_files = false;
+  opt.keep_samples = true;
+  opt.sets = sets;
+  SimulationResult r = Simulate(sc, opt);
+  const std::vector<TrueTransfer> truth = r.transfers;
+  ProcessOptions popt;
+  popt.method = m;
+  ProcessResult pr = ProcessCampaignData(ToCampaign(sc, &r), popt);
+  EXPECT_TRUE(pr.AllSetsOk());
+  EXPECT_EQ(pr.transfers.size(), truth.size());
+  for (std::size_t k = 0; k < std::min(truth.size(), pr.transfers.size()); ++k) {
+    EXPECT_EQ(pr.transfers[k].from, truth[k].from);
+    EXPECT_EQ(pr.transfers[k].to, truth[k].to);
+    // Report the error against the truth in place of the estimate.
+    pr.transfers[k].orientation_offset_rad = AngleDifferenceRad(
+        pr.transfers[k].orientation_offset_rad, truth[k].orientation_offset_rad);
+  }
+  return pr;
+}
+
+TEST(EulerOracle, TiltedTurningTable1dMissesByTheProjection3dDoesNot) {
+  const Scenario s = Example("turning_table_tilted.yaml");
+  const ProcessResult p1 = SimulateAndProcess(s, Method::kEuler1d, 1, true);
+  const ProcessResult p3 = SimulateAndProcess(s, Method::kEuler3d, 1, true);
+  ASSERT_EQ(p1.transfers.size(), 1u);
+  ASSERT_EQ(p3.transfers.size(), 1u);
+  const double err1_gon = RadToGon(p1.transfers[0].orientation_offset_rad);
+  const double err3_mgon = RadToMgon(p3.transfers[0].orientation_offset_rad);
+  std::printf("tilted turning table, noise free: euler1d error %.4f gon, "
+              "euler3d error %.3f mgon\n", err1_gon, err3_mgon);
+  // The heading change is 400 cos(6.5) cos(4.2) gon seen by the 1D z gyro;
+  // the orientation offset errs by the same 3.64 gon (sign: offset = heading
+  // change - Hz change). 16 mgon from the earth rate share (trajectory_test).
+  EXPECT_NEAR(std::fabs(err1_gon), 3.64, 0.02);
+  // 3D removes it: noise free, only the numerics of the Euler stepping
+  // remain (measured 0.03 mgon; the paper's simulation: -40 mgon).
+  EXPECT_LT(std::fabs(err3_mgon), 1.0);
+}
+
+TEST(EulerOracle, VerticalShaftTransfersWithinTheirSigma) {
+  const Scenario s = Example("vertical_shaft.yaml");
+  const ProcessResult p = SimulateAndProcess(s, Method::kEuler3d, 10, false);
+  ASSERT_EQ(p.transfers.size(), 20u);
+  double sum = 0.0, sum2 = 0.0, sigma2 = 0.0;
+  for (const TransferResult& t : p.transfers) {
+    const double e = RadToMgon(t.orientation_offset_rad);
+    sum += e;
+    sum2 += e * e;
+    sigma2 += RadToMgon(t.sigma_rad) * RadToMgon(t.sigma_rad);
+  }
+  const double n = static_cast<double>(p.transfers.size());
+  const double rms = std::sqrt(sum2 / n), predicted = std::sqrt(sigma2 / n);
+  std::printf("vertical shaft, 10 sets, euler3d: mean error %.2f mgon, rms "
+              "%.2f mgon, predicted sigma %.2f mgon (paper sim: 1.6 mgon)\n",
+              sum / n, rms, predicted);
+  // 20 transfers (pairwise correlated through the shared BOTTOM period):
+  // rms within a factor 2 of the a priori sigma, no bias beyond 4 sigma/sqrt(n/2).
+  EXPECT_LT(rms, 2.0 * predicted);
+  EXPECT_GT(rms, 0.4 * predicted);
+  EXPECT_LT(std::fabs(sum / n), 4.0 * predicted / std::sqrt(n / 2.0));
+}
+
+}  // namespace
+}  // namespace azt
