@@ -2,6 +2,7 @@ add_executable(azt
   azt/main.cc
   azt/commands.cc
   azt/common_flags.cc
+  azt/cmd_allan.cc
   azt/cmd_inspect.cc
   azt/cmd_simulate.cc
   azt/cmd_version.cc)

@@ -4,12 +4,14 @@ namespace azt {
 namespace cli {
 
 // Each verb's Command is defined in its cmd_<verb>.cc.
+extern const Command kAllanCommand;
 extern const Command kVersionCommand;
 extern const Command kInspectCommand;
 extern const Command kSimulateCommand;
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
+      kAllanCommand,
       kInspectCommand,
       kSimulateCommand,
       kVersionCommand,

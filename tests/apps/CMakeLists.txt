@@ -54,3 +54,9 @@ set_tests_properties(apps.inspect_broken_csv PROPERTIES FAIL_REGULAR_EXPRESSION 
 
 add_test(NAME apps.inspect_usage_exit2 COMMAND sh -c "${AZT} inspect; test $? -eq 2")
 add_test(NAME apps.inspect_missing_file_exit1 COMMAND sh -c "${AZT} inspect ${D}/does-not-exist.csv; test $? -eq 1")
+
+# azt allan (issue 3): the real KVH 1750 record, gaps, tau lists, bad input.
+azt_test(apps allan_cli DEPS azt::io nlohmann_json::nlohmann_json)
+target_compile_definitions(apps_allan_cli_test PRIVATE
+  AZT_BINARY="$<TARGET_FILE:azt>")
+add_dependencies(apps_allan_cli_test azt)

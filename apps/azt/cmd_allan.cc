@@ -1,0 +1,502 @@
+// azt allan FILE [--json F] [--taus octave|decade|LIST] [--psd F.csv]:
+// overlapping Allan deviation per gyro axis with confidence intervals, the
+// ARW read at tau = 1 s beside a -1/2-slope fit, bias instability from the
+// minimum / 0.664 and from a noise-model fit (estimator/allan.h), and
+// optionally the Welch PSD (estimator/psd.h) as CSV. JSON keys: SPEC 5.
+//
+// A CSV log is streamed: each row goes straight into the Allan accumulator
+// (8 bytes per sample and axis) and the Welch accumulator (one segment), the
+// samples themselves are never held. Binary logs are read whole by
+// ReadKvhBinary, then fed the same way. Missing samples (sequence gaps) are
+// bridged by linear interpolation between the neighbouring rates, because
+// the Allan deviation needs equally spaced samples; their number is printed
+// and written to the JSON (bridged_samples), never hidden.
+#include <gflags/gflags.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/azt/command.h"
+#include "apps/azt/common_flags.h"
+#include "estimator/allan.h"
+#include "estimator/psd.h"
+#include "io/atomic_file.h"
+#include "io/errors.h"
+#include "io/file_kind.h"
+#include "io/imu_log.h"
+#include "io/kvh_binary.h"
+#include "io/kvh_csv.h"
+#include "models/imu_noise.h"
+
+DEFINE_string(taus, "octave",
+              "Allan tau grid: octave (m = 1, 2, 4, ...), decade (see "
+              "--points_per_decade) or a comma-separated list of taus in s");
+DEFINE_int32(points_per_decade, 10, "Taus per decade of --taus decade");
+DEFINE_string(psd, "",
+              "Also write the Welch PSD per axis to this CSV file "
+              "(frequency, (deg/h)^2/Hz and deg/h/sqrt(Hz))");
+DEFINE_int32(psd_segment, 4096,
+             "Welch segment length in samples (Hann window, 50 % overlap)");
+DEFINE_bool(fit_gauss_markov, false,
+            "Let the bias-instability fit use a first-order Gauss-Markov "
+            "term instead of flicker noise where it fits better");
+DEFINE_double(gm_correlation_time_s, 0.0,
+              "Correlation time of that Gauss-Markov term in s (0: searched)");
+
+// Binary logs: the time base and gyro format, as azt inspect takes them.
+DECLARE_double(rate_hz);
+DECLARE_string(rotation_format);
+
+namespace azt {
+namespace cli {
+namespace {
+
+constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+// Band of the white-noise level read from the PSD (Hz): above the
+// bias-instability corner, below the sample-level colouring of real KVH
+// data (SPEC 1: not white at the sample level).
+constexpr double kPsdArwBandLowHz = 0.1;
+constexpr double kPsdArwBandHighHz = 1.0;
+
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+std::string Num(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+// Significant digits for the table.
+std::string Sig(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+  return buf;
+}
+
+AllanOptions OptionsFromFlags() {
+  AllanOptions o;
+  if (FLAGS_taus == "octave") {
+    o.grid = AllanTauGrid::kOctave;
+  } else if (FLAGS_taus == "decade") {
+    o.grid = AllanTauGrid::kDecade;
+    o.points_per_decade = FLAGS_points_per_decade;
+  } else {
+    o.grid = AllanTauGrid::kList;
+    std::stringstream in(FLAGS_taus);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      char* end = nullptr;
+      const double t = std::strtod(item.c_str(), &end);
+      if (item.empty() || end == item.c_str() || *end != '\0' ||
+          !(std::isfinite(t) && t > 0.0)) {
+        throw UsageError{
+            "--taus must be octave, decade or a comma-separated "
+            "list of positive taus in s; '" +
+            item + "' is not a tau"};
+      }
+      o.taus_s.push_back(t);
+    }
+  }
+  o.fit_gauss_markov = FLAGS_fit_gauss_markov;
+  o.gauss_markov_correlation_time_s = FLAGS_gm_correlation_time_s;
+  if (FLAGS_gm_correlation_time_s > 0.0) o.fit_gauss_markov = true;
+  const std::string error = o.Validate();
+  if (!error.empty()) throw UsageError{error};
+  return o;
+}
+
+// Feeds the samples of a log, equally spaced, into both accumulators.
+class Feeder {
+ public:
+  Feeder(AllanAccumulator* allan, WelchAccumulator* welch)
+      : allan_(allan), welch_(welch) {}
+
+  // missing: samples lost before s (from the sequence counter).
+  void Add(const ImuSample& s, long missing) {
+    if (have_previous_ && missing > 0) {
+      for (long j = 1; j <= missing; ++j) {
+        const double a = double(j) / double(missing + 1);
+        Push(((1.0 - a) * previous_ + a * s.omega_ib_c_rad_s).eval());
+      }
+      bridged_ += missing;
+      ++bridged_gaps_;
+    }
+    Push(s.omega_ib_c_rad_s);
+    previous_ = s.omega_ib_c_rad_s;
+    have_previous_ = true;
+  }
+  long bridged() const { return bridged_; }
+  long bridged_gaps() const { return bridged_gaps_; }
+
+ private:
+  void Push(const Eigen::Vector3d& w) {
+    allan_->Add(w);
+    if (welch_ != nullptr) welch_->Add(w);
+  }
+  AllanAccumulator* allan_;
+  WelchAccumulator* welch_;
+  Eigen::Vector3d previous_ = Eigen::Vector3d::Zero();
+  bool have_previous_ = false;
+  long bridged_ = 0;
+  long bridged_gaps_ = 0;
+};
+
+// Missing samples between two rows from the sequence counter (modulus),
+// resolved with the time step when that spans more than a counter period.
+long MissingBetween(int previous_sequence, int sequence, int modulus,
+                    double dt_s, double rate_hz) {
+  if (previous_sequence < 0 || sequence < 0) return 0;
+  long gap = ((sequence - previous_sequence - 1) % modulus + modulus) % modulus;
+  if (rate_hz > 0.0 && std::isfinite(dt_s)) {
+    const long expected = std::lround(dt_s * rate_hz) - 1;
+    if (expected >= modulus) {
+      gap += modulus * std::lround(double(expected - gap) / modulus);
+    }
+  }
+  return gap;
+}
+
+void WritePsdCsv(const std::string& path, const PsdResult& r) {
+  AtomicOutputFile file(path);
+  std::ostream& out = file.stream();
+  out << "# Welch PSD, Hann window, 50 % overlap, segment " << r.segment_length
+      << " samples, " << r.segments << " segments, f_s "
+      << Num(r.sample_rate_hz, 6) << " Hz; white noise: ARW = sqrt(PSD / 2)\n";
+  out << "frequency_hz";
+  for (const char* a : kAxisNames) out << ",psd_" << a << "_deg2_per_h2_per_hz";
+  for (const char* a : kAxisNames)
+    out << ",asd_" << a << "_deg_per_h_per_sqrt_hz";
+  out << "\n";
+  char buf[64];
+  for (std::size_t k = 0; k < r.frequency_hz.size(); ++k) {
+    std::snprintf(buf, sizeof(buf), "%.9g", r.frequency_hz[k]);
+    out << buf;
+    for (int a = 0; a < 3; ++a) {
+      std::snprintf(buf, sizeof(buf), ",%.9g", r.psd_deg2_per_h2_per_hz[a][k]);
+      out << buf;
+    }
+    for (int a = 0; a < 3; ++a) {
+      std::snprintf(buf, sizeof(buf), ",%.9g",
+                    r.AmplitudeDegPerHPerSqrtHz(a, int(k)));
+      out << buf;
+    }
+    out << "\n";
+  }
+  file.Commit();
+}
+
+nlohmann::json AxisJson(const AllanAxisResult& r) {
+  nlohmann::json j;
+  j["arw_deg_per_h_per_sqrt_hz"] = NumberOrNull(r.arw_deg_per_h_per_sqrt_hz);
+  j["arw_ci_deg_per_h_per_sqrt_hz"] = {NumberOrNull(r.arw_ci_low),
+                                       NumberOrNull(r.arw_ci_high)};
+  j["arw_tau_s"] = r.arw_tau_s;
+  j["arw_interpolated"] = r.arw_interpolated;
+  j["arw_extrapolated"] = r.arw_extrapolated;
+  j["arw_bracket_tau_s"] = {r.arw_bracket_tau_s[0], r.arw_bracket_tau_s[1]};
+  j["arw_fit"] = {
+      {"arw_deg_per_h_per_sqrt_hz",
+       NumberOrNull(r.arw_fit_deg_per_h_per_sqrt_hz)},
+      {"sigma_deg_per_h_per_sqrt_hz", NumberOrNull(r.arw_fit_sigma)},
+      {"slope", -0.5},
+      {"tau_range_s",
+       {NumberOrNull(r.arw_fit_tau_min_s), NumberOrNull(r.arw_fit_tau_max_s)}},
+      {"points", r.arw_fit_points}};
+  j["bias_instability_deg_per_h"] = NumberOrNull(r.bi_min_deg_per_h);
+  j["bias_instability_tau_s"] = NumberOrNull(r.bi_min_tau_s);
+  j["bias_instability_at_grid_end"] = r.bi_min_at_grid_end;
+  j["adev_min_deg_per_h"] = NumberOrNull(r.adev_min_deg_per_h);
+  j["adev_min_ci_deg_per_h"] = {NumberOrNull(r.adev_min_ci_low_deg_per_h),
+                                NumberOrNull(r.adev_min_ci_high_deg_per_h)};
+  const AllanNoiseFit& f = r.fit;
+  if (f.valid) {
+    j["bias_instability_fit"] = {
+        {"bias_instability_deg_per_h", f.bias_instability_deg_per_h},
+        {"tau_s", f.bias_instability_tau_s},
+        {"terms", f.terms},
+        {"arw_deg_per_h_per_sqrt_hz", f.arw_deg_per_h_per_sqrt_hz},
+        {"flicker_bi_deg_per_h", f.flicker_bi_deg_per_h},
+        {"rate_random_walk_deg_per_h_per_sqrt_h", f.rrw_deg_per_h_per_sqrt_h},
+        {"gauss_markov_sigma_deg_per_h", f.gauss_markov_sigma_deg_per_h},
+        {"gauss_markov_correlation_time_s", f.gauss_markov_correlation_time_s},
+        {"model_min_adev_deg_per_h", f.model_min_adev_deg_per_h},
+        {"model_min_tau_s", f.model_min_tau_s},
+        {"tau_range_s", {f.tau_min_s, f.tau_max_s}},
+        {"points", f.points},
+        {"weighted_rms_log", f.weighted_rms_log}};
+  } else {
+    j["bias_instability_fit"] = nullptr;
+  }
+  std::vector<double> tau, adev, lo, hi, edf;
+  std::vector<long long> m;
+  for (const AllanPoint& p : r.points) {
+    tau.push_back(p.tau_s);
+    adev.push_back(p.adev_deg_per_h);
+    lo.push_back(p.ci_low_deg_per_h);
+    hi.push_back(p.ci_high_deg_per_h);
+    edf.push_back(p.edf);
+    m.push_back(p.m);
+  }
+  j["tau_s"] = tau;
+  j["adev_deg_per_h"] = adev;
+  j["ci_low_deg_per_h"] = lo;
+  j["ci_high_deg_per_h"] = hi;
+  j["edf"] = edf;
+  j["m"] = m;
+  return j;
+}
+
+void PrintReport(const std::string& path, const ImuLog& summary,
+                 const AllanResult& res, const AllanOptions& o, long bridged,
+                 long bridged_gaps, const PsdResult* psd, std::ostream& out) {
+  out << "azt allan " << path << ": " << res.samples << " samples";
+  if (bridged > 0) out << " (" << bridged << " of them bridged)";
+  out << ", " << Num(summary.measured_rate_hz, 3) << " Hz measured (tau0 "
+      << Sig(res.sample_interval_s * 1e3, 6) << " ms), "
+      << Num(res.samples * res.sample_interval_s, 1) << " s\n";
+  if (!summary.rate_warning.empty())
+    out << "note: " << summary.rate_warning << "\n";
+  if (bridged > 0) {
+    out << "note: " << bridged << " missing samples in " << bridged_gaps
+        << " gaps bridged by linear interpolation (equal spacing needed)\n";
+  }
+  for (double t : res.dropped_taus_s) {
+    out << "note: tau " << t << " s is outside [tau0, T/2] and was skipped\n";
+  }
+  out << "\nOverlapping Allan deviation, deg/h, with "
+      << Num(100.0 * o.confidence_level, 1)
+      << " % confidence intervals (chi-square, edf for white rate noise)\n";
+  char line[256];
+  std::snprintf(line, sizeof(line), "%12s %9s", "tau_s", "edf");
+  out << line;
+  for (const char* a : kAxisNames) {
+    std::snprintf(line, sizeof(line), "   %-26s",
+                  (std::string("adev_") + a + " [low, high]").c_str());
+    out << line;
+  }
+  out << "\n";
+  const AllanAxisResult& x = res.axes[0];
+  for (std::size_t i = 0; i < x.points.size(); ++i) {
+    std::snprintf(line, sizeof(line), "%12s %9s",
+                  Sig(x.points[i].tau_s, 6).c_str(),
+                  Sig(x.points[i].edf, 4).c_str());
+    out << line;
+    for (int a = 0; a < 3; ++a) {
+      const AllanPoint& p = res.axes[a].points[i];
+      const std::string cell = Sig(p.adev_deg_per_h) + " [" +
+                               Sig(p.ci_low_deg_per_h, 3) + ", " +
+                               Sig(p.ci_high_deg_per_h, 3) + "]";
+      std::snprintf(line, sizeof(line), "   %-26s", cell.c_str());
+      out << line;
+    }
+    out << "\n";
+  }
+  out << "\nARW = Allan deviation at tau = 1 s (IEEE 952), deg/h/sqrt(Hz)";
+  if (x.arw_interpolated) {
+    out << ", log-log between tau " << Sig(x.arw_bracket_tau_s[0], 6) << " and "
+        << Sig(x.arw_bracket_tau_s[1], 6) << " s";
+  }
+  if (x.arw_extrapolated)
+    out << ", EXTRAPOLATED with the -1/2 law (1 s not covered)";
+  out << ":\n";
+  for (int a = 0; a < 3; ++a) {
+    const AllanAxisResult& r = res.axes[a];
+    out << "  " << kAxisNames[a] << "  " << Num(r.arw_deg_per_h_per_sqrt_hz, 4)
+        << " [" << Num(r.arw_ci_low, 4) << ", " << Num(r.arw_ci_high, 4)
+        << "]   -1/2-slope fit " << Num(r.arw_fit_deg_per_h_per_sqrt_hz, 4)
+        << " +- " << Num(r.arw_fit_sigma, 4) << " (tau "
+        << Sig(r.arw_fit_tau_min_s) << " .. " << Sig(r.arw_fit_tau_max_s)
+        << " s, " << r.arw_fit_points << " points)";
+    if (psd != nullptr) {
+      out << "   PSD "
+          << Num(psd->ArwFromBand(a, kPsdArwBandLowHz, kPsdArwBandHighHz), 4)
+          << " (" << kPsdArwBandLowHz << "-" << kPsdArwBandHighHz << " Hz)";
+    }
+    out << "\n";
+  }
+  out << "\nBias instability, deg/h:\n";
+  for (int a = 0; a < 3; ++a) {
+    const AllanAxisResult& r = res.axes[a];
+    out << "  " << kAxisNames[a] << "  minimum/0.664 "
+        << Num(r.bi_min_deg_per_h, 4) << " at tau " << Sig(r.bi_min_tau_s)
+        << " s";
+    if (r.bi_min_at_grid_end) out << " (curve still falling: upper bound)";
+    if (r.fit.valid && r.fit.terms == "white") {
+      out << "   fit: white noise alone explains the curve over "
+          << Sig(r.fit.tau_min_s) << " .. " << Sig(r.fit.tau_max_s)
+          << " s (no bias term resolved)";
+    } else if (r.fit.valid) {
+      out << "   fit " << Num(r.fit.bias_instability_deg_per_h, 4) << " ("
+          << r.fit.terms << ", tau " << Sig(r.fit.bias_instability_tau_s)
+          << " s, fitted over " << Sig(r.fit.tau_min_s) << " .. "
+          << Sig(r.fit.tau_max_s) << " s)";
+    }
+    out << "\n";
+  }
+  if (psd != nullptr) {
+    out << "\nPSD: " << psd->segments << " segments of " << psd->segment_length
+        << " samples";
+    if (psd->unused_samples > 0) {
+      out << ", last " << psd->unused_samples << " samples in no segment";
+    }
+    out << ", written to " << FLAGS_psd << "\n";
+  }
+}
+
+int RunAllan(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) throw UsageError{"'allan' takes one IMU log"};
+  const std::string& path = positional[0];
+  const AllanOptions options = OptionsFromFlags();
+  WelchOptions welch_options;
+  welch_options.segment_length = FLAGS_psd_segment;
+  if (!FLAGS_psd.empty()) {
+    const std::string e = welch_options.Validate();
+    if (!e.empty()) throw UsageError{e};
+  }
+
+  AllanAccumulator allan(3);
+  std::unique_ptr<WelchAccumulator> welch;
+  if (!FLAGS_psd.empty()) welch.reset(new WelchAccumulator(3, welch_options));
+  Feeder feeder(&allan, welch.get());
+
+  ImuReadOptions read_options;
+  read_options.nominal_rate_hz = FLAGS_rate_hz;
+  ImuLog summary;
+  const FileKind kind = DetectFileKind(path);
+  if (kind == FileKind::kKvhCsv) {
+    KvhCsvReader reader(read_options);
+    reader.Open(path);
+    ImuSample s;
+    int previous_sequence = -1;
+    double previous_time_s = 0.0;
+    while (reader.Next(&s)) {
+      const long missing =
+          MissingBetween(previous_sequence, s.sequence, 128,
+                         s.time_s - previous_time_s, reader.nominal_rate_hz());
+      feeder.Add(s, missing);
+      previous_sequence = s.sequence;
+      previous_time_s = s.time_s;
+    }
+    summary = reader.Summary();
+  } else if (kind == FileKind::kKvhBinaryA || kind == FileKind::kKvhBinaryB) {
+    if (FLAGS_rotation_format == "delta") {
+      read_options.rotation_format = RotationFormat::kDelta;
+    } else if (FLAGS_rotation_format != "rate") {
+      throw UsageError{"--rotation_format must be 'rate' or 'delta'"};
+    }
+    summary = ReadKvhBinary(path, read_options);
+    int previous_sequence = -1;
+    double previous_time_s = 0.0;
+    for (const ImuSample& s : summary.samples) {
+      feeder.Add(s, MissingBetween(previous_sequence, s.sequence, 256,
+                                   s.time_s - previous_time_s,
+                                   summary.measured_rate_hz));
+      previous_sequence = s.sequence;
+      previous_time_s = s.time_s;
+    }
+    summary.samples.clear();
+    summary.samples.shrink_to_fit();
+  } else {
+    throw InputError(path, 0,
+                     std::string("expected a KVH 1750 log (CSV or binary), "
+                                 "found ") +
+                         FileKindName(kind));
+  }
+  if (feeder.bridged() != summary.missing_samples) {
+    std::cerr << "azt allan: warning: bridged " << feeder.bridged()
+              << " samples, the reader counted " << summary.missing_samples
+              << " missing\n";
+  }
+  if (allan.samples() < 4) {
+    throw InputError(path, 0,
+                     "the Allan deviation needs at least 4 samples, "
+                     "the log has " +
+                         std::to_string(allan.samples()));
+  }
+  const double rate_hz = summary.measured_rate_hz;
+  if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) {
+    throw InputError(path, 0,
+                     "cannot tell the sample rate of the log (no "
+                     "time column and no data rate); give --rate_hz");
+  }
+  const AllanResult result = allan.Compute(1.0 / rate_hz, options);
+  std::unique_ptr<PsdResult> psd;
+  if (welch) {
+    if (welch->segments() == 0) {
+      throw UsageError{"the log has " + std::to_string(allan.samples()) +
+                       " samples, fewer than one PSD segment of " +
+                       std::to_string(FLAGS_psd_segment) +
+                       "; choose a smaller --psd_segment"};
+    }
+    psd.reset(new PsdResult(welch->Result(rate_hz)));
+  }
+
+  nlohmann::json j;
+  j["file"] = path;
+  j["samples"] = result.samples;
+  j["rate_hz"] = rate_hz;
+  j["sample_interval_s"] = result.sample_interval_s;
+  j["duration_s"] = result.samples * result.sample_interval_s;
+  j["missing_samples"] = summary.missing_samples;
+  j["bridged_samples"] = feeder.bridged();
+  j["confidence_level"] = options.confidence_level;
+  j["edf_noise"] = "white_fm";
+  j["memory_bytes_per_sample_per_axis"] =
+      AllanAccumulator::kBytesPerSamplePerAxis;
+  j["dropped_taus_s"] = result.dropped_taus_s;
+  for (int a = 0; a < 3; ++a)
+    j["axes"][kAxisNames[a]] = AxisJson(result.axes[a]);
+  if (psd) {
+    j["psd"] = {{"file", FLAGS_psd},
+                {"segment_length", psd->segment_length},
+                {"segments", psd->segments},
+                {"window", "hann"},
+                {"overlap", 0.5},
+                {"arw_band_hz", {kPsdArwBandLowHz, kPsdArwBandHighHz}}};
+    for (int a = 0; a < 3; ++a) {
+      j["psd"]["arw_from_psd_deg_per_h_per_sqrt_hz"][kAxisNames[a]] =
+          NumberOrNull(
+              psd->ArwFromBand(a, kPsdArwBandLowHz, kPsdArwBandHighHz));
+    }
+  }
+  // All computed: now write the outputs (each atomically).
+  if (psd) WritePsdCsv(FLAGS_psd, *psd);
+  if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, j.dump(2) + "\n");
+  PrintReport(path, summary, result, options, feeder.bridged(),
+              feeder.bridged_gaps(), psd.get(), std::cout);
+  return kExitOk;
+}
+
+}  // namespace
+
+extern const Command kAllanCommand = {
+    "allan",
+    "allan FILE [--json F] [--taus octave|decade|LIST] [--psd F.csv]",
+    "Allan deviation, ARW and bias instability per gyro axis",
+    "Computes the overlapping Allan deviation of the three gyro axes of an "
+    "IMU log (KVH CSV streamed, 8 bytes per sample and axis; KVH binary) on "
+    "an octave, decade or given tau grid, with chi-square confidence "
+    "intervals from the equivalent degrees of freedom. Reports ARW as the "
+    "Allan deviation at tau = 1 s (IEEE 952) beside a -1/2-slope fit, and "
+    "bias instability as the Allan minimum / 0.664 beside a fit of white + "
+    "flicker (or Gauss-Markov) terms, each with the tau where it was read. "
+    "--psd writes the Welch PSD (Hann, 50 % overlap) as CSV. Missing "
+    "samples are bridged by linear interpolation and counted. --json: SPEC "
+    "5 keys (axes -> x|y|z -> arw_deg_per_h_per_sqrt_hz, "
+    "bias_instability_deg_per_h, tau_s, adev_deg_per_h) and more.",
+    {"json", "taus", "points_per_decade", "psd", "psd_segment",
+     "fit_gauss_markov", "gm_correlation_time_s", "rate_hz", "rotation_format"},
+    &RunAllan};
+
+}  // namespace cli
+}  // namespace azt
