@@ -60,3 +60,8 @@ add_test(NAME apps.inspect_campaign_unknown_key COMMAND sh -c
   "( printf 'name: x\\nstations: {A: {}}\\nsets: []\\nbogus: 1\\n' > ${D}/c.yaml; ${AZT} inspect ${D}/c.yaml; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.inspect_campaign_unknown_key PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED
   PASS_REGULAR_EXPRESSION "c\\.yaml:4:1: unknown key 'bogus' in the campaign; valid keys: name, site")
+# azt allan (issue 3): the real KVH 1750 record, gaps, tau lists, bad input.
+azt_test(apps allan_cli DEPS azt::io nlohmann_json::nlohmann_json)
+target_compile_definitions(apps_allan_cli_test PRIVATE
+  AZT_BINARY="$<TARGET_FILE:azt>")
+add_dependencies(apps_allan_cli_test azt)
