@@ -40,46 +40,43 @@ std::vector<StaticPeriod> Runs(const std::vector<ImuSample>& samples,
   return periods;
 }
 
-// Vertical velocity from |f| - g_ref, integrated by the trapezoid rule.
-std::vector<double> VerticalVelocity(const std::vector<ImuSample>& s,
-                                     double g_ref) {
-  std::vector<double> v(s.size(), 0.0);
-  for (std::size_t k = 1; k < s.size(); ++k) {
-    const double dt = s[k].time_s - s[k - 1].time_s;
-    const double a0 = s[k - 1].f_ib_c_m_s2.norm() - g_ref;
-    const double a1 = s[k].f_ib_c_m_s2.norm() - g_ref;
-    v[k] = v[k - 1] + 0.5 * (a0 + a1) * dt;
-  }
-  return v;
-}
-
-// Subtracts from v the piecewise-linear curve through the means of v over
-// the given static periods (constant before the first and after the last).
-void RemoveDrift(const std::vector<StaticPeriod>& periods,
-                 const std::vector<ImuSample>& s, std::vector<double>* v) {
-  if (periods.empty()) return;
-  std::vector<double> t_mid, v_mean;
-  for (const StaticPeriod& p : periods) {
-    double sum = 0.0;
-    for (std::size_t k = p.begin; k < p.end; ++k) sum += (*v)[k];
-    v_mean.push_back(sum / static_cast<double>(p.end - p.begin));
-    t_mid.push_back(0.5 * (s[p.begin].time_s + s[p.end - 1].time_s));
-  }
-  std::size_t j = 0;
-  for (std::size_t k = 0; k < v->size(); ++k) {
-    const double t = s[k].time_s;
-    while (j + 1 < t_mid.size() && t > t_mid[j + 1]) ++j;
-    double d;
-    if (t <= t_mid.front()) {
-      d = v_mean.front();
-    } else if (t >= t_mid.back()) {
-      d = v_mean.back();
-    } else {
-      const double w = (t - t_mid[j]) / (t_mid[j + 1] - t_mid[j]);
-      d = (1.0 - w) * v_mean[j] + w * v_mean[j + 1];
+// Translation criterion with per-segment drift handling. a = |f| - g_ref,
+// its centred window mean a_w; quiet where |a_w| <= accel_threshold. The
+// velocity is integrated (trapezoid) through the accelerating parts and
+// carried through the quiet ones; a quiet segment entered with |v| <=
+// velocity_threshold is at rest and sets v back to 0 (so the velocity
+// random walk of the accelerometers never adds up over a rest), one
+// entered faster is a cruise (constant velocity, moving).
+std::vector<char> TranslationStatic(const std::vector<ImuSample>& s,
+                                    double g_ref, std::size_t half,
+                                    const MotionDetectionOptions& o) {
+  const std::size_t n = s.size();
+  std::vector<double> a(n);
+  for (std::size_t k = 0; k < n; ++k) a[k] = s[k].f_ib_c_m_s2.norm() - g_ref;
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a[k];
+  std::vector<char> stat(n, 0);
+  double v = 0.0;
+  bool in_quiet = false, quiet_at_rest = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) {
+      const double dt = s[k].time_s - s[k - 1].time_s;
+      v += 0.5 * (a[k - 1] + a[k]) * dt;
     }
-    (*v)[k] -= d;
+    const std::size_t b = k >= half ? k - half : 0;
+    const std::size_t e = std::min(n, k + half + 1);
+    const double a_w = (prefix[e] - prefix[b]) / static_cast<double>(e - b);
+    const bool quiet = std::abs(a_w) <= o.accel_threshold_m_s2;
+    if (quiet && !in_quiet) {
+      quiet_at_rest = std::abs(v) <= o.velocity_threshold_m_s;
+    }
+    in_quiet = quiet;
+    if (quiet && quiet_at_rest) {
+      v = 0.0;
+      stat[k] = 1;
+    }
   }
+  return stat;
 }
 
 }  // namespace
@@ -94,10 +91,10 @@ std::vector<StaticPeriod> DetectStaticPeriods(
   const std::size_t margin = static_cast<std::size_t>(
       std::max(0.0, std::round(options.edge_margin_s * rate_hz)));
 
+  const std::size_t half = static_cast<std::size_t>(
+      std::max(1.0, std::round(0.5 * options.rate_window_s * rate_hz)));
   std::vector<char> rot_static(n, 1);
   if (options.use_rotation) {
-    const std::size_t half = static_cast<std::size_t>(
-        std::max(1.0, std::round(0.5 * options.rate_window_s * rate_hz)));
     // Prefix sums of the rate for O(1) window means.
     std::vector<Eigen::Vector3d> prefix(n + 1, Eigen::Vector3d::Zero());
     for (std::size_t k = 0; k < n; ++k) {
@@ -119,18 +116,9 @@ std::vector<StaticPeriod> DetectStaticPeriods(
     for (std::size_t k = 0; k < n; ++k) norms[k] = samples[k].f_ib_c_m_s2.norm();
     std::nth_element(norms.begin(), norms.begin() + n / 2, norms.end());
     const double g_ref = norms[n / 2];
-    std::vector<double> v = VerticalVelocity(samples, g_ref);
-    // First pass: remove the drift between the periods that are static by
-    // rotation and slow; second pass on the corrected velocity.
-    for (int pass = 0; pass < 2; ++pass) {
-      for (std::size_t k = 0; k < n; ++k) {
-        stat[k] = rot_static[k] &&
-                  std::abs(v[k]) <= options.velocity_threshold_m_s;
-      }
-      if (pass == 0) {
-        RemoveDrift(Runs(samples, stat, min_samples, margin), samples, &v);
-      }
-    }
+    const std::vector<char> trans =
+        TranslationStatic(samples, g_ref, half, options);
+    for (std::size_t k = 0; k < n; ++k) stat[k] = stat[k] && trans[k];
   }
   return Runs(samples, stat, min_samples, margin);
 }

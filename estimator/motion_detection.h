@@ -5,10 +5,15 @@
 //    acceleration a = |f| - g_ref (g_ref the median of |f| over the log,
 //    which absorbs the accelerometer bias and any gravity-model error;
 //    |f| is insensitive to tilt) is integrated once to the vertical
-//    velocity v. The residual drift of v is removed per segment: v is
-//    re-zeroed by the piecewise-linear interpolation of its means over the
-//    static periods of a first pass, then classified again. Moving where
-//    |v| > velocity_threshold_m_s.
+//    velocity v. Drift is handled per segment: the log splits into
+//    accelerating parts (|window mean of a| > accel_threshold_m_s2) and
+//    quiet ones; v is integrated through the accelerating parts, and a
+//    quiet segment entered with |v| <= velocity_threshold_m_s is a rest
+//    that sets v back to zero, one entered faster a cruise at constant
+//    velocity (moving). So only the few seconds of each acceleration
+//    integrate accelerometer noise (0.12 mg/sqrt(Hz) gives 3 mm/s over
+//    5 s, where a whole 5 min log would give 2 cm/s), and the log must
+//    start at rest (the paper's alignment).
 //  - Rotation (turning table, tilting; no translation): the gyro rate is
 //    averaged over a centred window of rate_window_s (which takes the ARW
 //    per-sample noise down by sqrt(window samples): 0.55 deg/h at 1 s for
@@ -33,6 +38,9 @@ namespace azt {
 struct MotionDetectionOptions {
   bool use_velocity = true;
   double velocity_threshold_m_s = 0.02;
+  // 1 mg: ten times the 1 s mean of the KVH 1750 accelerometer noise, a
+  // thirtieth of a lift's 0.3 m/s^2.
+  double accel_threshold_m_s2 = 0.0098;
   bool use_rotation = true;
   // 0.02 deg/s = 72 deg/h: five times the earth rate, 40 times the 1 s noise.
   double rotation_threshold_rad_s = 3.4906585e-4;

@@ -1,5 +1,7 @@
 #include "estimator/motion_detection.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "models/angle.h"
@@ -32,14 +34,18 @@ void ExpectPeriods(const std::vector<StaticPeriod>& got,
 
 TEST(MotionDetection, VerticalShaftByVelocity) {
   // No rotation at all: only the vertical velocity tells rest from ride
-  // (5 s at 0.4 m/s^2, 20 s at 2 m/s, 5 s braking). KVH noise.
+  // (5 s at 0.4 m/s^2, 20 s at 2 m/s, 5 s braking). KVH gyro noise and
+  // accelerometer noise 0.12 mg/sqrt(Hz) (per sample 1.9 mg at 250 Hz),
+  // whose velocity random walk over the 270 s log (2 cm/s) would be as
+  // large as the threshold without the per-segment drift handling.
   const double sigma = WhiteRateSigmaPerSampleRadPerS(0.55, kRateHz);
+  const double accel_sigma = MgToMPerS2(0.12) * std::sqrt(kRateHz);
   const test::SyntheticLog log = test::MakeLog(
       EulerZyx{},
       {test::Rest(70), test::Lift(5, -0.4), test::Rest(20), test::Lift(5, 0.4),
        test::Rest(70), test::Lift(5, 0.4), test::Rest(20), test::Lift(5, -0.4),
        test::Rest(70)},
-      kRateHz, kLat, sigma);
+      kRateHz, kLat, sigma, Eigen::Vector3d::Zero(), 7, 9.806, accel_sigma);
   const std::vector<StaticPeriod> p =
       DetectStaticPeriods(log.samples, kRateHz, {});
   ExpectPeriods(p, {{0, 70}, {100, 170}, {200, 270}}, 270 - 1 / kRateHz);

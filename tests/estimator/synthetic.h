@@ -52,14 +52,16 @@ inline Segment Lift(double duration_s, double accel_up_m_s2) {
   return s;
 }
 
-// white_sigma_rad_s: per-sample gyro noise; bias_c: constant gyro bias.
+// white_sigma_rad_s: per-sample gyro noise; bias_c: constant gyro bias;
+// accel_sigma_m_s2: per-sample accelerometer noise.
 inline SyntheticLog MakeLog(const EulerZyx& start,
                             const std::vector<Segment>& segments,
                             double rate_hz, double latitude_rad,
                             double white_sigma_rad_s = 0.0,
                             const Eigen::Vector3d& bias_c_rad_s =
                                 Eigen::Vector3d::Zero(),
-                            unsigned seed = 1, double g_m_s2 = 9.806) {
+                            unsigned seed = 1, double g_m_s2 = 9.806,
+                            double accel_sigma_m_s2 = 0.0) {
   SyntheticLog log;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -84,6 +86,10 @@ inline SyntheticLog MakeLog(const EulerZyx& start,
             white_sigma_rad_s * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
       }
       s.f_ib_c_m_s2 = CaseToBody() * (C_n_b.transpose() * f_n);
+      if (accel_sigma_m_s2 > 0.0) {
+        s.f_ib_c_m_s2 +=
+            accel_sigma_m_s2 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+      }
       s.status = 0x77;
       log.samples.push_back(s);
       EulerZyx e;
