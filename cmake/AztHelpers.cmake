@@ -25,6 +25,7 @@ function(azt_test module name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   set(target ${module}_${name}_test)
   add_executable(${target} ${name}_test.cc)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest
                         GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE

@@ -65,3 +65,9 @@ azt_test(apps allan_cli DEPS azt::io nlohmann_json::nlohmann_json)
 target_compile_definitions(apps_allan_cli_test PRIVATE
   AZT_BINARY="$<TARGET_FILE:azt>")
 add_dependencies(apps_allan_cli_test azt)
+
+# azt simulate + azt allan on static_1h.yaml: ARW within 3 % (issue 3).
+azt_test(apps static_1h DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(apps_static_1h_test PRIVATE
+  AZT_BINARY="$<TARGET_FILE:azt>")
+add_dependencies(apps_static_1h_test azt)
