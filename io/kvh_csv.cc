@@ -173,9 +173,12 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   return q;
 }
 
+// Returns the end of the number, or nullptr when there is none; *finite is
+// false for nan and inf (only the general path can produce them).
 __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
                                                               const char* e,
-                                                              double* v) {
+                                                              double* v,
+                                                              bool* finite) {
   const char* const start = p;
   bool negative = false;
   if (p < e && (*p == '-' || *p == '+')) {
@@ -204,7 +207,9 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
   const char* s = start;
   if (s < e && *s == '+') ++s;
   const auto r = std::from_chars(s, e, *v);
-  return r.ec == std::errc() ? r.ptr : nullptr;
+  if (r.ec != std::errc()) return nullptr;
+  *finite = std::isfinite(*v);
+  return r.ptr;
 }
 
 inline const char* FieldEnd(const char* p, const char* e) {
@@ -562,15 +567,15 @@ bool KvhCsvReader::Next(ImuSample* sample) {
              std::to_string(n_columns_));
   };
   // Error paths are out of line (FailField) so the fast path stays small.
-  auto parse_double = [&](const char* p, int c, double* v) -> const char* {
-    const char* q = ParseNumber(SkipBlanks(p, e), e, v);
+  auto parse_double = [&](const char* p, int c, double* v)
+      __attribute__((always_inline)) -> const char* {
+    bool finite = true;
+    const char* q = ParseNumber(SkipBlanks(p, e), e, v, &finite);
     if (q != nullptr) q = SkipBlanks(q, e);
     if (__builtin_expect(q == nullptr || (q != e && *q != ','), 0)) {
       FailField(b, p, e, c, "a number");
     }
-    if (__builtin_expect(!std::isfinite(*v), 0)) {
-      FailField(b, p, e, c, "a finite number");
-    }
+    if (__builtin_expect(!finite, 0)) FailField(b, p, e, c, "a finite number");
     return q;
   };
   auto parse_int = [&](const char* p, int c, long lo, long hi,
