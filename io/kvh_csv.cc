@@ -212,6 +212,39 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
   return r.ptr;
 }
 
+// A double field: optional blanks around the number, then ',' or the end
+// of the line. nullptr when it is not one.
+__attribute__((always_inline)) inline const char* ParseDoubleField(
+    const char* p, const char* e, double* v, bool* finite) {
+  if (p < e && (*p == ' ' || *p == '\t')) p = SkipBlanks(p, e);
+  const char* q = ParseNumber(p, e, v, finite);
+  if (q == nullptr) return nullptr;
+  if (q < e && (*q == ' ' || *q == '\t')) q = SkipBlanks(q, e);
+  return (q == e || *q == ',') ? q : nullptr;
+}
+
+// A non-negative integer field (decimal, or hex with 0x), blanks allowed
+// around it; nullptr when it is not one.
+inline const char* ParseIntField(const char* p, const char* e, long* v) {
+  p = SkipBlanks(p, e);
+  const char* q = p;
+  if (e - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
+    const auto r = std::from_chars(q + 2, e, *v, 16);
+    if (r.ec != std::errc()) return nullptr;
+    q = r.ptr;
+  } else {
+    long x = 0;
+    while (q < e && static_cast<unsigned>(*q - '0') < 10u && q - p < 12) {
+      x = x * 10 + (*q - '0');
+      ++q;
+    }
+    if (q == p) return nullptr;
+    *v = x;
+  }
+  q = SkipBlanks(q, e);
+  return (q == e || *q == ',') ? q : nullptr;
+}
+
 inline const char* FieldEnd(const char* p, const char* e) {
   const void* c = std::memchr(p, ',', static_cast<size_t>(e - p));
   return c ? static_cast<const char*>(c) : e;
@@ -257,6 +290,15 @@ void KvhCsvReader::FailField(const char* line_begin, const char* field,
   Fail(line_begin, field,
        column_names_[column] + ": " + expected + " expected, got '" +
            std::string(field, FieldEnd(field, line_end)) + "'");
+}
+
+void KvhCsvReader::FailCount(const char* line_begin,
+                             const char* line_end) const {
+  const long fields = 1 + std::count(line_begin, line_end, ',');
+  Fail(line_begin, line_begin,
+       "row has " + std::to_string(fields) + " fields; the header (" +
+           std::to_string(n_columns_) + " columns) expects " +
+           std::to_string(n_columns_));
 }
 
 bool KvhCsvReader::NextLine(const char** begin, const char** end) {
@@ -390,11 +432,13 @@ void KvhCsvReader::Open(const std::string& path) {
   // Row count estimate from the buffered rows' mean length.
   size_t lines = 0;
   size_t last_nl = pos_;
-  for (size_t i = pos_; i < end_; ++i) {
-    if (buffer_[i] == '\n') {
-      ++lines;
-      last_nl = i;
-    }
+  for (const char* q = buffer_.data() + pos_;;) {
+    const char* const end = buffer_.data() + end_;
+    q = static_cast<const char*>(std::memchr(q, '\n', end - q));
+    if (q == nullptr) break;
+    ++lines;
+    last_nl = static_cast<size_t>(q - buffer_.data());
+    ++q;
   }
   const double consumed =
       static_cast<double>(std::ftell(file_)) - static_cast<double>(end_ - pos_);
@@ -559,81 +603,42 @@ bool KvhCsvReader::Next(ImuSample* sample) {
   double temperature = std::numeric_limits<double>::quiet_NaN();
   long status = -1;
 
-  auto fail_count = [&]() {
-    const long fields = 1 + std::count(b, e, ',');
-    Fail(b, b,
-         "row has " + std::to_string(fields) + " fields; the header (" +
-             std::to_string(n_columns_) + " columns) expects " +
-             std::to_string(n_columns_));
-  };
-  // Error paths are out of line (FailField) so the fast path stays small.
-  auto parse_double = [&](const char* p, int c, double* v)
-      __attribute__((always_inline)) -> const char* {
-    bool finite = true;
-    const char* q = ParseNumber(SkipBlanks(p, e), e, v, &finite);
-    if (q != nullptr) q = SkipBlanks(q, e);
-    if (__builtin_expect(q == nullptr || (q != e && *q != ','), 0)) {
-      FailField(b, p, e, c, "a number");
-    }
-    if (__builtin_expect(!finite, 0)) FailField(b, p, e, c, "a finite number");
-    return q;
-  };
-  auto parse_int = [&](const char* p, int c, long lo, long hi,
-                       long* v) -> const char* {
-    const char* q = SkipBlanks(p, e);
-    int base = 10;
-    if (e - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
-      q += 2;
-      base = 16;
-    }
-    const auto r = std::from_chars(q, e, *v, base);
-    const char* fe = FieldEnd(p, e);
-    if (r.ec != std::errc() || SkipBlanks(r.ptr, e) != fe || *v < lo ||
-        *v > hi) {
-      Fail(b, p,
-           column_names_[c] + ": an integer in " + std::to_string(lo) + ".." +
-               std::to_string(hi) + " expected, got '" + std::string(p, fe) +
-               "'");
-    }
-    return fe;
-  };
-
+  // Fast paths inline, error paths out of line (FailField, FailCount).
   const char* p = b;
   for (int c = 0; c < n_columns_; ++c) {
     if (c > 0) {
-      if (p >= e) fail_count();
+      if (__builtin_expect(p >= e, 0)) FailCount(b, e);
       ++p;  // the comma
     }
-    switch (role_[c]) {
-      case kTime:
-        time_field = p;
-        p = parse_double(p, c, &time_value);
-        break;
-      case kSequence:
-        p = parse_int(p, c, 0, 127, &sequence);
-        break;
-      case kGyroX:
-      case kGyroY:
-      case kGyroZ:
-        p = parse_double(p, c, &gyro[role_[c] - kGyroX]);
-        break;
-      case kAccelX:
-      case kAccelY:
-      case kAccelZ:
-        p = parse_double(p, c, &accel[role_[c] - kAccelX]);
-        break;
-      case kTemperature:
-        p = parse_double(p, c, &temperature);
-        break;
-      case kStatus:
-        p = parse_int(p, c, 0, 255, &status);
-        break;
-      default:
-        p = FieldEnd(p, e);
-        break;
+    const int role = role_[c];
+    if (role == kSequence || role == kStatus) {
+      long* v = role == kSequence ? &sequence : &status;
+      const long hi = role == kSequence ? 127 : 255;
+      const char* q = ParseIntField(p, e, v);
+      if (__builtin_expect(q == nullptr || *v > hi, 0)) {
+        FailField(b, p, e, c,
+                  role == kSequence ? "an integer in 0..127"
+                                    : "an integer in 0..255");
+      }
+      p = q;
+    } else if (role != kIgnore) {
+      double* v = role == kTime     ? &time_value
+                  : role <= kGyroZ  ? &gyro[role - kGyroX]
+                  : role <= kAccelZ ? &accel[role - kAccelX]
+                                    : &temperature;
+      if (role == kTime) time_field = p;
+      bool finite = true;
+      const char* q = ParseDoubleField(p, e, v, &finite);
+      if (__builtin_expect(q == nullptr, 0)) FailField(b, p, e, c, "a number");
+      if (__builtin_expect(!finite, 0)) {
+        FailField(b, p, e, c, "a finite number");
+      }
+      p = q;
+    } else {
+      p = FieldEnd(p, e);
     }
   }
-  if (p != e) fail_count();
+  if (p != e) FailCount(b, e);
 
   const bool first = stats_.samples() == 0;
   double t_s = 0.0;

@@ -82,6 +82,8 @@ class KvhCsvReader {
   [[noreturn]] __attribute__((noinline, cold)) void FailField(
       const char* line_begin, const char* field, const char* line_end,
       int column, const char* expected) const;
+  [[noreturn]] __attribute__((noinline, cold)) void FailCount(
+      const char* line_begin, const char* line_end) const;
 
   ImuReadOptions options_;
   bool identity_remap_ = true;
