@@ -703,15 +703,18 @@ ImuLog ReadKvhCsv(const std::string& path, const ImuReadOptions& options) {
   std::vector<ImuSample> samples;
   samples.reserve(reader.EstimatedRows());
   AdviseHugePages(&samples);
-  ImuSample s;
-  while (reader.Next(&s)) {
+  for (;;) {
     // Grow by 1/8 rather than doubling when the estimate was short, so that
     // memory stays near the samples' own size.
     if (samples.size() == samples.capacity()) {
       samples.reserve(samples.capacity() + samples.capacity() / 8 + 1024);
       AdviseHugePages(&samples);
     }
-    samples.push_back(s);
+    samples.emplace_back();  // parsed in place, no copy
+    if (!reader.Next(&samples.back())) {
+      samples.pop_back();
+      break;
+    }
   }
   ImuLog log = reader.Summary();
   if (reader.delta_angles() && reader.has_time_column() &&

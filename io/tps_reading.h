@@ -9,7 +9,8 @@ namespace azt {
 
 struct TpsReading {
   std::string station;
-  double time_s = 0.0;         // IMU time scale, before tps_time_offset_s
+  double time_s = 0.0;  // IMU time scale, before tps_time_offset_s; NaN
+                        // when the file gives none (GSI without WI 560)
   double hz_rad = 0.0;         // face I, in [0, 2 pi)
   double v_rad = 0.5 * 3.14159265358979323846;  // zenith angle, face I
   int face = 1;                // face as read (1 or 2), before reduction
