@@ -1,5 +1,17 @@
 # The estimator: Euler baseline, Ceres batch adjustment, statistics, Allan
 # deviation. Depends on io and models, never on sim.
 azt_library(estimator
-  SOURCES estimator_version.cc
-  DEPS azt::io azt::models Ceres::ceres)
+  SOURCES
+    alignment.cc
+    allan.cc
+    chi_square.cc
+    euler_integration.cc
+    fft.cc
+    motion_detection.cc
+    pipeline.cc
+    preprocess.cc
+    process_report.cc
+    psd.cc
+    result.cc
+    transfer.cc
+  DEPS azt::io azt::models Ceres::ceres glog::glog)
