@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -23,6 +24,43 @@ constexpr double kEdfWilsonHilferty = 2e4;
 double Quantile(double p, double edf) {
   return edf > kEdfWilsonHilferty ? ChiSquareQuantileWilsonHilferty(p, edf)
                                   : ChiSquareQuantile(p, edf);
+}
+
+// sum_j (c_j - 2 b_j + a_j)^2, the hot loop of the Allan deviation. With
+// GCC/Clang vector extensions: 2-wide vectors (SSE2, the x86-64 baseline),
+// four independent accumulators to hide the add latency; ~3x faster than
+// the scalar loop, which compilers do not vectorise (no reassociation of
+// the floating-point sum without -ffast-math). Other compilers: scalar.
+double SumSquaredRun(const double* a, const double* b, const double* c,
+                     std::int64_t run) {
+  double r = 0.0;
+  std::int64_t j = 0;
+#if defined(__GNUC__)
+  typedef double V2 __attribute__((vector_size(16)));
+  auto load = [](const double* p) {
+    V2 v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+  };
+  V2 s0 = {0.0, 0.0}, s1 = s0, s2 = s0, s3 = s0;
+  for (; j + 8 <= run; j += 8) {
+    const V2 d0 = load(c + j) - 2.0 * load(b + j) + load(a + j);
+    const V2 d1 = load(c + j + 2) - 2.0 * load(b + j + 2) + load(a + j + 2);
+    const V2 d2 = load(c + j + 4) - 2.0 * load(b + j + 4) + load(a + j + 4);
+    const V2 d3 = load(c + j + 6) - 2.0 * load(b + j + 6) + load(a + j + 6);
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+    s2 += d2 * d2;
+    s3 += d3 * d3;
+  }
+  const V2 s = (s0 + s1) + (s2 + s3);
+  r = s[0] + s[1];
+#endif
+  for (; j < run; ++j) {
+    const double d = c[j] - 2.0 * b[j] + a[j];
+    r += d * d;
+  }
+  return r;
 }
 
 void AddFactor(std::int64_t m, std::int64_t m_max,
@@ -171,38 +209,45 @@ void CumulativeSumSeries::Add(double omega_rad_s) {
 }
 
 double CumulativeSumSeries::SumSquaredSecondDifferences(
-    std::int64_t m, std::int64_t terms) const {
-  CHECK(m >= 1 && terms >= 0 && terms + 2 * m <= stored_);
+    std::int64_t m, std::int64_t k_begin, std::int64_t k_end) const {
+  CHECK(m >= 1 && k_begin >= 0 && k_end + 2 * m <= stored_);
   constexpr std::int64_t kMask = kChunkSize - 1;
-  double acc[4] = {0.0, 0.0, 0.0, 0.0};
-  std::int64_t k = 0;
-  while (k < terms) {
+  double sum = 0.0;
+  std::int64_t k = k_begin;
+  while (k < k_end) {
     // Longest run in which S_k, S_{k+m}, S_{k+2m} each stay in one chunk.
     const std::int64_t k1 = k + m, k2 = k + 2 * m;
     const std::int64_t run =
-        std::min({terms - k, kChunkSize - (k & kMask),
+        std::min({k_end - k, kChunkSize - (k & kMask),
                   kChunkSize - (k1 & kMask), kChunkSize - (k2 & kMask)});
     const double* a = &chunks_[k >> kChunkBits][k & kMask];
     const double* b = &chunks_[k1 >> kChunkBits][k1 & kMask];
     const double* c = &chunks_[k2 >> kChunkBits][k2 & kMask];
-    std::int64_t j = 0;
-    for (; j + 4 <= run; j += 4) {
-      const double d0 = c[j] - 2.0 * b[j] + a[j];
-      const double d1 = c[j + 1] - 2.0 * b[j + 1] + a[j + 1];
-      const double d2 = c[j + 2] - 2.0 * b[j + 2] + a[j + 2];
-      const double d3 = c[j + 3] - 2.0 * b[j + 3] + a[j + 3];
-      acc[0] += d0 * d0;
-      acc[1] += d1 * d1;
-      acc[2] += d2 * d2;
-      acc[3] += d3 * d3;
-    }
-    for (; j < run; ++j) {
-      const double d = c[j] - 2.0 * b[j] + a[j];
-      acc[0] += d * d;
-    }
+    sum += SumSquaredRun(a, b, c, run);
     k += run;
   }
-  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  return sum;
+}
+
+std::vector<double> CumulativeSumSeries::SumSquaredSecondDifferencesAll(
+    const std::vector<std::int64_t>& ms) const {
+  // 4096 terms per block: ~10 live regions of 32 KiB stay in L2.
+  constexpr std::int64_t kBlock = 4096;
+  std::vector<double> sums(ms.size(), 0.0);
+  std::int64_t max_terms = 0;
+  for (std::int64_t m : ms) {
+    CHECK(m >= 1 && 2 * m < stored_);
+    max_terms = std::max(max_terms, stored_ - 2 * m);
+  }
+  for (std::int64_t k0 = 0; k0 < max_terms; k0 += kBlock) {
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const std::int64_t terms = stored_ - 2 * ms[i];
+      if (k0 >= terms) continue;
+      sums[i] +=
+          SumSquaredSecondDifferences(ms[i], k0, std::min(k0 + kBlock, terms));
+    }
+  }
+  return sums;
 }
 
 std::size_t CumulativeSumSeries::MemoryBytes() const {
@@ -535,14 +580,15 @@ AllanResult AllanAccumulator::Compute(double sample_interval_s,
   const double p_high = 0.5 * (1.0 + o.confidence_level);
   for (const CumulativeSumSeries& s : series_) {
     AllanAxisResult axis;
-    for (std::int64_t m : ms) {
+    const std::vector<double> sums = s.SumSquaredSecondDifferencesAll(ms);
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const std::int64_t m = ms[i];
       AllanPoint q;
       q.m = m;
       q.tau_s = double(m) * sample_interval_s;
       q.terms = s.samples() + 1 - 2 * m;
       const double avar_rad2_s2 =
-          s.SumSquaredSecondDifferences(m, q.terms) /
-          (2.0 * double(m) * double(m) * double(q.terms));
+          sums[i] / (2.0 * double(m) * double(m) * double(q.terms));
       q.adev_deg_per_h = ToDegPerH(std::sqrt(avar_rad2_s2));
       q.edf = std::min(AllanEdf(s.samples(), m, o.edf_noise), double(q.terms));
       q.ci_low_deg_per_h =

@@ -14,6 +14,10 @@
 // taken at every start k (overlapping). tau0 cancels: the accumulator stores
 // sums of rates and needs tau0 only to label tau. m runs up to n/2.
 //
+// Cost: one blocked pass over S for all taus (SumSquaredSecondDifferencesAll),
+// about 10 ns per sample and axis for a 25-tau octave grid
+// (benchmarks/README.md).
+//
 // Memory: AllanAccumulator keeps only S_k, one double per sample and axis
 // (8 bytes/sample/axis, in chunks of 2^20 so that growing never copies), so
 // a log is read once and never held as samples. S is accumulated with
@@ -203,8 +207,19 @@ class CumulativeSumSeries {
   double at(std::int64_t k) const {
     return chunks_[k >> kChunkBits][k & (kChunkSize - 1)];
   }
-  // sum_{k=0}^{terms-1} (S_{k+2m} - 2 S_{k+m} + S_k)^2.
-  double SumSquaredSecondDifferences(std::int64_t m, std::int64_t terms) const;
+  // sum_{k=k_begin}^{k_end-1} (S_{k+2m} - 2 S_{k+m} + S_k)^2.
+  double SumSquaredSecondDifferences(std::int64_t m, std::int64_t k_begin,
+                                     std::int64_t k_end) const;
+  double SumSquaredSecondDifferences(std::int64_t m, std::int64_t terms) const {
+    return SumSquaredSecondDifferences(m, 0, terms);
+  }
+  // The same for every m of the list (each over its N - 2m terms) in one
+  // pass over S: blocks of k, all m per block. The regions S_{k+m} and
+  // S_{k+2m} of neighbouring taus coincide (octave: 2m is the next m) and
+  // the small m share the block itself, so each region of S is read from
+  // memory about once per distinct offset instead of three times per tau.
+  std::vector<double> SumSquaredSecondDifferencesAll(
+      const std::vector<std::int64_t>& ms) const;
   std::size_t MemoryBytes() const;
 
  private:
