@@ -1,4 +1,7 @@
 # Benchmarks (Google Benchmark). Figures and how they were measured:
 # benchmarks/README.md.
 azt_benchmark(kvh_csv DEPS azt::io)
+azt_benchmark(simulator DEPS azt::sim)
+target_compile_definitions(simulator_benchmark PRIVATE
+  AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 azt_benchmark(allan DEPS azt::estimator)

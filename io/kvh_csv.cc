@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -64,14 +65,14 @@ Role RoleOfName(const std::string& squeezed) {
     const char* name;
     Role role;
   } kNames[] = {
-      {"time", kTime},          {"timestamp", kTime},
-      {"sequence", kSequence},  {"seq", kSequence},
-      {"gyrox", kGyroX},        {"gyroy", kGyroY},
-      {"gyroz", kGyroZ},        {"accelx", kAccelX},
-      {"accely", kAccelY},      {"accelz", kAccelZ},
-      {"accx", kAccelX},        {"accy", kAccelY},
-      {"accz", kAccelZ},        {"temperature", kTemperature},
-      {"temp", kTemperature},   {"status", kStatus},
+      {"time", kTime},         {"timestamp", kTime},
+      {"sequence", kSequence}, {"seq", kSequence},
+      {"gyrox", kGyroX},       {"gyroy", kGyroY},
+      {"gyroz", kGyroZ},       {"accelx", kAccelX},
+      {"accely", kAccelY},     {"accelz", kAccelZ},
+      {"accx", kAccelX},       {"accy", kAccelY},
+      {"accz", kAccelZ},       {"temperature", kTemperature},
+      {"temp", kTemperature},  {"status", kStatus},
   };
   for (const auto& n : kNames) {
     if (squeezed == n.name) return n.role;
@@ -79,10 +80,9 @@ Role RoleOfName(const std::string& squeezed) {
   return kIgnore;
 }
 
-const char* const kRoleNames[] = {"",        "Time",    "Sequence",
-                                  "Gyro X",  "Gyro Y",  "Gyro Z",
-                                  "Accel X", "Accel Y", "Accel Z",
-                                  "Temperature", "Status"};
+const char* const kRoleNames[] = {
+    "",        "Time",    "Sequence", "Gyro X",      "Gyro Y", "Gyro Z",
+    "Accel X", "Accel Y", "Accel Z",  "Temperature", "Status"};
 
 bool ContainsNoCase(const char* b, const char* e, const char* word) {
   const size_t n = std::strlen(word);
@@ -110,15 +110,6 @@ constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// True when the 8 bytes of x (little-endian load) are all ASCII digits:
-// each byte's high nibble is 3, and adding 6 does not carry out of the low
-// nibble (so the low nibble is at most 9).
-inline bool AllEightDigits(std::uint64_t x) {
-  return (((x & 0xF0F0F0F0F0F0F0F0ull) |
-           (((x + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ==
-          0x3333333333333333ull);
-}
-
 // The value of 8 ASCII digits loaded little-endian (first, most
 // significant digit in the low byte): neighbouring lanes are merged by
 // multiply-and-shift, the lower lane (the more significant digits) scaled:
@@ -132,7 +123,24 @@ inline std::uint32_t EightDigitsValue(std::uint64_t x) {
       ((x & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
 }
 
+// Bytes of x that are not ASCII digits: a byte of the result is non-zero
+// exactly where x has a non-digit (high nibble not 3, or low nibble above
+// 9: adding 6 carries it out of the low nibble). A byte >= 0xFA may carry
+// into the next byte, but only bytes before the first non-digit matter.
+inline std::uint64_t NonDigitBytes(std::uint64_t x) {
+  constexpr std::uint64_t kHigh = 0xF0F0F0F0F0F0F0F0ull;
+  constexpr std::uint64_t kThrees = 0x3030303030303030ull;
+  return ((x & kHigh) ^ kThrees) |
+         (((x + 0x0606060606060606ull) & kHigh) ^ kThrees);
+}
+
+constexpr std::uint64_t kPow10Int[9] = {
+    1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+
 // Appends the digits at q to *mantissa; returns the end of the digits.
+// Eight bytes at a time where the line has them: a full word of digits is
+// converted at once, a word with k < 8 leading digits is shifted so that
+// '0' bytes precede its k digits and converted the same way.
 inline const char* AccumulateDigits(const char* q, const char* e,
                                     std::uint64_t* mantissa) {
   std::uint64_t m = *mantissa;
@@ -140,9 +148,21 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   while (e - q >= 8) {
     std::uint64_t x;
     std::memcpy(&x, q, 8);
-    if (!AllEightDigits(x)) break;
-    m = m * 100000000ull + EightDigitsValue(x);
-    q += 8;
+    const std::uint64_t non_digits = NonDigitBytes(x);
+    if (non_digits == 0) {
+      m = m * 100000000ull + EightDigitsValue(x);
+      q += 8;
+      continue;
+    }
+    const int k = __builtin_ctzll(non_digits) >> 3;  // leading digits
+    if (k > 0) {
+      const std::uint64_t shifted =
+          (x << (8 * (8 - k))) | (0x3030303030303030ull >> (8 * k));
+      m = m * kPow10Int[k] + EightDigitsValue(shifted);
+      q += k;
+    }
+    *mantissa = m;
+    return q;
   }
 #endif
   while (q < e && static_cast<unsigned>(*q - '0') < 10u) {
@@ -153,8 +173,9 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   return q;
 }
 
-__attribute__((always_inline)) inline const char* ParseNumber(
-    const char* p, const char* e, double* v) {
+__attribute__((always_inline)) inline const char* ParseNumber(const char* p,
+                                                              const char* e,
+                                                              double* v) {
   const char* const start = p;
   bool negative = false;
   if (p < e && (*p == '-' || *p == '+')) {
@@ -266,7 +287,8 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
     const size_t n = std::fread(data + end_, 1, buffer_.size() - end_, file_);
     if (n == 0) {
       if (std::ferror(file_)) {
-        throw InputError(path_, 0, "read error: " + std::string(std::strerror(errno)));
+        throw InputError(path_, 0,
+                         "read error: " + std::string(std::strerror(errno)));
       }
       eof_ = true;
     }
@@ -295,7 +317,10 @@ void KvhCsvReader::Open(const std::string& path) {
   const char* e = nullptr;
   bool found = false;
   while (NextLine(&b, &e)) {
-    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel")) {
+    // The header row names gyro and accel columns and has commas; a
+    // preamble sentence that mentions both without commas is skipped.
+    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel") &&
+        std::memchr(b, ',', static_cast<size_t>(e - b)) != nullptr) {
       found = true;
       break;
     }
@@ -309,10 +334,10 @@ void KvhCsvReader::Open(const std::string& path) {
       const auto r =
           std::from_chars(value.data(), value.data() + value.size(), hz);
       if (r.ec != std::errc() || !(std::isfinite(hz) && hz > 0.0)) {
-        throw InputError(path_, static_cast<int>(line_),
-                         "data rate: a positive number of Hz expected, got '" +
-                             value + "'",
-                         static_cast<int>(colon) + 2);
+        throw InputError(
+            path_, static_cast<int>(line_),
+            "data rate: a positive number of Hz expected, got '" + value + "'",
+            static_cast<int>(colon) + 2);
       }
       preamble_rate_hz = hz;
     } else if (lower.find("rotation format") != std::string::npos &&
@@ -331,18 +356,17 @@ void KvhCsvReader::Open(const std::string& path) {
   }
   ParseHeader(b, e);
 
-  nominal_rate_hz_ =
-      options_.nominal_rate_hz > 0.0 ? options_.nominal_rate_hz : preamble_rate_hz;
+  nominal_rate_hz_ = options_.nominal_rate_hz > 0.0 ? options_.nominal_rate_hz
+                                                    : preamble_rate_hz;
   if (!preamble_format.empty()) {
     const bool says_delta = preamble_format.find("delta") != std::string::npos;
     const bool says_rate = preamble_format.find("rate") != std::string::npos;
     if ((says_delta && !gyro_delta_) || (says_rate && gyro_delta_)) {
-      throw InputError(
-          path_, preamble_format_line,
-          "rotation format '" + preamble_format +
-              "' contradicts the gyro units of the header (line " +
-              std::to_string(line_) + ": " +
-              (gyro_delta_ ? "angles per sample" : "rates") + ")");
+      throw InputError(path_, preamble_format_line,
+                       "rotation format '" + preamble_format +
+                           "' contradicts the gyro units of the header (line " +
+                           std::to_string(line_) + ": " +
+                           (gyro_delta_ ? "angles per sample" : "rates") + ")");
     }
   }
   if (col_time_ < 0 && !(nominal_rate_hz_ > 0.0)) {
@@ -369,7 +393,8 @@ void KvhCsvReader::Open(const std::string& path) {
   }
   const double consumed =
       static_cast<double>(std::ftell(file_)) - static_cast<double>(end_ - pos_);
-  const double remaining = std::max(0.0, static_cast<double>(file_bytes) - consumed);
+  const double remaining =
+      std::max(0.0, static_cast<double>(file_bytes) - consumed);
   if (lines > 0) {
     const double mean_row = static_cast<double>(last_nl + 1 - pos_) / lines;
     estimated_rows_ = static_cast<size_t>(remaining / mean_row * 1.02) + 16;
@@ -389,7 +414,8 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     if (open != std::string::npos) {
       const size_t close = field.find(')', open);
       if (close == std::string::npos) {
-        Fail(b, p, "header column '" + field + "': ')' expected after the unit");
+        Fail(b, p,
+             "header column '" + field + "': ')' expected after the unit");
       }
       name = field.substr(0, open);
       unit = Squeeze(field.substr(open + 1, close - open - 1));
@@ -398,14 +424,16 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     column_names_.push_back(field);
     role_.push_back(role);
     auto fail_unit = [&](const char* expected) {
-      Fail(b, p, "header column '" + field + "': unit " + expected +
-                     " expected in parentheses");
+      Fail(b, p,
+           "header column '" + field + "': unit " + expected +
+               " expected in parentheses");
     };
     auto set = [&](int* col) {
       if (*col >= 0) {
-        Fail(b, p, std::string("header names the ") + kRoleNames[role] +
-                       " column twice (columns " + std::to_string(*col + 1) +
-                       " and " + std::to_string(index + 1) + ")");
+        Fail(b, p,
+             std::string("header names the ") + kRoleNames[role] +
+                 " column twice (columns " + std::to_string(*col + 1) +
+                 " and " + std::to_string(index + 1) + ")");
       }
       *col = index;
     };
@@ -443,10 +471,12 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
         } else {
           fail_unit("deg/s, rad/s, deg or rad");
         }
-        if (role != kGyroX && (delta != gyro_delta_ || to_rad != gyro_to_rad_) &&
+        if (role != kGyroX &&
+            (delta != gyro_delta_ || to_rad != gyro_to_rad_) &&
             col_gyro_[0] >= 0) {
-          Fail(b, p, "header column '" + field +
-                         "': all gyro columns must have the same unit");
+          Fail(b, p,
+               "header column '" + field +
+                   "': all gyro columns must have the same unit");
         }
         gyro_delta_ = delta;
         gyro_to_rad_ = to_rad;
@@ -465,9 +495,11 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
         } else {
           fail_unit("g or m/s^2");
         }
-        if (role != kAccelX && to_m_s2 != accel_to_m_s2_ && col_accel_[0] >= 0) {
-          Fail(b, p, "header column '" + field +
-                         "': all accelerometer columns must have the same unit");
+        if (role != kAccelX && to_m_s2 != accel_to_m_s2_ &&
+            col_accel_[0] >= 0) {
+          Fail(b, p,
+               "header column '" + field +
+                   "': all accelerometer columns must have the same unit");
         }
         accel_to_m_s2_ = to_m_s2;
         break;
@@ -488,8 +520,12 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
   n_columns_ = index;
   std::string missing;
   for (int k = 0; k < 3; ++k) {
-    if (col_gyro_[k] < 0) missing += std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
-    if (col_accel_[k] < 0) missing += std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
+    if (col_gyro_[k] < 0)
+      missing +=
+          std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
+    if (col_accel_[k] < 0)
+      missing +=
+          std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
   }
   if (col_time_ < 0 && col_sequence_ < 0) {
     missing += std::string(missing.empty() ? "" : ", ") + "Time or Sequence";
@@ -503,6 +539,8 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
 }
 
 bool KvhCsvReader::Next(ImuSample* sample) {
+  if (file_ == nullptr)
+    throw std::logic_error("KvhCsvReader::Next before Open");
   const char* b = nullptr;
   const char* e = nullptr;
   do {
@@ -518,9 +556,10 @@ bool KvhCsvReader::Next(ImuSample* sample) {
 
   auto fail_count = [&]() {
     const long fields = 1 + std::count(b, e, ',');
-    Fail(b, b, "row has " + std::to_string(fields) + " fields; the header (" +
-                   std::to_string(n_columns_) + " columns) expects " +
-                   std::to_string(n_columns_));
+    Fail(b, b,
+         "row has " + std::to_string(fields) + " fields; the header (" +
+             std::to_string(n_columns_) + " columns) expects " +
+             std::to_string(n_columns_));
   };
   // Error paths are out of line (FailField) so the fast path stays small.
   auto parse_double = [&](const char* p, int c, double* v) -> const char* {
@@ -546,9 +585,10 @@ bool KvhCsvReader::Next(ImuSample* sample) {
     const char* fe = FieldEnd(p, e);
     if (r.ec != std::errc() || SkipBlanks(r.ptr, e) != fe || *v < lo ||
         *v > hi) {
-      Fail(b, p, column_names_[c] + ": an integer in " + std::to_string(lo) +
-                     ".." + std::to_string(hi) + " expected, got '" +
-                     std::string(p, fe) + "'");
+      Fail(b, p,
+           column_names_[c] + ": an integer in " + std::to_string(lo) + ".." +
+               std::to_string(hi) + " expected, got '" + std::string(p, fe) +
+               "'");
     }
     return fe;
   };
