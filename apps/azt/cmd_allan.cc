@@ -153,9 +153,15 @@ class Feeder {
 
 // Missing samples between two rows from the sequence counter (modulus),
 // resolved with the time step when that spans more than a counter period.
+// Without a counter, a time step of 3 or more nominal intervals is a gap,
+// as the readers count it (io/kvh_csv.h).
 long MissingBetween(int previous_sequence, int sequence, int modulus,
                     double dt_s, double rate_hz) {
-  if (previous_sequence < 0 || sequence < 0) return 0;
+  if (previous_sequence < 0 || sequence < 0) {
+    if (!(rate_hz > 0.0 && std::isfinite(dt_s))) return 0;
+    const long steps = std::lround(dt_s * rate_hz);
+    return dt_s * rate_hz >= 3.0 - 1e-6 ? steps - 1 : 0;
+  }
   long gap = ((sequence - previous_sequence - 1) % modulus + modulus) % modulus;
   if (rate_hz > 0.0 && std::isfinite(dt_s)) {
     const long expected = std::lround(dt_s * rate_hz) - 1;
@@ -379,10 +385,14 @@ int RunAllan(const std::vector<std::string>& positional) {
     ImuSample s;
     int previous_sequence = -1;
     double previous_time_s = 0.0;
+    bool first = true;
     while (reader.Next(&s)) {
-      const long missing =
-          MissingBetween(previous_sequence, s.sequence, 128,
-                         s.time_s - previous_time_s, reader.nominal_rate_hz());
+      const long missing = first
+                               ? 0
+                               : MissingBetween(previous_sequence, s.sequence,
+                                                128, s.time_s - previous_time_s,
+                                                reader.nominal_rate_hz());
+      first = false;
       feeder.Add(s, missing);
       previous_sequence = s.sequence;
       previous_time_s = s.time_s;
@@ -397,10 +407,13 @@ int RunAllan(const std::vector<std::string>& positional) {
     summary = ReadKvhBinary(path, read_options);
     int previous_sequence = -1;
     double previous_time_s = 0.0;
+    bool first = true;
     for (const ImuSample& s : summary.samples) {
-      feeder.Add(s, MissingBetween(previous_sequence, s.sequence, 256,
-                                   s.time_s - previous_time_s,
-                                   summary.measured_rate_hz));
+      feeder.Add(s, first ? 0
+                          : MissingBetween(previous_sequence, s.sequence, 256,
+                                           s.time_s - previous_time_s,
+                                           summary.measured_rate_hz));
+      first = false;
       previous_sequence = s.sequence;
       previous_time_s = s.time_s;
     }
@@ -430,6 +443,11 @@ int RunAllan(const std::vector<std::string>& positional) {
                      "time column and no data rate); give --rate_hz");
   }
   const AllanResult result = allan.Compute(1.0 / rate_hz, options);
+  if (result.axes[0].points.empty()) {
+    throw UsageError{"no tau of --taus lies within [tau0, T/2] = [" +
+                     Sig(1.0 / rate_hz) + ", " +
+                     Sig(0.5 * allan.samples() / rate_hz) + "] s"};
+  }
   std::unique_ptr<PsdResult> psd;
   if (welch) {
     if (welch->segments() == 0) {

@@ -149,6 +149,31 @@ TEST(AllanCli, GapsAreBridgedAndCountedTauList) {
   }
 }
 
+// A log without a Sequence column: a time step of 4 intervals is a gap of
+// 3 samples, bridged and counted like a counter gap.
+TEST(AllanCli, TimeOnlyGapIsBridged) {
+  const std::string dir = test::TempDir();
+  const std::string csv = dir + "/timeonly.csv", json = dir + "/t.json";
+  {
+    std::ofstream f(csv);
+    f << "KVH 1750 IMU\nData rate (Hz): 100\n"
+      << "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),"
+         "Accel X (g),Accel Y (g),Accel Z (g)\n";
+    std::mt19937_64 rng(8);
+    std::normal_distribution<double> g(0.0, 0.01);
+    for (int i = 0; i < 3000; ++i) {
+      if (i >= 1000 && i < 1003) continue;
+      f << i * 0.01 << "," << g(rng) << "," << g(rng) << "," << g(rng)
+        << ",0,0,1\n";
+    }
+  }
+  ASSERT_EQ(RunAzt("allan " + csv + " --json " + json + " > /dev/null"), 0);
+  const nlohmann::json j = ReadJson(json);
+  EXPECT_EQ(j["samples"].get<long>(), 3000);
+  EXPECT_EQ(j["bridged_samples"].get<long>(), 3);
+  EXPECT_EQ(j["missing_samples"].get<long>(), 3);
+}
+
 TEST(AllanCli, BadInputAndUsage) {
   const std::string dir = test::TempDir();
   const std::string json = dir + "/bad.json";
@@ -195,6 +220,8 @@ TEST(AllanCli, BadInputAndUsage) {
             2);
   EXPECT_FALSE(Exists(dir + "/p.csv"));
   EXPECT_EQ(RunAzt("allan " + tiny + " > /dev/null"), 0);
+  // No tau of the list within [tau0, T/2] = [0.01, 0.5] s: usage error.
+  EXPECT_EQ(RunAzt("allan " + tiny + " --taus 5,10 2>/dev/null"), 2);
 }
 
 }  // namespace
