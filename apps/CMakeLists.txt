@@ -4,8 +4,11 @@ add_executable(azt
   azt/common_flags.cc
   azt/cmd_allan.cc
   azt/cmd_inspect.cc
+  azt/cmd_montecarlo.cc
+  azt/cmd_process.cc
   azt/cmd_simulate.cc
-  azt/cmd_version.cc)
+  azt/cmd_version.cc
+  azt/process_flags.cc)
 target_link_libraries(azt PRIVATE azt::sim azt::estimator azt::io azt::models
                       gflags glog::glog)
 install(TARGETS azt RUNTIME DESTINATION bin)

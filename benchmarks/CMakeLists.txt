@@ -5,3 +5,6 @@ azt_benchmark(simulator DEPS azt::sim)
 target_compile_definitions(simulator_benchmark PRIVATE
   AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 azt_benchmark(allan DEPS azt::estimator)
+azt_benchmark(process DEPS azt::sim azt::estimator azt::io)
+target_compile_definitions(process_benchmark PRIVATE
+  AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

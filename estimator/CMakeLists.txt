@@ -3,6 +3,7 @@
 azt_library(estimator
   SOURCES
     alignment.cc
+    campaign_processing.cc
     allan.cc
     chi_square.cc
     euler_integration.cc

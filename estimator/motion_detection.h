@@ -37,7 +37,11 @@ namespace azt {
 
 struct MotionDetectionOptions {
   bool use_velocity = true;
-  double velocity_threshold_m_s = 0.02;
+  // 5 cm/s: the velocity random walk of the KVH 1750 accelerometers
+  // (0.12 mg/sqrt(Hz) = 1.2 mm/s/sqrt(s)) over a 30 s ride is 6.5 mm/s, so
+  // a rest is never taken for a cruise (8 sigma; at 2 cm/s one ride in a
+  // few hundred was), while lifts and trolleys cruise far faster.
+  double velocity_threshold_m_s = 0.05;
   // 1 mg: ten times the 1 s mean of the KVH 1750 accelerometer noise, a
   // thirtieth of a lift's 0.3 m/s^2.
   double accel_threshold_m_s2 = 0.0098;

@@ -7,12 +7,16 @@ namespace cli {
 extern const Command kAllanCommand;
 extern const Command kVersionCommand;
 extern const Command kInspectCommand;
+extern const Command kMonteCarloCommand;
+extern const Command kProcessCommand;
 extern const Command kSimulateCommand;
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
       kAllanCommand,
       kInspectCommand,
+      kMonteCarloCommand,
+      kProcessCommand,
       kSimulateCommand,
       kVersionCommand,
   };

@@ -65,3 +65,52 @@ azt_test(apps allan_cli DEPS azt::io nlohmann_json::nlohmann_json)
 target_compile_definitions(apps_allan_cli_test PRIVATE
   AZT_BINARY="$<TARGET_FILE:azt>")
 add_dependencies(apps_allan_cli_test azt)
+# azt process / azt montecarlo (issue 4): on files written by azt simulate.
+# Each test simulates its own copy of the level turning table (2 sets), so
+# that the tests can run in parallel.
+set(AZT_PROCESS_DIR "${CMAKE_CURRENT_BINARY_DIR}/process")
+file(MAKE_DIRECTORY "${AZT_PROCESS_DIR}")
+set(P "${AZT_PROCESS_DIR}")
+set(TT "${PROJECT_SOURCE_DIR}/examples/scenarios/turning_table_level.yaml")
+
+add_test(NAME apps.process_ok COMMAND sh -c
+  "( rm -rf ${P}/ok && ${AZT} simulate ${TT} --out ${P}/ok --sets 2 >/dev/null && ${AZT} process ${P}/ok/campaign.yaml --method euler1d --json ${P}/ok/p.json --out ${P}/ok/out && grep -q '\"method\": \"euler1d\"' ${P}/ok/p.json && grep -q '\"orientation_offset_gon\"' ${P}/ok/p.json && grep -q '\"sigma_mgon\"' ${P}/ok/p.json && test -s ${P}/ok/out/process.json && test -s ${P}/ok/out/heading.dat ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_ok PROPERTIES FAIL_REGULAR_EXPRESSION "AZT_CHECK_FAILED;FAILED" PASS_REGULAR_EXPRESSION
+  "set set01: .*TS -> TS2 .*offset .*set set02: .*summary per direction.*TS: 251\\.23456 gon \\(fixed datum\\).*TS2: .* mgon")
+
+# A reading moved into the turn: set01 fails naming the TPS file and line,
+# set02 is still processed, exit 1.
+add_test(NAME apps.process_reading_outside COMMAND sh -c
+  "( rm -rf ${P}/out1 && ${AZT} simulate ${TT} --out ${P}/out1 --sets 2 >/dev/null && sed -i '3s/^\\(TS *\\)[0-9.]*/\\1140.000/' ${P}/out1/set01_tps.txt && ${AZT} process ${P}/out1/campaign.yaml; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_reading_outside PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "set set01: FAILED\n  [^\n]*set01_tps\\.txt:3: reading of station TS at t = 140\\.000 s[^\n]*outside every static period.*set set02: [0-9]+ samples.*TS -> TS2.*FAILED sets: set01")
+
+add_test(NAME apps.process_station_missing COMMAND sh -c
+  "( rm -rf ${P}/miss && ${AZT} simulate ${TT} --out ${P}/miss --sets 2 >/dev/null && sed -i 's/^TS2 /TSX /' ${P}/miss/set02_tps.txt && ${AZT} process ${P}/miss/campaign.yaml; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_station_missing PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "station 'TSX' of [^\n]*set02_tps\\.txt:[0-9]+ is not listed under 'stations'")
+
+add_test(NAME apps.process_no_static_period COMMAND sh -c
+  "( rm -rf ${P}/nost && ${AZT} simulate ${TT} --out ${P}/nost --sets 1 >/dev/null && ${AZT} process ${P}/nost/campaign.yaml --min_static_s 1000; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_no_static_period PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "set01_imu\\.csv: set set01: no static period found")
+
+add_test(NAME apps.process_alignment_too_short COMMAND sh -c
+  "( rm -rf ${P}/short && ${AZT} simulate ${TT} --out ${P}/short --sets 1 >/dev/null && ${AZT} process ${P}/short/campaign.yaml --min_alignment_s 200; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_alignment_too_short PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "set01_imu\\.csv: set set01: the first static period .* too short for the alignment \\(expected at least 200")
+
+add_test(NAME apps.process_batch_not_available COMMAND sh -c
+  "( rm -rf ${P}/batch && ${AZT} simulate ${TT} --out ${P}/batch --sets 1 >/dev/null && ${AZT} process ${P}/batch/campaign.yaml --method batch; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_batch_not_available PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "batch estimator not available in this build")
+
+add_test(NAME apps.process_usage_exit2 COMMAND sh -c "${AZT} process; test $? -eq 2")
+add_test(NAME apps.process_bad_method_exit2 COMMAND sh -c "${AZT} process x.yaml --method kalman; test $? -eq 2")
+
+add_test(NAME apps.montecarlo_small COMMAND sh -c
+  "( rm -f ${P}/mc.json && ${AZT} montecarlo ${TT} --runs 2 --sets 1 --threads 2 --seed 5 --json ${P}/mc.json && grep -q '\"runs\": 2' ${P}/mc.json && grep -q '\"error_mgon\"' ${P}/mc.json && grep -q '\"by_transfer\"' ${P}/mc.json && grep -q '\"euler1d\"' ${P}/mc.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.montecarlo_small PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "2 runs, seeds 5\\.\\.6.*euler1d +pooled: n 2.*TS -> TS2: n 2.*euler3d")
+add_test(NAME apps.montecarlo_batch_not_available COMMAND sh -c
+  "${AZT} montecarlo ${TT} --runs 1 --methods batch; test $? -eq 1")

@@ -14,3 +14,10 @@ add_test(NAME sim.cli_simulate_bad_scenario_exit1
   COMMAND sh -c "printf 'name: x\\nrate_hz: abc\\n' > '${CMAKE_CURRENT_BINARY_DIR}/bad_scenario.yaml'; $<TARGET_FILE:azt> simulate '${CMAKE_CURRENT_BINARY_DIR}/bad_scenario.yaml' --out '${CMAKE_CURRENT_BINARY_DIR}/bad_out' 2> '${CMAKE_CURRENT_BINARY_DIR}/bad_err.txt'; test $? -eq 1 && grep -q 'bad_scenario.yaml:' '${CMAKE_CURRENT_BINARY_DIR}/bad_err.txt' && test ! -e '${CMAKE_CURRENT_BINARY_DIR}/bad_out/campaign.yaml'")
 add_test(NAME sim.cli_simulate_no_out_exit2
   COMMAND sh -c "$<TARGET_FILE:azt> simulate '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml'; test $? -eq 2")
+azt_test(sim monte_carlo DEPS azt::sim)
+# The paper's 20-run vertical shaft: minutes on 2 cores.
+set_tests_properties(sim.monte_carlo PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-MonteCarloLong.*")
+add_test(NAME sim.monte_carlo_long COMMAND sim_monte_carlo_test
+         --gtest_filter=MonteCarloLong.*)
+set_tests_properties(sim.monte_carlo_long PROPERTIES LABELS long)

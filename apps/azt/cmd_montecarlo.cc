@@ -1,0 +1,158 @@
+// azt montecarlo SCENARIO.yaml --runs N [--methods euler1d,euler3d]
+//                [--threads K] [--seed S] [--json F]
+// A thin layer over sim/monte_carlo.h.
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "apps/azt/command.h"
+#include "apps/azt/common_flags.h"
+#include "apps/azt/process_flags.h"
+#include "io/atomic_file.h"
+#include "sim/monte_carlo.h"
+#include "sim/scenario.h"
+
+#include <nlohmann/json.hpp>
+
+DEFINE_int32(runs, 20, "Number of Monte Carlo runs (simulate + process)");
+DEFINE_string(methods, "euler1d,euler3d",
+              "Comma-separated methods to process each run with");
+DEFINE_int32(threads, 0, "Worker threads; 0: the hardware's concurrency");
+DECLARE_int64(seed);  // shared with 'simulate' (cmd_simulate.cc)
+DECLARE_int32(sets);
+
+namespace azt {
+namespace cli {
+namespace {
+
+void DrawProgress(int done, int total) {
+  constexpr int kWidth = 40;
+  const int filled = total > 0 ? done * kWidth / total : kWidth;
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  std::fprintf(stderr, "\rmonte carlo [%s] %d/%d", bar.c_str(), done, total);
+  if (done >= total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+std::vector<Method> ParseMethods(const std::string& list) {
+  std::vector<Method> methods;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    Method m;
+    if (!ParseMethod(item, &m)) {
+      throw UsageError{"--methods: unknown method '" + item +
+                       "' (euler1d, euler3d, batch)"};
+    }
+    methods.push_back(m);
+  }
+  if (methods.empty()) throw UsageError{"--methods names no method"};
+  return methods;
+}
+
+int RunMonteCarloCommand(const std::vector<std::string>& positional) {
+  if (positional.size() != 1) {
+    throw UsageError{"'montecarlo' takes one SCENARIO.yaml"};
+  }
+  if (FLAGS_runs < 1) throw UsageError{"--runs must be >= 1"};
+  if (FLAGS_threads < 0) throw UsageError{"--threads must be >= 0"};
+  if (FLAGS_seed < -1) throw UsageError{"--seed must be >= 0"};
+  if (FLAGS_sets < 0 || FLAGS_sets > 99) {
+    throw UsageError{"--sets must be from 1 to 99"};
+  }
+  MonteCarloOptions options;
+  options.methods = ParseMethods(FLAGS_methods);
+  for (Method m : options.methods) {
+    if (m == Method::kBatch) {
+      std::cerr << "azt montecarlo: error: batch estimator not available in "
+                   "this build (use --methods euler1d,euler3d)\n";
+      return kExitBadInput;
+    }
+  }
+  const Scenario scenario = LoadScenario(positional[0]);
+  options.runs = FLAGS_runs;
+  options.threads = FLAGS_threads > 0
+                        ? FLAGS_threads
+                        : static_cast<int>(std::max(
+                              1u, std::thread::hardware_concurrency()));
+  if (FLAGS_seed >= 0) options.seed = static_cast<std::uint64_t>(FLAGS_seed);
+  if (FLAGS_sets > 0) options.sets = FLAGS_sets;
+  options.process = ProcessOptionsFromFlags();
+  if (StderrIsTerminal()) options.progress = &DrawProgress;
+  const MonteCarloResult r = RunMonteCarlo(scenario, options);
+
+  std::printf("Monte Carlo of '%s': %d runs, seeds %llu..%llu, %d thread(s), "
+              "%.1f s (%.2f runs/s)\n",
+              scenario.name.c_str(), r.runs,
+              static_cast<unsigned long long>(r.base_seed),
+              static_cast<unsigned long long>(r.base_seed + r.runs - 1),
+              options.threads, r.wall_s, r.runs / r.wall_s);
+  std::printf("orientation offset error (estimated - true), mgon:\n");
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["runs"] = r.runs;
+  j["base_seed"] = r.base_seed;
+  j["wall_s"] = r.wall_s;
+  nlohmann::json methods = nlohmann::json::object();
+  for (const MethodStats& m : r.methods) {
+    std::printf("  %-8s pooled: n %d, mean %9.3f, SD %7.3f  (mean a priori "
+                "sigma %.3f)\n",
+                MethodName(m.method), m.error.count, m.error.mean_mgon,
+                m.error.sd_mgon, m.mean_predicted_sigma_mgon);
+    nlohmann::json jm;
+    jm["error_mgon"] = {{"mean", m.error.mean_mgon},
+                        {"sd", m.error.sd_mgon},
+                        {"count", m.error.count}};
+    nlohmann::json bt = nlohmann::json::array();
+    for (const DirectionErrorStats& d : m.by_transfer) {
+      std::printf("           %s -> %s: n %d, mean %9.3f, SD %7.3f\n",
+                  d.from.c_str(), d.to.c_str(), d.error.count,
+                  d.error.mean_mgon, d.error.sd_mgon);
+      bt.push_back({{"from", d.from},
+                    {"to", d.to},
+                    {"mean", d.error.mean_mgon},
+                    {"sd", d.error.sd_mgon},
+                    {"count", d.error.count}});
+    }
+    jm["by_transfer"] = bt;
+    jm["apriori_sigma_mgon"] = m.mean_predicted_sigma_mgon;
+    jm["failed_sets"] = m.failed_sets;
+    jm["failures"] = m.failures;
+    if (m.failed_sets > 0) {
+      std::printf("           %d set(s) failed, e.g. %s\n", m.failed_sets,
+                  m.failures.empty() ? "" : m.failures[0].c_str());
+    }
+    methods[MethodName(m.method)] = jm;
+  }
+  j["methods"] = methods;
+  if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, j.dump(2) + "\n");
+  return kExitOk;
+}
+
+}  // namespace
+
+extern const Command kMonteCarloCommand = {
+    "montecarlo",
+    "montecarlo SCENARIO.yaml --runs N [--methods euler1d,euler3d] "
+    "[--threads K] [--seed S] [--json F]",
+    "repeated simulate + process, statistics against truth",
+    "Runs N times: simulate the scenario with seed S+i into a scratch folder\n"
+    "(the same KVH CSV, TPS and campaign files 'azt simulate' writes), process\n"
+    "them with each method exactly as 'azt process' would, and compare the\n"
+    "orientation offsets with the simulation's truth. Prints and writes (SPEC\n"
+    "5) the mean and SD of the error pooled over all transfers and per\n"
+    "direction. Reproducible: the result depends on the seed, not on the\n"
+    "number of threads.",
+    {"runs", "methods", "threads", "seed", "sets", "json",
+     "outlier_threshold_deg_s", "lowpass_hz", "velocity_threshold_m_s",
+     "rotation_threshold_deg_s", "min_static_s", "min_alignment_s"},
+    &RunMonteCarloCommand};
+
+}  // namespace cli
+}  // namespace azt

@@ -1,0 +1,283 @@
+#include "estimator/campaign_processing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/campaign.h"
+#include "io/errors.h"
+#include "io/file_kind.h"
+#include "io/kvh_binary.h"
+#include "io/kvh_csv.h"
+#include "models/angle.h"
+
+namespace azt {
+namespace {
+
+std::string Num(double v, const char* fmt = "%g") {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+std::string ListPeriods(const std::vector<StaticPeriod>& p) {
+  std::string s;
+  for (std::size_t i = 0; i < p.size() && i < 8; ++i) {
+    if (i > 0) s += ", ";
+    s += "[" + Num(p[i].t0_s, "%.2f") + ", " + Num(p[i].t1_s, "%.2f") + "]";
+  }
+  if (p.size() > 8) s += ", ...";
+  return s.empty() ? std::string("none") : s;
+}
+
+Method ToMethod(ProcessingMethod m) {
+  switch (m) {
+    case ProcessingMethod::kEuler1d:
+      return Method::kEuler1d;
+    case ProcessingMethod::kEuler3d:
+      return Method::kEuler3d;
+    case ProcessingMethod::kBatch:
+      return Method::kBatch;
+  }
+  return Method::kEuler3d;
+}
+
+ImuLog ReadLog(const std::string& path, const ImuReadOptions& options) {
+  const FileKind kind = DetectFileKind(path);
+  switch (kind) {
+    case FileKind::kKvhCsv:
+      return ReadKvhCsv(path, options);
+    case FileKind::kKvhBinaryA:
+    case FileKind::kKvhBinaryB:
+      return ReadKvhBinary(path, options);
+    default:
+      throw InputError(path, 0,
+                       std::string("expected a KVH 1750 log (CSV or binary), "
+                                   "found ") +
+                           FileKindName(kind));
+  }
+}
+
+// Reads one set; throws InputError.
+void LoadSet(const Campaign& c, const SetSpec& spec,
+             const ProcessOptions& options, LoadedSet* out) {
+  SetData& d = out->data;
+  d.name = spec.name;
+  d.imu_file = spec.imu_path;
+  ImuLog log = ReadLog(spec.imu_path, c.ImuOptions());
+  if (log.samples.size() < 2) {
+    throw InputError(spec.imu_path, 0, "the IMU log holds fewer than 2 samples");
+  }
+  d.rate_hz = log.measured_rate_hz;
+  if (!(d.rate_hz > 0.0)) {
+    throw InputError(spec.imu_path, 0,
+                     "no sample rate: give imu.rate_hz in the campaign");
+  }
+  if (!log.rate_warning.empty()) out->notes.push_back(log.rate_warning);
+  if (log.sequence_gaps > 0) {
+    out->notes.push_back(std::to_string(log.sequence_gaps) +
+                         " sequence gap(s), " +
+                         std::to_string(log.missing_samples) +
+                         " missing samples (integrated across)");
+  }
+  if (log.bad_status_samples > 0) {
+    out->notes.push_back(std::to_string(log.bad_status_samples) +
+                         " samples with a status other than 0x77");
+  }
+  d.samples = std::move(log.samples);
+  out->preprocess = Preprocess(options.preprocess, d.rate_hz, &d.samples);
+
+  // Static periods: the set's intervals, else the campaign's default
+  // (intervals or auto).
+  const std::vector<StaticInterval>* manual = nullptr;
+  if (spec.static_intervals) {
+    manual = &*spec.static_intervals;
+  } else if (!spec.static_intervals_auto &&
+             !c.processing.static_intervals_auto) {
+    manual = &c.processing.static_intervals;
+  }
+  if (manual != nullptr) {
+    std::vector<std::array<double, 2>> iv;
+    for (const StaticInterval& s : *manual) iv.push_back({s.t0_s, s.t1_s});
+    std::string error;
+    if (!StaticPeriodsFromIntervals(d.samples, iv, &d.static_periods, &error)) {
+      throw InputError(c.path, spec.yaml_line, "set " + spec.name + ": " + error);
+    }
+    out->notes.push_back("static periods from the campaign's intervals");
+  } else {
+    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, options.motion);
+  }
+
+  if (d.static_periods.empty()) {
+    throw InputError(spec.imu_path, 0,
+                     "set " + spec.name +
+                         ": no static period found in the IMU log (give "
+                         "static_intervals or check the motion-detection "
+                         "thresholds)");
+  }
+  // Readings, tied to their static periods.
+  for (const TpsFileSpec& f : spec.tps) {
+    for (const TpsReading& r : f.readings) {
+      AcObservation a;
+      a.station = r.station.empty() ? f.station : r.station;
+      a.time_s = r.time_s + spec.tps_time_offset_s;
+      a.hz_rad = r.hz_rad;
+      a.v_rad = r.v_rad;
+      a.face = r.face;
+      a.source_file = r.source_file.empty() ? f.path : r.source_file;
+      a.source_line = r.source_line;
+      if (r.period > 0) {
+        if (r.period > static_cast<int>(d.static_periods.size())) {
+          throw InputError(a.source_file, a.source_line,
+                           "reading assigned to static period " +
+                               std::to_string(r.period) + ", but set " +
+                               spec.name + " has " +
+                               std::to_string(d.static_periods.size()) +
+                               " static period(s): " +
+                               ListPeriods(d.static_periods));
+        }
+        a.period = r.period - 1;
+        if (!std::isfinite(a.time_s)) {
+          const StaticPeriod& p = d.static_periods[a.period];
+          a.time_s = 0.5 * (p.t0_s + p.t1_s);
+        }
+      } else {
+        if (!std::isfinite(a.time_s)) {
+          throw InputError(a.source_file, a.source_line,
+                           "reading without a time and without a period "
+                           "(give 'periods' for this GSI file)");
+        }
+        for (std::size_t q = 0; q < d.static_periods.size(); ++q) {
+          if (a.time_s >= d.static_periods[q].t0_s &&
+              a.time_s <= d.static_periods[q].t1_s) {
+            a.period = static_cast<int>(q);
+            break;
+          }
+        }
+        if (a.period < 0) {
+          throw InputError(
+              a.source_file, a.source_line,
+              "reading of station " + a.station + " at t = " +
+                  Num(a.time_s, "%.3f") +
+                  " s (tps_time_offset_s applied) lies outside every static "
+                  "period of set " + spec.name + " (" +
+                  ListPeriods(d.static_periods) +
+                  " s); expected a time at rest");
+        }
+      }
+      d.ac.push_back(a);
+    }
+  }
+  std::stable_sort(d.ac.begin(), d.ac.end(),
+                   [](const AcObservation& x, const AcObservation& y) {
+                     return x.time_s < y.time_s;
+                   });
+  out->ok = true;
+}
+
+}  // namespace
+
+LoadedCampaign LoadCampaignData(const std::string& campaign_path,
+                                const ProcessOptions& options) {
+  const Campaign c = LoadCampaign(campaign_path);
+  LoadedCampaign out;
+  CampaignData& d = out.data;
+  d.name = c.name;
+  d.site = c.site();
+  d.imu = c.imu;
+  d.ac_sigma_rad = MgonToRad(c.ac_sigma_mgon);
+  if (c.imu_to_gap1_offset_gon) d.delta_rad = GonToRad(*c.imu_to_gap1_offset_gon);
+  if (c.imu_to_gap1_tilt_mgon) d.epsilon_rad = MgonToRad(*c.imu_to_gap1_tilt_mgon);
+  for (const StationSpec& s : c.stations) {
+    StationPrior p;
+    p.name = s.name;
+    p.known = s.orientation_gon.has_value();
+    p.orientation_rad = p.known ? GonToRad(*s.orientation_gon) : 0.0;
+    p.sigma_rad = MgonToRad(s.sigma_mgon);
+    d.stations.push_back(p);
+  }
+  out.campaign_method = ToMethod(c.processing.method);
+  for (const SetSpec& spec : c.sets) {
+    LoadedSet ls;
+    try {
+      LoadSet(c, spec, options, &ls);
+    } catch (const InputError& e) {
+      ls.ok = false;
+      ls.error = e.what();
+      ls.data = SetData();
+      ls.data.name = spec.name;
+    }
+    out.sets.push_back(std::move(ls));
+  }
+  return out;
+}
+
+ProcessResult ProcessCampaignFile(const std::string& campaign_path,
+                                  const CampaignProcessOptions& options) {
+  LoadedCampaign loaded = LoadCampaignData(campaign_path, options.process);
+  ProcessOptions po = options.process;
+  std::string method_note;
+  if (options.method) {
+    po.method = *options.method;
+    method_note = "command line";
+  } else if (loaded.campaign_method == Method::kBatch) {
+    po.method = Method::kEuler3d;
+    method_note =
+        "campaign asks for batch, which is not in this build: euler3d used";
+  } else {
+    po.method = loaded.campaign_method.value_or(Method::kEuler3d);
+    method_note = "campaign";
+  }
+  CampaignData data = loaded.data;
+  for (LoadedSet& s : loaded.sets) {
+    if (s.ok) data.sets.push_back(std::move(s.data));
+  }
+  ProcessResult processed = ProcessCampaignData(data, po);
+
+  // Put the load failures back in campaign order.
+  ProcessResult r = processed;
+  r.sets.clear();
+  r.failed_sets.clear();
+  std::size_t next = 0;
+  for (const LoadedSet& s : loaded.sets) {
+    SetResult sr;
+    if (s.ok) {
+      sr = processed.sets.at(next++);
+      sr.preprocess = s.preprocess;
+    } else {
+      sr.name = s.data.name;
+      sr.ok = false;
+      sr.error = s.error;
+    }
+    if (!sr.ok) r.failed_sets.push_back(sr.name);
+    for (const std::string& n : s.notes) {
+      r.settings.emplace_back("note " + sr.name, n);
+    }
+    r.sets.push_back(std::move(sr));
+  }
+  r.settings.insert(r.settings.begin() + 1,
+                    {"method source", method_note});
+  const MotionDetectionOptions& m = po.motion;
+  r.settings.emplace_back(
+      "motion detection",
+      "velocity > " + Num(m.velocity_threshold_m_s) + " m/s (accel quiet <= " +
+          Num(m.accel_threshold_m_s2) + " m/s^2), rate above earth rate > " +
+          Num(RadToDeg(m.rotation_threshold_rad_s)) + " deg/s over " +
+          Num(m.rate_window_s) + " s, min static " + Num(m.min_static_s) +
+          " s, margin " + Num(m.edge_margin_s) + " s");
+  r.settings.emplace_back(
+      "outlier threshold",
+      po.preprocess.max_rate_step_rad_s > 0.0
+          ? Num(RadToDeg(po.preprocess.max_rate_step_rad_s)) +
+                " deg/s between epochs"
+          : std::string("off"));
+  r.settings.emplace_back(
+      "low-pass",
+      po.preprocess.lowpass_corner_hz > 0.0
+          ? "zero-phase Butterworth 2nd order, corner " +
+                Num(po.preprocess.lowpass_corner_hz) + " Hz"
+          : std::string("off"));
+  return r;
+}
+
+}  // namespace azt

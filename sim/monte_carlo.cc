@@ -1,0 +1,222 @@
+#include "sim/monte_carlo.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "estimator/campaign_processing.h"
+#include "io/errors.h"
+#include "models/angle.h"
+#include "sim/simulator.h"
+
+namespace azt {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOutcome {
+  // Per method: errors (mgon) with their direction, sigmas, failures.
+  struct PerMethod {
+    std::vector<double> errors_mgon;
+    std::vector<std::pair<std::string, std::string>> directions;
+    std::vector<double> sigma_mgon;
+    std::vector<std::string> failures;
+  };
+  std::vector<PerMethod> methods;
+};
+
+RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
+                  std::uint64_t seed, const fs::path& dir) {
+  RunOutcome out;
+  out.methods.resize(options.methods.size());
+  SimulationOptions sim;
+  sim.seed = seed;
+  sim.sets = options.sets;
+  sim.out_dir = dir.string();
+  const SimulationResult truth = Simulate(scenario, sim);
+  std::map<std::string, std::vector<const TrueTransfer*>> true_by_set;
+  for (const TrueTransfer& t : truth.transfers) {
+    const std::string& name = truth.sets.at(t.set - 1).name;
+    true_by_set[name].push_back(&t);
+  }
+  for (std::size_t m = 0; m < options.methods.size(); ++m) {
+    RunOutcome::PerMethod& pm = out.methods[m];
+    CampaignProcessOptions po;
+    po.method = options.methods[m];
+    po.process = options.process;
+    ProcessResult r;
+    try {
+      r = ProcessCampaignFile((dir / "campaign.yaml").string(), po);
+    } catch (const std::exception& e) {
+      pm.failures.push_back(std::string("seed ") + std::to_string(seed) +
+                            ": " + e.what());
+      continue;
+    }
+    for (const SetResult& s : r.sets) {
+      if (!s.ok) {
+        pm.failures.push_back("seed " + std::to_string(seed) + ", set " +
+                              s.name + ": " + s.error);
+        continue;
+      }
+      const auto it = true_by_set.find(s.name);
+      const std::size_t n_true = it == true_by_set.end() ? 0 : it->second.size();
+      if (n_true != s.transfers.size()) {
+        pm.failures.push_back("seed " + std::to_string(seed) + ", set " +
+                              s.name + ": " +
+                              std::to_string(s.transfers.size()) +
+                              " transfers found, " + std::to_string(n_true) +
+                              " simulated");
+        continue;
+      }
+      for (std::size_t k = 0; k < n_true; ++k) {
+        const TrueTransfer& tt = *it->second[k];
+        const TransferResult& te = s.transfers[k];
+        if (tt.from != te.from || tt.to != te.to) {
+          pm.failures.push_back("seed " + std::to_string(seed) + ", set " +
+                                s.name + ": transfer " + te.from + "->" +
+                                te.to + " where " + tt.from + "->" + tt.to +
+                                " was simulated");
+          continue;
+        }
+        pm.errors_mgon.push_back(RadToMgon(AngleDifferenceRad(
+            te.orientation_offset_rad, tt.orientation_offset_rad)));
+        pm.directions.emplace_back(te.from, te.to);
+        pm.sigma_mgon.push_back(RadToMgon(te.sigma_rad));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ErrorStats ComputeErrorStats(const std::vector<double>& v) {
+  ErrorStats s;
+  s.count = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean_mgon = sum / static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double ss = 0.0;
+    for (double x : v) ss += (x - s.mean_mgon) * (x - s.mean_mgon);
+    s.sd_mgon = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  }
+  return s;
+}
+
+MonteCarloResult RunMonteCarlo(const Scenario& scenario,
+                               const MonteCarloOptions& options) {
+  if (options.runs < 1) {
+    throw InputError(scenario.source_file, 0, "Monte Carlo needs >= 1 run");
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  MonteCarloResult result;
+  result.runs = options.runs;
+  result.base_seed = options.seed.value_or(scenario.seed);
+
+  fs::path work = options.work_dir;
+  bool own_work = false;
+  if (work.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string templ = std::string(tmp ? tmp : "/tmp") + "/azt_mc_XXXXXX";
+    if (::mkdtemp(templ.data()) == nullptr) {
+      throw InputError(templ, 0, "cannot create a scratch folder");
+    }
+    work = templ;
+    own_work = true;
+  } else {
+    std::error_code ec;
+    fs::create_directories(work, ec);
+    if (ec) throw InputError(work.string(), 0, "cannot create: " + ec.message());
+  }
+
+  std::vector<RunOutcome> outcomes(options.runs);
+  std::vector<std::string> run_errors(options.runs);
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  auto worker = [&]() {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= options.runs) return;
+      const fs::path dir = work / ("run" + std::to_string(i));
+      try {
+        outcomes[i] = RunOne(scenario, options, result.base_seed + i, dir);
+      } catch (const std::exception& e) {
+        run_errors[i] = e.what();
+      }
+      if (!options.keep_files) {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+      }
+      const int d = ++done;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(d, options.runs);
+      }
+    }
+  };
+  const int threads = std::max(1, std::min(options.threads, options.runs));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (own_work && !options.keep_files) {
+    std::error_code ec;
+    fs::remove_all(work, ec);
+  }
+  for (int i = 0; i < options.runs; ++i) {
+    if (!run_errors[i].empty()) {
+      // A simulation that fails fails for every seed: a bad scenario.
+      throw InputError(scenario.source_file, 0,
+                       "Monte Carlo run " + std::to_string(i) + ": " +
+                           run_errors[i]);
+    }
+  }
+
+  for (std::size_t m = 0; m < options.methods.size(); ++m) {
+    MethodStats ms;
+    ms.method = options.methods[m];
+    std::vector<std::pair<std::string, std::string>> order;
+    std::map<std::pair<std::string, std::string>, std::vector<double>> by_dir;
+    double sigma_sum = 0.0;
+    for (const RunOutcome& o : outcomes) {
+      const RunOutcome::PerMethod& pm = o.methods[m];
+      for (std::size_t k = 0; k < pm.errors_mgon.size(); ++k) {
+        ms.errors_mgon.push_back(pm.errors_mgon[k]);
+        sigma_sum += pm.sigma_mgon[k];
+        auto& v = by_dir[pm.directions[k]];
+        if (v.empty()) order.push_back(pm.directions[k]);
+        v.push_back(pm.errors_mgon[k]);
+      }
+      ms.failed_sets += static_cast<int>(pm.failures.size());
+      for (const std::string& f : pm.failures) {
+        if (ms.failures.size() < 5) ms.failures.push_back(f);
+      }
+    }
+    ms.error = ComputeErrorStats(ms.errors_mgon);
+    if (!ms.errors_mgon.empty()) {
+      ms.mean_predicted_sigma_mgon =
+          sigma_sum / static_cast<double>(ms.errors_mgon.size());
+    }
+    for (const auto& d : order) {
+      DirectionErrorStats ds;
+      ds.from = d.first;
+      ds.to = d.second;
+      ds.error = ComputeErrorStats(by_dir[d]);
+      ms.by_transfer.push_back(ds);
+    }
+    result.methods.push_back(std::move(ms));
+  }
+  result.wall_s = std::chrono::duration<double>(
+                      std::chrono::steady_clock::now() - t_start)
+                      .count();
+  return result;
+}
+
+}  // namespace azt

@@ -1,0 +1,77 @@
+// Monte Carlo of a scenario (paper 2.4): N times simulate to files (the
+// same files real data come in: KVH CSV, TPS text, campaign.yaml) and
+// process them with each method, then the statistics of the orientation
+// offset error against the truth of the simulation:
+//   e = wrap(do_estimated - do_true)  per transfer,
+// pooled over all transfers and per direction (from, to): mean and SD
+// (n - 1). Run i uses the seed base + i, so results do not depend on the
+// number of threads; runs are spread over a std::thread pool.
+#ifndef AZT_SIM_MONTE_CARLO_H_
+#define AZT_SIM_MONTE_CARLO_H_
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimator/pipeline.h"
+#include "estimator/result.h"
+#include "sim/scenario.h"
+
+namespace azt {
+
+struct MonteCarloOptions {
+  int runs = 20;
+  std::vector<Method> methods = {Method::kEuler1d, Method::kEuler3d};
+  int threads = 1;
+  std::optional<std::uint64_t> seed;  // base seed; default the scenario's
+  std::optional<int> sets;            // sets per run; default the scenario's
+  ProcessOptions process;             // its method is set per method
+  // Scratch folder for the runs' files (a fresh one under $TMPDIR when
+  // empty); each run's files are removed after processing unless
+  // keep_files.
+  std::string work_dir;
+  bool keep_files = false;
+  // Called after each run with (runs done, runs), from worker threads
+  // (serialised by a mutex).
+  std::function<void(int, int)> progress;
+};
+
+struct ErrorStats {
+  int count = 0;
+  double mean_mgon = 0.0;
+  double sd_mgon = 0.0;  // n - 1; 0 below two values
+};
+
+struct DirectionErrorStats {
+  std::string from, to;
+  ErrorStats error;
+};
+
+struct MethodStats {
+  Method method = Method::kEuler3d;
+  ErrorStats error;                         // pooled
+  std::vector<DirectionErrorStats> by_transfer;
+  double mean_predicted_sigma_mgon = 0.0;   // mean a priori sigma
+  int failed_sets = 0;                      // over all runs
+  std::vector<std::string> failures;        // the first few reasons
+  std::vector<double> errors_mgon;          // run-major, transfer order
+};
+
+struct MonteCarloResult {
+  int runs = 0;
+  std::uint64_t base_seed = 0;
+  std::vector<MethodStats> methods;
+  double wall_s = 0.0;
+};
+
+// Throws InputError for a bad scenario or unusable work folder.
+MonteCarloResult RunMonteCarlo(const Scenario& scenario,
+                               const MonteCarloOptions& options);
+
+ErrorStats ComputeErrorStats(const std::vector<double>& values_mgon);
+
+}  // namespace azt
+
+#endif  // AZT_SIM_MONTE_CARLO_H_
