@@ -1,3 +1,4 @@
 add_subdirectory(models)
 add_subdirectory(io)
 add_subdirectory(apps)
+add_subdirectory(estimator)

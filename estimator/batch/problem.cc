@@ -1,0 +1,977 @@
+#include "estimator/batch/problem.h"
+
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "estimator/batch/ac_factor.h"
+#include "estimator/batch/covariance.h"
+#include "estimator/batch/gyro_factor.h"
+#include "estimator/batch/preintegration.h"
+#include "estimator/batch/prior_factor.h"
+#include "estimator/batch/so3_manifold.h"
+#include "estimator/batch/static_accel_factor.h"
+#include "estimator/batch/statistics.h"
+#include "io/errors.h"
+#include "models/ac_observation.h"
+#include "models/angle.h"
+#include "models/conventions.h"
+#include "models/earth.h"
+#include "models/imu_noise.h"
+
+namespace azt {
+namespace batch {
+
+Eigen::MatrixXd CovarianceReport::Correlation() const {
+  const Eigen::VectorXd d = matrix.diagonal().cwiseMax(0.0).cwiseSqrt();
+  Eigen::MatrixXd c = matrix;
+  for (int i = 0; i < c.rows(); ++i)
+    for (int j = 0; j < c.cols(); ++j)
+      c(i, j) = (d(i) > 0 && d(j) > 0) ? matrix(i, j) / (d(i) * d(j)) : 0.0;
+  return c;
+}
+
+namespace {
+
+using Quat = std::array<double, 4>;  // x y z w
+
+Quat ToArray(const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond n = q.normalized();
+  return {n.x(), n.y(), n.z(), n.w()};
+}
+Eigen::Quaterniond ToQuat(const Quat& a) {
+  return Eigen::Quaterniond(a[3], a[0], a[1], a[2]);
+}
+
+// What one adjustment solves for (joint campaign, or one set alone).
+struct Spec {
+  std::vector<int> sets;
+  bool per_occupation =
+      false;  // one orientation per static period with readings
+  bool estimate_delta = false, estimate_epsilon = false;
+  double delta0_rad = 0.0, epsilon0_rad = 0.0;
+  double delta_prior_sigma_rad = 0.0, epsilon_prior_sigma_rad = 0.0;
+  bool estimate_scale = false;
+  Eigen::Vector3d scale0 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale_prior_sigma = Eigen::Vector3d::Zero();  // 0: no prior
+  std::set<std::pair<int, int>> excluded;  // (set, ac index)
+};
+
+struct SetBlocks {
+  int set_index = -1;
+  const SetData* data = nullptr;
+  std::vector<Quat> q;            // states
+  std::vector<int> period_state;  // static period -> state
+  std::array<double, 3> bias{};
+  std::deque<PreintegratedRotation> pre;
+  std::vector<std::pair<int, int>> pre_states;  // from, to
+};
+
+struct AcRef {
+  int set = -1, index = -1;
+  ceres::ResidualBlockId id = nullptr;
+  double* orientation = nullptr;
+  std::string station;
+};
+
+struct Adjustment {
+  std::vector<std::unique_ptr<SetBlocks>> sets;
+  double delta = 0.0, epsilon = 0.0;
+  std::array<double, 3> scale{};
+  std::map<std::string, double> station_values;      // joint
+  std::map<std::pair<int, int>, double> occupation;  // (set, period)
+  std::vector<AcRef> ac;
+  std::vector<std::string> messages;
+  // Results.
+  NormalMatrixCovariance cov;
+  std::vector<ParameterBlockInfo> blocks;
+  std::map<const double*, int> block_index;
+  double omega = 0.0;
+  int num_residuals = 0, num_parameters = 0;
+  std::vector<AcDiagnostic> diagnostics;
+};
+
+// Sigmas beyond which an estimate carries no information: an angle known to
+// worse than 0.5 rad (32 gon), a scale factor to worse than 1 %, a bias to
+// worse than 1e-3 rad/s (206 deg/h, beyond any FOG's switch-on range).
+constexpr double kMeaningfulAngleSigmaRad = 0.5;
+constexpr double kMeaningfulScaleSigma = 0.01;
+constexpr double kMeaningfulBiasSigmaRadPerS = 1e-3;
+
+// Thrown by Solve when the normal matrix is rank-deficient.
+struct RankDeficiency {
+  int block;  // index into Adjustment::blocks, -1 when unknown
+  std::string what;
+};
+
+[[noreturn]] void Refuse(const CampaignData& c, const std::string& what) {
+  throw InputError(c.name.empty() ? "campaign" : c.name, 0, what);
+}
+
+EulerZyx LevelFromAccel(const Eigen::Vector3d& f_c) {
+  const Eigen::Vector3d f_b = CaseToBody() * f_c;
+  EulerZyx e;
+  e.roll_rad = std::atan2(-f_b.y(), -f_b.z());
+  e.pitch_rad = std::atan2(f_b.x(), std::hypot(f_b.y(), f_b.z()));
+  return e;
+}
+
+Eigen::Vector3d MeanAccel(const SetData& s, const StaticPeriod& p) {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (std::size_t i = p.begin; i < p.end; ++i) m += s.samples[i].f_ib_c_m_s2;
+  return m / static_cast<double>(p.end - p.begin);
+}
+Eigen::Vector3d MeanRate(const SetData& s, const StaticPeriod& p) {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (std::size_t i = p.begin; i < p.end; ++i)
+    m += s.samples[i].omega_ib_c_rad_s;
+  return m / static_cast<double>(p.end - p.begin);
+}
+
+// Gyrocompassing of a static period (initial value only): with C_lev the
+// levelling rotation, C_lev omega_b = Rz(-heading) omega_ie_n, so
+// heading = atan2(-y, x) of the levelled horizontal rate.
+double GyrocompassHeading(const SetData& s, const StaticPeriod& p) {
+  const EulerZyx lev = LevelFromAccel(MeanAccel(s, p));
+  const Eigen::Vector3d w_b = CaseToBody() * MeanRate(s, p);
+  const Eigen::Vector3d w_l =
+      EulerToRotation(lev.roll_rad, lev.pitch_rad, 0.0) * w_b;
+  return std::atan2(-w_l.y(), w_l.x());
+}
+
+void ValidateSet(const CampaignData& c, const SetData& s) {
+  const std::string file = s.name.empty() ? "set" : s.name;
+  if (!(s.rate_hz > 0.0)) throw InputError(file, 0, "IMU rate must be > 0 Hz");
+  if (s.static_periods.empty())
+    throw InputError(file, 0,
+                     "the batch adjustment needs at least one static period");
+  std::size_t prev_end = 0;
+  for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+    const StaticPeriod& sp = s.static_periods[p];
+    if (!(sp.begin + 2 <= sp.end && sp.end <= s.samples.size() &&
+          sp.begin >= prev_end)) {
+      std::ostringstream m;
+      m << "static period " << p + 1 << " [" << sp.t0_s << ", " << sp.t1_s
+        << "] s: expected >= 2 samples, in time order and inside the log";
+      throw InputError(file, 0, m.str());
+    }
+    prev_end = sp.end;
+  }
+  for (std::size_t k = 0; k < s.ac.size(); ++k) {
+    const AcObservation& a = s.ac[k];
+    if (a.period < 0 || a.period >= static_cast<int>(s.static_periods.size())) {
+      throw InputError(
+          a.source_file.empty() ? file : a.source_file, a.source_line,
+          "AC reading not tied to a static period of set " + s.name);
+    }
+    bool listed = false;
+    for (const auto& st : c.stations) listed |= st.name == a.station;
+    if (!listed) {
+      throw InputError(
+          a.source_file.empty() ? file : a.source_file, a.source_line,
+          "station '" + a.station + "' is not listed under stations");
+    }
+  }
+}
+
+const StationPrior* FindStation(const CampaignData& c,
+                                const std::string& name) {
+  for (const auto& s : c.stations)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// Splits [a, z) into intervals of about n samples; a remainder shorter than
+// n/2 joins the previous interval.
+std::vector<std::size_t> Boundaries(std::size_t a, std::size_t z,
+                                    std::size_t n) {
+  std::vector<std::size_t> b{a};
+  if (z <= a) return b;
+  n = std::max<std::size_t>(n, 1);
+  std::size_t k = a;
+  while (z - k > n) {
+    k += n;
+    b.push_back(k);
+  }
+  if (b.size() > 1 && z - b.back() < (n + 1) / 2) b.pop_back();
+  b.push_back(z);
+  return b;
+}
+
+double OrientationValue(Adjustment& adj, const Spec& spec, int set, int period,
+                        const std::string& station, double** ptr) {
+  if (spec.per_occupation) {
+    *ptr = &adj.occupation.at({set, period});
+  } else {
+    *ptr = &adj.station_values.at(station);
+  }
+  return **ptr;
+}
+
+// Builds, initialises and solves one adjustment.
+void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
+           Adjustment* adj_out) {
+  Adjustment& adj = *adj_out;
+  const Eigen::Vector3d omega_in_n = EarthRateNed(c.site.latitude_rad);
+  const double arw =
+      ArwDegPerHPerSqrtHzToRadPerSqrtS(c.imu.arw_deg_per_h_per_sqrt_hz);
+  if (!(arw > 0.0)) Refuse(c, "imu.arw_deg_per_h_per_sqrt_hz must be > 0");
+  if (!(c.ac_sigma_rad > 0.0)) Refuse(c, "tps.ac_sigma_mgon must be > 0");
+  const double accel_noise =
+      MgToMPerS2(c.imu.accel_noise_mg_per_sqrt_hz > 0
+                     ? c.imu.accel_noise_mg_per_sqrt_hz
+                     : opt.default_accel_noise_mg_per_sqrt_hz);
+  const double accel_bias =
+      MgToMPerS2(c.imu.accel_bias_mg > 0 ? c.imu.accel_bias_mg
+                                         : opt.default_accel_bias_mg);
+
+  adj.delta = spec.delta0_rad;
+  adj.epsilon = spec.epsilon0_rad;
+  for (int i = 0; i < 3; ++i) adj.scale[i] = spec.scale0(i);
+
+  // Which static periods have readings (after exclusions).
+  auto used = [&](int set, int k) { return !spec.excluded.count({set, k}); };
+
+  // Station / occupation parameters and their initial values.
+  std::map<std::string, bool> station_init;
+  if (!spec.per_occupation) {
+    for (int si : spec.sets) {
+      const SetData& s = c.sets[si];
+      for (std::size_t k = 0; k < s.ac.size(); ++k) {
+        if (!used(si, static_cast<int>(k))) continue;
+        const StationPrior* st = FindStation(c, s.ac[k].station);
+        if (!adj.station_values.count(st->name)) {
+          adj.station_values[st->name] = st->known ? st->orientation_rad : 0.0;
+          station_init[st->name] = st->known;
+        }
+      }
+    }
+  }
+
+  // delta initial value when estimated: gyrocompass heading of the first
+  // static period with a reading at a known station.
+  if (spec.estimate_delta) {
+    bool found = false;
+    for (int si : spec.sets) {
+      const SetData& s = c.sets[si];
+      for (std::size_t k = 0; k < s.ac.size() && !found; ++k) {
+        const StationPrior* st = FindStation(c, s.ac[k].station);
+        if (!used(si, static_cast<int>(k)) || !st->known) continue;
+        const double h =
+            GyrocompassHeading(s, s.static_periods[s.ac[k].period]);
+        adj.delta = WrapRadSymmetric(s.ac[k].hz_rad + st->orientation_rad - h);
+        found = true;
+      }
+      if (found) break;
+    }
+  }
+
+  ceres::Problem::Options popt;
+  popt.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(popt);
+  static So3LeftManifold so3;
+  std::vector<ceres::ResidualBlockId> residual_ids;
+  adj.ac.clear();
+
+  for (int si : spec.sets) {
+    const SetData& s = c.sets[si];
+    auto sb = std::make_unique<SetBlocks>();
+    sb->set_index = si;
+    sb->data = &s;
+    const std::size_t n_knot = std::max<std::size_t>(
+        1,
+        static_cast<std::size_t>(std::lround(opt.knot_spacing_s * s.rate_hz)));
+    const std::size_t n_chunk = std::max<std::size_t>(
+        1,
+        static_cast<std::size_t>(std::lround(opt.static_chunk_s * s.rate_hz)));
+    const int P = static_cast<int>(s.static_periods.size());
+
+    // Initial bias from the first static period.
+    const StaticPeriod& p0 = s.static_periods[0];
+    EulerZyx e0 = LevelFromAccel(MeanAccel(s, p0));
+    // Initial heading: a reading at a station whose orientation is known or
+    // already initialised, else gyrocompassing.
+    e0.yaw_rad = GyrocompassHeading(s, p0);
+    for (std::size_t k = 0; k < s.ac.size(); ++k) {
+      const AcObservation& a = s.ac[k];
+      if (a.period != 0 || !used(si, static_cast<int>(k))) continue;
+      if (!spec.per_occupation && station_init[a.station]) {
+        e0.yaw_rad = a.hz_rad + adj.station_values[a.station] - adj.delta;
+        break;
+      }
+      if (spec.per_occupation) {
+        const StationPrior* st = FindStation(c, a.station);
+        if (st->known) e0.yaw_rad = a.hz_rad + st->orientation_rad - adj.delta;
+        break;
+      }
+    }
+    Eigen::Matrix3d C = EulerToRotation(e0);
+    const Eigen::Vector3d b0 =
+        MeanRate(s, p0) - CaseToBody() * C.transpose() * omega_in_n;
+    for (int i = 0; i < 3; ++i) sb->bias[i] = b0(i);
+    const Eigen::Vector3d scale0(adj.scale[0], adj.scale[1], adj.scale[2]);
+
+    // States and pre-integrated intervals, dead-reckoning the initial values.
+    sb->period_state.assign(P, -1);
+    std::vector<std::size_t> state_count_guess;
+    std::size_t total_states = P;
+    for (int p = 0; p + 1 < P; ++p) {
+      total_states += Boundaries(s.static_periods[p].end - 1,
+                                 s.static_periods[p + 1].begin, n_knot)
+                          .size();
+    }
+    sb->q.reserve(total_states);  // addresses must stay put
+    auto propagate = [&](std::size_t a, std::size_t z) {
+      for (std::size_t i = a; i < z; ++i) {
+        const double dt = SampleDtS(s.samples, i, s.rate_hz);
+        const Eigen::Vector3d w_c =
+            (s.samples[i].omega_ib_c_rad_s - b0)
+                .cwiseQuotient(Eigen::Vector3d::Ones() + scale0);
+        C = ExpSO3(Eigen::Vector3d(-omega_in_n * dt)) * C *
+            ExpSO3(Eigen::Vector3d(CaseToBody() * w_c * dt));
+      }
+    };
+    for (int p = 0; p < P; ++p) {
+      const StaticPeriod& sp = s.static_periods[p];
+      if (p > 0) {
+        // Re-level with this period's accelerometers, keep the heading.
+        EulerZyx e = LevelFromAccel(MeanAccel(s, sp));
+        e.yaw_rad = HeadingRad(C);
+        C = EulerToRotation(e);
+      }
+      sb->period_state[p] = static_cast<int>(sb->q.size());
+      sb->q.push_back(ToArray(RotationToQuaternion(Matrix3<double>(C))));
+      // Static chunks over samples [begin, end - 1).
+      const auto cb = Boundaries(sp.begin, sp.end - 1, n_chunk);
+      for (std::size_t k = 0; k + 1 < cb.size(); ++k) {
+        sb->pre.push_back(
+            Preintegrate(s.samples, cb[k], cb[k + 1], s.rate_hz, b0, scale0));
+        sb->pre_states.emplace_back(sb->period_state[p], sb->period_state[p]);
+      }
+      if (p + 1 == P) break;
+      // Motion to the next static period: samples [end - 1, next.begin).
+      const auto kb =
+          Boundaries(sp.end - 1, s.static_periods[p + 1].begin, n_knot);
+      int prev = sb->period_state[p];
+      for (std::size_t k = 0; k + 1 < kb.size(); ++k) {
+        sb->pre.push_back(
+            Preintegrate(s.samples, kb[k], kb[k + 1], s.rate_hz, b0, scale0));
+        propagate(kb[k], kb[k + 1]);
+        int next;
+        if (k + 2 == kb.size()) {
+          next = -1;  // the next static state, created in the next round
+        } else {
+          next = static_cast<int>(sb->q.size());
+          sb->q.push_back(ToArray(RotationToQuaternion(Matrix3<double>(C))));
+        }
+        sb->pre_states.emplace_back(prev, next);
+        prev = next;
+      }
+    }
+    // Resolve "next static state" links.
+    {
+      int p = 0;
+      for (auto& ps : sb->pre_states) {
+        if (ps.second == -1) {
+          while (p < P && sb->period_state[p] <= ps.first) ++p;
+          ps.second = sb->period_state[p];
+        }
+      }
+    }
+    adj.sets.push_back(std::move(sb));
+  }
+
+  // Occupation parameters (per set alone) and station initial values from
+  // the initial attitudes.
+  for (auto& sbp : adj.sets) {
+    SetBlocks& sb = *sbp;
+    const SetData& s = *sb.data;
+    for (std::size_t k = 0; k < s.ac.size(); ++k) {
+      if (!used(sb.set_index, static_cast<int>(k))) continue;
+      const AcObservation& a = s.ac[k];
+      double azimuth = 0.0;
+      const Eigen::Matrix3d Cq =
+          ToQuat(sb.q[sb.period_state[a.period]]).toRotationMatrix();
+      if (!AutocollimationAzimuth(Cq, adj.delta, adj.epsilon, a.v_rad,
+                                  &azimuth)) {
+        throw InputError(
+            a.source_file.empty() ? s.name : a.source_file, a.source_line,
+            "zenith angle of the AC reading cannot meet the prism edge");
+      }
+      const double o = WrapRadSymmetric(azimuth - a.hz_rad);
+      if (spec.per_occupation) {
+        if (!adj.occupation.count({sb.set_index, a.period})) {
+          const StationPrior* st = FindStation(c, a.station);
+          const bool first = adj.occupation.empty();
+          adj.occupation[{sb.set_index, a.period}] =
+              (first && st->known) ? st->orientation_rad : o;
+        }
+      } else if (!station_init[a.station]) {
+        adj.station_values[a.station] = o;
+        station_init[a.station] = true;
+      }
+    }
+  }
+
+  // Parameter blocks.
+  adj.blocks.clear();
+  adj.block_index.clear();
+  auto add_block = [&](double* v, int size, const std::string& name,
+                       bool selected, bool constant,
+                       ceres::Manifold* manifold) {
+    problem.AddParameterBlock(v, size, manifold);
+    if (constant) {
+      problem.SetParameterBlockConstant(v);
+      return;
+    }
+    adj.block_index[v] = static_cast<int>(adj.blocks.size());
+    adj.blocks.push_back({v, manifold ? 3 : size, name, selected});
+  };
+  add_block(&adj.delta, 1, "delta", true, !spec.estimate_delta, nullptr);
+  add_block(&adj.epsilon, 1, "epsilon", true, !spec.estimate_epsilon, nullptr);
+  add_block(adj.scale.data(), 3, "gyro_scale", true, !spec.estimate_scale,
+            nullptr);
+  if (spec.per_occupation) {
+    bool first = true;
+    for (auto& [key, value] : adj.occupation) {
+      const SetData& s = c.sets[key.first];
+      std::string station;
+      for (const auto& a : s.ac)
+        if (a.period == key.second) station = a.station;
+      add_block(&value, 1,
+                "o_" + station + "@" + std::to_string(key.second + 1), true,
+                first, nullptr);
+      first = false;
+    }
+  } else {
+    for (auto& [name, value] : adj.station_values) {
+      const StationPrior* st = FindStation(c, name);
+      add_block(&value, 1, "o_" + name, true,
+                st->known && !(st->sigma_rad > 0.0), nullptr);
+      if (st->known && st->sigma_rad > 0.0) {
+        residual_ids.push_back(problem.AddResidualBlock(
+            PriorFactor<1>::Create(
+                Eigen::Matrix<double, 1, 1>(st->orientation_rad),
+                Eigen::Matrix<double, 1, 1>(st->sigma_rad)),
+            nullptr, &value));
+      }
+    }
+  }
+  for (auto& sbp : adj.sets) {
+    SetBlocks& sb = *sbp;
+    const std::string sn = sb.data->name;
+    add_block(sb.bias.data(), 3, "bias_" + sn, true, false, nullptr);
+    std::vector<bool> is_static(sb.q.size(), false);
+    for (int st : sb.period_state) is_static[st] = true;
+    for (std::size_t k = 0; k < sb.q.size(); ++k) {
+      add_block(sb.q[k].data(), 4, "attitude_" + sn + "#" + std::to_string(k),
+                is_static[k], false, &so3);
+    }
+  }
+
+  // Residual blocks.
+  if (spec.estimate_delta && spec.delta_prior_sigma_rad > 0.0) {
+    residual_ids.push_back(problem.AddResidualBlock(
+        PriorFactor<1>::Create(
+            Eigen::Matrix<double, 1, 1>(spec.delta0_rad),
+            Eigen::Matrix<double, 1, 1>(spec.delta_prior_sigma_rad)),
+        nullptr, &adj.delta));
+  }
+  if (spec.estimate_epsilon && spec.epsilon_prior_sigma_rad > 0.0) {
+    residual_ids.push_back(problem.AddResidualBlock(
+        PriorFactor<1>::Create(
+            Eigen::Matrix<double, 1, 1>(spec.epsilon0_rad),
+            Eigen::Matrix<double, 1, 1>(spec.epsilon_prior_sigma_rad)),
+        nullptr, &adj.epsilon));
+  }
+  if (spec.estimate_scale && (spec.scale_prior_sigma.array() > 0.0).all()) {
+    residual_ids.push_back(problem.AddResidualBlock(
+        PriorFactor<3>::Create(spec.scale0, spec.scale_prior_sigma), nullptr,
+        adj.scale.data()));
+  }
+  const double bias_prior_sigma =
+      c.imu.bias_offset_deg_per_h > 0.0
+          ? DegPerHToRadPerS(c.imu.bias_offset_deg_per_h) / std::sqrt(3.0)
+          : 0.0;
+  for (auto& sbp : adj.sets) {
+    SetBlocks& sb = *sbp;
+    const SetData& s = *sb.data;
+    if (bias_prior_sigma > 0.0) {
+      residual_ids.push_back(problem.AddResidualBlock(
+          PriorFactor<3>::Create(Eigen::Vector3d::Zero(),
+                                 Eigen::Vector3d::Constant(bias_prior_sigma)),
+          nullptr, sb.bias.data()));
+    }
+    for (std::size_t k = 0; k < sb.pre.size(); ++k) {
+      const PreintegratedRotation* pre = &sb.pre[k];
+      const double sigma = arw * std::sqrt(pre->dt_s);
+      const auto [from, to] = sb.pre_states[k];
+      if (from == to) {
+        residual_ids.push_back(problem.AddResidualBlock(
+            GyroStaticFactor::Create(pre, omega_in_n, sigma), nullptr,
+            sb.q[from].data(), sb.bias.data(), adj.scale.data()));
+      } else {
+        residual_ids.push_back(problem.AddResidualBlock(
+            GyroBetweenFactor::Create(pre, omega_in_n, sigma), nullptr,
+            sb.q[from].data(), sb.q[to].data(), sb.bias.data(),
+            adj.scale.data()));
+      }
+    }
+    for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+      const StaticPeriod& sp = s.static_periods[p];
+      const Eigen::Vector3d f = MeanAccel(s, sp);
+      const double T = static_cast<double>(sp.end - sp.begin) / s.rate_hz;
+      const double sigma_tilt =
+          std::sqrt(accel_noise * accel_noise / T + accel_bias * accel_bias) /
+          f.norm();
+      residual_ids.push_back(
+          problem.AddResidualBlock(StaticAccelFactor::Create(f, sigma_tilt),
+                                   nullptr, sb.q[sb.period_state[p]].data()));
+    }
+    for (std::size_t k = 0; k < s.ac.size(); ++k) {
+      if (!used(sb.set_index, static_cast<int>(k))) continue;
+      const AcObservation& a = s.ac[k];
+      double* o = nullptr;
+      OrientationValue(adj, spec, sb.set_index, a.period, a.station, &o);
+      ceres::LossFunction* loss =
+          opt.huber_ac_k > 0.0 ? new ceres::HuberLoss(opt.huber_ac_k) : nullptr;
+      AcRef ref;
+      ref.set = sb.set_index;
+      ref.index = static_cast<int>(k);
+      ref.orientation = o;
+      ref.station = a.station;
+      ref.id = problem.AddResidualBlock(
+          AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad), loss,
+          sb.q[sb.period_state[a.period]].data(), &adj.delta, &adj.epsilon, o);
+      residual_ids.push_back(ref.id);
+      adj.ac.push_back(ref);
+    }
+  }
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = opt.max_iterations;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  so.num_threads = opt.num_threads;
+  so.logging_type = ceres::SILENT;
+  for (int round = 0; round < 4; ++round) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!summary.IsSolutionUsable()) {
+      Refuse(c, "the batch adjustment did not converge: " + summary.message);
+    }
+    // Re-integrate where bias / scale moved beyond the linear range.
+    bool again = false;
+    const Eigen::Vector3d sc(adj.scale[0], adj.scale[1], adj.scale[2]);
+    for (auto& sbp : adj.sets) {
+      const Eigen::Vector3d b(sbp->bias[0], sbp->bias[1], sbp->bias[2]);
+      for (auto& pre : sbp->pre) {
+        if (pre.Correction(b, sc).norm() > opt.reintegrate_threshold_rad) {
+          pre = Preintegrate(sbp->data->samples, pre.begin, pre.end,
+                             sbp->data->rate_hz, b, sc);
+          again = true;
+        }
+      }
+    }
+    if (!again) break;
+  }
+
+  // Covariance and diagnostics.
+  std::string error;
+  int deficient = -1;
+  if (!adj.cov.Compute(&problem, adj.blocks, residual_ids, opt.rank_tolerance,
+                       &error, &deficient)) {
+    throw RankDeficiency{deficient, error};
+  }
+  // Determinability: Jacobi scaling hides a column that is independent but
+  // tiny (eps at level poses: dA/d eps ~ tilt ~ 1e-9). A sigma beyond any
+  // physical meaning marks such a parameter as undetermined too.
+  {
+    const Eigen::MatrixXd& Qs = adj.cov.selected_covariance();
+    for (std::size_t b = 0; b < adj.blocks.size(); ++b) {
+      const ParameterBlockInfo& blk = adj.blocks[b];
+      const int off = adj.cov.SelectedOffset(static_cast<int>(b));
+      if (off < 0 || blk.name.rfind("attitude_", 0) == 0) continue;
+      double bound = kMeaningfulAngleSigmaRad;
+      if (blk.name == "gyro_scale") bound = kMeaningfulScaleSigma;
+      if (blk.name.rfind("bias_", 0) == 0) bound = kMeaningfulBiasSigmaRadPerS;
+      for (int k = 0; k < blk.tangent_size; ++k) {
+        const double sigma = std::sqrt(std::max(0.0, Qs(off + k, off + k)));
+        if (!(sigma < bound)) {
+          std::ostringstream m;
+          m << "the data cannot determine " << blk.name
+            << " (a-posteriori sigma " << sigma << " exceeds " << bound << ")";
+          throw RankDeficiency{static_cast<int>(b), m.str()};
+        }
+      }
+    }
+  }
+  adj.num_residuals = 0;
+  adj.omega = 0.0;
+  for (double r : adj.cov.residuals()) adj.omega += r * r;
+  adj.num_residuals = static_cast<int>(adj.cov.residuals().size());
+  adj.num_parameters = 0;
+  for (const auto& b : adj.blocks) adj.num_parameters += b.tangent_size;
+
+  // Rows of the AC residuals: residual_ids order, each block's size.
+  std::map<ceres::ResidualBlockId, int> row_of;
+  {
+    int row = 0;
+    for (auto id : residual_ids) {
+      row_of[id] = row;
+      row += problem.GetCostFunctionForResidualBlock(id)->num_residuals();
+    }
+  }
+  const double delta0 =
+      BaardaNonCentrality(opt.alpha0_snooping, opt.beta_snooping);
+  const Eigen::MatrixXd& Q = adj.cov.selected_covariance();
+  const auto& J = adj.cov.jacobian();
+  adj.diagnostics.clear();
+  for (const AcRef& ref : adj.ac) {
+    const int row = row_of.at(ref.id);
+    std::vector<std::pair<int, double>> a;  // selected index, value
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, row);
+         it; ++it) {
+      const int blk = adj.cov.ColumnBlock(static_cast<int>(it.col()));
+      const int off = adj.cov.SelectedOffset(blk);
+      CHECK_GE(off, 0) << "AC residual touches a non-selected block";
+      a.emplace_back(
+          off + adj.cov.ColumnOffsetInBlock(static_cast<int>(it.col())),
+          it.value());
+    }
+    double q = 0.0;
+    for (const auto& [i, ai] : a)
+      for (const auto& [j, aj] : a) q += ai * Q(i, j) * aj;
+    AcDiagnostic d;
+    d.set = c.sets[ref.set].name;
+    d.set_index = ref.set;
+    d.observation = ref.index;
+    d.station = ref.station;
+    d.sigma_rad = c.ac_sigma_rad;
+    const double v = adj.cov.residuals()[row];
+    d.residual_rad = v * c.ac_sigma_rad;
+    d.redundancy = std::max(0.0, 1.0 - q);
+    if (d.redundancy > 1e-9) {
+      d.w = v / std::sqrt(d.redundancy);
+      d.mdb_rad = delta0 * c.ac_sigma_rad / std::sqrt(d.redundancy);
+    } else {
+      d.w = 0.0;
+      d.mdb_rad = std::numeric_limits<double>::infinity();
+    }
+    adj.diagnostics.push_back(d);
+  }
+}
+
+// Solve with the observability policy: eps and scale are fixed with a
+// message where the data cannot determine them; anything else is refused.
+void SolveWithPolicy(const CampaignData& c, const BatchOptions& opt, Spec spec,
+                     std::unique_ptr<Adjustment>* out,
+                     std::vector<std::string>* messages) {
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    auto adj = std::make_unique<Adjustment>();
+    try {
+      Solve(c, opt, spec, adj.get());
+      *out = std::move(adj);
+      return;
+    } catch (const RankDeficiency& e) {
+      const std::string name = e.block >= 0 ? adj->blocks[e.block].name
+                                            : std::string("the adjustment");
+      if (name == "epsilon" && spec.estimate_epsilon) {
+        spec.estimate_epsilon = false;
+        messages->push_back(
+            "epsilon (IMU-to-GAP1 tilt) is not observable from these data "
+            "(level poses); "
+            "fixed at " +
+            std::to_string(RadToMgon(spec.epsilon0_rad)) + " mgon");
+        continue;
+      }
+      if (name == "gyro_scale" && spec.estimate_scale) {
+        spec.estimate_scale = false;
+        messages->push_back(
+            "gyro scale factors are not observable from these data (no large "
+            "rotations "
+            "against known directions); fixed at their prior values");
+        continue;
+      }
+      Refuse(c,
+             "the batch adjustment cannot determine '" + name + "': " + e.what);
+    }
+  }
+  Refuse(c, "the batch adjustment could not settle its observability");
+}
+
+}  // namespace
+
+BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  BatchResult res;
+  if (c.sets.empty()) Refuse(c, "the campaign has no sets");
+  if (!(opt.knot_spacing_s >= 0.1 - 1e-12) ||
+      !(opt.static_chunk_s >= 0.1 - 1e-12)) {
+    Refuse(c,
+           "knot spacing and static chunks must be >= 0.1 s (ARW weighting, "
+           "SPEC 1)");
+  }
+  for (const auto& s : c.sets) ValidateSet(c, s);
+
+  Spec joint;
+  for (int i = 0; i < static_cast<int>(c.sets.size()); ++i)
+    joint.sets.push_back(i);
+  joint.estimate_delta =
+      !c.delta_rad.has_value() || opt.delta_prior_sigma_rad > 0.0;
+  joint.delta0_rad = c.delta_rad.value_or(0.0);
+  joint.delta_prior_sigma_rad = c.delta_rad ? opt.delta_prior_sigma_rad : 0.0;
+  joint.estimate_epsilon =
+      !c.epsilon_rad.has_value() || opt.epsilon_prior_sigma_rad > 0.0;
+  joint.epsilon0_rad = c.epsilon_rad.value_or(0.0);
+  joint.epsilon_prior_sigma_rad =
+      c.epsilon_rad ? opt.epsilon_prior_sigma_rad : 0.0;
+  switch (opt.scale_mode) {
+    case ScaleMode::kAuto:
+      joint.estimate_scale = c.imu.gyro_scale_ppm > 0.0;
+      joint.scale_prior_sigma =
+          Eigen::Vector3d::Constant(c.imu.gyro_scale_ppm * 1e-6);
+      if (!joint.estimate_scale)
+        res.messages.push_back(
+            "gyro scale factors fixed at 0: the IMU model gives no prior");
+      break;
+    case ScaleMode::kFixed:
+      joint.estimate_scale = false;
+      break;
+    case ScaleMode::kFree:
+      joint.estimate_scale = true;
+      break;
+  }
+
+  // Structural observability.
+  bool any_known_read = false;
+  for (const auto& st : c.stations) {
+    int n = 0;
+    for (const auto& s : c.sets)
+      for (const auto& a : s.ac) n += a.station == st.name;
+    if (n == 0) {
+      res.messages.push_back("station " + st.name +
+                             " has no readings: not estimated");
+    }
+    any_known_read |= st.known && n > 0;
+  }
+  if (!c.delta_rad.has_value() && !any_known_read) {
+    Refuse(c,
+           "imu_to_gap1_offset_gon is 'estimate' but no station with a known "
+           "orientation has readings: delta and the station orientations share "
+           "one "
+           "unobservable rotation (o_j + c, delta + c); give delta or a known "
+           "station");
+  }
+
+  // Joint adjustment with iterative data snooping.
+  std::unique_ptr<Adjustment> adj;
+  const double k_crit = NormalQuantile(1.0 - 0.5 * opt.alpha0_snooping);
+  for (int round = 1;; ++round) {
+    SolveWithPolicy(c, opt, joint, &adj, &res.messages);
+    if (!opt.data_snooping ||
+        static_cast<int>(res.outliers.size()) >= opt.max_outliers)
+      break;
+    const AcDiagnostic* worst = nullptr;
+    for (const auto& d : adj->diagnostics) {
+      if (d.redundancy > 1e-6 && (!worst || std::abs(d.w) > std::abs(worst->w)))
+        worst = &d;
+    }
+    if (!worst || std::abs(worst->w) <= k_crit) break;
+    Outlier o;
+    o.set = worst->set;
+    o.set_index = worst->set_index;
+    o.observation = worst->observation;
+    o.station = worst->station;
+    o.w = worst->w;
+    o.residual_rad = worst->residual_rad;
+    o.iteration = round;
+    res.outliers.push_back(o);
+    joint.excluded.insert({worst->set_index, worst->observation});
+  }
+
+  // Joint results.
+  const Eigen::MatrixXd& Q = adj->cov.selected_covariance();
+  auto sigma_of = [&](const double* v, int k) {
+    auto it = adj->block_index.find(v);
+    if (it == adj->block_index.end()) return 0.0;
+    const int off = adj->cov.SelectedOffset(it->second);
+    return off < 0 ? 0.0 : std::sqrt(std::max(0.0, Q(off + k, off + k)));
+  };
+  res.delta_rad = WrapRad0To2Pi(adj->delta);
+  res.delta_estimated = adj->block_index.count(&adj->delta) > 0;
+  res.delta_sigma_rad = sigma_of(&adj->delta, 0);
+  res.epsilon_rad = adj->epsilon;
+  res.epsilon_estimated = adj->block_index.count(&adj->epsilon) > 0;
+  res.epsilon_sigma_rad = sigma_of(&adj->epsilon, 0);
+  res.scale_estimated = adj->block_index.count(adj->scale.data()) > 0;
+  for (int i = 0; i < 3; ++i) {
+    res.scale(i) = adj->scale[i];
+    res.scale_sigma(i) = sigma_of(adj->scale.data(), i);
+  }
+  for (const auto& st : c.stations) {
+    StationEstimate e;
+    e.name = st.name;
+    e.known = st.known;
+    for (const auto& s : c.sets)
+      for (const auto& a : s.ac) e.readings += a.station == st.name;
+    auto it = adj->station_values.find(st.name);
+    if (it != adj->station_values.end()) {
+      e.orientation_rad = WrapRad0To2Pi(it->second);
+      e.estimated = adj->block_index.count(&it->second) > 0;
+      e.sigma_rad = sigma_of(&it->second, 0);
+    } else {
+      e.orientation_rad = st.known ? st.orientation_rad : 0.0;
+      e.sigma_rad = st.known ? st.sigma_rad : 0.0;
+    }
+    res.stations.push_back(e);
+  }
+  for (const auto& sbp : adj->sets) {
+    SetEstimate se;
+    se.name = sbp->data->name;
+    for (int i = 0; i < 3; ++i) {
+      se.bias_c_rad_s(i) = sbp->bias[i];
+      se.bias_sigma_c_rad_s(i) = sigma_of(sbp->bias.data(), i);
+    }
+    for (int st : sbp->period_state) {
+      se.static_attitudes.push_back(QuaternionToEuler(ToQuat(sbp->q[st])));
+      se.static_heading_sigma_rad.push_back(sigma_of(sbp->q[st].data(), 2));
+    }
+    res.sets.push_back(se);
+  }
+  // Covariance report: calibration, stations, biases (selected, non-attitude).
+  {
+    std::vector<int> idx;
+    for (std::size_t b = 0; b < adj->blocks.size(); ++b) {
+      const auto& blk = adj->blocks[b];
+      if (!blk.selected || blk.name.rfind("attitude_", 0) == 0) continue;
+      const int off = adj->cov.SelectedOffset(static_cast<int>(b));
+      for (int k = 0; k < blk.tangent_size; ++k) {
+        std::string name = blk.name;
+        std::string unit = "rad";
+        if (blk.tangent_size == 3) name += std::string("_") + "xyz"[k];
+        if (blk.name.rfind("bias_", 0) == 0) unit = "rad/s";
+        if (blk.name == "gyro_scale") unit = "1";
+        res.covariance.parameters.push_back(name);
+        res.covariance.units.push_back(unit);
+        idx.push_back(off + k);
+      }
+    }
+    res.covariance.matrix.resize(idx.size(), idx.size());
+    for (std::size_t i = 0; i < idx.size(); ++i)
+      for (std::size_t j = 0; j < idx.size(); ++j)
+        res.covariance.matrix(i, j) = Q(idx[i], idx[j]);
+  }
+  res.ac = adj->diagnostics;
+  res.num_residuals = adj->num_residuals;
+  res.num_parameters = adj->num_parameters;
+  res.global_test.statistic = adj->omega;
+  res.global_test.dof = adj->num_residuals - adj->num_parameters;
+  res.global_test.alpha = opt.alpha_global;
+  if (res.global_test.dof > 0) {
+    res.variance_factor = adj->omega / res.global_test.dof;
+    res.global_test.quantile =
+        ChiSquareQuantile(1.0 - opt.alpha_global, res.global_test.dof);
+    res.global_test.passed =
+        res.global_test.statistic <= res.global_test.quantile;
+  }
+
+  // Per-ride transfers: each set alone, one orientation per static period
+  // with readings, its first as datum; calibration at the joint values.
+  if (opt.per_ride_transfers) {
+    std::vector<std::pair<std::string, double>> tvar;  // name, for covariance
+    std::vector<Eigen::MatrixXd> tblocks;
+    for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
+      const SetData& s = c.sets[si];
+      std::vector<int> periods;
+      std::vector<std::string> station_of;
+      for (std::size_t k = 0; k < s.ac.size(); ++k) {
+        if (joint.excluded.count({si, static_cast<int>(k)})) continue;
+        if (periods.empty() || periods.back() != s.ac[k].period) {
+          if (std::find(periods.begin(), periods.end(), s.ac[k].period) ==
+              periods.end()) {
+            periods.push_back(s.ac[k].period);
+            station_of.push_back(s.ac[k].station);
+          }
+        }
+      }
+      if (periods.size() < 2) continue;
+      // Transfers run in time order of the periods.
+      std::vector<std::size_t> order(periods.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return periods[a] < periods[b];
+      });
+      Spec one;
+      one.sets = {si};
+      one.per_occupation = true;
+      one.delta0_rad = adj->delta;
+      one.epsilon0_rad = adj->epsilon;
+      one.estimate_scale = res.scale_estimated;
+      one.scale0 = res.scale;
+      one.scale_prior_sigma = res.scale_sigma.cwiseMax(1e-12);
+      one.excluded = joint.excluded;
+      std::unique_ptr<Adjustment> a1;
+      std::vector<std::string> msg;
+      SolveWithPolicy(c, opt, one, &a1, &msg);
+      const Eigen::MatrixXd& Q1 = a1->cov.selected_covariance();
+      auto var_index = [&](int period) {
+        double* v = &a1->occupation.at({si, period});
+        auto it = a1->block_index.find(v);
+        return it == a1->block_index.end() ? -1
+                                           : a1->cov.SelectedOffset(it->second);
+      };
+      const std::size_t nt = order.size() - 1;
+      Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nt, Q1.rows());
+      for (std::size_t t = 0; t < nt; ++t) {
+        const int pa = periods[order[t]], pb = periods[order[t + 1]];
+        TransferEstimate te;
+        te.set = s.name;
+        te.from = station_of[order[t]];
+        te.to = station_of[order[t + 1]];
+        te.from_period = pa;
+        te.to_period = pb;
+        te.orientation_offset_rad = WrapRadSymmetric(
+            a1->occupation.at({si, pb}) - a1->occupation.at({si, pa}));
+        const int ia = var_index(pa), ib = var_index(pb);
+        if (ib >= 0) G(t, ib) += 1.0;
+        if (ia >= 0) G(t, ia) -= 1.0;
+        const Eigen::MatrixXd V = G.row(t) * Q1 * G.row(t).transpose();
+        te.sigma_rad = std::sqrt(std::max(0.0, V(0, 0)));
+        res.transfers.push_back(te);
+        res.transfer_covariance.parameters.push_back(s.name + ":" + te.from +
+                                                     "->" + te.to);
+        res.transfer_covariance.units.push_back("rad");
+      }
+      tblocks.push_back(G * Q1 * G.transpose());
+    }
+    const int nt = static_cast<int>(res.transfers.size());
+    res.transfer_covariance.matrix = Eigen::MatrixXd::Zero(nt, nt);
+    int o = 0;
+    for (const auto& b : tblocks) {
+      res.transfer_covariance.matrix.block(o, o, b.rows(), b.cols()) = b;
+      o += static_cast<int>(b.rows());
+    }
+  }
+  res.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start)
+          .count();
+  return res;
+}
+
+}  // namespace batch
+}  // namespace azt

@@ -1,0 +1,204 @@
+// Ceres batch adjustment of an azimuth-transfer campaign (issue 5).
+//
+// DESIGN (why it is built this way)
+//
+// States. The attitude q_n_b (NED, forward-right-down body) is
+//  * ONE quaternion per static period: at rest the attitude does not change
+//    relative to the earth, so the whole period is a single state and the
+//    angle random walk accumulated while aligning never enters a transfer
+//    (this is the gain over integrating through the alignments);
+//  * a quaternion at knots during motion, on a grid of `knot_spacing_s`
+//    (default 0.1 s), with the samples between two knots pre-integrated
+//    exactly on SO(3) (preintegration.h).
+// Accuracy of the knot grid: the pre-integration is exact for the
+// rectangle-rule samples, and the earth-rotation term Exp(omega_in_n dt) is
+// exact too because the navigation frame of a fixed site rotates about a
+// fixed axis (gyro_factor.h); the grid therefore introduces no modelling
+// error at all. Had the earth rate been applied in the body frame over the
+// interval, the commutation error would be ~ omega_ie dt |d attitude| / 2 =
+// 7.3e-5 rad/s * 0.1 s * 0.3 rad / 2 = 1.1e-6 rad per knot at the fastest
+// turns of the paper (~3 rad/s) - which is why it is not done that way. The
+// only approximation left is the first-order bias/scale update, re-integrated
+// when |J dtheta| > 1e-6 rad (error < 1e-12 rad). Cost: 4 parameters
+// (3 tangent) per knot and 3 residuals per knot interval; at 0.1 s spacing a
+// 30 s ride has 300 knots instead of 7500 at 250 Hz, and the 0.1 s interval
+// is also the shortest over which ARW weighting is valid for real KVH data
+// (SPEC 1). Between static periods the chain of knots carries the ride;
+// within a static period the gyro data are chunked into `static_chunk_s`
+// (1 s) residuals whose both ends are the same state, so they observe
+// bias + earth rate directly.
+//
+// Per set (switch-on): gyro bias b_c (3, rad/s, case frame), with the prior
+// sigma = D0 / sqrt(3) of the uniform switch-on bound D0 when given. The
+// Gauss-Markov bias drift at the knots is NOT implemented: the bias is a
+// constant per set (with BI 0.025 deg/h and a ~200 s set the drift is
+// below the ARW-determined bias sigma; see the bound below).
+// Per campaign: gyro scale factors s (3, prior from the IMU model; fixed at
+// 0 with a message when the model gives none), the IMU-to-GAP1 offset delta
+// and tilt eps (fixed unless the campaign says 'estimate'; eps is fixed at 0
+// with a message where the data cannot see it, e.g. level poses at
+// V = 100 gon), and one orientation per station (known: fixed or weighted
+// datum; a station without readings is not estimated and reported).
+//
+// Residuals: gyro_factor.h (ARW-weighted over >= 0.1 s), static_accel_factor.h
+// (levelling), ac_factor.h (SPEC 2 autocollimation, sigma_AC), prior_factor.h.
+// Derivatives by ceres::AutoDiffCostFunction; attitude on So3LeftManifold.
+//
+// Observability: the Jacobi-scaled normal matrix is factorised with a rank
+// check (covariance.h); an undetermined calibration parameter (eps, scale)
+// is fixed with a message and the adjustment repeated, an undetermined
+// delta or station is refused with an InputError naming it. delta
+// 'estimate' with no known station is refused before solving: then delta
+// and all orientations share one null direction (o_j + c, delta + c).
+//
+// ACCURACY BOUND of the gyro part (issue 5; vertical shaft, KVH 1750 ARW
+// N = 0.55 deg/h/sqrt(Hz) = 2.666e-6 rad/sqrt(s), 70 s alignments, 30 s
+// rides, top-bottom-top): the transfer is the integral of the vertical rate
+// over the ride minus bias * T_ride. The ride's own white noise gives
+//   sigma_ride = N sqrt(T_ride) = 2.666e-6 * sqrt(30) = 1.46e-5 rad
+//              = 0.93 mgon,
+// the bias comes from all static periods of the set (each determines it to
+// N / sqrt(T_static); combined over 3 x 70 s = 210 s):
+//   sigma_b T_ride = N / sqrt(210 s) * 30 s = 5.5e-6 rad = 0.35 mgon,
+// so sigma_gyro = sqrt(0.93^2 + 0.35^2) = 0.99 mgon ~ 1 mgon (0.97 mgon if
+// a single 140 s of statics gave the bias: 0.43 mgon). The AC readings add
+// sigma_AC sqrt(1/n_A + 1/n_B) (0.5 mgon, n = 4 each: 0.35 mgon).
+#ifndef AZT_ESTIMATOR_BATCH_PROBLEM_H_
+#define AZT_ESTIMATOR_BATCH_PROBLEM_H_
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "estimator/set_data.h"
+#include "models/rotation.h"
+
+namespace azt {
+namespace batch {
+
+enum class ScaleMode {
+  kAuto,   // estimate with the IMU model's prior when given, else fix at 0
+  kFixed,  // fix at 0
+  kFree,   // estimate without prior (refused when the data cannot see it)
+};
+
+struct BatchOptions {
+  double knot_spacing_s = 0.1;  // motion knots; >= 0.1 s (ARW weighting)
+  double static_chunk_s = 1.0;  // gyro residual length within static periods
+  // Accelerometer noise and bias floor when the IMU model has none
+  // (KVH 1750 data sheet order of magnitude).
+  double default_accel_noise_mg_per_sqrt_hz = 0.12;
+  double default_accel_bias_mg = 0.1;
+  ScaleMode scale_mode = ScaleMode::kAuto;
+  // Weighted prior on delta / eps around the campaign's value; 0 = fixed
+  // (ignored when the campaign says 'estimate').
+  double delta_prior_sigma_rad = 0.0;
+  double epsilon_prior_sigma_rad = 0.0;
+  double alpha_global = 0.05;      // global test
+  double alpha0_snooping = 0.001;  // w-test, two-sided
+  double beta_snooping = 0.80;     // power for the MDB
+  bool data_snooping = true;       // iterative gross-error detection
+  int max_outliers = 10;
+  double huber_ac_k = 0.0;  // > 0: Huber loss on AC residuals (units of sigma)
+  bool per_ride_transfers = true;
+  double reintegrate_threshold_rad = 1e-6;
+  double rank_tolerance = 1e-11;
+  int max_iterations = 100;
+  int num_threads = 1;
+};
+
+struct StationEstimate {
+  std::string name;
+  bool estimated = false;  // false: fixed datum or no readings
+  bool known = false;
+  int readings = 0;
+  double orientation_rad = 0.0;
+  double sigma_rad = 0.0;  // 0 for a fixed datum
+};
+
+struct TransferEstimate {
+  std::string set;
+  std::string from, to;
+  int from_period = -1, to_period = -1;
+  double orientation_offset_rad = 0.0;  // o_to - o_from wrapped to (-pi, pi]
+  double sigma_rad = 0.0;
+};
+
+// Diagnostics of one AC reading in the joint adjustment.
+struct AcDiagnostic {
+  std::string set;
+  int set_index = -1;
+  int observation = -1;  // index into SetData::ac
+  std::string station;
+  double residual_rad = 0.0;  // Hz + o - A_pred
+  double sigma_rad = 0.0;
+  double redundancy = 0.0;  // r_i = 1 - (A (A^T P A)^-1 A^T P)_ii
+  double w = 0.0;           // normalized residual v / (sigma sqrt(r))
+  double mdb_rad = 0.0;     // minimal detectable bias delta0 sigma / sqrt(r)
+};
+
+struct Outlier {
+  std::string set;
+  int set_index = -1;
+  int observation = -1;
+  std::string station;
+  double w = 0.0;
+  double residual_rad = 0.0;
+  int iteration = 0;  // data-snooping round that removed it (1-based)
+};
+
+struct GlobalTest {
+  double statistic = 0.0;  // Omega = v^T P v
+  double dof = 0.0;
+  double quantile = 0.0;  // chi^2_{dof, 1 - alpha}
+  double alpha = 0.05;
+  bool passed = false;
+};
+
+// Covariance of named parameters, SI units named in `units` (rad, rad/s, 1).
+struct CovarianceReport {
+  std::vector<std::string> parameters;
+  std::vector<std::string> units;
+  Eigen::MatrixXd matrix;
+  Eigen::MatrixXd Correlation() const;
+};
+
+struct SetEstimate {
+  std::string name;
+  Eigen::Vector3d bias_c_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_sigma_c_rad_s = Eigen::Vector3d::Zero();
+  std::vector<EulerZyx> static_attitudes;  // per static period
+  std::vector<double> static_heading_sigma_rad;
+};
+
+struct BatchResult {
+  std::vector<StationEstimate> stations;    // joint adjustment
+  std::vector<TransferEstimate> transfers;  // per-ride (each set alone)
+  std::vector<SetEstimate> sets;            // joint adjustment
+  double delta_rad = 0.0, delta_sigma_rad = 0.0;
+  double epsilon_rad = 0.0, epsilon_sigma_rad = 0.0;
+  bool delta_estimated = false, epsilon_estimated = false;
+  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale_sigma = Eigen::Vector3d::Zero();
+  bool scale_estimated = false;
+  double variance_factor = 0.0;  // a-posteriori s0^2 = Omega / dof
+  GlobalTest global_test;
+  std::vector<Outlier> outliers;         // removed by data snooping, in order
+  std::vector<AcDiagnostic> ac;          // final joint adjustment
+  CovarianceReport covariance;           // joint: stations, calibration, biases
+  CovarianceReport transfer_covariance;  // per-ride transfers
+  std::vector<std::string> messages;     // parameters fixed, stations skipped
+  int num_residuals = 0;
+  int num_parameters = 0;  // tangent, variable
+  double solve_time_s = 0.0;
+};
+
+// Runs the joint adjustment (with data snooping when enabled) and the
+// per-ride transfers. Throws InputError (file = campaign name) for input
+// the adjustment cannot use or parameters it cannot determine.
+BatchResult RunBatch(const CampaignData& campaign, const BatchOptions& options);
+
+}  // namespace batch
+}  // namespace azt
+
+#endif  // AZT_ESTIMATOR_BATCH_PROBLEM_H_
