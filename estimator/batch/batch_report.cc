@@ -1,0 +1,248 @@
+#include "estimator/batch/batch_report.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "estimator/pipeline.h"
+#include "models/angle.h"
+#include "models/imu_noise.h"
+
+namespace azt {
+namespace batch {
+
+ProcessResult BatchToProcessResult(const CampaignData& data,
+                                   const BatchResult& r) {
+  ProcessResult p;
+  p.method = Method::kBatch;
+  std::size_t first_transfer = 0;
+  for (std::size_t si = 0; si < data.sets.size(); ++si) {
+    const SetData& s = data.sets[si];
+    SetResult sr;
+    sr.name = s.name;
+    sr.ok = true;
+    sr.rate_hz = s.rate_hz;
+    sr.samples = s.samples.size();
+    for (const StaticPeriod& sp : s.static_periods) {
+      StaticPeriodReport rep;
+      rep.t0_s = sp.t0_s;
+      rep.t1_s = sp.t1_s;
+      rep.samples = sp.end - sp.begin;
+      for (std::size_t i = sp.begin; i < sp.end; ++i) {
+        rep.mean_omega_ib_c_rad_s += s.samples[i].omega_ib_c_rad_s;
+        rep.mean_f_ib_c_m_s2 += s.samples[i].f_ib_c_m_s2;
+      }
+      if (rep.samples > 0) {
+        rep.mean_omega_ib_c_rad_s /= static_cast<double>(rep.samples);
+        rep.mean_f_ib_c_m_s2 /= static_cast<double>(rep.samples);
+      }
+      sr.static_periods.push_back(rep);
+    }
+    for (const AcObservation& a : s.ac) {
+      if (a.period < 0) continue;
+      StaticPeriodReport& rep = sr.static_periods[a.period];
+      ++rep.readings;
+      bool seen = false;
+      for (const auto& st : rep.stations) seen |= st == a.station;
+      if (!seen) rep.stations.push_back(a.station);
+    }
+    if (si < r.sets.size()) {
+      sr.alignment.period = 0;
+      sr.alignment.gyro_bias_c_rad_s = r.sets[si].bias_c_rad_s;
+      if (!r.sets[si].static_attitudes.empty()) {
+        sr.alignment.roll_rad = r.sets[si].static_attitudes[0].roll_rad;
+        sr.alignment.pitch_rad = r.sets[si].static_attitudes[0].pitch_rad;
+        sr.alignment.heading_rad = r.sets[si].static_attitudes[0].yaw_rad;
+      }
+      sr.alignment.heading_source = "batch adjustment";
+    }
+    // Transfers of this set (in RunBatch order) and their loops.
+    std::size_t k = first_transfer;
+    while (k < r.transfers.size() && r.transfers[k].set == s.name) {
+      const TransferEstimate& t = r.transfers[k];
+      TransferResult tr;
+      tr.set = t.set;
+      tr.from = t.from;
+      tr.to = t.to;
+      tr.from_period = t.from_period;
+      tr.to_period = t.to_period;
+      for (const AcObservation& a : s.ac) {
+        if (a.period == t.from_period) ++tr.readings_from;
+        if (a.period == t.to_period) ++tr.readings_to;
+      }
+      tr.t_from_s = s.static_periods[t.from_period].t0_s;
+      tr.t_to_s = s.static_periods[t.to_period].t0_s;
+      tr.orientation_offset_rad = t.orientation_offset_rad;
+      tr.sigma_rad = t.sigma_rad;
+      sr.transfers.push_back(tr);
+      ++k;
+    }
+    // Loops: from each transfer, the shortest run back to its start.
+    for (std::size_t a = first_transfer; a < k; ++a) {
+      double sum = 0.0;
+      std::vector<std::string> stations{r.transfers[a].from};
+      for (std::size_t b = a; b < k; ++b) {
+        sum += r.transfers[b].orientation_offset_rad;
+        stations.push_back(r.transfers[b].to);
+        if (r.transfers[b].to == r.transfers[a].from) {
+          LoopMisclosure l;
+          l.set = s.name;
+          l.stations = stations;
+          l.misclosure_rad = WrapRadSymmetric(sum);
+          double var = 0.0;
+          for (std::size_t i = a; i <= b; ++i)
+            for (std::size_t j = a; j <= b; ++j)
+              var += r.transfer_covariance.matrix(i, j);
+          l.sigma_rad = std::sqrt(std::max(0.0, var));
+          sr.loops.push_back(l);
+          break;
+        }
+      }
+    }
+    first_transfer = k;
+    p.transfers.insert(p.transfers.end(), sr.transfers.begin(),
+                       sr.transfers.end());
+    p.loops.insert(p.loops.end(), sr.loops.begin(), sr.loops.end());
+    p.sets.push_back(sr);
+  }
+  for (const StationEstimate& e : r.stations) {
+    StationResult st;
+    st.name = e.name;
+    st.known = e.known;
+    st.determined = e.known || e.estimated;
+    st.orientation_rad = e.orientation_rad;
+    st.sigma_rad = e.sigma_rad;
+    p.stations.push_back(st);
+  }
+  p.summary = SummarizeByDirection(p.transfers);
+  p.settings.emplace_back("batch variance factor",
+                          std::to_string(r.variance_factor));
+  return p;
+}
+
+namespace {
+
+// Unit of a covariance parameter at the report edge and the factor from SI.
+void EdgeUnit(const std::string& si_unit, std::string* unit, double* factor) {
+  if (si_unit == "rad") {
+    *unit = "mgon";
+    *factor = RadToMgon(1.0);
+  } else if (si_unit == "rad/s") {
+    *unit = "deg/h";
+    *factor = RadPerSToDegPerH(1.0);
+  } else {
+    *unit = "ppm";
+    *factor = 1e6;
+  }
+}
+
+}  // namespace
+
+nlohmann::json BatchExtrasToJson(const BatchResult& r) {
+  using nlohmann::json;
+  json j;
+  j["variance_factor"] = r.variance_factor;
+  j["global_test"] = {{"statistic", r.global_test.statistic},
+                      {"quantile", r.global_test.quantile},
+                      {"passed", r.global_test.passed},
+                      {"dof", r.global_test.dof},
+                      {"alpha", r.global_test.alpha}};
+  json outliers = json::array();
+  for (const Outlier& o : r.outliers) {
+    outliers.push_back({{"set", o.set},
+                        {"observation", o.observation + 1},
+                        {"station", o.station},
+                        {"w", o.w},
+                        {"residual_mgon", RadToMgon(o.residual_rad)},
+                        {"iteration", o.iteration}});
+  }
+  j["outliers"] = outliers;
+  // Covariance: joint parameters, then per-ride transfers.
+  std::vector<std::string> names, units;
+  std::vector<double> factors;
+  for (std::size_t i = 0; i < r.covariance.parameters.size(); ++i) {
+    std::string unit;
+    double f = 1.0;
+    EdgeUnit(r.covariance.units[i], &unit, &f);
+    names.push_back(r.covariance.parameters[i]);
+    units.push_back(unit);
+    factors.push_back(f);
+  }
+  const std::size_t nj = names.size();
+  for (const auto& t : r.transfer_covariance.parameters) {
+    names.push_back("transfer " + t);
+    units.push_back("mgon");
+    factors.push_back(RadToMgon(1.0));
+  }
+  const std::size_t n = names.size();
+  json matrix = json::array();
+  for (std::size_t a = 0; a < n; ++a) {
+    json row = json::array();
+    for (std::size_t b = 0; b < n; ++b) {
+      double v = 0.0;
+      if (a < nj && b < nj) v = r.covariance.matrix(a, b);
+      if (a >= nj && b >= nj) v = r.transfer_covariance.matrix(a - nj, b - nj);
+      row.push_back(v * factors[a] * factors[b]);
+    }
+    matrix.push_back(row);
+  }
+  j["covariance"] = {
+      {"parameters", names},
+      {"units", units},
+      {"matrix", matrix},
+      {"note",
+       "entries in unit_i * unit_j (mgon^2 between angles); stations, "
+       "calibration and biases from the joint adjustment, transfers from "
+       "the per-ride adjustments; cross terms between the two are 0"}};
+  json ac = json::array();
+  for (const AcDiagnostic& d : r.ac) {
+    ac.push_back(
+        {{"set", d.set},
+         {"observation", d.observation + 1},
+         {"station", d.station},
+         {"residual_mgon", RadToMgon(d.residual_rad)},
+         {"redundancy", d.redundancy},
+         {"w", d.w},
+         {"mdb_mgon",
+          std::isfinite(d.mdb_rad) ? json(RadToMgon(d.mdb_rad)) : json()}});
+  }
+  j["ac_readings"] = ac;
+  j["calibration"] = {
+      {"delta_gon", RadToGon(r.delta_rad)},
+      {"delta_sigma_mgon", RadToMgon(r.delta_sigma_rad)},
+      {"delta_estimated", r.delta_estimated},
+      {"epsilon_mgon", RadToMgon(r.epsilon_rad)},
+      {"epsilon_sigma_mgon", RadToMgon(r.epsilon_sigma_rad)},
+      {"epsilon_estimated", r.epsilon_estimated},
+      {"gyro_scale_ppm",
+       {r.scale.x() * 1e6, r.scale.y() * 1e6, r.scale.z() * 1e6}},
+      {"gyro_scale_sigma_ppm",
+       {r.scale_sigma.x() * 1e6, r.scale_sigma.y() * 1e6,
+        r.scale_sigma.z() * 1e6}},
+      {"gyro_scale_estimated", r.scale_estimated}};
+  json sets = json::array();
+  for (const SetEstimate& s : r.sets) {
+    const Eigen::Vector3d b = s.bias_c_rad_s * RadPerSToDegPerH(1.0);
+    const Eigen::Vector3d sb = s.bias_sigma_c_rad_s * RadPerSToDegPerH(1.0);
+    json headings = json::array(), sig = json::array();
+    for (std::size_t p = 0; p < s.static_attitudes.size(); ++p) {
+      headings.push_back(
+          RadToGon(WrapRad0To2Pi(s.static_attitudes[p].yaw_rad)));
+      sig.push_back(RadToMgon(s.static_heading_sigma_rad[p]));
+    }
+    sets.push_back({{"set", s.name},
+                    {"gyro_bias_deg_per_h", {b.x(), b.y(), b.z()}},
+                    {"gyro_bias_sigma_deg_per_h", {sb.x(), sb.y(), sb.z()}},
+                    {"static_heading_gon", headings},
+                    {"static_heading_sigma_mgon", sig}});
+  }
+  j["batch_sets"] = sets;
+  j["messages"] = r.messages;
+  j["num_residuals"] = r.num_residuals;
+  j["num_parameters"] = r.num_parameters;
+  j["solve_time_s"] = r.solve_time_s;
+  return j;
+}
+
+}  // namespace batch
+}  // namespace azt
