@@ -15,4 +15,9 @@ azt_library(estimator
     psd.cc
     result.cc
     transfer.cc
+    batch/batch_report.cc
+    batch/covariance.cc
+    batch/preintegration.cc
+    batch/problem.cc
+    batch/statistics.cc
   DEPS azt::io azt::models Ceres::ceres glog::glog)
