@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds azt and runs the main job on the bundled
-# example.
+# example: the paper's HIL elevator-shaft campaign (10 sets, top - bottom -
+# top) is simulated from examples/scenarios/vertical_shaft.yaml, then
+# processed; the report, JSON and plots land in out/elevator/report/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh build
-./build/apps/azt --help
+scripts/build.sh build >/dev/null
+azt=build/apps/azt
+out=out/elevator
+rm -rf "$out"
+"$azt" simulate examples/scenarios/vertical_shaft.yaml --out "$out"
+"$azt" process "$out/campaign.yaml" --json "$out/result.json" --out "$out/report"
+echo
+echo "azt: the report is in $out/report/ (process.txt, process.json, plots"
+echo "     as PNG and SVG); the simulation's truth is $out/truth.json."
