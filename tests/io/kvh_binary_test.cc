@@ -169,6 +169,23 @@ TEST(KvhBinary, FormatBTimestampsWrapAndDelta) {
   EXPECT_NEAR(log.samples[0].omega_ib_c_rad_s.x(), 2e-3, 1e-10);
 }
 
+// A loss of more than 256 messages wraps the 8-bit counter; format B's
+// time stamps with the nominal rate tell how many were lost.
+TEST(KvhBinary, FormatBLongGapResolvedByTimeStamps) {
+  Bytes file;
+  for (int i = 0; i < 1000; ++i) {
+    if (i >= 100 && i < 400) continue;  // 300 lost: the counter says 44
+    Append(&file, Message(true, i, 0.0f, static_cast<std::uint32_t>(i * 1000)));
+  }
+  ImuReadOptions o;
+  o.nominal_rate_hz = 1000.0;
+  const ImuLog log = ReadKvhBinary(WriteBytes("gap.bin", file), o);
+  EXPECT_EQ(log.samples.size(), 700u);
+  EXPECT_EQ(log.sequence_gaps, 1);
+  EXPECT_EQ(log.missing_samples, 300);
+  EXPECT_NEAR(log.measured_rate_hz, 1000.0, 1e-9);
+}
+
 TEST(KvhBinary, Errors) {
   const Bytes junk(500, 0x42);
   try {

@@ -284,6 +284,34 @@ TEST(KvhCsv, GapsCountedAndLongGapResolvedByTime) {
   EXPECT_NEAR(log.measured_rate_hz, 250.0, 1e-6);
 }
 
+// Without a Sequence column a gap shows only in the times: a step of 3 or
+// more nominal intervals counts, PC time-stamp jitter below that does not.
+TEST(KvhCsv, TimeOnlyLogGapsFromTimeSteps) {
+  const std::string path = test::TempDir() + "/timeonly.csv";
+  std::vector<std::string> lines = {
+      "Data rate (Hz): 100",
+      "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z "
+      "(deg/s),Accel X (g),Accel Y (g),Accel Z (g)"};
+  char buf[96];
+  for (int i = 0; i < 200; ++i) {
+    if (i >= 50 && i < 55) continue;  // 5 samples lost
+    // Jitter of +-0.9 intervals on every other sample.
+    const double jitter_s = (i % 2 == 0 && i != 56) ? 0.009 : 0.0;
+    std::snprintf(buf, sizeof(buf), "%.6f,0,0,0,0,0,1", i / 100.0 + jitter_s);
+    lines.push_back(buf);
+  }
+  WriteLines(path, lines);
+  const ImuLog log = ReadKvhCsv(path);
+  EXPECT_EQ(log.samples.size(), 195u);
+  EXPECT_EQ(log.sequence_gaps, 1);
+  EXPECT_EQ(log.missing_samples, 5);
+  ASSERT_EQ(log.gaps.size(), 1u);
+  EXPECT_NEAR(log.gaps[0].time_s, 0.49, 1e-9);
+  // (N - 1 + missing) / span: 199 intervals from the first sample (index 0,
+  // 9 ms late) to the last (index 199, on time).
+  EXPECT_NEAR(log.measured_rate_hz, 199.0 / (1.99 - 0.009), 1e-6);
+}
+
 TEST(KvhCsv, BadStatusFlaggedNotDropped) {
   const std::string path = test::TempDir() + "/status.csv";
   auto v = MakeSamples(100, 100.0, 2);
@@ -316,11 +344,12 @@ TEST(KvhCsv, AxisRemapApplied) {
 TEST(KvhCsv, HeaderByContentColumnsByNameAnyOrder) {
   const std::string path = test::TempDir() + "/order.csv";
   WriteLines(
-      path, {"Some free text, with commas", "Gyro and accel self test passed", "",
-             "STATUS, accel z (G),ACCEL Y (g), Accel X (g),gyro_z (DEG/S),Gyro "
-             "Y (deg/s),Gyro X (deg/s),Magnetometer,TIME (s)",
-             "119,1,0,0,0.001,0,0,5,1681574030.290810",
-             "119,1,0,0,0.001,0,0,5,1681574030.294810"});
+      path,
+      {"Some free text, with commas", "Gyro and accel self test passed", "",
+       "STATUS, accel z (G),ACCEL Y (g), Accel X (g),gyro_z (DEG/S),Gyro "
+       "Y (deg/s),Gyro X (deg/s),Magnetometer,TIME (s)",
+       "119,1,0,0,0.001,0,0,5,1681574030.290810",
+       "119,1,0,0,0.001,0,0,5,1681574030.294810"});
   const ImuLog log = ReadKvhCsv(path);
   ASSERT_EQ(log.samples.size(), 2u);
   EXPECT_DOUBLE_EQ(log.samples[0].time_s, 1681574030.290810);  // stays absolute
