@@ -5,11 +5,11 @@
 #include <iostream>
 
 #include "apps/azt/command.h"
+#include "apps/azt/common_flags.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
 
-DEFINE_string(out, "", "Output folder (created if needed)");
-DEFINE_int64(seed, -1, "Random seed; -1: the scenario's seed");
+// --out and --seed are shared with other verbs (common_flags.h).
 DEFINE_int32(sets, 0, "Number of sets; 0: the scenario's count");
 
 namespace azt {

@@ -8,5 +8,9 @@
 // Path of the machine-readable result (SPEC 5); empty: none. Written
 // atomically, and never when the input is bad.
 DECLARE_string(json);
+// Output folder (simulate, process) or file (calibrate); empty: none.
+DECLARE_string(out);
+// Random seed (simulate, montecarlo); -1: the scenario's own seed.
+DECLARE_int64(seed);
 
 #endif  // AZT_APPS_AZT_COMMON_FLAGS_H_
