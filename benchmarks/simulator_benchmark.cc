@@ -36,7 +36,8 @@ BENCHMARK(BM_TrajectoryState);
 
 void BM_ImuErrors(benchmark::State& state) {
   Scenario s = VerticalShaft();
-  if (state.range(0) == 0) s.imu.model.bias_correlation_time_s = 0.0;  // flicker
+  if (state.range(0) == 0)
+    s.imu.model.bias_correlation_time_s = 0.0;  // flicker
   ImuErrorGenerator gen(s.imu, s.rate_hz, 1, 0, true);
   const Eigen::Vector3d w(1e-5, 2e-5, 3e-5), f(0.0, 0.0, 9.8);
   Eigen::Vector3d wo, fo;
@@ -56,7 +57,8 @@ void BM_Simulate(benchmark::State& state) {
   SimulationOptions opt;
   opt.sets = 1;
   opt.write_files = state.range(0) != 0;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "azt_sim_benchmark").string();
+  opt.out_dir =
+      (std::filesystem::temp_directory_path() / "azt_sim_benchmark").string();
   long samples = 0;
   for (auto _ : state) {
     const SimulationResult r = Simulate(s, opt);

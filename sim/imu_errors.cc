@@ -1,8 +1,8 @@
 #include "sim/imu_errors.h"
 
-#include <cmath>
-
 #include <glog/logging.h>
+
+#include <cmath>
 
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -34,7 +34,11 @@ std::uint32_t SetTag(int set_index) {
 NormalRng::NormalRng(std::uint64_t seed, std::uint32_t a, std::uint32_t b,
                      std::uint32_t c, std::uint32_t d) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed & 0xffffffffu),
-                    static_cast<std::uint32_t>(seed >> 32), a, b, c, d};
+                    static_cast<std::uint32_t>(seed >> 32),
+                    a,
+                    b,
+                    c,
+                    d};
   engine_.seed(seq);
 }
 
@@ -125,7 +129,11 @@ ImuErrorGenerator::ImuErrorGenerator(const ScenarioImu& imu, double rate_hz,
               NormalRng(seed, 0, noise_tag, k, kVibration),
               NormalRng(seed, 0, noise_tag, k, kAccelWhite),
               NormalRng(seed, 0, noise_tag, k, kAccelVibration),
-              {}, {}, {}, {}, {}};
+              {},
+              {},
+              {},
+              {},
+              {}};
     if (bi_rad_s > 0.0) {
       if (m.bias_correlation_time_s > 0.0) {
         axis.bias_terms.emplace_back(GaussMarkovSigmaPerBi() * bi_rad_s,
@@ -156,14 +164,16 @@ ImuErrorGenerator::ImuErrorGenerator(const ScenarioImu& imu, double rate_hz,
     drawn_.gyro_bias_offset_rad_s[k] =
         bound_rad_s * (2.0 * offset_rng.Uniform() - 1.0);  // eq. (4)
     NormalRng accel_bias_rng(seed, 0, switch_on_tag, k, kAccelBias);
-    drawn_.accel_bias_m_s2[k] = MgToMPerS2(m.accel_bias_mg) * accel_bias_rng.Normal();
+    drawn_.accel_bias_m_s2[k] =
+        MgToMPerS2(m.accel_bias_mg) * accel_bias_rng.Normal();
     NormalRng scale_rng(seed, 0, kInstrumentTag, k, kScale);
     drawn_.gyro_scale[k] = m.gyro_scale_ppm * 1e-6 * scale_rng.Normal();
     NormalRng mis_rng(seed, 0, kInstrumentTag, k, kMisalignment);
     for (int j = 0; j < 3; ++j) {
       const double w = mis_rng.Normal();
       if (j != static_cast<int>(k)) {
-        drawn_.gyro_misalignment_rad(k, j) = imu.gyro_misalignment_mrad * 1e-3 * w;
+        drawn_.gyro_misalignment_rad(k, j) =
+            imu.gyro_misalignment_mrad * 1e-3 * w;
       }
     }
   }
@@ -180,7 +190,8 @@ void ImuErrorGenerator::Apply(const Eigen::Vector3d& omega_true_c_rad_s,
                               Eigen::Vector3d* omega_c_rad_s,
                               Eigen::Vector3d* f_c_m_s2) {
   Eigen::Vector3d omega = omega_true_c_rad_s;
-  if (on_.scale || on_.misalignment) omega += gyro_error_matrix_ * omega_true_c_rad_s;
+  if (on_.scale || on_.misalignment)
+    omega += gyro_error_matrix_ * omega_true_c_rad_s;
   omega += drawn_.gyro_bias_offset_rad_s;
   Eigen::Vector3d f = f_true_c_m_s2 + drawn_.accel_bias_m_s2;
   for (int k = 0; k < 3; ++k) {

@@ -45,12 +45,11 @@
 #ifndef AZT_SIM_IMU_ERRORS_H_
 #define AZT_SIM_IMU_ERRORS_H_
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sim/scenario.h"
 

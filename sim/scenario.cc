@@ -39,7 +39,8 @@ class Parser {
       const std::string key = kv.first.as<std::string>("");
       if (allowed.count(key) == 0) {
         std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        for (const std::string& a : allowed)
+          list += (list.empty() ? "" : ", ") + a;
         Fail(kv.first, "unknown key '" + key + "' in " + what +
                            "; expected one of: " + list);
       }
@@ -79,7 +80,8 @@ class Parser {
   double NonNegative(const YAML::Node& map, const std::string& key,
                      double fallback, const std::string& what) const {
     const double v = OptionalNumber(map, key, fallback, what);
-    if (!(v >= 0.0)) Fail(map[key], what + "." + key + ": a value >= 0 expected");
+    if (!(v >= 0.0))
+      Fail(map[key], what + "." + key + ": a value >= 0 expected");
     return v;
   }
 
@@ -88,7 +90,8 @@ class Parser {
     try {
       return node.as<bool>();
     } catch (const YAML::Exception&) {
-      Fail(node, what + ": true or false expected, got '" + node.Scalar() + "'");
+      Fail(node,
+           what + ": true or false expected, got '" + node.Scalar() + "'");
     }
   }
 
@@ -167,16 +170,19 @@ void ParseImu(const Parser& p, const YAML::Node& node, ScenarioImu* imu) {
       p.NonNegative(node, "gyro_misalignment_mrad", 0.0, "imu");
   if (const YAML::Node v = node["vibration"]) {
     p.ExpectMap(v, "imu.vibration");
-    p.CheckKeys(v, "imu.vibration",
-                {"gyro_deg_per_h_per_sqrt_hz", "accel_mg_per_sqrt_hz", "band_hz"});
+    p.CheckKeys(
+        v, "imu.vibration",
+        {"gyro_deg_per_h_per_sqrt_hz", "accel_mg_per_sqrt_hz", "band_hz"});
     VibrationModel& vib = imu->vibration;
     vib.gyro_deg_per_h_per_sqrt_hz =
         p.NonNegative(v, "gyro_deg_per_h_per_sqrt_hz", 0.0, "imu.vibration");
     vib.accel_mg_per_sqrt_hz =
         p.NonNegative(v, "accel_mg_per_sqrt_hz", 0.0, "imu.vibration");
-    if (!v["band_hz"]) p.Fail(v, "imu.vibration: key 'band_hz' [f_low, f_high] is required");
+    if (!v["band_hz"])
+      p.Fail(v, "imu.vibration: key 'band_hz' [f_low, f_high] is required");
     const auto band = p.Interval(v["band_hz"], "imu.vibration.band_hz");
-    if (!(band.first >= 0.0)) p.Fail(v["band_hz"], "imu.vibration.band_hz: f_low >= 0 expected");
+    if (!(band.first >= 0.0))
+      p.Fail(v["band_hz"], "imu.vibration.band_hz: f_low >= 0 expected");
     vib.band_low_hz = band.first;
     vib.band_high_hz = band.second;
   }
@@ -187,7 +193,8 @@ void ParseImu(const Parser& p, const YAML::Node& node, ScenarioImu* imu) {
                  "misalignment", "vibration", "accel_noise", "accel_bias"});
     ImuErrorSwitches& s = imu->errors;
     s.white = p.OptionalBool(e, "white", true, "imu.errors");
-    s.bias_instability = p.OptionalBool(e, "bias_instability", true, "imu.errors");
+    s.bias_instability =
+        p.OptionalBool(e, "bias_instability", true, "imu.errors");
     s.bias_offset = p.OptionalBool(e, "bias_offset", true, "imu.errors");
     s.scale = p.OptionalBool(e, "scale", true, "imu.errors");
     s.misalignment = p.OptionalBool(e, "misalignment", true, "imu.errors");
@@ -218,8 +225,9 @@ void ParseTrajectory(const Parser& p, const YAML::Node& node, Scenario* s) {
     double yaw_deg = RadToDeg(prev.attitude.yaw_rad);
     if (q.IsSequence()) {
       if (q.size() != 7) {
-        p.Fail(q, what + ": [t_s, east_m, north_m, up_m, roll_deg, pitch_deg, "
-                         "yaw_deg] (7 numbers) expected");
+        p.Fail(q, what +
+                      ": [t_s, east_m, north_m, up_m, roll_deg, pitch_deg, "
+                      "yaw_deg] (7 numbers) expected");
       }
       sp.t_s = p.Number(q[0], what + ".t_s");
       for (int k = 0; k < 3; ++k) sp.enu_m[k] = p.Number(q[k + 1], what);
@@ -270,7 +278,8 @@ std::vector<PlannedReading> ParseReadings(const Parser& p,
   std::vector<double> times;
   if (node) {
     p.ExpectMap(node, what);
-    p.CheckKeys(node, what, {"count", "faces", "spacing_s", "start_s", "times_s"});
+    p.CheckKeys(node, what,
+                {"count", "faces", "spacing_s", "start_s", "times_s"});
     if (node["count"]) count = p.Integer(node["count"], what + ".count");
     if (const YAML::Node f = node["faces"]) {
       if (!f.IsSequence() || f.size() == 0) {
@@ -284,7 +293,8 @@ std::vector<PlannedReading> ParseReadings(const Parser& p,
       }
     }
     spacing_s = p.OptionalNumber(node, "spacing_s", spacing_s, what);
-    if (!(spacing_s > 0.0)) p.Fail(node["spacing_s"], what + ".spacing_s: > 0 expected");
+    if (!(spacing_s > 0.0))
+      p.Fail(node["spacing_s"], what + ".spacing_s: > 0 expected");
     if (node["start_s"]) {
       has_start = true;
       start_s = p.Number(node["start_s"], what + ".start_s");
@@ -293,9 +303,11 @@ std::vector<PlannedReading> ParseReadings(const Parser& p,
       if (!ts.IsSequence() || ts.size() == 0) {
         p.Fail(ts, what + ".times_s: a non-empty list of times expected");
       }
-      for (const YAML::Node& x : ts) times.push_back(p.Number(x, what + ".times_s"));
+      for (const YAML::Node& x : ts)
+        times.push_back(p.Number(x, what + ".times_s"));
       if (node["count"] && count != static_cast<int>(times.size())) {
-        p.Fail(node["count"], what + ".count: equal to the number of times_s expected");
+        p.Fail(node["count"],
+               what + ".count: equal to the number of times_s expected");
       }
       if (node["spacing_s"] || has_start) {
         p.Fail(ts, what + ": times_s or spacing_s/start_s, not both");
@@ -303,9 +315,11 @@ std::vector<PlannedReading> ParseReadings(const Parser& p,
     }
   }
   if (times.empty()) {
-    if (count < 1) p.Fail(node ? node : YAML::Node(), what + ".count: >= 1 expected");
+    if (count < 1)
+      p.Fail(node ? node : YAML::Node(), what + ".count: >= 1 expected");
     const double span = spacing_s * (count - 1);
-    const double first = has_start ? t0 + start_s : 0.5 * (t0 + t1) - 0.5 * span;
+    const double first =
+        has_start ? t0 + start_s : 0.5 * (t0 + t1) - 0.5 * span;
     for (int k = 0; k < count; ++k) times.push_back(first + k * spacing_s);
   }
   std::vector<PlannedReading> out;
@@ -322,7 +336,9 @@ std::vector<PlannedReading> ParseReadings(const Parser& p,
 
 void ParseStations(const Parser& p, const YAML::Node& node, Scenario* s) {
   if (!node.IsMap() || node.size() == 0) {
-    p.Fail(node, "stations: a map of station name -> {orientation_gon: ...} expected");
+    p.Fail(
+        node,
+        "stations: a map of station name -> {orientation_gon: ...} expected");
   }
   bool any_known_given = false;
   for (const auto& kv : node) {
@@ -352,8 +368,9 @@ void ParseStations(const Parser& p, const YAML::Node& node, Scenario* s) {
 void ParseStaticPeriods(const Parser& p, const YAML::Node& node,
                         const Trajectory& traj, Scenario* s) {
   if (!node.IsSequence() || node.size() == 0) {
-    p.Fail(node, "static_periods: a non-empty list of [t0_s, t1_s] or "
-                 "{interval: [t0_s, t1_s], station: NAME} expected");
+    p.Fail(node,
+           "static_periods: a non-empty list of [t0_s, t1_s] or "
+           "{interval: [t0_s, t1_s], station: NAME} expected");
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node q = node[i];
@@ -362,7 +379,8 @@ void ParseStaticPeriods(const Parser& p, const YAML::Node& node,
     sp.line = LineOf(q);
     if (q.IsMap()) {
       p.CheckKeys(q, what, {"interval", "station", "readings"});
-      if (!q["interval"]) p.Fail(q, what + ": key 'interval' [t0_s, t1_s] is required");
+      if (!q["interval"])
+        p.Fail(q, what + ": key 'interval' [t0_s, t1_s] is required");
     }
     // Construct, never assign: yaml-cpp's Node::operator= writes through.
     const YAML::Node interval = q.IsMap() ? q["interval"] : q;
@@ -371,10 +389,13 @@ void ParseStaticPeriods(const Parser& p, const YAML::Node& node,
     sp.t1_s = iv.second;
     if (sp.t0_s < 0.0 || sp.t1_s > s->points.back().t_s) {
       p.Fail(interval, what + ": interval inside the trajectory [0, " +
-                           std::to_string(s->points.back().t_s) + "] s expected");
+                           std::to_string(s->points.back().t_s) +
+                           "] s expected");
     }
-    if (!s->static_periods.empty() && !(sp.t0_s > s->static_periods.back().t1_s)) {
-      p.Fail(interval, what + ": periods in time order, not overlapping, expected");
+    if (!s->static_periods.empty() &&
+        !(sp.t0_s > s->static_periods.back().t1_s)) {
+      p.Fail(interval,
+             what + ": periods in time order, not overlapping, expected");
     }
     double moving_at_s = 0.0;
     if (!traj.IsAtRest(sp.t0_s, sp.t1_s, &moving_at_s)) {
@@ -390,8 +411,8 @@ void ParseStaticPeriods(const Parser& p, const YAML::Node& node,
         p.Fail(q["station"], what + ".station: '" + sp.station +
                                  "' is not listed under stations");
       }
-      sp.readings = ParseReadings(p, q["readings"], what + ".readings",
-                                  sp.t0_s, sp.t1_s);
+      sp.readings =
+          ParseReadings(p, q["readings"], what + ".readings", sp.t0_s, sp.t1_s);
     } else if (q.IsMap() && q["readings"]) {
       p.Fail(q["readings"], what + ": readings need a 'station'");
     }
@@ -404,7 +425,8 @@ void ParseSets(const Parser& p, const YAML::Node& node, SetRule* rule) {
     rule->count = p.Integer(node, "sets");
   } else {
     p.ExpectMap(node, "sets");
-    p.CheckKeys(node, "sets", {"count", "switch_on", "time_origin_s", "time_step_s"});
+    p.CheckKeys(node, "sets",
+                {"count", "switch_on", "time_origin_s", "time_step_s"});
     if (node["count"]) rule->count = p.Integer(node["count"], "sets.count");
     if (const YAML::Node so = node["switch_on"]) {
       const std::string v = p.String(so, "sets.switch_on");
@@ -444,7 +466,8 @@ Scenario ParseScenario(const std::string& yaml_text,
                      "not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) {
-    throw InputError(file_name, 0, "a scenario map (name:, site:, ...) expected");
+    throw InputError(file_name, 0,
+                     "a scenario map (name:, site:, ...) expected");
   }
   p.CheckKeys(root, "the scenario",
               {"name", "seed", "rate_hz", "site", "imu", "trajectory",
@@ -465,27 +488,33 @@ Scenario ParseScenario(const std::string& yaml_text,
     p.Fail(root["rate_hz"], "rate_hz: a rate in (0, 10000] Hz expected");
   }
   const YAML::Node site = root["site"];
-  if (!site) p.Fail(root, "key 'site' {latitude_deg, longitude_deg, height_m} is required");
+  if (!site)
+    p.Fail(root,
+           "key 'site' {latitude_deg, longitude_deg, height_m} is required");
   p.ExpectMap(site, "site");
   p.CheckKeys(site, "site", {"latitude_deg", "longitude_deg", "height_m"});
   const double lat_deg = p.RequiredNumber(site, "latitude_deg", "site");
-  if (!(std::fabs(lat_deg) < 89.0)) p.Fail(site["latitude_deg"], "site.latitude_deg: |latitude| < 89 expected");
+  if (!(std::fabs(lat_deg) < 89.0))
+    p.Fail(site["latitude_deg"], "site.latitude_deg: |latitude| < 89 expected");
   s.site.latitude_rad = DegToRad(lat_deg);
-  s.site.longitude_rad = DegToRad(p.RequiredNumber(site, "longitude_deg", "site"));
+  s.site.longitude_rad =
+      DegToRad(p.RequiredNumber(site, "longitude_deg", "site"));
   s.site.height_m = p.RequiredNumber(site, "height_m", "site");
 
   if (!root["imu"]) p.Fail(root, "key 'imu' (the IMU error model) is required");
   ParseImu(p, root["imu"], &s.imu);
   if (s.imu.vibration.enabled() &&
       s.imu.vibration.band_low_hz >= 0.5 * s.rate_hz) {
-    p.Fail(root["imu"]["vibration"], "imu.vibration.band_hz: f_low below the Nyquist frequency expected");
+    p.Fail(root["imu"]["vibration"],
+           "imu.vibration.band_hz: f_low below the Nyquist frequency expected");
   }
 
   if (!root["trajectory"]) p.Fail(root, "key 'trajectory' is required");
   ParseTrajectory(p, root["trajectory"], &s);
   if (s.smoothing_window_s > 0.0 && s.smoothing_window_s < 2.0 / s.rate_hz) {
     p.Fail(root["trajectory"]["smoothing_window_s"],
-           "trajectory.smoothing_window_s: 0 or at least two sample intervals expected");
+           "trajectory.smoothing_window_s: 0 or at least two sample intervals "
+           "expected");
   }
 
   if (!root["stations"]) p.Fail(root, "key 'stations' is required");
@@ -499,18 +528,25 @@ Scenario ParseScenario(const std::string& yaml_text,
     s.ac_sigma_rad = MgonToRad(p.NonNegative(tps, "ac_sigma_mgon", 0.5, "tps"));
     const double v_gon = p.OptionalNumber(tps, "zenith_gon", 100.0, "tps");
     if (!(v_gon > 50.0 && v_gon < 150.0)) {
-      p.Fail(tps["zenith_gon"], "tps.zenith_gon: a face-I zenith angle in (50, 150) gon expected");
+      p.Fail(tps["zenith_gon"],
+             "tps.zenith_gon: a face-I zenith angle in (50, 150) gon expected");
     }
     s.zenith_rad = GonToRad(v_gon);
   }
   s.delta_rad = GonToRad(100.0);
   if (const YAML::Node g = root["imu_to_gap1"]) {
     p.ExpectMap(g, "imu_to_gap1");
-    p.CheckKeys(g, "imu_to_gap1", {"offset_gon", "tilt_mgon", "estimate_offset", "estimate_tilt"});
-    s.delta_rad = GonToRad(p.OptionalNumber(g, "offset_gon", 100.0, "imu_to_gap1"));
-    s.epsilon_rad = MgonToRad(p.OptionalNumber(g, "tilt_mgon", 0.0, "imu_to_gap1"));
-    s.estimate_delta = p.OptionalBool(g, "estimate_offset", false, "imu_to_gap1");
-    s.estimate_epsilon = p.OptionalBool(g, "estimate_tilt", false, "imu_to_gap1");
+    p.CheckKeys(
+        g, "imu_to_gap1",
+        {"offset_gon", "tilt_mgon", "estimate_offset", "estimate_tilt"});
+    s.delta_rad =
+        GonToRad(p.OptionalNumber(g, "offset_gon", 100.0, "imu_to_gap1"));
+    s.epsilon_rad =
+        MgonToRad(p.OptionalNumber(g, "tilt_mgon", 0.0, "imu_to_gap1"));
+    s.estimate_delta =
+        p.OptionalBool(g, "estimate_offset", false, "imu_to_gap1");
+    s.estimate_epsilon =
+        p.OptionalBool(g, "estimate_tilt", false, "imu_to_gap1");
   }
 
   const Trajectory traj(s);

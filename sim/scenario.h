@@ -10,7 +10,7 @@
 //   seed: 1                             # optional, default 1 (--seed wins)
 //   rate_hz: 250                        # required, sample rate
 //   site: {latitude_deg: 47.408, longitude_deg: 8.507, height_m: 560}
-//   imu:                                # keys of the campaign's imu: (SPEC 3.5)
+//   imu:                                # the campaign's imu: keys (3.5)
 //     arw_deg_per_h_per_sqrt_hz: 0.55   # white rate noise (paper eq. 3)
 //     bias_instability_deg_per_h: 0.025 # BI (Allan floor / 0.664)
 //     bias_correlation_time_s: 1000     # > 0: Gauss-Markov; absent: flicker
@@ -69,11 +69,10 @@
 #ifndef AZT_SIM_SCENARIO_H_
 #define AZT_SIM_SCENARIO_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "models/earth.h"
 #include "models/imu_error_model.h"
@@ -106,7 +105,7 @@ struct VibrationModel {
 };
 
 struct ScenarioImu {
-  ImuErrorModel model;                // SPEC 3.5 keys (and gyro_scale_ppm)
+  ImuErrorModel model;                  // SPEC 3.5 keys (and gyro_scale_ppm)
   double gyro_misalignment_mrad = 0.0;  // 1 sigma of each off-diagonal term
   VibrationModel vibration;
   ImuErrorSwitches errors;

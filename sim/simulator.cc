@@ -1,13 +1,13 @@
 #include "sim/simulator.h"
 
+#include <glog/logging.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <system_error>
-
-#include <glog/logging.h>
 #include <nlohmann/json.hpp>
+#include <system_error>
 
 #include "io/atomic_file.h"
 #include "io/errors.h"
@@ -51,8 +51,8 @@ std::string SetName(int index) {
 }
 
 nlohmann::json Vec(const Eigen::Vector3d& v, double scale) {
-  return nlohmann::json::array({Round12(v[0] * scale), Round12(v[1] * scale),
-                                Round12(v[2] * scale)});
+  return nlohmann::json::array(
+      {Round12(v[0] * scale), Round12(v[1] * scale), Round12(v[2] * scale)});
 }
 
 // Stations that some static period reads from, in scenario order.
@@ -73,15 +73,17 @@ std::string CampaignYaml(const Scenario& s, const SimulationResult& r) {
   const ImuErrorModel& m = s.imu.model;
   std::string y;
   y += "# Written by azt simulate from " +
-       Quote(std::filesystem::path(s.source_file).filename().string()) + ", seed " +
-       std::to_string(r.seed) + ". Truth: truth.json.\n";
+       Quote(std::filesystem::path(s.source_file).filename().string()) +
+       ", seed " + std::to_string(r.seed) + ". Truth: truth.json.\n";
   y += "name: " + Quote(s.name) + "\n";
   y += "site: {latitude_deg: " + Num(RadToDeg(s.site.latitude_rad)) +
        ", longitude_deg: " + Num(RadToDeg(s.site.longitude_rad)) +
        ", height_m: " + Num(s.site.height_m) + "}\n";
   y += "imu:\n";
-  y += "  arw_deg_per_h_per_sqrt_hz: " + Num(m.arw_deg_per_h_per_sqrt_hz) + "\n";
-  y += "  bias_instability_deg_per_h: " + Num(m.bias_instability_deg_per_h) + "\n";
+  y +=
+      "  arw_deg_per_h_per_sqrt_hz: " + Num(m.arw_deg_per_h_per_sqrt_hz) + "\n";
+  y += "  bias_instability_deg_per_h: " + Num(m.bias_instability_deg_per_h) +
+       "\n";
   if (m.bias_correlation_time_s > 0.0) {
     y += "  bias_correlation_time_s: " + Num(m.bias_correlation_time_s) + "\n";
   }
@@ -89,13 +91,16 @@ std::string CampaignYaml(const Scenario& s, const SimulationResult& r) {
     y += "  bias_offset_deg_per_h: " + Num(m.bias_offset_deg_per_h) + "\n";
   }
   if (m.accel_noise_mg_per_sqrt_hz > 0.0) {
-    y += "  accel_noise_mg_per_sqrt_hz: " + Num(m.accel_noise_mg_per_sqrt_hz) + "\n";
+    y += "  accel_noise_mg_per_sqrt_hz: " + Num(m.accel_noise_mg_per_sqrt_hz) +
+         "\n";
   }
-  if (m.accel_bias_mg > 0.0) y += "  accel_bias_mg: " + Num(m.accel_bias_mg) + "\n";
+  if (m.accel_bias_mg > 0.0)
+    y += "  accel_bias_mg: " + Num(m.accel_bias_mg) + "\n";
   y += "  rate_hz: " + Num(s.rate_hz) + "\n";
   y += "tps: {ac_sigma_mgon: " + Num(RadToMgon(s.ac_sigma_rad)) + "}\n";
   y += "imu_to_gap1_offset_gon: " +
-       (s.estimate_delta ? std::string("estimate") : Num(RadToGon(s.delta_rad))) +
+       (s.estimate_delta ? std::string("estimate")
+                         : Num(RadToGon(s.delta_rad))) +
        "\n";
   y += "imu_to_gap1_tilt_mgon: " +
        (s.estimate_epsilon ? std::string("estimate")
@@ -105,7 +110,8 @@ std::string CampaignYaml(const Scenario& s, const SimulationResult& r) {
   for (const ScenarioStation* st : ObservedStations(s)) {
     y += "  " + st->name + ": ";
     if (st->known) {
-      y += "{orientation_gon: " + Num(WrapGon0To400(RadToGon(st->orientation_rad))) +
+      y += "{orientation_gon: " +
+           Num(WrapGon0To400(RadToGon(st->orientation_rad))) +
            ", sigma_mgon: " + Num(st->sigma_mgon) + "}\n";
     } else {
       y += "{}\n";
@@ -128,9 +134,9 @@ std::string TruthJson(const Scenario& s, const SimulationResult& r) {
   j["rate_hz"] = s.rate_hz;
   json stations = json::object();
   for (const ScenarioStation& st : s.stations) {
-    stations[st.name] = {
-        {"orientation_gon", Round12(WrapGon0To400(RadToGon(st.orientation_rad)))},
-        {"known", st.known}};
+    stations[st.name] = {{"orientation_gon",
+                          Round12(WrapGon0To400(RadToGon(st.orientation_rad)))},
+                         {"known", st.known}};
   }
   j["stations"] = stations;
   j["imu_to_gap1_offset_gon"] = Round12(RadToGon(s.delta_rad));
@@ -145,8 +151,8 @@ std::string TruthJson(const Scenario& s, const SimulationResult& r) {
                  {"accel_noise", e.accel_noise},
                  {"accel_bias", e.accel_bias}};
   j["bias_model"] = s.imu.model.bias_instability_deg_per_h <= 0.0 ? "none"
-                    : s.imu.model.bias_correlation_time_s > 0.0   ? "gauss_markov"
-                                                                  : "flicker";
+                    : s.imu.model.bias_correlation_time_s > 0.0 ? "gauss_markov"
+                                                                : "flicker";
   if (!r.sets.empty()) {
     const DrawnImuErrors& d = r.sets.front().drawn;
     j["gyro_scale_ppm"] = Vec(d.gyro_scale, 1e6);
@@ -162,18 +168,19 @@ std::string TruthJson(const Scenario& s, const SimulationResult& r) {
     for (const auto& iv : set.static_intervals_s) {
       intervals.push_back({Round12(iv.first), Round12(iv.second)});
     }
-    sets.push_back({{"name", set.name},
-                    {"imu", set.imu_file},
-                    {"tps", set.tps_file},
-                    {"samples", set.num_samples},
-                    {"readings", set.readings.size()},
-                    {"time_origin_s", set.time_origin_s},
-                    {"static_intervals", intervals},
-                    {"bias_offset_deg_per_h",
-                     Vec(set.drawn.gyro_bias_offset_rad_s, RadPerSToDegPerH(1.0))},
-                    {"gyro_scale_ppm", Vec(set.drawn.gyro_scale, 1e6)},
-                    {"accel_bias_mg",
-                     Vec(set.drawn.accel_bias_m_s2, 1e3 / kStandardGravityMPerS2)}});
+    sets.push_back(
+        {{"name", set.name},
+         {"imu", set.imu_file},
+         {"tps", set.tps_file},
+         {"samples", set.num_samples},
+         {"readings", set.readings.size()},
+         {"time_origin_s", set.time_origin_s},
+         {"static_intervals", intervals},
+         {"bias_offset_deg_per_h",
+          Vec(set.drawn.gyro_bias_offset_rad_s, RadPerSToDegPerH(1.0))},
+         {"gyro_scale_ppm", Vec(set.drawn.gyro_scale, 1e6)},
+         {"accel_bias_mg",
+          Vec(set.drawn.accel_bias_m_s2, 1e3 / kStandardGravityMPerS2)}});
   }
   j["sets"] = sets;
   json transfers = json::array();
@@ -238,7 +245,8 @@ SimulationResult Simulate(const Scenario& scenario,
 
     std::unique_ptr<KvhCsvWriter> writer;
     if (options.write_files) {
-      writer = std::make_unique<KvhCsvWriter>(out_path(set.imu_file), s.rate_hz);
+      writer =
+          std::make_unique<KvhCsvWriter>(out_path(set.imu_file), s.rate_hz);
     }
     if (options.keep_samples) set.samples.reserve(n);
     ImuSample sample;
@@ -256,7 +264,8 @@ SimulationResult Simulate(const Scenario& scenario,
       if (writer) writer->Write(sample);
       if (options.keep_samples) set.samples.push_back(sample);
       if (options.progress && (++done % kProgressEverySamples) == 0) {
-        options.progress(static_cast<double>(done) / static_cast<double>(total));
+        options.progress(static_cast<double>(done) /
+                         static_cast<double>(total));
       }
     }
     if (!options.progress) done += static_cast<long>(n);
@@ -304,10 +313,13 @@ SimulationResult Simulate(const Scenario& scenario,
       t.from_period = read_periods[q - 1] + 1;
       t.to_period = read_periods[q] + 1;
       const double o_from =
-          s.stations[static_cast<std::size_t>(s.StationIndex(a.station))].orientation_rad;
+          s.stations[static_cast<std::size_t>(s.StationIndex(a.station))]
+              .orientation_rad;
       const double o_to =
-          s.stations[static_cast<std::size_t>(s.StationIndex(b.station))].orientation_rad;
-      t.orientation_offset_rad = GonToRad(WrapGonSymmetric(RadToGon(o_to - o_from)));
+          s.stations[static_cast<std::size_t>(s.StationIndex(b.station))]
+              .orientation_rad;
+      t.orientation_offset_rad =
+          GonToRad(WrapGonSymmetric(RadToGon(o_to - o_from)));
       r.transfers.push_back(t);
     }
     if (writer) writer->Commit();

@@ -31,22 +31,22 @@ struct SimulationOptions {
   std::optional<int> sets;            // overrides the scenario's set count
   std::string out_dir;                // created if needed; "" with !write_files
   bool write_files = true;
-  bool keep_samples = false;          // fill SimulatedSet::samples
+  bool keep_samples = false;  // fill SimulatedSet::samples
   // Called now and then with the fraction done (0..1), e.g. a progress bar.
   std::function<void(double)> progress;
 };
 
 // A true transfer between consecutive static periods with readings.
 struct TrueTransfer {
-  int set = 0;               // 1-based
-  std::string from, to;      // stations
-  int from_period = 0;       // 1-based static period index
+  int set = 0;           // 1-based
+  std::string from, to;  // stations
+  int from_period = 0;   // 1-based static period index
   int to_period = 0;
   double orientation_offset_rad = 0.0;  // o_to - o_from wrapped (-pi, pi]
 };
 
 struct SimulatedSet {
-  std::string name;     // set01, ...
+  std::string name;                // set01, ...
   std::string imu_file, tps_file;  // names relative to out_dir
   double time_origin_s = 0.0;      // added to scenario time in the files
   std::vector<std::pair<double, double>> static_intervals_s;  // file times

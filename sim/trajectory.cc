@@ -1,9 +1,9 @@
 #include "sim/trajectory.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <glog/logging.h>
 
 #include "models/conventions.h"
 
@@ -18,8 +18,7 @@ Trajectory::Trajectory(const Scenario& scenario)
   for (const SupportPoint& p : scenario.points) {
     t_s_.push_back(p.t_s);
     TrajectoryCoordinates y;
-    y << p.enu_m, p.attitude.roll_rad, p.attitude.pitch_rad,
-        p.attitude.yaw_rad;
+    y << p.enu_m, p.attitude.roll_rad, p.attitude.pitch_rad, p.attitude.yaw_rad;
     y_.push_back(y);
   }
   const double span_s = t_s_.back() - t_s_.front();
@@ -27,8 +26,10 @@ Trajectory::Trajectory(const Scenario& scenario)
       static_cast<std::size_t>(std::floor(span_s * rate_hz_ + 1e-9)) + 1;
   site_ecef_m_ = GeodeticToEcef(site_);
   // Columns: east, north, up unit vectors in ECEF.
-  const double sl = std::sin(site_.latitude_rad), cl = std::cos(site_.latitude_rad);
-  const double so = std::sin(site_.longitude_rad), co = std::cos(site_.longitude_rad);
+  const double sl = std::sin(site_.latitude_rad),
+               cl = std::cos(site_.latitude_rad);
+  const double so = std::sin(site_.longitude_rad),
+               co = std::cos(site_.longitude_rad);
   C_e_l_ << -so, -sl * co, cl * co,  //
       co, -sl * so, cl * so,         //
       0.0, cl, sl;
@@ -37,7 +38,8 @@ Trajectory::Trajectory(const Scenario& scenario)
 std::size_t Trajectory::Segment(double t_s) const {
   // Largest i with t_i <= t, clamped to [0, n - 2].
   const auto it = std::upper_bound(t_s_.begin(), t_s_.end(), t_s);
-  std::size_t i = it == t_s_.begin() ? 0 : static_cast<std::size_t>(it - t_s_.begin()) - 1;
+  std::size_t i =
+      it == t_s_.begin() ? 0 : static_cast<std::size_t>(it - t_s_.begin()) - 1;
   return std::min(i, t_s_.size() - 2);
 }
 
@@ -143,9 +145,8 @@ TrajectoryState Trajectory::At(double t_s) const {
       EulerRateMatrixInverse(x.attitude.roll_rad, x.attitude.pitch_rad) *
       x.euler_rate_rad_s;
   x.omega_ie_n_rad_s = EarthRateNed(x.position.latitude_rad);
-  x.omega_en_n_rad_s =
-      TransportRateNed(x.position.latitude_rad, x.position.height_m,
-                       x.v_n_m_s[0], x.v_n_m_s[1]);
+  x.omega_en_n_rad_s = TransportRateNed(
+      x.position.latitude_rad, x.position.height_m, x.v_n_m_s[0], x.v_n_m_s[1]);
   const Eigen::Matrix3d C_b_n = x.C_n_b.transpose();
   x.omega_ib_b_rad_s =
       x.omega_nb_b_rad_s + C_b_n * (x.omega_ie_n_rad_s + x.omega_en_n_rad_s);

@@ -35,10 +35,9 @@
 #ifndef AZT_SIM_TRAJECTORY_H_
 #define AZT_SIM_TRAJECTORY_H_
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "models/earth.h"
 #include "models/rotation.h"
@@ -49,12 +48,13 @@ namespace azt {
 // Everything true about the platform at one instant.
 struct TrajectoryState {
   double t_s = 0.0;
-  Eigen::Vector3d p_l_m = Eigen::Vector3d::Zero();    // east, north, up
-  Eigen::Vector3d v_n_m_s = Eigen::Vector3d::Zero();  // NED
-  Eigen::Vector3d a_n_m_s2 = Eigen::Vector3d::Zero(); // NED
+  Eigen::Vector3d p_l_m = Eigen::Vector3d::Zero();     // east, north, up
+  Eigen::Vector3d v_n_m_s = Eigen::Vector3d::Zero();   // NED
+  Eigen::Vector3d a_n_m_s2 = Eigen::Vector3d::Zero();  // NED
   GeodeticPosition position;
   EulerZyx attitude;
-  Eigen::Vector3d euler_rate_rad_s = Eigen::Vector3d::Zero();  // roll, pitch, yaw
+  Eigen::Vector3d euler_rate_rad_s =
+      Eigen::Vector3d::Zero();  // roll, pitch, yaw
   Eigen::Matrix3d C_n_b = Eigen::Matrix3d::Identity();
   Eigen::Vector3d omega_nb_b_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_ie_n_rad_s = Eigen::Vector3d::Zero();

@@ -1,11 +1,11 @@
 // The simulator as the oracle of the Euler baseline (estimator/): simulate
 // from known truth, process, compare with truth.json's transfers. Also the
 // paper's 1D-vs-3D contrast on the tilted turning table.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "estimator/pipeline.h"
 #include "estimator/set_data.h"
@@ -18,7 +18,8 @@ namespace azt {
 namespace {
 
 Scenario Example(const std::string& name) {
-  return LoadScenario(std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" + name);
+  return LoadScenario(std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" +
+                      name);
 }
 
 // Campaign data straight from the simulator (no files): the static periods
@@ -47,8 +48,11 @@ CampaignData ToCampaign(const Scenario& s, SimulationResult* r) {
       StaticPeriod p;
       p.t0_s = iv.first;
       p.t1_s = iv.second;
-      p.begin = static_cast<std::size_t>(std::ceil((iv.first - set.time_origin_s) * s.rate_hz - 1e-9));
-      p.end = static_cast<std::size_t>(std::floor((iv.second - set.time_origin_s) * s.rate_hz + 1e-9)) + 1;
+      p.begin = static_cast<std::size_t>(
+          std::ceil((iv.first - set.time_origin_s) * s.rate_hz - 1e-9));
+      p.end = static_cast<std::size_t>(std::floor(
+                  (iv.second - set.time_origin_s) * s.rate_hz + 1e-9)) +
+              1;
       d.static_periods.push_back(p);
     }
     for (const TpsReading& rd : set.readings) {
@@ -59,7 +63,8 @@ CampaignData ToCampaign(const Scenario& s, SimulationResult* r) {
       o.v_rad = rd.v_rad;
       o.face = rd.face;
       for (std::size_t p = 0; p < d.static_periods.size(); ++p) {
-        if (rd.time_s >= d.static_periods[p].t0_s && rd.time_s <= d.static_periods[p].t1_s) {
+        if (rd.time_s >= d.static_periods[p].t0_s &&
+            rd.time_s <= d.static_periods[p].t1_s) {
           o.period = static_cast<int>(p);
         }
       }
@@ -70,7 +75,8 @@ CampaignData ToCampaign(const Scenario& s, SimulationResult* r) {
   return c;
 }
 
-ProcessResult SimulateAndProcess(const Scenario& s, Method m, int sets, bool noise_free) {
+ProcessResult SimulateAndProcess(const Scenario& s, Method m, int sets,
+                                 bool noise_free) {
   Scenario sc = s;
   if (noise_free) {
     sc.imu.errors = ImuErrorSwitches{false, false, false, false,
@@ -88,12 +94,14 @@ ProcessResult SimulateAndProcess(const Scenario& s, Method m, int sets, bool noi
   ProcessResult pr = ProcessCampaignData(ToCampaign(sc, &r), popt);
   EXPECT_TRUE(pr.AllSetsOk());
   EXPECT_EQ(pr.transfers.size(), truth.size());
-  for (std::size_t k = 0; k < std::min(truth.size(), pr.transfers.size()); ++k) {
+  for (std::size_t k = 0; k < std::min(truth.size(), pr.transfers.size());
+       ++k) {
     EXPECT_EQ(pr.transfers[k].from, truth[k].from);
     EXPECT_EQ(pr.transfers[k].to, truth[k].to);
     // Report the error against the truth in place of the estimate.
-    pr.transfers[k].orientation_offset_rad = AngleDifferenceRad(
-        pr.transfers[k].orientation_offset_rad, truth[k].orientation_offset_rad);
+    pr.transfers[k].orientation_offset_rad =
+        AngleDifferenceRad(pr.transfers[k].orientation_offset_rad,
+                           truth[k].orientation_offset_rad);
   }
   return pr;
 }
@@ -106,8 +114,10 @@ TEST(EulerOracle, TiltedTurningTable1dMissesByTheProjection3dDoesNot) {
   ASSERT_EQ(p3.transfers.size(), 1u);
   const double err1_gon = RadToGon(p1.transfers[0].orientation_offset_rad);
   const double err3_mgon = RadToMgon(p3.transfers[0].orientation_offset_rad);
-  std::printf("tilted turning table, noise free: euler1d error %.4f gon, "
-              "euler3d error %.3f mgon\n", err1_gon, err3_mgon);
+  std::printf(
+      "tilted turning table, noise free: euler1d error %.4f gon, "
+      "euler3d error %.3f mgon\n",
+      err1_gon, err3_mgon);
   // The heading change is 400 cos(6.5) cos(4.2) gon seen by the 1D z gyro;
   // the orientation offset errs by the same 3.64 gon (sign: offset = heading
   // change - Hz change). 16 mgon from the earth rate share (trajectory_test).
@@ -130,11 +140,13 @@ TEST(EulerOracle, VerticalShaftTransfersWithinTheirSigma) {
   }
   const double n = static_cast<double>(p.transfers.size());
   const double rms = std::sqrt(sum2 / n), predicted = std::sqrt(sigma2 / n);
-  std::printf("vertical shaft, 10 sets, euler3d: mean error %.2f mgon, rms "
-              "%.2f mgon, predicted sigma %.2f mgon (paper sim: 1.6 mgon)\n",
-              sum / n, rms, predicted);
+  std::printf(
+      "vertical shaft, 10 sets, euler3d: mean error %.2f mgon, rms "
+      "%.2f mgon, predicted sigma %.2f mgon (paper sim: 1.6 mgon)\n",
+      sum / n, rms, predicted);
   // 20 transfers (pairwise correlated through the shared BOTTOM period):
-  // rms within a factor 2 of the a priori sigma, no bias beyond 4 sigma/sqrt(n/2).
+  // rms within a factor 2 of the a priori sigma, no bias beyond 4
+  // sigma/sqrt(n/2).
   EXPECT_LT(rms, 2.0 * predicted);
   EXPECT_GT(rms, 0.4 * predicted);
   EXPECT_LT(std::fabs(sum / n), 4.0 * predicted / std::sqrt(n / 2.0));

@@ -1,11 +1,11 @@
 #include "sim/imu_errors.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -30,8 +30,8 @@ ScenarioImu AllTermsImu() {
   imu.vibration.accel_mg_per_sqrt_hz = 1.0;
   imu.vibration.band_low_hz = 5.0;
   imu.vibration.band_high_hz = 50.0;
-  imu.errors = ImuErrorSwitches{false, false, false, false,
-                                false, false, false, false};
+  imu.errors =
+      ImuErrorSwitches{false, false, false, false, false, false, false, false};
   return imu;
 }
 
@@ -74,12 +74,14 @@ double StdDev(const std::vector<double>& x) {
 double OverlappingAdev(const std::vector<double>& rate, double rate_hz,
                        std::size_t m) {
   std::vector<double> theta(rate.size() + 1, 0.0);
-  for (std::size_t k = 0; k < rate.size(); ++k) theta[k + 1] = theta[k] + rate[k];
+  for (std::size_t k = 0; k < rate.size(); ++k)
+    theta[k + 1] = theta[k] + rate[k];
   const double tau = static_cast<double>(m) / rate_hz;
   double s = 0.0;
   std::size_t count = 0;
   for (std::size_t k = 0; k + 2 * m < theta.size(); ++k, ++count) {
-    const double d = (theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k]) / rate_hz;
+    const double d =
+        (theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k]) / rate_hz;
     s += d * d;
   }
   return std::sqrt(s / (2.0 * tau * tau * static_cast<double>(count)));
@@ -129,11 +131,11 @@ TEST(ImuErrors, GaussMarkovStationarySigmaCorrelationAndAllanPeak) {
   ScenarioImu imu = AllTermsImu();
   imu.errors.bias_instability = true;
   imu.model.bias_correlation_time_s = 10.0;
-  const double rate_hz = 10.0;  // tau_c = 10 s = 100 samples
+  const double rate_hz = 10.0;    // tau_c = 10 s = 100 samples
   const std::size_t n = 2000000;  // 2e5 s = 2e4 correlation times
   const std::vector<double> e = GyroErrors(imu, rate_hz, n, 2);
-  const double sigma_gm =
-      DegPerHToRadPerS(0.025) * kFlickerAllanFloorFactor / kGaussMarkovAllanPeakFactor;
+  const double sigma_gm = DegPerHToRadPerS(0.025) * kFlickerAllanFloorFactor /
+                          kGaussMarkovAllanPeakFactor;
   EXPECT_NEAR(GaussMarkovSigmaPerBi(), 1.0769, 1e-4);
   // ~T / (2 tau_c) = 1e4 independent samples: sd of the sd ~ 0.7 %.
   EXPECT_NEAR(StdDev(e) / sigma_gm, 1.0, 0.04);
@@ -142,7 +144,8 @@ TEST(ImuErrors, GaussMarkovStationarySigmaCorrelationAndAllanPeak) {
   const double m = Mean(e), var = StdDev(e) * StdDev(e);
   auto autocorr = [&](std::size_t lag) {
     double s = 0.0;
-    for (std::size_t k = 0; k + lag < n; ++k) s += (e[k] - m) * (e[k + lag] - m);
+    for (std::size_t k = 0; k + lag < n; ++k)
+      s += (e[k] - m) * (e[k + lag] - m);
     return s / (static_cast<double>(n - lag) * var);
   };
   EXPECT_NEAR(autocorr(1), std::exp(-0.01), 0.001);
@@ -151,9 +154,10 @@ TEST(ImuErrors, GaussMarkovStationarySigmaCorrelationAndAllanPeak) {
   // the IEEE 952 floor 0.664 BI: the mapping sigma_GM = BI 0.664 / 0.6166.
   const double peak = OverlappingAdev(e, rate_hz, 189);
   EXPECT_NEAR(RadPerSToDegPerH(peak) / (0.664 * 0.025), 1.0, 0.05);
-  std::printf("Gauss-Markov: sd / sigma_GM = %.4f, adev(1.89 tau_c) / "
-              "(0.664 BI) = %.4f\n", StdDev(e) / sigma_gm,
-              RadPerSToDegPerH(peak) / (0.664 * 0.025));
+  std::printf(
+      "Gauss-Markov: sd / sigma_GM = %.4f, adev(1.89 tau_c) / "
+      "(0.664 BI) = %.4f\n",
+      StdDev(e) / sigma_gm, RadPerSToDegPerH(peak) / (0.664 * 0.025));
   EXPECT_LT(OverlappingAdev(e, rate_hz, 50), peak);
   EXPECT_LT(OverlappingAdev(e, rate_hz, 1000), peak);
 }
@@ -173,7 +177,8 @@ TEST(ImuErrors, FlickerAllanFloorIs0664Bi) {
     // the 3-per-decade ripple (< 2 %); measured within 2 % (seed 9).
     for (std::size_t m : {100u, 1000u}) {  // tau = 10 s, 100 s
       const double adev = OverlappingAdev(e, rate_hz, m);
-      EXPECT_NEAR(adev / floor_rad_s, 1.0, 0.10) << axis << " tau " << m / rate_hz;
+      EXPECT_NEAR(adev / floor_rad_s, 1.0, 0.10)
+          << axis << " tau " << m / rate_hz;
       std::printf("flicker axis %d: adev(%g s) / (0.664 BI) = %.3f\n", axis,
                   m / rate_hz, adev / floor_rad_s);
     }
@@ -257,14 +262,17 @@ TEST(ImuErrors, EachSwitchIsolatesItsError) {
     if (i == 2) {
       // (w + b) - w: one rounding of |w| = 0.5 rad/s, 1 ulp = 1.1e-16.
       EXPECT_NEAR((dw[n - 1] - d.gyro_bias_offset_rad_s).norm(), 0.0, 3e-16);
-      EXPECT_LE(d.gyro_bias_offset_rad_s.cwiseAbs().maxCoeff(), DegPerHToRadPerS(2.0));
+      EXPECT_LE(d.gyro_bias_offset_rad_s.cwiseAbs().maxCoeff(),
+                DegPerHToRadPerS(2.0));
     }
     if (i == 3) {
-      EXPECT_NEAR((dw[0] - d.gyro_scale.cwiseProduct(w_true)).norm(), 0.0, 3e-16);
+      EXPECT_NEAR((dw[0] - d.gyro_scale.cwiseProduct(w_true)).norm(), 0.0,
+                  3e-16);
       EXPECT_GT(d.gyro_scale.cwiseAbs().maxCoeff(), 0.0);
     }
     if (i == 4) {
-      EXPECT_NEAR((dw[0] - d.gyro_misalignment_rad * w_true).norm(), 0.0, 3e-16);
+      EXPECT_NEAR((dw[0] - d.gyro_misalignment_rad * w_true).norm(), 0.0,
+                  3e-16);
       EXPECT_EQ(d.gyro_misalignment_rad.diagonal(), Eigen::Vector3d::Zero());
     }
     if (i == 7) {
@@ -295,7 +303,8 @@ TEST(ImuErrors, VibrationOnlyWhileMovingWithItsInBandLevel) {
   imu.errors.vibration = true;
   const double rate_hz = 250.0;
   const std::size_t n = 250 * 400;
-  const std::vector<double> at_rest = GyroErrors(imu, rate_hz, 1000, 0, 5, false);
+  const std::vector<double> at_rest =
+      GyroErrors(imu, rate_hz, 1000, 0, 5, false);
   for (double v : at_rest) EXPECT_EQ(v, 0.0);
   const std::vector<double> e = GyroErrors(imu, rate_hz, n, 0, 5, true);
   // Two-sided density A^2 (the ARW convention) over the Butterworth band:
@@ -303,7 +312,8 @@ TEST(ImuErrors, VibrationOnlyWhileMovingWithItsInBandLevel) {
   // (noise bandwidth of |H|^2 = 1 / (1 + (f/fc)^4)); the bilinear transform
   // narrows it slightly near Nyquist, hence 8 %.
   const double a = ArwDegPerHPerSqrtHzToRadPerSqrtS(20.0);
-  const double expected = std::sqrt(2.0 * a * a * kPi / (2.0 * std::sqrt(2.0)) * 45.0);
+  const double expected =
+      std::sqrt(2.0 * a * a * kPi / (2.0 * std::sqrt(2.0)) * 45.0);
   EXPECT_NEAR(StdDev(e) / expected, 1.0, 0.08);
 }
 

@@ -1,10 +1,10 @@
 // The simulator's files go through the project's own readers (io/): what
 // azt simulate writes is what azt process will read.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "io/kvh_csv.h"
 #include "io/tps_text.h"
@@ -46,15 +46,17 @@ TEST(SimulatorIo, KvhCsvAndTpsTextReadBackAsSimulated) {
     }
   }
 
-  const std::vector<TpsReading> tps = ReadTpsText(opt.out_dir + "/" + set.tps_file);
+  const std::vector<TpsReading> tps =
+      ReadTpsText(opt.out_dir + "/" + set.tps_file);
   ASSERT_EQ(tps.size(), set.readings.size());
   for (std::size_t k = 0; k < tps.size(); ++k) {
     EXPECT_EQ(tps[k].station, set.readings[k].station);
     EXPECT_EQ(tps[k].face, set.readings[k].face);
     EXPECT_NEAR(tps[k].time_s, set.readings[k].time_s, 0.5e-3);
     // Face II reduced back to face I; 6 decimals of a gon.
-    EXPECT_NEAR(RadToGon(AngleDifferenceRad(tps[k].hz_rad, set.readings[k].hz_rad)),
-                0.0, 0.5e-6 * 1.01);
+    EXPECT_NEAR(
+        RadToGon(AngleDifferenceRad(tps[k].hz_rad, set.readings[k].hz_rad)),
+        0.0, 0.5e-6 * 1.01);
     EXPECT_NEAR(tps[k].v_rad, set.readings[k].v_rad, GonToRad(0.5e-6));
   }
   std::filesystem::remove_all(opt.out_dir);

@@ -1,10 +1,10 @@
 #include "sim/scenario.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "io/errors.h"
 #include "models/angle.h"
@@ -69,16 +69,17 @@ TEST(Scenario, AllExamplesLoad) {
 }
 
 TEST(Scenario, MapPointsKeepThePreviousValuesAndDefaults) {
-  const std::string text =
-      test::ScenarioText("    - {t_s: 0, yaw_deg: 30, roll_deg: 1}\n"
-                         "    - {t_s: 10}\n"
-                         "    - {t_s: 20, north_m: 5}\n"
-                         "    - {t_s: 30}\n",
-                         "  - [0, 9]\n  - {interval: [21, 30], station: B, "
-                         "readings: {times_s: [22, 24.5], faces: [2]}}\n");
+  const std::string text = test::ScenarioText(
+      "    - {t_s: 0, yaw_deg: 30, roll_deg: 1}\n"
+      "    - {t_s: 10}\n"
+      "    - {t_s: 20, north_m: 5}\n"
+      "    - {t_s: 30}\n",
+      "  - [0, 9]\n  - {interval: [21, 30], station: B, "
+      "readings: {times_s: [22, 24.5], faces: [2]}}\n");
   const Scenario s = ParseScenario(text, "map.yaml");
   const auto third = text.begin() + static_cast<long>(text.find("{t_s: 20"));
-  const int third_line = 1 + static_cast<int>(std::count(text.begin(), third, '\n'));
+  const int third_line =
+      1 + static_cast<int>(std::count(text.begin(), third, '\n'));
   ASSERT_EQ(s.points.size(), 4u);
   EXPECT_DOUBLE_EQ(RadToDeg(s.points[1].attitude.yaw_rad), 30.0);
   EXPECT_DOUBLE_EQ(RadToDeg(s.points[3].attitude.roll_rad), 1.0);
@@ -89,8 +90,8 @@ TEST(Scenario, MapPointsKeepThePreviousValuesAndDefaults) {
   EXPECT_DOUBLE_EQ(r[1].time_s, 24.5);
   EXPECT_EQ(r[0].face, 2);
   EXPECT_EQ(r[1].face, 2);
-  EXPECT_NEAR(RadToMgon(s.ac_sigma_rad), 0.5, 1e-12);    // default
-  EXPECT_NEAR(RadToGon(s.zenith_rad), 100.0, 1e-12);     // default
+  EXPECT_NEAR(RadToMgon(s.ac_sigma_rad), 0.5, 1e-12);  // default
+  EXPECT_NEAR(RadToGon(s.zenith_rad), 100.0, 1e-12);   // default
   EXPECT_TRUE(s.stations[0].known);
   EXPECT_EQ(s.sets.count, 1);
   EXPECT_TRUE(s.sets.new_switch_on_per_set);
@@ -122,40 +123,53 @@ TEST(Scenario, BadFilesGiveInputErrorWithLine) {
   };
   auto at = [&](int) { return line; };
   const std::vector<BadCase> cases = {
-      {"unknown key", replace("  accel_bias_mg: 0.05\n", "  accel_bias_mgg: 0.05\n"),
-       at(0), "unknown key 'accel_bias_mgg'"},
-      {"not a number", replace("  bias_instability_deg_per_h: 0.025\n",
-                               "  bias_instability_deg_per_h: abc\n"),
+      {"unknown key",
+       replace("  accel_bias_mg: 0.05\n", "  accel_bias_mgg: 0.05\n"), at(0),
+       "unknown key 'accel_bias_mgg'"},
+      {"not a number",
+       replace("  bias_instability_deg_per_h: 0.025\n",
+               "  bias_instability_deg_per_h: abc\n"),
        at(0), "a number expected"},
-      {"negative", replace("  arw_deg_per_h_per_sqrt_hz: 0.55\n",
-                           "  arw_deg_per_h_per_sqrt_hz: -1\n"),
+      {"negative",
+       replace("  arw_deg_per_h_per_sqrt_hz: 0.55\n",
+               "  arw_deg_per_h_per_sqrt_hz: -1\n"),
        at(0), ">= 0"},
-      {"missing rate", replace("rate_hz: 250.000000\n", ""), 1, "rate_hz"},  // the map
-      {"static while moving", replace("  - [22, 30]\n", "  - [20, 30]\n"), at(0),
-       "moves"},
-      {"static inside the window", replace("  - [0, 8]\n", "  - [0, 9.5]\n"), at(0),
-       "smoothing window"},
+      {"missing rate", replace("rate_hz: 250.000000\n", ""), 1,
+       "rate_hz"},  // the map
+      {"static while moving", replace("  - [22, 30]\n", "  - [20, 30]\n"),
+       at(0), "moves"},
+      {"static inside the window", replace("  - [0, 8]\n", "  - [0, 9.5]\n"),
+       at(0), "smoothing window"},
       {"time not increasing", replace("    - [20, 5,", "    - [5, 5,"), at(0),
        "greater than the previous"},
-      {"short point", replace("    - [10, 0, 0, 0, 0, 0, 0]\n", "    - [10, 0, 0]\n"),
-       at(0), "7 numbers"},
-      {"station unknown", replace("  - [22, 30]\n", "  - {interval: [22, 30], station: Z}\n"),
+      {"short point",
+       replace("    - [10, 0, 0, 0, 0, 0, 0]\n", "    - [10, 0, 0]\n"), at(0),
+       "7 numbers"},
+      {"station unknown",
+       replace("  - [22, 30]\n", "  - {interval: [22, 30], station: Z}\n"),
        at(0), "not listed under stations"},
-      {"reading outside", replace("  - [22, 30]\n",
-                                  "  - {interval: [22, 30], station: A, "
-                                  "readings: {times_s: [21]}}\n"),
+      {"reading outside",
+       replace("  - [22, 30]\n",
+               "  - {interval: [22, 30], station: A, "
+               "readings: {times_s: [21]}}\n"),
        at(0), "outside its static period"},
-      {"bad face", replace("  - [22, 30]\n",
-                           "  - {interval: [22, 30], station: A, "
-                           "readings: {faces: [3]}}\n"),
+      {"bad face",
+       replace("  - [22, 30]\n",
+               "  - {interval: [22, 30], station: A, "
+               "readings: {faces: [3]}}\n"),
        at(0), "1 or 2 expected"},
       {"overlapping periods", replace("  - [22, 30]\n", "  - [5, 8]\n"), at(0),
        "time order"},
-      {"bad switch", replace("white: false", "white: maybe"), at(0), "true or false"},
-      {"bad yaml", replace("  - [22, 30]\n", "  - [22, 30\n"), 0, "not valid YAML"},
+      {"bad switch", replace("white: false", "white: maybe"), at(0),
+       "true or false"},
+      {"bad yaml", replace("  - [22, 30]\n", "  - [22, 30\n"), 0,
+       "not valid YAML"},
       {"bad sets", base + "sets: {count: 0}\n",
-       1 + static_cast<int>(std::count(base.begin(), base.end(), '\n')), "from 1 to 99"},
-      {"pitch 90", replace("    - [30, 5, 0, 0, 0, 0, 90]", "    - [30, 5, 0, 0, 0, 90, 90]"),
+       1 + static_cast<int>(std::count(base.begin(), base.end(), '\n')),
+       "from 1 to 99"},
+      {"pitch 90",
+       replace("    - [30, 5, 0, 0, 0, 0, 90]",
+               "    - [30, 5, 0, 0, 0, 90, 90]"),
        at(0), "pitch"},
   };
   for (const BadCase& c : cases) {

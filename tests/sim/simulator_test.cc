@@ -1,17 +1,16 @@
 #include "sim/simulator.h"
 
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "io/errors.h"
 #include "models/ac_observation.h"
@@ -119,7 +118,8 @@ TEST(Simulator, AcNoiseHasItsSigma) {
   double sum = 0, sum2 = 0;
   const double truth_gon = WrapGon0To400(10.0 / 0.9 + 100.4321 - 37.12345);
   for (const TpsReading& rd : r.sets[0].readings) {
-    const double e = GonToMgon(WrapGonSymmetric(RadToGon(rd.hz_rad) - truth_gon));
+    const double e =
+        GonToMgon(WrapGonSymmetric(RadToGon(rd.hz_rad) - truth_gon));
     sum += e;
     sum2 += e * e;
   }
@@ -227,8 +227,9 @@ TEST(Simulator, EstimateAndKnownOverrides) {
       TwoStationText(), "imu_to_gap1: {offset_gon: 100.4321, tilt_mgon: 0.0}",
       "imu_to_gap1: {offset_gon: 100.4321, estimate_offset: true, "
       "estimate_tilt: true}");
-  text = Replaced(text, "  B: {orientation_gon: 112.87654}",
-                  "  B: {orientation_gon: 112.87654, known: true, sigma_mgon: 2}");
+  text =
+      Replaced(text, "  B: {orientation_gon: 112.87654}",
+               "  B: {orientation_gon: 112.87654, known: true, sigma_mgon: 2}");
   const Scenario s = ParseScenario(text, "over.yaml");
   SimulationOptions opt;
   opt.write_files = false;
@@ -238,23 +239,28 @@ TEST(Simulator, EstimateAndKnownOverrides) {
   EXPECT_EQ(c["imu_to_gap1_tilt_mgon"].as<std::string>(), "estimate");
   // known: given explicitly on B only, so A is no longer the default datum.
   EXPECT_EQ(c["stations"]["A"].size(), 0u);
-  EXPECT_DOUBLE_EQ(c["stations"]["B"]["orientation_gon"].as<double>(), 112.87654);
+  EXPECT_DOUBLE_EQ(c["stations"]["B"]["orientation_gon"].as<double>(),
+                   112.87654);
   EXPECT_DOUBLE_EQ(c["stations"]["B"]["sigma_mgon"].as<double>(), 2.0);
 }
 
 TEST(Simulator, TruthJsonHoldsTheTruth) {
   const Scenario s = ParseScenario(
-      TwoStationText("sets: {count: 3, time_origin_s: 1000, time_step_s: 500}\n",
-                     "{bias_offset: true, white: true}"),
+      TwoStationText(
+          "sets: {count: 3, time_origin_s: 1000, time_step_s: 500}\n",
+          "{bias_offset: true, white: true}"),
       "truth.yaml");
   SimulationOptions opt;
   opt.out_dir = test::TempDir() + "/truth";
   opt.seed = 99;
   const SimulationResult r = Simulate(s, opt);
-  const nlohmann::json j = nlohmann::json::parse(ReadAll(opt.out_dir + "/truth.json"));
+  const nlohmann::json j =
+      nlohmann::json::parse(ReadAll(opt.out_dir + "/truth.json"));
   EXPECT_EQ(j["seed"], 99);
-  EXPECT_DOUBLE_EQ(j["stations"]["A"]["orientation_gon"].get<double>(), 37.12345);
-  EXPECT_DOUBLE_EQ(j["stations"]["B"]["orientation_gon"].get<double>(), 112.87654);
+  EXPECT_DOUBLE_EQ(j["stations"]["A"]["orientation_gon"].get<double>(),
+                   37.12345);
+  EXPECT_DOUBLE_EQ(j["stations"]["B"]["orientation_gon"].get<double>(),
+                   112.87654);
   EXPECT_DOUBLE_EQ(j["imu_to_gap1_offset_gon"].get<double>(), 100.4321);
   EXPECT_DOUBLE_EQ(j["imu_to_gap1_tilt_mgon"].get<double>(), 0.0);
   // Two transfers per set (A->B, B->A), three sets.
@@ -265,7 +271,8 @@ TEST(Simulator, TruthJsonHoldsTheTruth) {
   EXPECT_EQ(t0["to"], "B");
   EXPECT_EQ(t0["from_period"], 1);
   EXPECT_EQ(t0["to_period"], 2);
-  EXPECT_NEAR(t0["orientation_offset_gon"].get<double>(), 112.87654 - 37.12345, 1e-9);
+  EXPECT_NEAR(t0["orientation_offset_gon"].get<double>(), 112.87654 - 37.12345,
+              1e-9);
   EXPECT_NEAR(j["transfers"][1]["orientation_offset_gon"].get<double>(),
               -(112.87654 - 37.12345), 1e-9);
   EXPECT_EQ(j["transfers"][5]["set"], 3);
@@ -274,11 +281,13 @@ TEST(Simulator, TruthJsonHoldsTheTruth) {
   for (int i = 0; i < 3; ++i) {
     const auto& set = j["sets"][i];
     // Times of set i start at 1000 + 500 i.
-    EXPECT_DOUBLE_EQ(set["static_intervals"][1][0].get<double>(), 1000 + 500 * i + 32.0);
+    EXPECT_DOUBLE_EQ(set["static_intervals"][1][0].get<double>(),
+                     1000 + 500 * i + 32.0);
     for (int k = 0; k < 3; ++k) {
       const double b = set["bias_offset_deg_per_h"][k].get<double>();
       EXPECT_LE(std::fabs(b), 2.0);
-      EXPECT_NEAR(b, RadPerSToDegPerH(r.sets[i].drawn.gyro_bias_offset_rad_s[k]), 1e-9);
+      EXPECT_NEAR(
+          b, RadPerSToDegPerH(r.sets[i].drawn.gyro_bias_offset_rad_s[k]), 1e-9);
       offsets.insert(b);
     }
   }
@@ -316,8 +325,8 @@ TEST(Simulator, TiltedTurningTableClosesTheLoopInTheReadings) {
   // Noise free: after 360 deg the tilted platform has the same attitude, so
   // TS2 (the same set-up) reads what TS read, and the true transfer is 0.
   Scenario s = LoadScenario(Example("turning_table_tilted.yaml"));
-  s.imu.errors = ImuErrorSwitches{false, false, false, false,
-                                  false, false, false, false};
+  s.imu.errors =
+      ImuErrorSwitches{false, false, false, false, false, false, false, false};
   s.ac_sigma_rad = 0.0;
   SimulationOptions opt;
   opt.write_files = false;
@@ -326,8 +335,8 @@ TEST(Simulator, TiltedTurningTableClosesTheLoopInTheReadings) {
   const auto& rd = r.sets[0].readings;
   ASSERT_EQ(rd.size(), 12u);
   for (std::size_t k = 0; k < 6; ++k) {
-    EXPECT_NEAR(RadToMgon(AngleDifferenceRad(rd[k].hz_rad, rd[k + 6].hz_rad)), 0.0,
-                test::kAzimuthTolMgon);
+    EXPECT_NEAR(RadToMgon(AngleDifferenceRad(rd[k].hz_rad, rd[k + 6].hz_rad)),
+                0.0, test::kAzimuthTolMgon);
   }
   ASSERT_EQ(r.transfers.size(), 1u);
   EXPECT_EQ(r.transfers[0].from, "TS");
@@ -338,9 +347,9 @@ TEST(Simulator, TiltedTurningTableClosesTheLoopInTheReadings) {
   ASSERT_TRUE(AutocollimationAzimuth(
       EulerToRotation(DegToRad(-6.5), DegToRad(-4.2), DegToRad(20.0)),
       s.delta_rad, s.epsilon_rad, s.zenith_rad, &a_rad));
-  EXPECT_NEAR(RadToMgon(AngleDifferenceRad(rd[0].hz_rad,
-                                           a_rad - GonToRad(251.23456))),
-              0.0, test::kAzimuthTolMgon);
+  EXPECT_NEAR(
+      RadToMgon(AngleDifferenceRad(rd[0].hz_rad, a_rad - GonToRad(251.23456))),
+      0.0, test::kAzimuthTolMgon);
 }
 
 TEST(Simulator, BadOutputFolderIsAnInputError) {

@@ -1,8 +1,8 @@
 #include "sim/trajectory.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "models/angle.h"
 #include "models/conventions.h"
@@ -48,7 +48,8 @@ TEST(Trajectory, StaticLevelGivesEarthRateAndGravityExactly) {
   const Eigen::Vector3d omega_expected_c =
       CaseToBody() * (C_n_b.transpose() * EarthRateNed(lat));
   const Eigen::Vector3d g_n = NormalGravityNed(lat, s.site.height_m);
-  const Eigen::Vector3d f_expected_c = CaseToBody() * (C_n_b.transpose() * -g_n);
+  const Eigen::Vector3d f_expected_c =
+      CaseToBody() * (C_n_b.transpose() * -g_n);
   for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{7777},
                         traj.num_samples() - 1}) {
     const TrajectoryState x = traj.At(traj.SampleTime(k));
@@ -68,12 +69,12 @@ TEST(Trajectory, StaticLevelGivesEarthRateAndGravityExactly) {
               test::kGravityTolMPerS2);
   const double w = kEarthRateRadPerS;
   EXPECT_NEAR(x.omega_ib_c_rad_s[2], w * std::sin(lat), 1e-20);  // up
-  EXPECT_NEAR(x.omega_ib_c_rad_s[0], w * std::cos(lat) * std::cos(DegToRad(41.3)),
-              1e-19);
+  EXPECT_NEAR(x.omega_ib_c_rad_s[0],
+              w * std::cos(lat) * std::cos(DegToRad(41.3)), 1e-19);
   // Heading 41.3 deg: body y (right) points 131.3 deg; case y (left) sees
   // -w cos(phi) cos(131.3 deg) = +w cos(phi) sin(41.3 deg).
-  EXPECT_NEAR(x.omega_ib_c_rad_s[1], w * std::cos(lat) * std::sin(DegToRad(41.3)),
-              1e-19);
+  EXPECT_NEAR(x.omega_ib_c_rad_s[1],
+              w * std::cos(lat) * std::sin(DegToRad(41.3)), 1e-19);
 }
 
 TEST(Trajectory, SmoothedTrajectoryIsC1WhileTheInterpolantIsNot) {
@@ -102,7 +103,8 @@ TEST(Trajectory, SmoothedTrajectoryIsC1WhileTheInterpolantIsNot) {
     // and the analytic s'(t) = (f(t + W/2) - f(t - W/2)) / W matches.
     const TrajectoryCoordinates analytic =
         (traj.Interpolated(tc + 0.5 * window_s) -
-         traj.Interpolated(tc - 0.5 * window_s)) / window_s;
+         traj.Interpolated(tc - 0.5 * window_s)) /
+        window_s;
     EXPECT_LT((left - analytic).cwiseAbs().maxCoeff(), 1e-5) << "t = " << tc;
   }
   // The raw interpolant has a slope jump of 9 deg/s at the corner.
@@ -115,19 +117,20 @@ TEST(Trajectory, SmoothedTrajectoryIsC1WhileTheInterpolantIsNot) {
   for (double t : {9.5, 12.0, 15.0, 18.3}) {
     const TrajectoryCoordinates analytic =
         (traj.Interpolated(t + 0.5 * window_s) -
-         traj.Interpolated(t - 0.5 * window_s)) / window_s;
+         traj.Interpolated(t - 0.5 * window_s)) /
+        window_s;
     EXPECT_NEAR(traj.At(t).euler_rate_rad_s[2], analytic[5], 1e-10) << t;
     EXPECT_NEAR(traj.At(t).v_n_m_s[1], analytic[0], 1e-10) << t;  // east
   }
 }
 
 TEST(Trajectory, StaticPeriodsAreExactlyAtRest) {
-  const Scenario s = ParseScenario(
-      test::ScenarioText("    - [0, 0, 0, 0, 1, 2, 3]\n"
-                         "    - [10, 0, 0, 0, 1, 2, 3]\n"
-                         "    - [20, 1, 2, 3, 4, 5, 6]\n",
-                         "  - [0, 9]\n"),
-      "rest.yaml");
+  const Scenario s =
+      ParseScenario(test::ScenarioText("    - [0, 0, 0, 0, 1, 2, 3]\n"
+                                       "    - [10, 0, 0, 0, 1, 2, 3]\n"
+                                       "    - [20, 1, 2, 3, 4, 5, 6]\n",
+                                       "  - [0, 9]\n"),
+                    "rest.yaml");
   const Trajectory traj(s);
   double moving_at = 0.0;
   EXPECT_TRUE(traj.IsAtRest(0.0, 9.0, &moving_at));
@@ -141,19 +144,19 @@ TEST(Trajectory, StaticPeriodsAreExactlyAtRest) {
 TEST(Trajectory, BodyRatesReintegrateToTheTrueAttitude) {
   // Hand-held like: wobble of a few degrees in roll and pitch, a 180 deg
   // turn, horizontal and vertical motion.
-  const Scenario s = ParseScenario(
-      test::ScenarioText("    - [0, 0, 0, 0, 0, 0, 90]\n"
-                         "    - [10, 0, 0, 0, 0, 0, 90]\n"
-                         "    - [12, 1, 0.5, 0.4, 3, -2, 92]\n"
-                         "    - [14, 3, 1.0, 0.3, -2.5, 3, 88]\n"
-                         "    - [16, 5, 1.5, 0.5, 2, -3, 91]\n"
-                         "    - [20, 5, 1.5, 0.5, -1, 2, 271]\n"
-                         "    - [22, 3, 1.0, 0.4, 3, -2.5, 268]\n"
-                         "    - [24, 0, 0, 0, 0, 0, 270]\n"
-                         "    - [30, 0, 0, 0, 0, 0, 270]\n",
-                         "  - [0, 9]\n  - [25, 30]\n",
-                         test::kAllErrorsOff, "", 1.0),
-      "wobble.yaml");
+  const Scenario s =
+      ParseScenario(test::ScenarioText("    - [0, 0, 0, 0, 0, 0, 90]\n"
+                                       "    - [10, 0, 0, 0, 0, 0, 90]\n"
+                                       "    - [12, 1, 0.5, 0.4, 3, -2, 92]\n"
+                                       "    - [14, 3, 1.0, 0.3, -2.5, 3, 88]\n"
+                                       "    - [16, 5, 1.5, 0.5, 2, -3, 91]\n"
+                                       "    - [20, 5, 1.5, 0.5, -1, 2, 271]\n"
+                                       "    - [22, 3, 1.0, 0.4, 3, -2.5, 268]\n"
+                                       "    - [24, 0, 0, 0, 0, 0, 270]\n"
+                                       "    - [30, 0, 0, 0, 0, 0, 270]\n",
+                                       "  - [0, 9]\n  - [25, 30]\n",
+                                       test::kAllErrorsOff, "", 1.0),
+                    "wobble.yaml");
   const Trajectory traj(s);
   // Midpoint rule with exact SO(3) steps: second order; at dt = 1 ms the
   // attitude error after 20 s of tumbling stays far below 0.1 mgon.
@@ -207,9 +210,11 @@ TEST(Trajectory, TiltedTurningTableProjectionEffectAndExact3D) {
   for (int k = k0; k < k1; ++k) {
     // Trapezoid over [t_k, t_k+1].
     const TrajectoryState a = traj.At(k * dt), b = traj.At((k + 1) * dt);
-    heading_1d_rad -= 0.5 * dt *
-                      (a.omega_ib_c_rad_s[2] + b.omega_ib_c_rad_s[2] - 2 * align_mean);
-    heading_nb_rad += 0.5 * dt * (a.omega_nb_b_rad_s[2] + b.omega_nb_b_rad_s[2]);
+    heading_1d_rad -=
+        0.5 * dt *
+        (a.omega_ib_c_rad_s[2] + b.omega_ib_c_rad_s[2] - 2 * align_mean);
+    heading_nb_rad +=
+        0.5 * dt * (a.omega_nb_b_rad_s[2] + b.omega_nb_b_rad_s[2]);
   }
   const double miss_nb_gon = RadToGon(heading_nb_rad) - 400.0;
   const double miss_1d_gon = RadToGon(heading_1d_rad) - 400.0;
@@ -222,9 +227,10 @@ TEST(Trajectory, TiltedTurningTableProjectionEffectAndExact3D) {
   // with heading during the turn, |delta| <= w cos(phi) sin(7.7 deg) * 37 s
   // = 2.5e-4 rad = 16 mgon.
   EXPECT_NEAR(miss_1d_gon, expected_miss_gon, MgonToGon(16.0));
-  std::printf("tilted turning table: 1D miss %.4f gon (body rates), %.4f gon "
-              "(gyro, alignment-compensated), predicted %.4f gon\n",
-              miss_nb_gon, miss_1d_gon, expected_miss_gon);
+  std::printf(
+      "tilted turning table: 1D miss %.4f gon (body rates), %.4f gon "
+      "(gyro, alignment-compensated), predicted %.4f gon\n",
+      miss_nb_gon, miss_1d_gon, expected_miss_gon);
 
   // 3D: the exact SO(3) integration of the IMU output minus earth rate
   // returns the true attitude within 0.1 mgon: at 250 Hz from the samples
@@ -244,29 +250,30 @@ TEST(Trajectory, TiltedTurningTableProjectionEffectAndExact3D) {
   const Eigen::Matrix3d C_true = traj.At(279.0).C_n_b;
   const double err_mgon = RadToMgon(AngleBetween(C_n_b, C_true));
   EXPECT_LT(err_mgon, 0.1);
-  EXPECT_LT(std::fabs(RadToMgon(WrapRadSymmetric(HeadingRad(C_n_b) -
-                                                  HeadingRad(C_true)))),
+  EXPECT_LT(std::fabs(RadToMgon(
+                WrapRadSymmetric(HeadingRad(C_n_b) - HeadingRad(C_true)))),
             0.1);
   const double err_fine_mgon =
       RadToMgon(AngleBetween(Reintegrate(traj, 0.0, 279.0, 2e-3), C_true));
   EXPECT_LT(err_fine_mgon, 0.1);
-  std::printf("tilted turning table: 3D attitude error %.6f mgon (250 Hz "
-              "samples), %.6f mgon (midpoint 2 ms)\n",
-              err_mgon, err_fine_mgon);
+  std::printf(
+      "tilted turning table: 3D attitude error %.6f mgon (250 Hz "
+      "samples), %.6f mgon (midpoint 2 ms)\n",
+      err_mgon, err_fine_mgon);
 }
 
 TEST(Trajectory, VerticalRideSpecificForce) {
   // 27 m down: the accelerometer z reads g + a_down... i.e. less than g
   // while accelerating downwards. Check f = C_b_n (a - g) with a from the
   // second difference against the analytic s'' = (f'(t+W/2) - f'(t-W/2))/W.
-  const Scenario s = ParseScenario(
-      test::ScenarioText("    - [0, 0, 0, 0, 0, 0, 41.3]\n"
-                         "    - [10, 0, 0, 0, 0, 0, 41.3]\n"
-                         "    - [40, 0, 0, -27, 0, 0, 41.3]\n"
-                         "    - [50, 0, 0, -27, 0, 0, 41.3]\n",
-                         "  - [0, 8]\n  - [42, 50]\n", test::kAllErrorsOff,
-                         "", 4.0),
-      "ride.yaml");
+  const Scenario s =
+      ParseScenario(test::ScenarioText("    - [0, 0, 0, 0, 0, 0, 41.3]\n"
+                                       "    - [10, 0, 0, 0, 0, 0, 41.3]\n"
+                                       "    - [40, 0, 0, -27, 0, 0, 41.3]\n"
+                                       "    - [50, 0, 0, -27, 0, 0, 41.3]\n",
+                                       "  - [0, 8]\n  - [42, 50]\n",
+                                       test::kAllErrorsOff, "", 4.0),
+                    "ride.yaml");
   const Trajectory traj(s);
   // At t = 10.5 s (inside the first smoothing ramp) the down acceleration is
   // (0.9 m/s) / 4 s = 0.225 m/s^2.
