@@ -4,6 +4,10 @@
 # rotation the z gyro sees, which a plain 1D integration turns into an
 # azimuth error. Tilting out and back follows the same path, so the true
 # transfer is the closed loop TS -> TS2 = 0. 1 set.
+# The paper does not give the heading; the error of a 1D integration is
+# -int (omega_z,tilted - omega_z,level) dt and depends on where the tilt
+# points. Heading 157 deg gives +26 mgon noise free (paper: 27.8 mgon
+# measured, 26.7 mgon simulated); tests/sim/euler_oracle_test.cc checks it.
 name: earth rotation
 seed: 6
 rate_hz: 250
@@ -18,12 +22,12 @@ imu:
 trajectory:
   smoothing_window_s: 2.0
   points:
-    - [  0, 0, 0, 0,  0.0,  0.0, 20.0]
-    - [122, 0, 0, 0,  0.0,  0.0, 20.0]
-    - [127, 0, 0, 0, -6.5, -4.2, 20.0]   # tilt in 5 s
-    - [379, 0, 0, 0, -6.5, -4.2, 20.0]
-    - [384, 0, 0, 0,  0.0,  0.0, 20.0]   # back level
-    - [506, 0, 0, 0,  0.0,  0.0, 20.0]
+    - [  0, 0, 0, 0,  0.0,  0.0, 157.0]
+    - [122, 0, 0, 0,  0.0,  0.0, 157.0]
+    - [127, 0, 0, 0, -6.5, -4.2, 157.0]   # tilt in 5 s
+    - [379, 0, 0, 0, -6.5, -4.2, 157.0]
+    - [384, 0, 0, 0,  0.0,  0.0, 157.0]   # back level
+    - [506, 0, 0, 0,  0.0,  0.0, 157.0]
 stations:
   TS:  {orientation_gon: 251.23456, known: true}
   TS2: {orientation_gon: 251.23456, known: false}

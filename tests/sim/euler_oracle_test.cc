@@ -10,6 +10,8 @@
 #include "estimator/pipeline.h"
 #include "estimator/set_data.h"
 #include "models/angle.h"
+#include "models/earth.h"
+#include "models/rotation.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
 #include "tests/test_util.h"
@@ -124,6 +126,38 @@ TEST(EulerOracle, TiltedTurningTable1dMissesByTheProjection3dDoesNot) {
   EXPECT_NEAR(std::fabs(err1_gon), 3.64, 0.02);
   // 3D removes it: noise free, only the numerics of the Euler stepping
   // remain (measured 0.03 mgon; the paper's simulation: -40 mgon).
+  EXPECT_LT(std::fabs(err3_mgon), 1.0);
+}
+
+// Paper 3.4: tilted (roll -6.5, pitch -4.2 deg) at rest for 250 s between
+// level alignments. The tilted case z axis sees another share of the earth
+// rate than the level one the alignment removed:
+//   e_1D = -int (omega_z,tilted - omega_z,level) dt,
+//   omega_z = -(C_n_b e_3) . omega_ie_n  (case z up),
+// about +26 mgon at heading 157 deg over the 255 s between the alignments
+// (paper: 27.8 mgon measured, 26.7 mgon simulated); 3D removes it.
+TEST(EulerOracle, EarthRotationOnTheTiltedPlatform) {
+  const Scenario s = Example("earth_rotation.yaml");
+  const ProcessResult p1 = SimulateAndProcess(s, Method::kEuler1d, 1, true);
+  const ProcessResult p3 = SimulateAndProcess(s, Method::kEuler3d, 1, true);
+  ASSERT_EQ(p1.transfers.size(), 1u);
+  ASSERT_EQ(p3.transfers.size(), 1u);
+  const Eigen::Vector3d omega_ie_n = EarthRateNed(s.site.latitude_rad);
+  const Eigen::Vector3d z_b_tilted =
+      EulerToRotation(DegToRad(-6.5), DegToRad(-4.2), DegToRad(157.0)).col(2);
+  const double dz = -z_b_tilted.dot(omega_ie_n) -
+                    kEarthRateRadPerS * std::sin(s.site.latitude_rad);
+  // Tilted 250 s at rest plus half of each 5 s transition (first order).
+  const double expected_mgon = RadToMgon(-dz * 255.0);
+  const double err1_mgon = RadToMgon(p1.transfers[0].orientation_offset_rad);
+  const double err3_mgon = RadToMgon(p3.transfers[0].orientation_offset_rad);
+  std::printf(
+      "earth rotation, noise free: euler1d error %.2f mgon (predicted "
+      "%.2f), euler3d error %.3f mgon\n",
+      err1_mgon, expected_mgon, err3_mgon);
+  EXPECT_NEAR(expected_mgon, 26.0, 3.0);
+  // Transitions are not exactly half-weighted: 2 x 2.5 s x |dz| ~ 0.5 mgon.
+  EXPECT_NEAR(err1_mgon, expected_mgon, 2.0);
   EXPECT_LT(std::fabs(err3_mgon), 1.0);
 }
 
