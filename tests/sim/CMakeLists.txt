@@ -4,6 +4,7 @@ azt_test(sim scenario DEPS azt::sim)
 azt_test(sim simulator DEPS azt::sim)
 azt_test(sim io_roundtrip DEPS azt::sim)
 azt_test(sim euler_oracle DEPS azt::sim)
+azt_test(sim campaign_roundtrip DEPS azt::sim)
 
 # The command line: azt simulate writes the files; bad input exits 1, a
 # usage error 2.
