@@ -137,6 +137,14 @@ TEST(Allan, ChunkBoundariesDoNotMatter) {
     EXPECT_NEAR(s.SumSquaredSecondDifferences(m, terms), ref, 1e-12 * ref)
         << "m " << m;
   }
+  // The blocked all-tau pass gives the same sums.
+  const std::vector<std::int64_t> ms = {
+      1, 3, 4096, 4097, 700001, CumulativeSumSeries::kChunkSize + 1};
+  const std::vector<double> all = s.SumSquaredSecondDifferencesAll(ms);
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    const double one = s.SumSquaredSecondDifferences(ms[i], n + 1 - 2 * ms[i]);
+    EXPECT_NEAR(all[i], one, 1e-12 * one) << "m " << ms[i];
+  }
   // 8 bytes per sample (+ less than one chunk).
   EXPECT_LT(s.MemoryBytes(), (n + CumulativeSumSeries::kChunkSize) * 8 + 4096);
 }
