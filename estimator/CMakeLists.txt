@@ -3,6 +3,7 @@
 azt_library(estimator
   SOURCES
     alignment.cc
+    campaign_processing.cc
     allan.cc
     chi_square.cc
     euler_integration.cc
@@ -14,4 +15,9 @@ azt_library(estimator
     psd.cc
     result.cc
     transfer.cc
+    batch/batch_report.cc
+    batch/covariance.cc
+    batch/preintegration.cc
+    batch/problem.cc
+    batch/statistics.cc
   DEPS azt::io azt::models Ceres::ceres glog::glog)
