@@ -55,8 +55,8 @@ TEST(EulerIntegration, TiltedTurn1dShowsProjectionError) {
   first.end = 60 * 250;
   const PeriodMeans m = ComputePeriodMeans(log.samples, first);
   // The 1D bias takes up the earth rate seen by the tilted z axis at the
-  // alignment heading; during and after the turn that projection changes
-  // with the heading, which 1D ignores (bounded below).
+  // alignment heading; during the turn the horizontal part of it is seen
+  // from all sides (mean zero), which 1D ignores (bounded below).
   const HeadingTrack h1 =
       IntegrateHeading1d(log.samples, 0, AlignZBias(m), 0.0);
   const double expected_1d_gon =

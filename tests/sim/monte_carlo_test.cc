@@ -108,10 +108,12 @@ TEST(MonteCarlo, TiltedTurningTable) {
               "mean %.3f SD %.2f mgon\n",
               s1.error.mean_mgon, expected_1d_mgon, s1.error.sd_mgon,
               s3.error.mean_mgon, s3.error.sd_mgon);
-  // The 1D bias absorbs the earth rate at the first heading; after the
-  // turn the tilted z axis sees it from another side: a few mgon more
-  // (bound w cos(phi) sin(7.7 deg) over the ~100 s between the readings).
-  EXPECT_NEAR(s1.error.mean_mgon, expected_1d_mgon, 45.0);
+  // Besides: the 1D bias removed the horizontal earth rate the tilted z
+  // axis saw at the first heading, while during the 35 s turn it sees it
+  // from all sides (mean zero): at most w cos(phi) sin(7.7 deg) 35 s =
+  // 15 mgon, plus 4 standard errors of the mean.
+  EXPECT_NEAR(s1.error.mean_mgon, expected_1d_mgon,
+              15.0 + 4.0 * s1.error.sd_mgon / std::sqrt(s1.error.count));
   EXPECT_NEAR(MgonToGon(s1.error.mean_mgon), -3.6, 0.05);
   EXPECT_LT(std::abs(s3.error.mean_mgon),
             4.0 * s3.error.sd_mgon / std::sqrt(s3.error.count) + 0.5);
