@@ -4,3 +4,4 @@ azt_benchmark(kvh_csv DEPS azt::io)
 azt_benchmark(simulator DEPS azt::sim)
 target_compile_definitions(simulator_benchmark PRIVATE
   AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+azt_benchmark(batch DEPS azt::estimator)

@@ -3,7 +3,11 @@
 #include <ceres/crs_matrix.h>
 #include <glog/logging.h>
 
+#include <map>
+
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -51,7 +55,8 @@ bool NormalMatrixCovariance::Compute(
   jacobian_.setFromTriplets(trip.begin(), trip.end());
 
   const Eigen::SparseMatrix<double> J(jacobian_);
-  Eigen::SparseMatrix<double> N = (J.transpose() * J).pruned();
+  const Eigen::SparseMatrix<double> Jt = J.transpose();
+  Eigen::SparseMatrix<double> N = Jt * J;
   Eigen::VectorXd scale(n);
   for (int i = 0; i < n; ++i) {
     const double d = N.coeff(i, i);
@@ -65,35 +70,97 @@ bool NormalMatrixCovariance::Compute(
     scale(i) = 1.0 / std::sqrt(d);
   }
   N = scale.asDiagonal() * N * scale.asDiagonal();
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
-  if (ldlt.info() != Eigen::Success) {
-    *error = "the normal matrix cannot be factorised";
+
+  // Partition: selected columns -> index in s; knot columns -> (group, index).
+  std::vector<int> sel_index(n, -1), group_of(n, -1), local_index(n, -1);
+  for (int j = 0; j < static_cast<int>(selected_cols.size()); ++j) sel_index[selected_cols[j]] = j;
+  std::map<int, int> group_size;
+  for (int c = 0; c < n; ++c) {
+    if (sel_index[c] >= 0) continue;
+    const int g = blocks[column_block_[c]].group;
+    group_of[c] = g;
+    local_index[c] = group_size[g]++;
+  }
+  const int m = static_cast<int>(selected_cols.size());
+  Eigen::MatrixXd Nred = Eigen::MatrixXd::Zero(m, m);
+  std::map<int, std::vector<Eigen::Triplet<double>>> kk, ks;
+  for (int c = 0; c < n; ++c) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(N, c); it; ++it) {
+      const int r = static_cast<int>(it.row());
+      if (sel_index[r] >= 0 && sel_index[c] >= 0) {
+        Nred(sel_index[r], sel_index[c]) = it.value();
+      } else if (sel_index[r] < 0 && sel_index[c] < 0) {
+        CHECK_EQ(group_of[r], group_of[c]) << "knots of different groups are coupled";
+        kk[group_of[c]].emplace_back(local_index[r], local_index[c], it.value());
+      } else if (sel_index[r] < 0) {  // knot row, selected column
+        ks[group_of[r]].emplace_back(local_index[r], sel_index[c], it.value());
+      }
+    }
+  }
+  for (auto& [g, size] : group_size) {
+    Eigen::SparseMatrix<double> Ngg(size, size);
+    Ngg.setFromTriplets(kk[g].begin(), kk[g].end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Ngg);
+    if (ldlt.info() != Eigen::Success) {
+      *error = "the normal matrix of a knot chain cannot be factorised";
+      *deficient_block = -1;
+      return false;
+    }
+    const Eigen::VectorXd& D = ldlt.vectorD();
+    for (int i = 0; i < size; ++i) {
+      if (!(D(i) > rank_tolerance)) {
+        int block = -1;
+        for (int c = 0; c < n; ++c) {
+          if (group_of[c] == g && ldlt.permutationP().indices()(local_index[c]) == i) {
+            block = column_block_[c];
+          }
+        }
+        *deficient_block = block;
+        *error = "the data cannot determine " +
+                 (block >= 0 ? blocks[block].name : std::string("a knot attitude")) +
+                 " (rank-deficient knot chain)";
+        return false;
+      }
+    }
+    // Selected columns this group touches.
+    std::vector<int> cols;
+    for (const auto& t : ks[g]) cols.push_back(t.col());
+    std::sort(cols.begin(), cols.end());
+    cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+    if (cols.empty()) continue;
+    std::map<int, int> col_pos;
+    for (std::size_t j = 0; j < cols.size(); ++j) col_pos[cols[j]] = static_cast<int>(j);
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(size, cols.size());
+    for (const auto& t : ks[g]) B(t.row(), col_pos[t.col()]) += t.value();
+    const Eigen::MatrixXd Y = ldlt.solve(B);
+    const Eigen::MatrixXd C = B.transpose() * Y;
+    for (std::size_t a = 0; a < cols.size(); ++a)
+      for (std::size_t b = 0; b < cols.size(); ++b) Nred(cols[a], cols[b]) -= C(a, b);
+  }
+  Nred = 0.5 * (Nred + Nred.transpose()).eval();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Nred);
+  if (eig.info() != Eigen::Success) {
+    *error = "the reduced normal matrix cannot be decomposed";
     *deficient_block = -1;
     return false;
   }
-  // vectorD() is in the permuted order: permuted row indices(i) is row i.
-  const Eigen::VectorXd& D = ldlt.vectorD();
-  const auto& perm = ldlt.permutationP().indices();
-  for (int i = 0; i < n; ++i) {
-    if (!(D(perm(i)) > rank_tolerance)) {
-      *deficient_block = column_block_[i];
-      std::ostringstream s;
-      s << "the data cannot determine " << blocks[column_block_[i]].name
-        << " (rank-deficient normal matrix, scaled pivot " << D(perm(i)) << ")";
-      *error = s.str();
-      return false;
-    }
+  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+  if (m > 0 && !(lambda(0) > rank_tolerance)) {
+    int worst = 0;
+    eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&worst);
+    *deficient_block = column_block_[selected_cols[worst]];
+    std::ostringstream msg;
+    msg << "the data cannot determine " << blocks[*deficient_block].name
+        << " (rank-deficient normal matrix, scaled eigenvalue " << lambda(0) << ")";
+    *error = msg.str();
+    return false;
   }
-  const int m = static_cast<int>(selected_cols.size());
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, m);
-  for (int j = 0; j < m; ++j) E(selected_cols[j], j) = scale(selected_cols[j]);
-  const Eigen::MatrixXd X = ldlt.solve(E);
+  const Eigen::MatrixXd& V = eig.eigenvectors();
+  const Eigen::MatrixXd Qs = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
   cov_.resize(m, m);
-  for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < m; ++j) {
-      cov_(i, j) = scale(selected_cols[i]) * X(selected_cols[i], j);
-    }
-  }
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      cov_(i, j) = scale(selected_cols[i]) * Qs(i, j) * scale(selected_cols[j]);
   cov_ = 0.5 * (cov_ + cov_.transpose()).eval();
   return true;
 }

@@ -3,15 +3,19 @@
 //
 // Why not ceres::Covariance: the problems hold thousands of knot attitudes
 // (3 tangent parameters each) of which only a few hundred parameters are
-// wanted (static attitudes, biases, calibration, stations). N is sparse
-// (a chain of knots plus a few dense bias/scale columns), so a sparse
-// LDL^T of the Jacobi-scaled normal matrix (Eigen SimplicialLDLT, AMD
-// ordering) followed by solves for the selected unit vectors gives exactly
-// the wanted blocks of N^-1 at O(nnz(L)) per column. The LDL^T pivots also
-// reveal rank deficiency: after scaling to unit diagonal, a pivot below
-// `rank_tolerance` marks a parameter the data cannot determine (a null
-// direction of N), which the caller reports by name instead of returning a
-// meaningless value.
+// wanted (static attitudes, biases, calibration, stations). With N
+// Jacobi-scaled to unit diagonal and partitioned into the selected
+// parameters s and the knots k, the covariance of s is the inverse of the
+// Schur complement
+//   N_red = N_ss - sum_g N_sg N_gg^-1 N_gs,
+// and the knots of different sets (groups g) share no residual, so each
+// N_gg (a chain: banded) is factorised on its own (sparse LDL^T) and solved
+// only for the few selected columns it touches: linear in the number of
+// sets and samples. N_red (dense, m x m) is then inverted by its
+// eigen-decomposition; an eigenvalue below `rank_tolerance` (or an LDL^T
+// pivot of a knot chain below it) is a null direction of N, and the
+// parameter with the largest share in that eigenvector is reported by name
+// instead of returning a meaningless value.
 #ifndef AZT_ESTIMATOR_BATCH_COVARIANCE_H_
 #define AZT_ESTIMATOR_BATCH_COVARIANCE_H_
 
@@ -30,6 +34,10 @@ struct ParameterBlockInfo {
   int tangent_size = 0;
   std::string name;
   bool selected = false;  // its covariance is wanted
+  // Non-selected blocks only: blocks of different groups share no
+  // residual (the knots of one set), which lets them be eliminated group
+  // by group.
+  int group = -1;
 };
 
 class NormalMatrixCovariance {

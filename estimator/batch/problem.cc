@@ -430,14 +430,14 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
   adj.block_index.clear();
   auto add_block = [&](double* v, int size, const std::string& name,
                        bool selected, bool constant,
-                       ceres::Manifold* manifold) {
+                       ceres::Manifold* manifold, int group = -1) {
     problem.AddParameterBlock(v, size, manifold);
     if (constant) {
       problem.SetParameterBlockConstant(v);
       return;
     }
     adj.block_index[v] = static_cast<int>(adj.blocks.size());
-    adj.blocks.push_back({v, manifold ? 3 : size, name, selected});
+    adj.blocks.push_back({v, manifold ? 3 : size, name, selected, selected ? -1 : group});
   };
   add_block(&adj.delta, 1, "delta", true, !spec.estimate_delta, nullptr);
   add_block(&adj.epsilon, 1, "epsilon", true, !spec.estimate_epsilon, nullptr);
@@ -477,7 +477,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
     for (int st : sb.period_state) is_static[st] = true;
     for (std::size_t k = 0; k < sb.q.size(); ++k) {
       add_block(sb.q[k].data(), 4, "attitude_" + sn + "#" + std::to_string(k),
-                is_static[k], false, &so3);
+                is_static[k], false, &so3, sb.set_index);
     }
   }
 

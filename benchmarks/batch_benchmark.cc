@@ -1,0 +1,84 @@
+// Solve time of the batch adjustment against the number of samples and of
+// sets (issue 5, "benchmarks"): synthetic top-bottom-top shaft sets
+// (70 s alignments, 30 s rides, 4 AC readings per period) with the KVH
+// 1750 noise model. Figures: benchmarks/README.md.
+#include <benchmark/benchmark.h>
+
+#include "estimator/batch/problem.h"
+#include "tests/estimator/batch_synthetic.h"
+
+namespace azt {
+namespace {
+
+test::SyntheticConfig ShaftConfig(double rate_hz) {
+  test::SyntheticConfig c;
+  c.rate_hz = rate_hz;
+  c.back_to_top = true;
+  return c;
+}
+
+void Run(benchmark::State& state, const CampaignData& cd, bool per_ride) {
+  batch::BatchOptions opt;
+  opt.per_ride_transfers = per_ride;
+  std::size_t samples = 0;
+  for (const auto& s : cd.sets) samples += s.samples.size();
+  int params = 0, residuals = 0;
+  for (auto _ : state) {
+    const batch::BatchResult r = batch::RunBatch(cd, opt);
+    params = r.num_parameters;
+    residuals = r.num_residuals;
+    benchmark::DoNotOptimize(r.stations.data());
+  }
+  state.counters["sets"] = static_cast<double>(cd.sets.size());
+  state.counters["samples"] = static_cast<double>(samples);
+  state.counters["parameters"] = params;
+  state.counters["residuals"] = residuals;
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(samples) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate |
+                             benchmark::Counter::kInvert);
+}
+
+// Joint adjustment + per-ride transfers, 1..64 sets at 100 Hz.
+void BM_BatchSets(benchmark::State& state) {
+  const CampaignData cd = test::MakeSyntheticCampaign(
+      ShaftConfig(100.0), static_cast<int>(state.range(0)));
+  Run(state, cd, true);
+}
+BENCHMARK(BM_BatchSets)
+    ->RangeMultiplier(2)
+    ->Range(1, 64)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Joint adjustment only (no per-ride solves), 1..64 sets at 100 Hz.
+void BM_BatchJointOnly(benchmark::State& state) {
+  const CampaignData cd = test::MakeSyntheticCampaign(
+      ShaftConfig(100.0), static_cast<int>(state.range(0)));
+  Run(state, cd, false);
+}
+BENCHMARK(BM_BatchJointOnly)
+    ->RangeMultiplier(4)
+    ->Range(1, 64)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// One set, 100 .. 1000 Hz: the per-sample cost (pre-integration) against
+// the per-knot cost (solve), which does not grow with the rate.
+void BM_BatchRate(benchmark::State& state) {
+  const CampaignData cd = test::MakeSyntheticCampaign(
+      ShaftConfig(static_cast<double>(state.range(0))), 1);
+  Run(state, cd, true);
+}
+BENCHMARK(BM_BatchRate)
+    ->Arg(100)
+    ->Arg(250)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+}  // namespace
+}  // namespace azt
+
+BENCHMARK_MAIN();
