@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
+#include "estimator/batch/batch_report.h"
+#include "estimator/batch/problem.h"
 #include "io/campaign.h"
 #include "io/errors.h"
 #include "io/file_kind.h"
@@ -220,10 +223,6 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   if (options.method) {
     po.method = *options.method;
     method_note = "command line";
-  } else if (loaded.campaign_method == Method::kBatch) {
-    po.method = Method::kEuler3d;
-    method_note =
-        "campaign asks for batch, which is not in this build: euler3d used";
   } else {
     po.method = loaded.campaign_method.value_or(Method::kEuler3d);
     method_note = "campaign";
@@ -232,7 +231,22 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   for (LoadedSet& s : loaded.sets) {
     if (s.ok) data.sets.push_back(std::move(s.data));
   }
-  ProcessResult processed = ProcessCampaignData(data, po);
+  ProcessResult processed;
+  if (po.method == Method::kBatch) {
+    // The joint Ceres adjustment of all sets that loaded; it needs at least
+    // one of them (a campaign whose every set failed has nothing to adjust).
+    if (data.sets.empty()) {
+      processed.method = Method::kBatch;
+      processed.settings.emplace_back("method", MethodName(Method::kBatch));
+    } else {
+      auto batch_result = std::make_shared<batch::BatchResult>(
+          batch::RunBatch(data, options.batch));
+      processed = batch::BatchToProcessResult(data, *batch_result);
+      processed.batch = batch_result;
+    }
+  } else {
+    processed = ProcessCampaignData(data, po);
+  }
 
   // Put the load failures back in campaign order.
   ProcessResult r = processed;
@@ -255,7 +269,7 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
     }
     r.sets.push_back(std::move(sr));
   }
-  r.settings.insert(r.settings.begin() + 1,
+  r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
                     {"method source", method_note});
   const MotionDetectionOptions& m = po.motion;
   r.settings.emplace_back(

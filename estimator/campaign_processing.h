@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/batch/problem.h"
 #include "estimator/pipeline.h"
 #include "estimator/result.h"
 #include "estimator/set_data.h"
@@ -21,11 +22,10 @@
 namespace azt {
 
 struct CampaignProcessOptions {
-  // Method to use; nullopt: the campaign's processing.method (batch there
-  // falls back to euler3d while no batch estimator is built, noted in the
-  // settings).
+  // Method to use; nullopt: the campaign's processing.method, else euler3d.
   std::optional<Method> method;
   ProcessOptions process;  // its method is overridden as above
+  batch::BatchOptions batch;  // for Method::kBatch
 };
 
 // One set of the campaign read into SetData, or why it could not be.

@@ -1,8 +1,13 @@
 #include "estimator/process_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
+
+#include "estimator/batch/batch_report.h"
+#include "estimator/batch/problem.h"
 
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -30,6 +35,68 @@ nlohmann::json Vec(const Eigen::Vector3d& v, double scale) {
 }
 
 }  // namespace
+
+// The statistics of the joint batch adjustment a geodesist checks before
+// using its result: variance factor and global test, the AC readings
+// removed by data snooping, the largest w-tests with their minimal
+// detectable biases.
+static void WriteBatchStatistics(const batch::BatchResult& b, std::ostream& out) {
+  char line[256];
+  out << "\njoint adjustment (batch):\n";
+  std::snprintf(line, sizeof(line),
+                "  residuals %d, parameters %d, solve %.2f s\n"
+                "  a-posteriori variance factor s0^2 = %.3f\n"
+                "  global test: Omega = %.2f, dof %.0f, chi2 quantile (%.0f %%) "
+                "%.2f -> %s\n",
+                b.num_residuals, b.num_parameters, b.solve_time_s,
+                b.variance_factor, b.global_test.statistic, b.global_test.dof,
+                100.0 * (1.0 - b.global_test.alpha), b.global_test.quantile,
+                b.global_test.passed ? "passed" : "REJECTED");
+  out << line;
+  std::snprintf(line, sizeof(line), "  IMU-to-GAP1 offset %.5f gon",
+                RadToGon(b.delta_rad));
+  out << line;
+  if (b.delta_estimated) {
+    std::snprintf(line, sizeof(line), " +- %.2f mgon (estimated)",
+                  RadToMgon(b.delta_sigma_rad));
+    out << line;
+  } else {
+    out << " (fixed)";
+  }
+  out << "\n";
+  if (b.outliers.empty()) {
+    out << "  data snooping: no AC reading flagged\n";
+  } else {
+    out << "  data snooping removed " << b.outliers.size()
+        << " AC reading(s):\n";
+    for (const batch::Outlier& o : b.outliers) {
+      std::snprintf(line, sizeof(line),
+                    "    round %d: set %s, reading %d at %s, w = %.2f, "
+                    "residual %.2f mgon\n",
+                    o.iteration, o.set.c_str(), o.observation + 1,
+                    o.station.c_str(), o.w, RadToMgon(o.residual_rad));
+      out << line;
+    }
+  }
+  std::vector<const batch::AcDiagnostic*> ac;
+  for (const batch::AcDiagnostic& d : b.ac) ac.push_back(&d);
+  std::sort(ac.begin(), ac.end(), [](const auto* a, const auto* c) {
+    return std::abs(a->w) > std::abs(c->w);
+  });
+  if (!ac.empty()) {
+    out << "  largest w-tests of the AC readings (w, redundancy r, MDB):\n";
+    for (size_t k = 0; k < ac.size() && k < 5; ++k) {
+      std::snprintf(line, sizeof(line),
+                    "    set %s reading %d at %s: w = %+.2f, r = %.2f, "
+                    "MDB %.2f mgon\n",
+                    ac[k]->set.c_str(), ac[k]->observation + 1,
+                    ac[k]->station.c_str(), ac[k]->w, ac[k]->redundancy,
+                    RadToMgon(ac[k]->mdb_rad));
+      out << line;
+    }
+  }
+  for (const std::string& m : b.messages) out << "  note: " << m << "\n";
+}
 
 void WriteProcessReport(const ProcessResult& r, std::ostream& out) {
   out << "azimuth transfer, method " << MethodName(r.method) << "\n";
@@ -128,6 +195,7 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out) {
           << (st.known ? " (known, adjusted)" : "") << "\n";
     }
   }
+  if (r.batch) WriteBatchStatistics(*r.batch, out);
   out << "\nsettings:\n";
   for (const auto& kv : r.settings) {
     out << "  " << kv.first << ": " << kv.second << "\n";
@@ -233,6 +301,12 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
   json settings = json::object();
   for (const auto& kv : r.settings) settings[kv.first] = kv.second;
   j["settings"] = settings;
+  if (r.batch) {
+    // SPEC 5 batch keys: variance_factor, global_test, outliers, covariance
+    // (and diagnostics), from the joint adjustment.
+    const json extras = batch::BatchExtrasToJson(*r.batch);
+    for (auto it = extras.begin(); it != extras.end(); ++it) j[it.key()] = it.value();
+  }
   return j;
 }
 

@@ -11,6 +11,7 @@
 #define AZT_ESTIMATOR_RESULT_H_
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,10 @@
 #include <Eigen/Core>
 
 namespace azt {
+
+namespace batch {
+struct BatchResult;
+}  // namespace batch
 
 enum class Method { kEuler1d, kEuler3d, kBatch };
 
@@ -129,6 +134,9 @@ struct ProcessResult {
   std::vector<std::string> failed_sets;
   // Settings as used, for the report ("name: value").
   std::vector<std::pair<std::string, std::string>> settings;
+  // Method::kBatch: the adjustment itself (statistics, covariance, w-tests)
+  // behind the shared fields above; null for the Euler methods.
+  std::shared_ptr<const batch::BatchResult> batch;
 
   bool AllSetsOk() const { return failed_sets.empty(); }
 };

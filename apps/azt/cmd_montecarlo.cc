@@ -68,13 +68,6 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
   }
   MonteCarloOptions options;
   options.methods = ParseMethods(FLAGS_methods);
-  for (Method m : options.methods) {
-    if (m == Method::kBatch) {
-      std::cerr << "azt montecarlo: error: batch estimator not available in "
-                   "this build (use --methods euler1d,euler3d)\n";
-      return kExitBadInput;
-    }
-  }
   const Scenario scenario = LoadScenario(positional[0]);
   options.runs = FLAGS_runs;
   options.threads = FLAGS_threads > 0
@@ -122,6 +115,10 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
     }
     jm["by_transfer"] = bt;
     jm["apriori_sigma_mgon"] = m.mean_predicted_sigma_mgon;
+    // SPEC 5: for batch the sigma its covariance predicts per transfer.
+    if (m.method == Method::kBatch) {
+      jm["predicted_sigma_mgon"] = m.mean_predicted_sigma_mgon;
+    }
     jm["failed_sets"] = m.failed_sets;
     jm["failures"] = m.failures;
     if (m.failed_sets > 0) {

@@ -22,9 +22,7 @@
 
 DEFINE_string(method, "",
               "euler1d | euler3d | batch; default: the campaign's "
-              "processing.method, else euler3d (batch is not in this build "
-              "yet: the campaign's 'batch' falls back to euler3d, an "
-              "explicit --method batch is an error)");
+              "processing.method, else euler3d");
 // Shared with 'simulate' (defined in cmd_simulate.cc): here the folder for
 // process.txt, process.json and the plots.
 DECLARE_string(out);
@@ -97,11 +95,6 @@ int RunProcess(const std::vector<std::string>& positional) {
       throw UsageError{"--method must be euler1d, euler3d or batch, not '" +
                        FLAGS_method + "'"};
     }
-    if (m == Method::kBatch) {
-      std::cerr << "azt process: error: batch estimator not available in "
-                   "this build (use --method euler3d or euler1d)\n";
-      return kExitBadInput;
-    }
     options.method = m;
   }
   options.process = ProcessOptionsFromFlags();
@@ -131,17 +124,19 @@ extern const Command kProcessCommand = {
     "process",
     "process CAMPAIGN.yaml [--method euler1d|euler3d|batch] [--json F] "
     "[--out DIR]",
-    "azimuth transfer of a campaign (Euler baseline)",
+    "azimuth transfer of a campaign (Euler baseline or batch adjustment)",
     "Reads the campaign file, its IMU logs and TPS files, detects the static\n"
     "periods, aligns once per set on the first static period, integrates the\n"
     "gyros (1D per axis or 3D Euler angles, paper eq. 1) and gives per set\n"
     "the transfers between consecutive static periods with AC readings (the\n"
     "orientation offset o_B - o_A, each from its own ride), closed-loop\n"
     "misclosures, the per-direction mean and SD, and the station orientations\n"
-    "of the joint combination with the known stations as datum. Default\n"
-    "method: the campaign's processing.method, else euler3d; the batch\n"
-    "estimator is not in this build yet. Exit status 1 if any set failed\n"
-    "(the others are still processed and reported).",
+    "of the joint combination with the known stations as datum. With\n"
+    "--method batch the Ceres adjustment of all sets instead (biases, scale,\n"
+    "misalignment, station orientations with covariance, global test, data\n"
+    "snooping on the AC readings). Default method: the campaign's\n"
+    "processing.method, else euler3d. Exit status 1 if any set failed (the\n"
+    "others are still processed and reported).",
     {"method", "json", "out", "outlier_threshold_deg_s", "lowpass_hz",
      "velocity_threshold_m_s", "rotation_threshold_deg_s", "min_static_s",
      "min_alignment_s"},

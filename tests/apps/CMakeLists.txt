@@ -103,14 +103,22 @@ set_tests_properties(apps.process_no_static_period PROPERTIES FAIL_REGULAR_EXPRE
   "set01_imu\\.csv: set set01: no static period found")
 
 add_test(NAME apps.process_alignment_too_short COMMAND sh -c
-  "( rm -rf ${P}/short && ${AZT} simulate ${TT} --out ${P}/short --sets 1 >/dev/null && ${AZT} process ${P}/short/campaign.yaml --min_alignment_s 200; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+  "( rm -rf ${P}/short && ${AZT} simulate ${TT} --out ${P}/short --sets 1 >/dev/null && ${AZT} process ${P}/short/campaign.yaml --method euler3d --min_alignment_s 200; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.process_alignment_too_short PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
   "set01_imu\\.csv: set set01: the first static period .* too short for the alignment \\(expected at least 200")
 
-add_test(NAME apps.process_batch_not_available COMMAND sh -c
-  "( rm -rf ${P}/batch && ${AZT} simulate ${TT} --out ${P}/batch --sets 1 >/dev/null && ${AZT} process ${P}/batch/campaign.yaml --method batch; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
-set_tests_properties(apps.process_batch_not_available PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
-  "batch estimator not available in this build")
+# The batch path refuses a set without static periods in the same words.
+add_test(NAME apps.process_batch_no_static_period COMMAND sh -c
+  "( ${AZT} process ${P}/nost/campaign.yaml --method batch --min_static_s 1000; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_batch_no_static_period PROPERTIES
+  DEPENDS apps.process_no_static_period FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED
+  PASS_REGULAR_EXPRESSION "set01_imu\\.csv: set set01: no static period found")
+
+# --method batch: the joint adjustment with its SPEC 5 keys.
+add_test(NAME apps.process_batch COMMAND sh -c
+  "( rm -rf ${P}/batch && ${AZT} simulate ${TT} --out ${P}/batch --sets 2 >/dev/null && ${AZT} process ${P}/batch/campaign.yaml --method batch --json ${P}/batch/p.json && grep -q '\"method\": \"batch\"' ${P}/batch/p.json && grep -q '\"variance_factor\"' ${P}/batch/p.json && grep -q '\"global_test\"' ${P}/batch/p.json && grep -q '\"outliers\"' ${P}/batch/p.json && grep -q '\"covariance\"' ${P}/batch/p.json && grep -q '\"orientation_offset_gon\"' ${P}/batch/p.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.process_batch PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
+  "joint adjustment \\(batch\\).*global test")
 
 add_test(NAME apps.process_usage_exit2 COMMAND sh -c "${AZT} process; test $? -eq 2")
 add_test(NAME apps.process_bad_method_exit2 COMMAND sh -c "${AZT} process x.yaml --method kalman; test $? -eq 2")
@@ -119,5 +127,6 @@ add_test(NAME apps.montecarlo_small COMMAND sh -c
   "( rm -f ${P}/mc.json && ${AZT} montecarlo ${TT} --runs 2 --sets 1 --threads 2 --seed 5 --json ${P}/mc.json && grep -q '\"runs\": 2' ${P}/mc.json && grep -q '\"error_mgon\"' ${P}/mc.json && grep -q '\"by_transfer\"' ${P}/mc.json && grep -q '\"euler1d\"' ${P}/mc.json ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.montecarlo_small PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
   "2 runs, seeds 5\\.\\.6.*euler1d +pooled: n 2.*TS -> TS2: n 2.*euler3d")
-add_test(NAME apps.montecarlo_batch_not_available COMMAND sh -c
-  "${AZT} montecarlo ${TT} --runs 1 --methods batch; test $? -eq 1")
+add_test(NAME apps.montecarlo_batch COMMAND sh -c
+  "( ${AZT} montecarlo ${TT} --runs 2 --methods batch,euler1d --json ${P}/mc_batch.json >/dev/null && grep -q '\"predicted_sigma_mgon\"' ${P}/mc_batch.json ) || echo AZT_CHECK_FAILED")
+set_tests_properties(apps.montecarlo_batch PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED)

@@ -120,7 +120,8 @@ TEST(MonteCarlo, TiltedTurningTable) {
 }
 
 // Paper 3.4: level alignment, tilted by (eta, chi) = (-6.5, -4.2) deg for
-// ~257 s at heading alpha = 20 deg, level again. The 1D z bias holds
+// ~257 s at heading alpha = 157 deg (examples/scenarios/earth_rotation.yaml,
+// the heading that reproduces the paper's +27 mgon), level again. The 1D z bias holds
 // w sin(phi) from the level alignment; tilted, the case z axis sees
 // w [sin(phi) cos(chi) cos(eta) - cos(phi)(cos(a) sin(chi) cos(eta) +
 // sin(a) sin(eta))], so the 1D error is
@@ -130,7 +131,7 @@ TEST(MonteCarlo, TiltedTurningTable) {
 // 381.5 s). 3D removes C_b_n omega_ie_n with the tilt and has no error.
 TEST(MonteCarlo, EarthRotationTest) {
   const MonteCarloResult r = RunScenario("earth_rotation", 20);
-  const double phi = DegToRad(47.408), a = DegToRad(20.0);
+  const double phi = DegToRad(47.408), a = DegToRad(157.0);
   const double eta = DegToRad(-6.5), chi = DegToRad(-4.2);
   const double t_tilted = 381.5 - 124.5;
   const double expected_mgon = RadToMgon(
