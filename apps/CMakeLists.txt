@@ -4,6 +4,7 @@ add_executable(azt
   azt/common_flags.cc
   azt/cmd_allan.cc
   azt/cmd_inspect.cc
+  azt/cmd_plan.cc
   azt/cmd_montecarlo.cc
   azt/cmd_process.cc
   azt/cmd_simulate.cc

@@ -8,6 +8,7 @@ extern const Command kAllanCommand;
 extern const Command kVersionCommand;
 extern const Command kInspectCommand;
 extern const Command kMonteCarloCommand;
+extern const Command kPlanCommand;
 extern const Command kProcessCommand;
 extern const Command kSimulateCommand;
 
@@ -18,6 +19,7 @@ const std::vector<Command>& AllCommands() {
       kMonteCarloCommand,
       kProcessCommand,
       kSimulateCommand,
+      kPlanCommand,
       kVersionCommand,
   };
   return commands;

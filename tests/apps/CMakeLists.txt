@@ -130,3 +130,15 @@ set_tests_properties(apps.montecarlo_small PROPERTIES FAIL_REGULAR_EXPRESSION AZ
 add_test(NAME apps.montecarlo_batch COMMAND sh -c
   "( ${AZT} montecarlo ${TT} --runs 2 --methods batch,euler1d --json ${P}/mc_batch.json >/dev/null && grep -q '\"predicted_sigma_mgon\"' ${P}/mc_batch.json ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.montecarlo_batch PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED)
+
+# azt plan vs a 500-run azt montecarlo of the batch method (issue 5).
+azt_test(apps plan DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(apps_plan_test PRIVATE AZT_BINARY="$<TARGET_FILE:azt>")
+add_dependencies(apps_plan_test azt)
+set_tests_properties(apps.plan PROPERTIES LABELS long)
+
+# The batch method on the tilt experiments, 100 Monte Carlo runs each.
+azt_test(apps batch_montecarlo DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(apps_batch_montecarlo_test PRIVATE AZT_BINARY="$<TARGET_FILE:azt>")
+add_dependencies(apps_batch_montecarlo_test azt)
+set_tests_properties(apps.batch_montecarlo PROPERTIES LABELS long)
