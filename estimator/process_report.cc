@@ -180,7 +180,8 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out) {
     }
     out << "\n";
   }
-  out << "\nstations (joint combination of all transfers):\n";
+  out << (r.batch ? "\nstations (joint adjustment of all sets):\n"
+                  : "\nstations (joint combination of all transfers):\n");
   for (const StationResult& st : r.stations) {
     out << "  " << st.name << ": ";
     if (!st.determined) {
