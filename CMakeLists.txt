@@ -34,6 +34,12 @@ if(AZT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen assumes glibc's malloc is 16-byte aligned, but not under ASan
+  # (Eigen/src/Core/util/Memory.h): without this the sanitizer build frees
+  # Eigen objects allocated inside the system's libceres (built without ASan)
+  # with the other allocator scheme, a false heap-buffer-overflow. ASan's
+  # malloc is 16-byte aligned on x86-64 as glibc's is.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(AztHelpers)

@@ -129,7 +129,8 @@ set_tests_properties(apps.montecarlo_small PROPERTIES FAIL_REGULAR_EXPRESSION AZ
   "2 runs, seeds 5\\.\\.6.*euler1d +pooled: n 2.*TS -> TS2: n 2.*euler3d")
 add_test(NAME apps.montecarlo_batch COMMAND sh -c
   "( ${AZT} montecarlo ${TT} --runs 2 --methods batch,euler1d --json ${P}/mc_batch.json >/dev/null && grep -q '\"predicted_sigma_mgon\"' ${P}/mc_batch.json ) || echo AZT_CHECK_FAILED")
-set_tests_properties(apps.montecarlo_batch PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED)
+set_tests_properties(apps.montecarlo_batch PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED
+  LABELS long)
 
 # azt plan vs a 500-run azt montecarlo of the batch method (issue 5).
 azt_test(apps plan DEPS nlohmann_json::nlohmann_json)

@@ -12,6 +12,8 @@ azt_test(estimator batch_factors DEPS azt::estimator)
 azt_test(estimator batch_statistics DEPS azt::estimator)
 azt_test(estimator batch_problem DEPS azt::estimator)
 azt_test(estimator batch_montecarlo DEPS azt::estimator)
+# 60 Monte Carlo runs of the synthetic set: seconds here, minutes under ASan.
+set_tests_properties(estimator.batch_montecarlo PROPERTIES LABELS long)
 azt_test(estimator batch_report DEPS azt::estimator)
 # The simulator as oracle (tests may link sim; the estimator library may not).
 azt_test(estimator batch_sim_oracle DEPS azt::estimator azt::sim)
