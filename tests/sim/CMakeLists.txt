@@ -17,8 +17,10 @@ add_test(NAME sim.cli_simulate_no_out_exit2
   COMMAND sh -c "$<TARGET_FILE:azt> simulate '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml'; test $? -eq 2")
 azt_test(sim monte_carlo DEPS azt::sim)
 # The paper's 20-run vertical shaft: minutes on 2 cores.
+# Under ASan -O0 the Monte Carlo takes many minutes: normal build only
+# (apps.montecarlo_small covers the same code under the sanitizers).
 set_tests_properties(sim.monte_carlo PROPERTIES
-  ENVIRONMENT "GTEST_FILTER=-MonteCarloLong.*")
+  ENVIRONMENT "GTEST_FILTER=-MonteCarloLong.*" LABELS long)
 add_test(NAME sim.monte_carlo_long COMMAND sim_monte_carlo_test
          --gtest_filter=MonteCarloLong.*)
 set_tests_properties(sim.monte_carlo_long PROPERTIES LABELS long)
