@@ -127,6 +127,61 @@ static void WriteBatchStatistics(const batch::BatchResult& b,
   for (const std::string& m : b.messages) out << "  note: " << m << "\n";
 }
 
+const char* ProcessStatusCode(const ProcessResult& r) {
+  if (!r.AllSetsOk()) return "failed";
+  if (r.ModelRejected()) return "model_rejected";
+  for (const Finding& f : r.AllFindings()) {
+    if (f.severity == FindingSeverity::kWarning) return "warnings";
+  }
+  return "ok";
+}
+
+void WriteProcessStatus(const ProcessResult& r, std::ostream& out) {
+  const std::vector<Finding> findings = r.AllFindings();
+  const std::string code = ProcessStatusCode(r);
+  if (code == "failed") {
+    out << "status: FAILED: " << r.failed_sets.size()
+        << " set(s) could not be processed (" << Join(r.failed_sets, ", ")
+        << "); see below\n";
+  } else if (code == "model_rejected") {
+    out << "status: MODEL REJECTED - results written, model rejected (exit "
+           "status 3); do not use these results before the cause below is "
+           "found\n";
+  } else if (code == "warnings") {
+    out << "status: model tests passed, with warnings\n";
+  } else {
+    out << "status: model tests passed\n";
+  }
+  // Rejections first, then warnings, then notes.
+  for (FindingSeverity sev :
+       {FindingSeverity::kModelRejected, FindingSeverity::kWarning,
+        FindingSeverity::kNote}) {
+    for (const Finding& f : findings) {
+      if (f.severity != sev) continue;
+      out << "  " << FindingSeverityName(f.severity) << ": ";
+      std::vector<std::string> ctx;
+      if (!f.set.empty()) ctx.push_back("set " + f.set);
+      if (!f.station.empty()) ctx.push_back("station " + f.station);
+      if (!f.where.empty()) ctx.push_back(f.where);
+      if (!ctx.empty()) out << "[" << Join(ctx, ", ") << "] ";
+      out << f.message << "\n";
+    }
+  }
+}
+
+nlohmann::json FindingsToJson(const std::vector<Finding>& findings) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Finding& f : findings) {
+    a.push_back({{"severity", FindingSeverityName(f.severity)},
+                 {"check", f.check},
+                 {"set", f.set},
+                 {"station", f.station},
+                 {"where", f.where},
+                 {"message", f.message}});
+  }
+  return a;
+}
+
 void WriteProcessReport(const ProcessResult& r, std::ostream& out,
                         ReportUnits units) {
   const AngleFormat u(units);
@@ -134,6 +189,7 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
   const std::string lu = std::string(" ") + u.large_unit;
   const std::string su = std::string(" ") + u.small_unit;
   out << "azimuth transfer, method " << MethodName(r.method) << "\n";
+  WriteProcessStatus(r, out);
   for (const SetResult& s : r.sets) {
     out << "\nset " << s.name << ": ";
     if (!s.ok) {
@@ -245,6 +301,15 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
   using nlohmann::json;
   json j;
   j["method"] = MethodName(r.method);
+  {
+    const std::string code = ProcessStatusCode(r);
+    j["status"] = {{"code", code},
+                   {"model_rejected", code == "model_rejected"},
+                   {"exit_status", code == "failed"           ? 1
+                                   : code == "model_rejected" ? 3
+                                                              : 0},
+                   {"findings", FindingsToJson(r.AllFindings())}};
+  }
   json stations = json::object();
   for (const StationResult& s : r.stations) {
     json st;

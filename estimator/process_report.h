@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "estimator/result.h"
 
@@ -30,11 +31,25 @@ struct AngleFormat {
   ReportUnits units;
 };
 
+// "ok" (every model test passed), "warnings" (passed, with warnings),
+// "model_rejected" (a Finding of kModelRejected: exit status 3) or
+// "failed" (a set could not be processed: exit status 1).
+const char* ProcessStatusCode(const ProcessResult& result);
+
+// The status block at the top of the report: one line saying whether the
+// model tests passed, then every finding, rejections first.
+void WriteProcessStatus(const ProcessResult& result, std::ostream& out);
+
+// Findings as a JSON array of {severity, check, set, station, where,
+// message}.
+nlohmann::json FindingsToJson(const std::vector<Finding>& findings);
+
 void WriteProcessReport(const ProcessResult& result, std::ostream& out,
                         ReportUnits units = ReportUnits::kGon);
 
 // SPEC 5 `process`: method; stations -> name -> orientation_gon,
-// sigma_mgon (0 fixed); transfers (set, from, to, orientation_offset_gon,
+// sigma_mgon (0 fixed); status (code, model_rejected, exit_status,
+// findings); transfers (set, from, to, orientation_offset_gon,
 // sigma_mgon); plus sets, loops, summary, failed_sets, settings.
 nlohmann::json ProcessResultToJson(const ProcessResult& result);
 

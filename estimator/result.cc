@@ -14,6 +14,34 @@ const char* MethodName(Method method) {
   return "unknown";
 }
 
+const char* FindingSeverityName(FindingSeverity severity) {
+  switch (severity) {
+    case FindingSeverity::kNote:
+      return "note";
+    case FindingSeverity::kWarning:
+      return "warning";
+    case FindingSeverity::kModelRejected:
+      return "model rejected";
+  }
+  return "unknown";
+}
+
+std::vector<Finding> ProcessResult::AllFindings() const {
+  std::vector<Finding> all;
+  for (const SetResult& s : sets) {
+    all.insert(all.end(), s.findings.begin(), s.findings.end());
+  }
+  all.insert(all.end(), findings.begin(), findings.end());
+  return all;
+}
+
+bool ProcessResult::ModelRejected() const {
+  for (const Finding& f : AllFindings()) {
+    if (f.severity == FindingSeverity::kModelRejected) return true;
+  }
+  return false;
+}
+
 bool ParseMethod(const std::string& name, Method* method) {
   if (name == "euler1d") {
     *method = Method::kEuler1d;

@@ -102,6 +102,34 @@ struct DirectionSummary {
   double sd_rad = 0.0;  // empirical, n - 1; 0 for a single transfer
 };
 
+// What a model or plausibility test found. Every method tests its own
+// model on every data set; a finding is how a test speaks:
+//  * kNote: information (e.g. what was excluded, a span moved into a ride);
+//  * kWarning: the result stands, but something deserves a look (e.g. the
+//    noise level differs from the campaign's and the sigmas were rescaled);
+//  * kModelRejected: the results were computed but a model test rejected
+//    them (rotation inside a rest, a gross error left after data snooping,
+//    an inconsistent set, a failed plausibility check). `azt process` then
+//    writes everything, marked as rejected, and exits with status 3.
+enum class FindingSeverity { kNote, kWarning, kModelRejected };
+
+// "note" | "warning" | "model rejected".
+const char* FindingSeverityName(FindingSeverity severity);
+
+struct Finding {
+  FindingSeverity severity = FindingSeverity::kWarning;
+  // A short stable identifier of the test, e.g. "rest_motion",
+  // "global_test", "snooping_stop", "gyro_units", "face_reduction".
+  std::string check;
+  std::string set;      // the set it concerns; "" for the whole campaign
+  std::string station;  // the station it concerns, or ""
+  // Where in the user's files or time: "set02_tps.txt:7", "t = 68.5 ..
+  // 71.5 s (set02_imu.csv)"; "" when the finding is about a whole set.
+  std::string where;
+  // What was found, in the user's terms, with the likely cause and fix.
+  std::string message;
+};
+
 struct PreprocessReport {
   std::size_t outliers = 0;         // samples replaced by interpolation
   std::string filter;               // "" when no low-pass filter ran
@@ -125,6 +153,8 @@ struct SetResult {
   // Fig. 5, left); continuous (not wrapped), rad.
   std::vector<double> track_time_s;
   std::vector<double> track_heading_rad;
+  // Model and plausibility tests of this set (see Finding).
+  std::vector<Finding> findings;
 };
 
 struct ProcessResult {
@@ -140,8 +170,15 @@ struct ProcessResult {
   // Method::kBatch: the adjustment itself (statistics, covariance, w-tests)
   // behind the shared fields above; null for the Euler methods.
   std::shared_ptr<const batch::BatchResult> batch;
+  // Model and plausibility tests of the campaign as a whole (see Finding);
+  // those of single sets are in SetResult::findings.
+  std::vector<Finding> findings;
 
   bool AllSetsOk() const { return failed_sets.empty(); }
+  // All findings: those of the sets in set order, then the campaign's.
+  std::vector<Finding> AllFindings() const;
+  // True when any finding is kModelRejected (exit status 3).
+  bool ModelRejected() const;
 };
 
 }  // namespace azt

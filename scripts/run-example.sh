@@ -12,7 +12,19 @@ azt=build/apps/azt
 out=out/elevator
 rm -rf "$out"
 "$azt" simulate examples/scenarios/vertical_shaft.yaml --out "$out"
-"$azt" process "$out/campaign.yaml" --out "$out/report"
+# Exit status 3: the results are written but a model test rejected them
+# (the status at the top of report.txt says why); 1 and 2 write nothing.
+status=0
+"$azt" process "$out/campaign.yaml" --out "$out/report" || status=$?
+if [ "$status" -eq 3 ]; then
+  echo
+  echo "azt: MODEL REJECTED: the results in $out/report/ are written but a"
+  echo "     model test rejected them; see the status at the top of"
+  echo "     $out/report/report.txt."
+  exit 3
+elif [ "$status" -ne 0 ]; then
+  exit "$status"
+fi
 echo
 echo "azt: the report is in $out/report/ (report.txt, result.json, the"
 echo "     covariance export covariance.csv/.json, plots as PNG and SVG);"

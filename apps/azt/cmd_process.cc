@@ -4,8 +4,10 @@
 // on stdout, the SPEC 5 JSON with --json; in --out the report (report.txt),
 // the JSON (result.json), the covariance export for network adjustment
 // (estimator/network_export.h) and the plots. All content is computed
-// before the first file is written, each file is written atomically, and
-// nothing is written when the exit status is not 0.
+// before the first file is written, each file is written atomically;
+// nothing is written on exit status 1 or 2, and everything (marked as
+// rejected in its status) on exit status 3, when a model test rejected the
+// results.
 #include <gflags/gflags.h>
 
 #include <cmath>
@@ -219,6 +221,11 @@ int RunProcess(const std::vector<std::string>& positional) {
     WriteFileAtomically(FLAGS_out + "/" + f.name, f.content);
   }
   if (!FLAGS_out.empty()) WritePlots(FLAGS_out, result, AngleFormat(units));
+  if (result.ModelRejected()) {
+    std::cerr << "azt process: results written, model rejected (exit status "
+                 "3); the status at the top of the report says why\n";
+    return kExitModelRejected;
+  }
   return kExitOk;
 }
 
@@ -240,7 +247,9 @@ extern const Command kProcessCommand = {
     "misalignment, station orientations with covariance, global test, data\n"
     "snooping on the AC readings). Default method: the campaign's\n"
     "processing.method, else euler3d. Exit status 1 if any set failed (the\n"
-    "others are still processed and reported on stdout; no file is written).\n"
+    "others are still processed and reported on stdout; no file is written);\n"
+    "3 when the results were computed and written but a model test rejected\n"
+    "them (the report's status and result.json's 'status' say which).\n"
     "--out DIR writes report.txt, result.json, the plots and, for batch, the\n"
     "covariance export for network adjustment: covariance.csv and .json\n"
     "(station orientations and transfers with their full covariance),\n"

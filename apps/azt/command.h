@@ -15,6 +15,10 @@ namespace cli {
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
+// The results were computed and are all written, but a model test rejected
+// them (ProcessResult::ModelRejected): report.txt and result.json say so in
+// their status. Exit 1 and 2 write nothing.
+constexpr int kExitModelRejected = 3;
 
 // Thrown by a command for a usage error (wrong number of arguments, an
 // option value out of range); main.cc prints it with the usage line, exit 2.

@@ -32,7 +32,13 @@ void PrintOverview(std::ostream& out) {
     out << "  " << name << c.summary << "\n";
   }
   out << "\n'azt help COMMAND' shows one command. Global options: -v, "
-         "--verbose.\nExit status: 0 success, 1 bad input, 2 usage error.\n";
+         "--verbose.\n"
+         "Exit status: 0 success; 1 bad input (the message names file, line\n"
+         "and what was expected; nothing is written); 2 usage error (nothing\n"
+         "is written); 3 results written, model rejected: a model test of\n"
+         "'process' failed (rotation inside a rest, a gross error left after\n"
+         "data snooping, an inconsistent set, a failed plausibility check);\n"
+         "every output is written and marked rejected in its status.\n";
 }
 
 const Command* FindCommand(const std::string& name) {
