@@ -14,6 +14,59 @@
 namespace azt {
 namespace batch {
 
+namespace {
+
+// Mean epoch of the AC readings of a static period (its start when it has
+// none), s.
+double MeanReadingTime(const SetData& s, int period) {
+  double sum_s = 0.0;
+  int n = 0;
+  for (const AcObservation& a : s.ac) {
+    if (a.period != period) continue;
+    sum_s += a.time_s;
+    ++n;
+  }
+  return n > 0 ? sum_s / n : s.static_periods[period].t0_s;
+}
+
+// Heading change between two static periods from the adjusted attitudes
+// (each period has one), continuous over whole turns: the adjusted yaw
+// difference is exact modulo 2 pi, and the integrated heading track (which
+// holds the number of turns, e.g. 400 gon on a turning table) picks the
+// branch. Track values at the periods' mid epochs suffice for that (a rest
+// does not turn, and the branches are 2 pi apart).
+double AdjustedHeadingChange(const SetData& s, const SetEstimate& e,
+                             int from_period, int to_period,
+                             const std::vector<double>& track_time_s,
+                             const std::vector<double>& track_heading_rad) {
+  const int n = static_cast<int>(e.static_attitudes.size());
+  if (from_period < 0 || to_period < 0 || from_period >= n ||
+      to_period >= n ||
+      to_period >= static_cast<int>(s.static_periods.size())) {
+    return 0.0;
+  }
+  const double wrapped_rad =
+      WrapRadSymmetric(e.static_attitudes[to_period].yaw_rad -
+                       e.static_attitudes[from_period].yaw_rad);
+  if (track_time_s.empty()) return wrapped_rad;
+  auto track_at = [&](int period) {
+    const StaticPeriod& sp = s.static_periods[period];
+    const double t_s = 0.5 * (sp.t0_s + sp.t1_s);
+    const auto it =
+        std::lower_bound(track_time_s.begin(), track_time_s.end(), t_s);
+    const std::size_t k = std::min<std::size_t>(
+        static_cast<std::size_t>(it - track_time_s.begin()),
+        track_time_s.size() - 1);
+    return track_heading_rad[k];
+  };
+  const double integrated_rad = track_at(to_period) - track_at(from_period);
+  const double turns =
+      std::round((integrated_rad - wrapped_rad) / (2.0 * kPi));
+  return wrapped_rad + 2.0 * kPi * turns;
+}
+
+}  // namespace
+
 ProcessResult BatchToProcessResult(const CampaignData& data,
                                    const BatchResult& r) {
   ProcessResult p;
@@ -51,6 +104,10 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
     }
     if (si < r.sets.size()) {
       sr.alignment.period = 0;
+      if (!s.static_periods.empty()) {
+        sr.alignment.duration_s =
+            s.static_periods[0].t1_s - s.static_periods[0].t0_s;
+      }
       sr.alignment.gyro_bias_c_rad_s = r.sets[si].bias_c_rad_s;
       if (!r.sets[si].static_attitudes.empty()) {
         sr.alignment.roll_rad = r.sets[si].static_attitudes[0].roll_rad;
@@ -90,8 +147,14 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
         if (a.period == t.from_period) ++tr.readings_from;
         if (a.period == t.to_period) ++tr.readings_to;
       }
-      tr.t_from_s = s.static_periods[t.from_period].t0_s;
-      tr.t_to_s = s.static_periods[t.to_period].t0_s;
+      // Epochs as in the Euler pipeline: the mean time of the readings.
+      tr.t_from_s = MeanReadingTime(s, t.from_period);
+      tr.t_to_s = MeanReadingTime(s, t.to_period);
+      if (si < r.sets.size()) {
+        tr.heading_change_rad = AdjustedHeadingChange(
+            s, r.sets[si], t.from_period, t.to_period, sr.track_time_s,
+            sr.track_heading_rad);
+      }
       tr.orientation_offset_rad = t.orientation_offset_rad;
       tr.sigma_rad = t.sigma_rad;
       sr.transfers.push_back(tr);

@@ -15,6 +15,7 @@ azt_test(estimator batch_montecarlo DEPS azt::estimator)
 # 60 Monte Carlo runs of the synthetic set: seconds here, minutes under ASan.
 set_tests_properties(estimator.batch_montecarlo PROPERTIES LABELS long)
 azt_test(estimator batch_report DEPS azt::estimator)
+azt_test(estimator batch_heading_change DEPS azt::estimator azt::sim)
 # The simulator as oracle (tests may link sim; the estimator library may not).
 azt_test(estimator batch_sim_oracle DEPS azt::estimator azt::sim)
 set_tests_properties(estimator.batch_sim_oracle PROPERTIES LABELS long)
