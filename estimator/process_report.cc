@@ -127,6 +127,32 @@ static void WriteBatchStatistics(const batch::BatchResult& b,
   for (const std::string& m : b.messages) out << "  note: " << m << "\n";
 }
 
+void WriteRunHeader(const RunInfo& run, std::ostream& out) {
+  out << run.program << " - IMU-based azimuth transfer\n"
+      << "run:      " << run.utc_time << "\n"
+      << "command:  " << run.command_line << "\n"
+      << "campaign: " << run.campaign_path << "\n"
+      << "input files (size, SHA-256):\n";
+  for (const FileDigest& d : run.inputs) {
+    out << "  " << d.path << "  " << d.size_bytes << " bytes  " << d.sha256
+        << "\n";
+  }
+  out << "\n";
+}
+
+nlohmann::json RunInfoToJson(const RunInfo& run) {
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const FileDigest& d : run.inputs) {
+    inputs.push_back(
+        {{"path", d.path}, {"size_bytes", d.size_bytes}, {"sha256", d.sha256}});
+  }
+  return {{"program", run.program},
+          {"utc_time", run.utc_time},
+          {"command_line", run.command_line},
+          {"campaign", run.campaign_path},
+          {"inputs", inputs}};
+}
+
 const char* ProcessStatusCode(const ProcessResult& r) {
   if (!r.AllSetsOk()) return "failed";
   if (r.ModelRejected()) return "model_rejected";

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "estimator/result.h"
+#include "io/sha256.h"
 
 namespace azt {
 
@@ -30,6 +31,23 @@ struct AngleFormat {
   const char* large_fmt;           // "%.5f" | "%.6f": 0.01 mgon | 0.004 arcsec
   ReportUnits units;
 };
+
+// What produced a report, for its header: the program and version, when
+// (UTC), the command line, the campaign file and every input file with its
+// size and SHA-256, so that a filed report can be tied to its data.
+struct RunInfo {
+  std::string program;       // "azt 0.1.0"
+  std::string utc_time;      // "2026-12-15T21:30:05Z"
+  std::string command_line;  // as typed, arguments quoted where needed
+  std::string campaign_path;
+  std::vector<FileDigest> inputs;  // campaign first, then as processed
+};
+
+// The header block of report.txt.
+void WriteRunHeader(const RunInfo& run, std::ostream& out);
+// result.json's "run": program, utc_time, command_line, campaign, inputs
+// (path, size_bytes, sha256).
+nlohmann::json RunInfoToJson(const RunInfo& run);
 
 // "ok" (every model test passed), "warnings" (passed, with warnings),
 // "model_rejected" (a Finding of kModelRejected: exit status 3) or

@@ -10,8 +10,10 @@
 // results.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -28,6 +30,7 @@
 #include "io/campaign.h"
 #include "io/errors.h"
 #include "io/gnuplot.h"
+#include "io/sha256.h"
 #include "models/angle.h"
 
 DEFINE_string(method, "",
@@ -156,6 +159,81 @@ std::vector<OutFile> BuildExports(const std::string& campaign_path,
   return files;
 }
 
+#ifndef AZT_VERSION_STRING
+#define AZT_VERSION_STRING "unknown"
+#endif
+
+// The campaign file, its calibration file and every set's IMU log and TPS
+// files, each once, in campaign order.
+std::vector<std::string> CampaignInputPaths(const Campaign& c) {
+  std::vector<std::string> paths{c.path};
+  auto add = [&](const std::string& p) {
+    if (std::find(paths.begin(), paths.end(), p) == paths.end()) {
+      paths.push_back(p);
+    }
+  };
+  if (c.calibration_path) add(*c.calibration_path);
+  for (const SetSpec& set : c.sets) {
+    add(set.imu_path);
+    for (const TpsFileSpec& t : set.tps) add(t.path);
+  }
+  return paths;
+}
+
+RunInfo MakeRunInfo(const Campaign& c) {
+  RunInfo run;
+  run.program = std::string("azt ") + AZT_VERSION_STRING;
+  run.utc_time = UtcNowIso8601();
+  run.command_line = InvocationLine();
+  run.campaign_path = c.path;
+  for (const std::string& p : CampaignInputPaths(c)) {
+    run.inputs.push_back(DigestFile(p));
+  }
+  return run;
+}
+
+// `--out DIR` owns its folder: after a run, the files of azt process's own
+// names (the fixed ones below and the plot stems with their extensions)
+// that this run did not write are removed, so that a folder never mixes
+// two runs (e.g. covariance.csv of a batch run beside an euler1d report).
+// Files of other names are never touched.
+void RemoveStaleOutputs(const std::string& dir,
+                        const std::vector<std::string>& written_names) {
+  static const char* const kFixed[] = {
+      "report.txt",     "result.json",         "report.html",
+      "covariance.csv", "covariance.json",     "gama-local.xml",
+      "jag3d-directions.txt"};
+  static const char* const kPlotStems[] = {"heading", "offsets", "loops"};
+  static const char* const kPlotExtensions[] = {".dat", ".gp", ".png", ".svg",
+                                                ".gnuplot.log"};
+  std::vector<std::string> own(std::begin(kFixed), std::end(kFixed));
+  for (const char* stem : kPlotStems) {
+    for (const char* ext : kPlotExtensions) {
+      own.push_back(std::string(stem) + ext);
+    }
+  }
+  for (const std::string& name : own) {
+    if (std::find(written_names.begin(), written_names.end(), name) !=
+        written_names.end()) {
+      continue;
+    }
+    std::error_code ec;
+    const std::filesystem::path p = std::filesystem::path(dir) / name;
+    if (std::filesystem::is_regular_file(p, ec)) {
+      std::filesystem::remove(p, ec);
+      if (ec) {
+        throw InputError(p.string(), 0,
+                         "cannot remove the file of an earlier run: " +
+                             ec.message());
+      }
+    }
+  }
+}
+
+std::string FileName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
 void MakeDir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -167,9 +245,19 @@ void MakeDir(const std::string& dir) {
 
 // The figures of apps/azt/plots.h: heading (Fig. 5 left), offsets (Fig. 5
 // right, flagged transfers marked), loops (Fig. 7).
-void WritePlots(const std::string& dir, const ProcessResult& r,
-                const AngleFormat& units) {
-  ReportPlots("process", dir, WriteProcessPlots(dir, r, units));
+// Returns the names of the files written.
+std::vector<std::string> WritePlots(const std::string& dir,
+                                    const ProcessResult& r,
+                                    const AngleFormat& units) {
+  const std::vector<PlotResult> plots = WriteProcessPlots(dir, r, units);
+  ReportPlots("process", dir, plots);
+  std::vector<std::string> names;
+  for (const PlotResult& p : plots) {
+    if (!p.data_path.empty()) names.push_back(FileName(p.data_path));
+    if (!p.script_path.empty()) names.push_back(FileName(p.script_path));
+    for (const std::string& image : p.images) names.push_back(FileName(image));
+  }
+  return names;
 }
 
 int RunProcess(const std::vector<std::string>& positional) {
@@ -195,7 +283,9 @@ int RunProcess(const std::vector<std::string>& positional) {
   }
   options.process = ProcessOptionsFromFlags();
   const ProcessResult result = ProcessCampaignFile(positional[0], options);
+  const RunInfo run = MakeRunInfo(LoadCampaign(positional[0]));
   std::ostringstream report;
+  WriteRunHeader(run, report);
   WriteProcessReport(result, report, units);
   if (!result.AllSetsOk()) {
     // Bad input: the report says why, and no file is written.
@@ -205,7 +295,9 @@ int RunProcess(const std::vector<std::string>& positional) {
     return kExitBadInput;
   }
   // Everything is computed before the first file is written.
-  const std::string json = ProcessResultToJson(result).dump(2) + "\n";
+  nlohmann::json result_json = ProcessResultToJson(result);
+  result_json["run"] = RunInfoToJson(run);
+  const std::string json = result_json.dump(2) + "\n";
   std::vector<OutFile> files;
   if (!FLAGS_out.empty()) {
     std::string section;
@@ -220,7 +312,12 @@ int RunProcess(const std::vector<std::string>& positional) {
   for (const OutFile& f : files) {
     WriteFileAtomically(FLAGS_out + "/" + f.name, f.content);
   }
-  if (!FLAGS_out.empty()) WritePlots(FLAGS_out, result, AngleFormat(units));
+  if (!FLAGS_out.empty()) {
+    std::vector<std::string> written =
+        WritePlots(FLAGS_out, result, AngleFormat(units));
+    for (const OutFile& f : files) written.push_back(f.name);
+    RemoveStaleOutputs(FLAGS_out, written);
+  }
   if (result.ModelRejected()) {
     std::cerr << "azt process: results written, model rejected (exit status "
                  "3); the status at the top of the report says why\n";
@@ -257,6 +354,10 @@ extern const Command kProcessCommand = {
     "jag3d-directions.txt\n"
     "(JAG3D flat file) for the stations with a 'reference' in the campaign\n"
     "(stations: NAME: {reference: {target: POINT, hz_gon: READING}}).\n"
+    "The folder belongs to the run: files of azt process's own names that an\n"
+    "earlier run left and this one does not write are removed (other files\n"
+    "are left alone). The report starts with a header (version, UTC time,\n"
+    "command line, every input file with its size and SHA-256).\n"
     "--units deg gives the report and plots in degrees and arc seconds.",
     {"method", "json", "out", "units", "export", "outlier_threshold_deg_s",
      "lowpass_hz", "velocity_threshold_m_s", "rotation_threshold_deg_s",

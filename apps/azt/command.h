@@ -38,6 +38,14 @@ struct Command {
 // True when stderr is a terminal (progress bars only then).
 bool StderrIsTerminal();
 
+// The command line as typed ("azt process c.yaml --out r"), arguments with
+// spaces or quotes shell-quoted; set by main() before the verb runs.
+const std::string& InvocationLine();
+void SetInvocation(int argc, char** argv);
+
+// The current time in UTC, ISO 8601 to the second ("2026-12-15T21:30:05Z").
+std::string UtcNowIso8601();
+
 }  // namespace cli
 }  // namespace azt
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -20,6 +21,41 @@ namespace azt {
 namespace cli {
 
 bool StderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+namespace {
+std::string& Invocation() {
+  static std::string line;
+  return line;
+}
+}  // namespace
+
+const std::string& InvocationLine() { return Invocation(); }
+
+void SetInvocation(int argc, char** argv) {
+  std::string line = "azt";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain =
+        !a.empty() && a.find_first_of(" \t'\"\\$`!*?;&|<>()") == std::string::npos;
+    if (plain) {
+      line += " " + a;
+    } else {
+      std::string q = "'";
+      for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      line += " " + q + "'";
+    }
+  }
+  Invocation() = line;
+}
+
+std::string UtcNowIso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm_utc{};
+  gmtime_r(&now, &tm_utc);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm_utc);
+  return buf;
+}
 
 namespace {
 
@@ -135,6 +171,7 @@ int Main(int argc, char** argv) {
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = google::GLOG_ERROR;
   google::InitGoogleLogging(argv[0]);
+  SetInvocation(argc, argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) return Usage(nullptr, "no command given");
   const std::string verb = args[0];

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "estimator/network_export.h"
+#include "io/sha256.h"
 #include "models/angle.h"
 #include "tests/test_util.h"
 #include "tests/xml_reader.h"
@@ -164,6 +165,60 @@ TEST_F(ProcessExport, BatchWritesReportResultAndExports) {
     EXPECT_EQ(
         std::system(("xmllint --noout " + out + "/gama-local.xml").c_str()), 0);
   }
+}
+
+// The report starts with its header: version, UTC time, the command line,
+// the campaign and every input file with its size and SHA-256 (the same
+// digests in result.json's "run").
+TEST_F(ProcessExport, ReportHeaderNamesEveryInputWithItsDigest) {
+  const std::string out = *dir_ + "/out_header";
+  ASSERT_EQ(RunAzt("process " + *dir_ + "/sim/campaign.yaml --method batch"
+                   " --out " + out + " >/dev/null 2>&1"),
+            0);
+  const std::string report = Slurp(out + "/report.txt");
+  EXPECT_EQ(report.rfind("azt 0.1.0 - IMU-based azimuth transfer\n", 0), 0u)
+      << report.substr(0, 200);
+  EXPECT_NE(report.find("command:  azt process "), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/result.json"));
+  const nlohmann::json& inputs = j["run"]["inputs"];
+  // campaign, 2 IMU logs, 2 TPS files
+  ASSERT_EQ(inputs.size(), 5u);
+  EXPECT_EQ(inputs[0]["path"], *dir_ + "/sim/campaign.yaml");
+  for (const nlohmann::json& in : inputs) {
+    const std::string path = in["path"];
+    EXPECT_EQ(in["size_bytes"].get<std::uintmax_t>(), fs::file_size(path));
+    EXPECT_EQ(in["sha256"].get<std::string>(), Sha256Hex(Slurp(path)));
+    EXPECT_NE(report.find(path + "  " + std::to_string(fs::file_size(path)) +
+                          " bytes  " + in["sha256"].get<std::string>()),
+              std::string::npos)
+        << path;
+  }
+  EXPECT_EQ(j["run"]["utc_time"].get<std::string>().size(), 20u);
+  EXPECT_EQ(j["status"]["code"], "ok");
+}
+
+// --out owns its folder: an euler1d run into a batch run's folder leaves no
+// batch export files, and files of other names stay.
+TEST_F(ProcessExport, EulerRunIntoBatchFolderLeavesNoBatchExports) {
+  const std::string out = *dir_ + "/out_reuse";
+  ASSERT_EQ(RunAzt("process " + *dir_ + "/sim/campaign_ref.yaml --method "
+                   "batch --out " + out + " >/dev/null 2>&1"),
+            0);
+  ASSERT_TRUE(fs::is_regular_file(out + "/covariance.csv"));
+  ASSERT_TRUE(fs::is_regular_file(out + "/gama-local.xml"));
+  std::ofstream(out + "/notes.txt") << "the surveyor's own file\n";
+  ASSERT_EQ(RunAzt("process " + *dir_ + "/sim/campaign_ref.yaml --method "
+                   "euler1d --out " + out + " >/dev/null 2>&1"),
+            0);
+  for (const char* f : {"covariance.csv", "covariance.json", "gama-local.xml",
+                        "jag3d-directions.txt"}) {
+    EXPECT_FALSE(fs::exists(out + "/" + f)) << f;
+  }
+  EXPECT_TRUE(fs::is_regular_file(out + "/report.txt"));
+  EXPECT_TRUE(fs::is_regular_file(out + "/heading.dat"));
+  EXPECT_TRUE(fs::is_regular_file(out + "/notes.txt"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/result.json"));
+  EXPECT_EQ(j["method"], "euler1d");
 }
 
 TEST_F(ProcessExport, UnitsDegInReportAndPlotsJsonStaysInGon) {
