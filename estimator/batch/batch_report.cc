@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -198,8 +199,44 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
     p.stations.push_back(st);
   }
   p.summary = SummarizeByDirection(p.transfers);
-  p.settings.emplace_back("batch variance factor",
-                          std::to_string(r.variance_factor));
+  // The settings as complete as the Euler pipeline's (pipeline.cc).
+  auto num = [](const char* fmt, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), fmt, v);
+    return std::string(buf);
+  };
+  auto& st = p.settings;
+  st.emplace_back("method", MethodName(Method::kBatch));
+  st.emplace_back("adjustment",
+                  "joint least squares of all sets (Ceres): gyro rates over "
+                  "intervals, static specific force, AC readings; one "
+                  "attitude per static period, first occupation of each "
+                  "set as the transfers' datum");
+  bool drift = false;
+  for (const SetEstimate& e : r.sets) drift |= !e.bias_drift_t_s.empty();
+  st.emplace_back("gyro bias model",
+                  drift ? "Gauss-Markov drift (bias segments)"
+                        : "one constant bias per set");
+  st.emplace_back("latitude_deg",
+                  num("%.6f", RadToDeg(data.site.latitude_rad)));
+  st.emplace_back("arw_deg_per_h_per_sqrt_hz",
+                  num("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
+  st.emplace_back("ac_sigma_mgon", num("%g", RadToMgon(data.ac_sigma_rad)));
+  st.emplace_back("imu_to_gap1_offset_gon",
+                  num("%.5f", RadToGon(r.delta_rad)) +
+                      (r.delta_estimated
+                           ? " estimated, sigma " +
+                                 num("%.3f", RadToMgon(r.delta_sigma_rad)) +
+                                 " mgon"
+                           : std::string(" fixed")));
+  st.emplace_back("imu_to_gap1_tilt_mgon",
+                  num("%.3f", RadToMgon(r.epsilon_rad)) +
+                      (r.epsilon_estimated
+                           ? " estimated, sigma " +
+                                 num("%.3f", RadToMgon(r.epsilon_sigma_rad)) +
+                                 " mgon"
+                           : std::string(" fixed")));
+  st.emplace_back("batch variance factor", num("%.4f", r.variance_factor));
   return p;
 }
 
