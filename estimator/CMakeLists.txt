@@ -13,6 +13,7 @@ azt_library(estimator
     preprocess.cc
     network_export.cc
     process_report.cc
+    report_html.cc
     psd.cc
     result.cc
     transfer.cc

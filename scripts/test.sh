@@ -5,6 +5,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+# Debian's chromium renders report.html in apps.report_html (a real browser:
+# A4 PDF and screenshot). Best effort: where it cannot be installed the test
+# skips its rendering check with a message.
+if ! command -v chromium >/dev/null 2>&1; then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "test.sh: installing chromium for the HTML report rendering test"
+  { $sudo apt-get update -qq &&
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq \
+      --no-install-recommends chromium >/dev/null; } ||
+    echo "test.sh: chromium could not be installed; apps.report_html skips its rendering check"
+fi
 
 jobs="${AZT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 export CTEST_OUTPUT_ON_FAILURE=1

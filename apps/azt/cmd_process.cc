@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <iostream>
 #include <sstream>
@@ -26,6 +27,7 @@
 #include "estimator/campaign_processing.h"
 #include "estimator/network_export.h"
 #include "estimator/process_report.h"
+#include "estimator/report_html.h"
 #include "io/atomic_file.h"
 #include "io/campaign.h"
 #include "io/errors.h"
@@ -245,18 +247,50 @@ void MakeDir(const std::string& dir) {
 
 // The figures of apps/azt/plots.h: heading (Fig. 5 left), offsets (Fig. 5
 // right, flagged transfers marked), loops (Fig. 7).
-// Returns the names of the files written.
-std::vector<std::string> WritePlots(const std::string& dir,
-                                    const ProcessResult& r,
-                                    const AngleFormat& units) {
-  const std::vector<PlotResult> plots = WriteProcessPlots(dir, r, units);
+// Writes the plots and report.html (with the plots' SVGs inline); returns
+// the names of the files written.
+std::vector<std::string> WritePlotsAndHtml(const std::string& dir,
+                                           const ProcessResult& r,
+                                           const ReportUnits units,
+                                           const RunInfo& run,
+                                           const std::string& report_text) {
+  const std::vector<PlotResult> plots =
+      WriteProcessPlots(dir, r, AngleFormat(units));
   ReportPlots("process", dir, plots);
   std::vector<std::string> names;
+  std::vector<HtmlFigure> figures;
+  std::string note;
   for (const PlotResult& p : plots) {
     if (!p.data_path.empty()) names.push_back(FileName(p.data_path));
     if (!p.script_path.empty()) names.push_back(FileName(p.script_path));
-    for (const std::string& image : p.images) names.push_back(FileName(image));
+    if (!p.note.empty()) note = p.note;
+    for (const std::string& image : p.images) {
+      names.push_back(FileName(image));
+      const std::filesystem::path path(image);
+      if (path.extension() != ".svg") continue;
+      HtmlFigure f;
+      f.name = path.stem().string();
+      f.caption = f.name == "heading"
+                      ? "Heading change since the start of each set (paper "
+                        "Fig. 5, left)"
+                  : f.name == "offsets"
+                      ? "Orientation offset of every transfer minus the mean "
+                        "of its direction, bars +-sigma; flagged transfers "
+                        "marked (paper Fig. 5, right)"
+                  : f.name == "loops"
+                      ? "Closed-loop misclosures with +-sigma (paper Fig. 7)"
+                      : f.name;
+      std::ifstream in(image, std::ios::binary);
+      std::ostringstream svg;
+      svg << in.rdbuf();
+      f.svg = svg.str();
+      figures.push_back(f);
+    }
   }
+  WriteFileAtomically(
+      dir + "/report.html",
+      ProcessReportHtml(run, r, report_text, figures, note, units));
+  names.push_back("report.html");
   return names;
 }
 
@@ -314,7 +348,7 @@ int RunProcess(const std::vector<std::string>& positional) {
   }
   if (!FLAGS_out.empty()) {
     std::vector<std::string> written =
-        WritePlots(FLAGS_out, result, AngleFormat(units));
+        WritePlotsAndHtml(FLAGS_out, result, units, run, report.str());
     for (const OutFile& f : files) written.push_back(f.name);
     RemoveStaleOutputs(FLAGS_out, written);
   }
@@ -347,7 +381,8 @@ extern const Command kProcessCommand = {
     "others are still processed and reported on stdout; no file is written);\n"
     "3 when the results were computed and written but a model test rejected\n"
     "them (the report's status and result.json's 'status' say which).\n"
-    "--out DIR writes report.txt, result.json, the plots and, for batch, the\n"
+    "--out DIR writes report.txt, report.html (the same with the plots inline,\n"
+    "self-contained, prints on A4), result.json, the plots and, for batch, the\n"
     "covariance export for network adjustment: covariance.csv and .json\n"
     "(station orientations and transfers with their full covariance),\n"
     "gama-local.xml (GNU Gama azimuths with <cov-mat>) and "

@@ -232,3 +232,10 @@ add_test(NAME apps.calibrate_null_delta COMMAND sh -c
 set_tests_properties(apps.calibrate_null_delta PROPERTIES FIXTURES_REQUIRED calib_files
   FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
   "onlyz_campaign\\.yaml:[0-9]+: imu_to_gap1_offset_gon is not given and the calibration file [^\n]*onlyz\\.yaml has no delta.*calibration used: +scale z 20\\.00 \\+- 2\\.00 ppm")
+
+# report.html of azt process --out: self-contained, the report's order, the
+# plots inline; rendered by headless chromium to an A4 PDF and a screenshot
+# (skips where chromium is not installed).
+azt_test(apps report_html)
+target_compile_definitions(apps_report_html_test PRIVATE AZT_BINARY="$<TARGET_FILE:azt>")
+add_dependencies(apps_report_html_test azt)
