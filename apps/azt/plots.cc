@@ -236,7 +236,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
     const DirectionTest test = TestDirection(ts, d.mean_rad);
     const int nflagged = static_cast<int>(ts.size()) - test.accepted;
     const std::string mean_gon =
-        F(u.large_fmt, u.Large(WrapRad0To2Pi(test.mean_rad))) + " " +
+        F(u.large_fmt, u.Large(WrapRadSymmetric(test.mean_rad))) + " " +
         u.large_unit;
     o << "# block " << di << ": " << dir_name << ", n " << ts.size() << " ("
       << nflagged << " flagged), mean of the unflagged " << mean_gon << ", SD "

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -184,6 +185,15 @@ TEST(PlotsCli, ProcessEulerHeadingOffsetsLoops) {
   for (const auto& f : flags) EXPECT_EQ(f.second, 0) << f.first;
   EXPECT_NE(ReadAll(out + "/offsets.gp").find("with yerrorbars"),
             std::string::npos);
+  // The key's direction means are signed as in the text report's summary
+  // (BOTTOM -> TOP is about -75.75 gon, not 324.25).
+  for (const nlohmann::json& d : j["summary"]) {
+    char mean[64];
+    std::snprintf(mean, sizeof(mean), "mean %.5f gon",
+                  d["mean_gon"].get<double>());
+    EXPECT_NE(ReadAll(out + "/offsets.gp").find(mean), std::string::npos)
+        << mean;
+  }
   // Fig. 7: one loop TOP-BOTTOM-TOP per set, misclosure within 4 sigma.
   const std::vector<Block> loops = ReadBlocks(out + "/loops.dat");
   ASSERT_EQ(loops.size(), 1u);
