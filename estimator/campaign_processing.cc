@@ -30,7 +30,111 @@ std::string ListPeriods(const std::vector<StaticPeriod>& p) {
     s += "[" + Num(p[i].t0_s, "%.2f") + ", " + Num(p[i].t1_s, "%.2f") + "]";
   }
   if (p.size() > 8) s += ", ...";
-  return s.empty() ? std::string("none") : s;
+  if (s.empty()) return "none";
+  // Absolute (Unix) times also as UTC, to compare with the field book.
+  const std::string utc0 = UtcTimeText(p.front().t0_s);
+  if (!utc0.empty()) {
+    s += " s = " + utc0 + " .. " + UtcTimeText(p.back().t1_s);
+  }
+  return s;
+}
+
+// " (2026-12-15 20:50:12.0 UTC)" for an absolute time, else "".
+std::string Utc(double t_s) {
+  const std::string u = UtcTimeText(t_s);
+  return u.empty() ? u : " (" + u + ")";
+}
+
+// Readings that all miss the rests by about one offset: the
+// tps_time_offset_s change d that puts the most of them at rest. Candidates:
+// whole hours (a forgotten time zone or daylight saving time, -14 .. +14 h),
+// UTC midnight of the log's day plus whole hours (a GSI time of day against
+// an IMU log in Unix time), and every shift that moves one reading to the
+// middle of one static period (any other constant). Among the best, whole
+// hours are preferred, then the smallest |d|. Returns false unless the best
+// places every reading at rest and more than d = 0 does.
+bool ProposeTimeOffset(const std::vector<double>& times_s,
+                       const std::vector<StaticPeriod>& periods,
+                       double log_start_s, double* d_s, int* placed) {
+  auto count = [&](double d) {
+    int n = 0;
+    for (double t : times_s) {
+      for (const StaticPeriod& p : periods) {
+        if (t + d >= p.t0_s && t + d <= p.t1_s) {
+          ++n;
+          break;
+        }
+      }
+    }
+    return n;
+  };
+  std::vector<std::pair<double, bool>> candidates;  // d, whole hours
+  for (int k = -14; k <= 14; ++k) candidates.push_back({k * 3600.0, true});
+  if (log_start_s > 1e8) {
+    const double midnight_s = std::floor(log_start_s / 86400.0) * 86400.0;
+    for (int k = -14; k <= 14; ++k)
+      candidates.push_back({midnight_s + k * 3600.0, true});
+  }
+  for (double t : times_s)
+    for (const StaticPeriod& p : periods)
+      candidates.push_back({std::round(0.5 * (p.t0_s + p.t1_s) - t), false});
+  const int now = count(0.0);
+  int best = -1;
+  double best_d = 0.0;
+  bool best_hours = false;
+  for (const auto& [d, hours] : candidates) {
+    const int n = count(d);
+    const bool better =
+        n > best || (n == best && hours && !best_hours) ||
+        (n == best && hours == best_hours && std::fabs(d) < std::fabs(best_d));
+    if (better) {
+      best = n;
+      best_d = d;
+      best_hours = hours;
+    }
+  }
+  *d_s = best_d;
+  *placed = best;
+  return best == static_cast<int>(times_s.size()) && best > now;
+}
+
+// Static periods with the excluded log spans cut out; pieces shorter than
+// min_static_s (the motion detection's minimum rest) are dropped.
+std::vector<StaticPeriod> CutSpans(const std::vector<StaticPeriod>& periods,
+                                   const std::vector<ImuSample>& samples,
+                                   const std::vector<const Exclusion*>& spans,
+                                   double min_static_s) {
+  std::vector<StaticPeriod> out = periods;
+  for (const Exclusion* x : spans) {
+    std::vector<StaticPeriod> next;
+    for (const StaticPeriod& p : out) {
+      if (x->t1_s < p.t0_s || x->t0_s > p.t1_s) {
+        next.push_back(p);
+        continue;
+      }
+      const StaticPeriod pieces[2] = {{p.t0_s, x->t0_s, 0, 0},
+                                      {x->t1_s, p.t1_s, 0, 0}};
+      for (StaticPeriod q : pieces) {
+        if (!(q.t1_s - q.t0_s >= min_static_s)) continue;
+        auto at = [&](double t) {
+          return static_cast<std::size_t>(
+              std::lower_bound(samples.begin(), samples.end(), t,
+                               [](const ImuSample& a, double v) {
+                                 return a.time_s < v;
+                               }) -
+              samples.begin());
+        };
+        q.begin = std::max(p.begin, at(q.t0_s));
+        q.end = std::min(p.end, at(std::nextafter(q.t1_s, 1e300)));
+        if (q.end <= q.begin) continue;
+        q.t0_s = samples[q.begin].time_s;
+        q.t1_s = samples[q.end - 1].time_s;
+        next.push_back(q);
+      }
+    }
+    out = std::move(next);
+  }
+  return out;
 }
 
 Method ToMethod(ProcessingMethod m) {
@@ -77,6 +181,17 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
                      "no sample rate: give imu.rate_hz in the campaign");
   }
   if (!log.rate_warning.empty()) out->notes.push_back(log.rate_warning);
+  if (!log.truncation_warning.empty()) {
+    Finding f;
+    f.severity = FindingSeverity::kWarning;
+    f.check = "truncated_row";
+    f.set = spec.name;
+    f.where = log.truncation_warning.substr(
+        0, log.truncation_warning.find(": "));
+    f.message = log.truncation_warning.substr(f.where.size() + 2) +
+                "; check that the log's end is where the set ended";
+    out->findings.push_back(f);
+  }
   if (log.sequence_gaps > 0) {
     out->notes.push_back(std::to_string(log.sequence_gaps) +
                          " sequence gap(s), " +
@@ -111,6 +226,23 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
     d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, options.motion);
   }
 
+  // The campaign's exclusions for this set.
+  std::vector<const Exclusion*> spans, stations, readings;
+  for (const Exclusion& x : c.exclusions) {
+    if (x.set != spec.name) continue;
+    if (x.kind == ExclusionKind::kImuSpan) spans.push_back(&x);
+    if (x.kind == ExclusionKind::kStation) stations.push_back(&x);
+    if (x.kind == ExclusionKind::kReading) readings.push_back(&x);
+  }
+  if (!spans.empty()) {
+    d.static_periods = CutSpans(d.static_periods, d.samples, spans,
+                                options.motion.min_static_s);
+  }
+  std::vector<int> dropped_by(c.exclusions.size(), 0);
+  auto exclusion_index = [&](const Exclusion* x) {
+    return static_cast<std::size_t>(x - c.exclusions.data());
+  };
+
   if (d.static_periods.empty()) {
     throw InputError(spec.imu_path, 0,
                      "set " + spec.name +
@@ -118,9 +250,26 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
                          "static_intervals or check the motion-detection "
                          "thresholds)");
   }
-  // Readings, tied to their static periods.
+  // Readings, tied to their static periods. Those outside every period are
+  // collected first, so that the message can say whether all of them miss
+  // by one offset.
+  std::vector<AcObservation> outside;
   for (const TpsFileSpec& f : spec.tps) {
     for (const TpsReading& r : f.readings) {
+      const std::string station = r.station.empty() ? f.station : r.station;
+      const double t_imu_s = r.time_s + spec.tps_time_offset_s;
+      const Exclusion* excluded_by = nullptr;
+      for (const Exclusion* x : stations)
+        if (x->station == station) excluded_by = x;
+      for (const Exclusion* x : readings)
+        if (x->file == r.source_file && x->line == r.source_line)
+          excluded_by = x;
+      for (const Exclusion* x : spans)
+        if (t_imu_s >= x->t0_s && t_imu_s <= x->t1_s) excluded_by = x;
+      if (excluded_by != nullptr) {
+        ++dropped_by[exclusion_index(excluded_by)];
+        continue;
+      }
       AcObservation a;
       a.station = r.station.empty() ? f.station : r.station;
       a.time_s = r.time_s + spec.tps_time_offset_s;
@@ -158,18 +307,62 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
           }
         }
         if (a.period < 0) {
-          throw InputError(
-              a.source_file, a.source_line,
-              "reading of station " + a.station + " at t = " +
-                  Num(a.time_s, "%.3f") +
-                  " s (tps_time_offset_s applied) lies outside every static "
-                  "period of set " + spec.name + " (" +
-                  ListPeriods(d.static_periods) +
-                  " s); expected a time at rest");
+          outside.push_back(a);
+          continue;
         }
       }
       d.ac.push_back(a);
     }
+  }
+  if (!outside.empty()) {
+    const AcObservation& a = outside.front();
+    const std::string offset_text =
+        spec.tps_time_offset_s != 0.0
+            ? "tps_time_offset_s " + Num(spec.tps_time_offset_s, "%.3f") +
+                  " s applied"
+            : std::string("no tps_time_offset_s set");
+    std::string message =
+        "reading of station " + a.station + " at t = " +
+        Num(a.time_s, "%.3f") + " s" + Utc(a.time_s) + " (" + offset_text +
+        ") lies outside every static period of set " + spec.name + " (" +
+        ListPeriods(d.static_periods) + " s); expected a time at rest";
+    std::vector<double> times_s;
+    for (const AcObservation& o : d.ac) times_s.push_back(o.time_s);
+    for (const AcObservation& o : outside) times_s.push_back(o.time_s);
+    double shift_s = 0.0;
+    int placed = 0;
+    if (ProposeTimeOffset(times_s, d.static_periods, d.samples.front().time_s,
+                          &shift_s, &placed)) {
+      message += "; " + std::to_string(outside.size()) + " of the set's " +
+                 std::to_string(times_s.size()) +
+                 " readings miss the rests, and all of them fall at rest "
+                 "with tps_time_offset_s: " +
+                 Num(spec.tps_time_offset_s + shift_s, "%.1f") +
+                 " (IMU time = TPS time + tps_time_offset_s; were the "
+                 "clocks synchronised, is a time zone forgotten?)";
+    } else if (outside.size() > 1) {
+      message += " (" + std::to_string(outside.size()) + " readings of set " +
+                 spec.name + " are outside)";
+    }
+    throw InputError(a.source_file, a.source_line, message);
+  }
+  for (std::size_t k = 0; k < c.exclusions.size(); ++k) {
+    const Exclusion& x = c.exclusions[k];
+    if (x.set != spec.name) continue;
+    Finding f;
+    f.severity = FindingSeverity::kNote;
+    f.check = "excluded";
+    f.set = spec.name;
+    f.station = x.station;
+    f.where = x.kind == ExclusionKind::kReading
+                  ? x.file_as_written + ":" + std::to_string(x.line)
+                  : x.Describe();
+    f.message = "excluded by the campaign (" + x.Describe() + "): " +
+                x.reason;
+    if (x.kind == ExclusionKind::kStation || x.kind == ExclusionKind::kImuSpan) {
+      f.message += "; " + std::to_string(dropped_by[k]) + " reading(s) dropped";
+    }
+    out->findings.push_back(f);
   }
   std::stable_sort(d.ac.begin(), d.ac.end(),
                    [](const AcObservation& x, const AcObservation& y) {
@@ -301,13 +494,27 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
     out.calibration = LoadCalibrationFile(*c.calibration_path);
     ApplyCalibration(c, &out);
   }
-  out.campaign_method = ToMethod(c.processing.method);
+  if (c.processing.method_given) {
+    out.campaign_method = ToMethod(c.processing.method);
+  }
   if (!c.processing.bias_drift.empty()) {
     batch::BiasDrift b = batch::BiasDrift::kAuto;
     batch::ParseBiasDrift(c.processing.bias_drift, &b);  // validated by io
     out.campaign_bias_drift = b;
   }
+  for (const Exclusion& x : c.exclusions) {
+    if (x.kind != ExclusionKind::kSet) continue;
+    Finding f;
+    f.severity = FindingSeverity::kNote;
+    f.check = "excluded";
+    f.set = x.set;
+    f.where = c.path + ":" + std::to_string(x.yaml_line);
+    f.message = "set " + x.set + " excluded by the campaign, not read: " +
+                x.reason;
+    out.findings.push_back(f);
+  }
   for (const SetSpec& spec : c.sets) {
+    if (spec.excluded) continue;
     LoadedSet ls;
     try {
       LoadSet(c, spec, options, &ls);
@@ -331,8 +538,9 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
     po.method = *options.method;
     method_note = "command line";
   } else {
-    po.method = loaded.campaign_method.value_or(Method::kEuler3d);
-    method_note = "campaign";
+    po.method = loaded.campaign_method.value_or(Method::kBatch);
+    method_note = loaded.campaign_method ? "campaign (processing.method)"
+                                         : "default (batch)";
   }
   CampaignData data = loaded.data;
   for (LoadedSet& s : loaded.sets) {
@@ -390,11 +598,15 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
       sr.error = s.error;
     }
     if (!sr.ok) r.failed_sets.push_back(sr.name);
+    sr.findings.insert(sr.findings.begin(), s.findings.begin(),
+                       s.findings.end());
     for (const std::string& n : s.notes) {
       r.settings.emplace_back("note " + sr.name, n);
     }
     r.sets.push_back(std::move(sr));
   }
+  r.findings.insert(r.findings.begin(), loaded.findings.begin(),
+                    loaded.findings.end());
   r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
                     {"method source", method_note});
   for (const auto& kv : loaded.calibration_settings) r.settings.push_back(kv);

@@ -6,9 +6,14 @@
 // pipeline. A set whose files are bad (a reading outside every static
 // period, a station not under `stations`, a broken row) fails with its
 // reason (file and line) and the others go on; a bad campaign file itself
-// throws InputError.
+// throws InputError. The campaign's exclusions (io/campaign.h) are applied
+// here: excluded sets are not loaded, a station's readings or single
+// readings are dropped, a log span is cut out of the static periods; each
+// is a kNote finding with the user's reason. When every reading of a set
+// misses the rests by a near-constant offset, the message proposes the
+// tps_time_offset_s that would place them (IMU time = TPS time + offset).
 //
-// Calibration file (SPEC 3.5 `calibration: calib.yaml`, written by
+// Calibration file (docs/campaign.md `calibration: calib.yaml`, written by
 // `azt calibrate`, io/calibration_file.h). Precedence, per parameter
 // (delta, epsilon; the scale factors have no campaign key):
 //  * the campaign writes a number (imu_to_gap1_offset_gon: 100.4321):
@@ -42,7 +47,7 @@
 namespace azt {
 
 struct CampaignProcessOptions {
-  // Method to use; nullopt: the campaign's processing.method, else euler3d.
+  // Method to use; nullopt: the campaign's processing.method, else batch.
   std::optional<Method> method;
   ProcessOptions process;  // its method is overridden as above
   // For Method::kBatch. Its bias_drift kAuto yields to the campaign's
@@ -57,6 +62,9 @@ struct LoadedSet {
   SetData data;
   PreprocessReport preprocess;
   std::vector<std::string> notes;  // e.g. rate warnings, sequence gaps
+  // Found while loading: a truncated last log row (kWarning), what the
+  // campaign's exclusions removed from this set (kNote).
+  std::vector<Finding> findings;
 };
 
 struct LoadedCampaign {
@@ -73,6 +81,9 @@ struct LoadedCampaign {
   std::vector<std::pair<std::string, std::string>> calibration_settings;
   // processing.bias_drift of the campaign; nullopt when not given.
   std::optional<batch::BiasDrift> campaign_bias_drift;
+  // The campaign's exclusions, one kNote each with the user's reason
+  // (check "excluded"); whole sets excluded are not in `sets`.
+  std::vector<Finding> findings;
 };
 
 // Reads the campaign and all its sets. Throws InputError for a bad

@@ -138,8 +138,8 @@ std::string FormatCalibrationFile(const CalibrationFile& c) {
   const std::vector<std::string> params = c.Parameters();
   const std::vector<std::string> units = c.Units();
   std::ostringstream y;
-  y << "# azt calibration: IMU-to-GAP1 misalignment (delta, epsilon; SPEC 1, "
-       "2) and\n"
+  y << "# azt calibration: IMU-to-GAP1 misalignment (delta, epsilon; "
+       "docs/conventions.md) and\n"
        "# gyro scale factors, estimated by `azt calibrate` (batch "
        "adjustment of a\n"
        "# calibration campaign). Use it from a campaign with\n"

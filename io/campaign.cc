@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -38,8 +39,31 @@ class Checker {
                  const std::vector<std::string>& valid,
                  bool allow_others = false) const {
     std::set<std::string> seen;
+    std::string previous_key, previous_value;
     for (auto it = map.begin(); it != map.end(); ++it) {
       const std::string key = it->first.Scalar();
+      const bool digits =
+          !key.empty() && key.find_first_not_of("0123456789") ==
+                              std::string::npos;
+      if (digits && it->second.IsNull() && !previous_value.empty() &&
+          std::find(valid.begin(), valid.end(), key) == valid.end()) {
+        Fail(it->first, "a decimal comma? '" + previous_key + ": " +
+                            previous_value + "," + key +
+                            "' reads as two entries, " + previous_key + ": " +
+                            previous_value + " and '" + key +
+                            "'; azt reads a decimal point: write " +
+                            previous_key + ": " + previous_value + "." + key);
+      }
+      previous_key = key;
+      previous_value.clear();
+      if (it->second.IsScalar()) {
+        double v = 0.0;
+        const std::string& t = it->second.Scalar();
+        const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (r.ec == std::errc() && r.ptr == t.data() + t.size()) {
+          previous_value = t;
+        }
+      }
       if (!seen.insert(key).second) {
         Fail(it->first, "key '" + key + "' appears twice in " + where);
       }
@@ -74,9 +98,27 @@ class Checker {
     if (b < e && *b == '+') ++b;
     const auto r = std::from_chars(b, e, v);
     if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) {
-      Fail(n, what + ": a finite number expected, got '" + s + "'");
+      Fail(n, what + ": a finite number expected, got '" + s + "'" +
+                  DecimalCommaHint(s));
     }
     return v;
+  }
+
+  // " (a decimal comma: write 37.12345)" when s is a number with a decimal
+  // comma, else "".
+  static std::string DecimalCommaHint(const std::string& s) {
+    const size_t comma = s.find(',');
+    if (comma == std::string::npos) return "";
+    std::string dotted = s;
+    dotted[comma] = '.';
+    double v = 0.0;
+    const auto r =
+        std::from_chars(dotted.data(), dotted.data() + dotted.size(), v);
+    if (r.ec != std::errc() || r.ptr != dotted.data() + dotted.size()) {
+      return "";
+    }
+    return " (a decimal comma: azt reads a decimal point, write " + dotted +
+           ")";
   }
 
   double NumberIn(const YAML::Node& n, const std::string& what, double lo,
@@ -108,7 +150,8 @@ class Checker {
     if (b < e && *b == '+') ++b;
     const auto r = std::from_chars(b, e, v);
     if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) {
-      Fail(n, what + ": a number or 'estimate' expected, got '" + s + "'");
+      Fail(n, what + ": a number or 'estimate' expected, got '" + s + "'" +
+                  DecimalCommaHint(s));
     }
     return v;
   }
@@ -154,12 +197,160 @@ class Checker {
   std::string file_;
 };
 
+// "hh:mm:ss[.s]" as seconds of the day; false when s is not one.
+bool ParseClockTime(const std::string& s, double* seconds) {
+  int hh = 0, mm = 0;
+  double ss = 0.0;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%d:%d:%lf%c", &hh, &mm, &ss, &tail) != 3)
+    return false;
+  if (hh < 0 || hh > 47 || mm < 0 || mm > 59 || !(ss >= 0.0 && ss < 60.0))
+    return false;
+  *seconds = hh * 3600.0 + mm * 60.0 + ss;
+  return true;
+}
+
+std::string Normal(const std::string& path) {
+  return fs::path(path).lexically_normal().string();
+}
+
+// An `exclude` entry as read, before the sets are known.
+struct PendingExclusion {
+  Exclusion x;
+  YAML::Node node;
+};
+
+std::vector<PendingExclusion> ReadExclusions(const YAML::Node& list,
+                                             const Checker& check,
+                                             const std::string& folder) {
+  std::vector<PendingExclusion> out;
+  if (!list.IsSequence()) {
+    check.Fail(list,
+               "exclude: a list of {set, station, reading, time_s, "
+               "imu_time_s, reason} entries expected");
+  }
+  for (const YAML::Node& n : list) {
+    check.RequireMap(n, "exclude entry");
+    check.CheckKeys(n, "an exclude entry",
+                    {"set", "station", "reading", "time_s", "imu_time_s",
+                     "reason"});
+    PendingExclusion p;
+    p.node.reset(n);
+    Exclusion& x = p.x;
+    x.yaml_line = n.Mark().line + 1;
+    x.reason = check.String(check.Required(n, "reason", "an exclude entry"),
+                            "exclude reason");
+    if (n["set"]) x.set = check.String(n["set"], "exclude set");
+    if (n["station"]) x.station = check.String(n["station"], "exclude station");
+    const bool has_time = static_cast<bool>(n["time_s"]);
+    const bool has_span = static_cast<bool>(n["imu_time_s"]);
+    const bool has_reading = static_cast<bool>(n["reading"]);
+    if (has_time + has_span + has_reading > 1) {
+      check.Fail(n,
+                 "exclude entry: one of reading (file:line), time_s (with "
+                 "station) or imu_time_s ([t0, t1]) expected, not several");
+    }
+    if (has_reading) {
+      const std::string r = check.String(n["reading"], "exclude reading");
+      const size_t colon = r.rfind(':');
+      int line = 0;
+      if (colon != std::string::npos && colon > 0) {
+        const auto res =
+            std::from_chars(r.data() + colon + 1, r.data() + r.size(), line);
+        if (res.ec != std::errc() || res.ptr != r.data() + r.size()) line = 0;
+      }
+      if (line < 1) {
+        check.Fail(n["reading"],
+                   "exclude reading: FILE:LINE expected (the TPS file as "
+                   "written under the set's tps and the 1-based line), got '" +
+                       r + "'");
+      }
+      if (!x.station.empty()) {
+        check.Fail(n["station"],
+                   "exclude entry: a reading by FILE:LINE needs no station");
+      }
+      x.kind = ExclusionKind::kReading;
+      x.file_as_written = r.substr(0, colon);
+      x.file = Normal(fs::path(x.file_as_written).is_absolute()
+                          ? x.file_as_written
+                          : (fs::path(folder) / x.file_as_written).string());
+      x.line = line;
+    } else if (has_time) {
+      if (x.set.empty() || x.station.empty()) {
+        check.Fail(n, "exclude entry: a reading by time_s needs set and "
+                      "station");
+      }
+      const YAML::Node t = n["time_s"];
+      double v = 0.0;
+      if (t.IsScalar() && ParseClockTime(t.Scalar(), &v)) {
+        x.time_s = v;
+      } else {
+        x.time_s = check.Number(t, "exclude time_s (seconds, or hh:mm:ss)");
+      }
+      x.kind = ExclusionKind::kReading;
+    } else if (has_span) {
+      if (x.set.empty()) {
+        check.Fail(n, "exclude entry: a log span imu_time_s needs the set");
+      }
+      if (!x.station.empty()) {
+        check.Fail(n["station"],
+                   "exclude entry: a log span concerns the whole log; give "
+                   "no station");
+      }
+      const YAML::Node span = n["imu_time_s"];
+      if (!span.IsSequence() || span.size() != 2) {
+        check.Fail(span, "exclude imu_time_s: [t0_s, t1_s] expected");
+      }
+      x.t0_s = check.Number(span[0], "exclude imu_time_s t0_s");
+      x.t1_s = check.Number(span[1], "exclude imu_time_s t1_s");
+      if (!(x.t1_s > x.t0_s)) {
+        check.Fail(span, "exclude imu_time_s: t1_s must be after t0_s");
+      }
+      x.kind = ExclusionKind::kImuSpan;
+    } else if (!x.station.empty()) {
+      if (x.set.empty()) {
+        check.Fail(n, "exclude entry: a station's readings are excluded per "
+                      "set; give the set");
+      }
+      x.kind = ExclusionKind::kStation;
+    } else {
+      if (x.set.empty()) {
+        check.Fail(n, "exclude entry: set, reading (FILE:LINE) expected");
+      }
+      x.kind = ExclusionKind::kSet;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
 bool IsImuLog(FileKind k) {
   return k == FileKind::kKvhCsv || k == FileKind::kKvhBinaryA ||
          k == FileKind::kKvhBinaryB;
 }
 
 }  // namespace
+
+std::string Exclusion::Describe() const {
+  char buf[64];
+  switch (kind) {
+    case ExclusionKind::kSet:
+      return "set " + set;
+    case ExclusionKind::kStation:
+      return "set " + set + ", station " + station + " (all its readings)";
+    case ExclusionKind::kReading:
+      if (time_s && !station.empty()) {
+        std::snprintf(buf, sizeof(buf), "%.3f", *time_s);
+        return "set " + set + ", station " + station + " at " + buf +
+               " s (" + file_as_written + ":" + std::to_string(line) + ")";
+      }
+      return file_as_written + ":" + std::to_string(line);
+    case ExclusionKind::kImuSpan:
+      std::snprintf(buf, sizeof(buf), "%.3f .. %.3f", t0_s, t1_s);
+      return "set " + set + ", IMU log t = " + buf + " s";
+  }
+  return "?";
+}
 
 const char* ProcessingMethodName(ProcessingMethod m) {
   switch (m) {
@@ -224,7 +415,7 @@ Campaign LoadCampaign(const std::string& path) {
   check.CheckKeys(root, "the campaign",
                   {"name", "site", "imu", "tps", "imu_to_gap1_offset_gon",
                    "imu_to_gap1_tilt_mgon", "calibration", "stations", "sets",
-                   "processing"});
+                   "processing", "exclude"});
 
   c.name = root["name"] ? check.String(root["name"], "name")
                         : fs::path(path).stem().string();
@@ -458,6 +649,25 @@ Campaign LoadCampaign(const std::string& path) {
   if (!sets.IsSequence() || sets.size() == 0) {
     check.Fail(sets, "sets: a list of sets ({name, imu, tps, ...}) expected");
   }
+  std::vector<PendingExclusion> pending;
+  if (root["exclude"]) pending = ReadExclusions(root["exclude"], check, c.folder);
+  auto set_excluded = [&](const std::string& name) {
+    for (const PendingExclusion& p : pending)
+      if (p.x.kind == ExclusionKind::kSet && p.x.set == name) return true;
+    return false;
+  };
+  auto skip_lines_of = [&](const std::string& resolved,
+                           const std::string& set_name) {
+    std::set<int> lines;
+    for (const PendingExclusion& p : pending) {
+      if (p.x.kind == ExclusionKind::kReading && !p.x.time_s &&
+          p.x.file == Normal(resolved) &&
+          (p.x.set.empty() || p.x.set == set_name)) {
+        lines.insert(p.x.line);
+      }
+    }
+    return lines;
+  };
   std::set<std::string> set_names;
   for (const YAML::Node& sn : sets) {
     check.RequireMap(sn, "set");
@@ -469,6 +679,12 @@ Campaign LoadCampaign(const std::string& path) {
     s.name = check.String(check.Required(sn, "name", "a set"), "set name");
     if (!set_names.insert(s.name).second)
       check.Fail(sn["name"], "set name '" + s.name + "' appears twice");
+    if (set_excluded(s.name)) {
+      // Excluded: nothing of it is read (its files may be broken).
+      s.excluded = true;
+      c.sets.push_back(std::move(s));
+      continue;
+    }
     const std::string where = "set " + s.name;
     const YAML::Node imu_node = check.Required(sn, "imu", where);
     s.imu_path = check.ExistingFile(imu_node, where + ".imu", c.folder);
@@ -543,6 +759,13 @@ Campaign LoadCampaign(const std::string& path) {
         }
         GsiReadOptions o;
         o.station = f.station;
+        o.skip_lines = skip_lines_of(f.path, s.name);
+        if (!o.skip_lines.empty() && !f.periods.empty()) {
+          check.Fail(t["periods"],
+                     where + ": " + f.path_as_written +
+                         " has both periods and an excluded reading; leave "
+                         "the excluded reading's period out of the list");
+        }
         f.readings = ReadLeicaGsi(f.path, o);
         if (!f.periods.empty()) {
           if (f.periods.size() != f.readings.size()) {
@@ -566,11 +789,18 @@ Campaign LoadCampaign(const std::string& path) {
                   "each "
                   "reading itself; 'station' and 'periods' are for GSI files");
         }
-        f.readings = ReadTpsText(f.path);
+        f.readings = ReadTpsText(f.path, skip_lines_of(f.path, s.name));
       } else {
-        check.Fail(file_node, where + ".tps: '" + f.path_as_written + "' is " +
-                                  FileKindName(kind) +
-                                  ", not TPS text or Leica GSI");
+        check.Fail(file_node,
+                   where + ".tps: '" + f.path_as_written + "' is " +
+                       (kind == FileKind::kUnknown
+                            ? std::string("neither TPS text (lines 'station "
+                                          "time_s hz_gon [v_gon [face]]') nor "
+                                          "Leica GSI (lines of words like "
+                                          "'21.324+0006256123'); see "
+                                          "docs/formats.md")
+                            : std::string(FileKindName(kind)) +
+                                  ", not TPS text or Leica GSI"));
       }
       for (const TpsReading& r : f.readings) {
         if (c.FindStation(r.station) == nullptr) {
@@ -588,6 +818,78 @@ Campaign LoadCampaign(const std::string& path) {
     c.sets.push_back(std::move(s));
   }
 
+  // Exclusions, now that sets and files are known.
+  for (PendingExclusion& p : pending) {
+    Exclusion& x = p.x;
+    const SetSpec* set = nullptr;
+    if (!x.set.empty()) {
+      for (const SetSpec& s : c.sets)
+        if (s.name == x.set) set = &s;
+      if (set == nullptr) {
+        std::string list;
+        for (const SetSpec& s : c.sets) list += (list.empty() ? "" : ", ") + s.name;
+        check.Fail(p.node["set"], "exclude set: no set '" + x.set +
+                                      "' in the campaign (" + list + ")");
+      }
+    }
+    if (!x.station.empty() && c.FindStation(x.station) == nullptr) {
+      check.Fail(p.node["station"], "exclude station: '" + x.station +
+                                        "' is not listed under 'stations'");
+    }
+    if (set != nullptr && set->excluded && x.kind != ExclusionKind::kSet) {
+      check.Fail(p.node, "exclude entry: set " + x.set +
+                             " is excluded as a whole already");
+    }
+    if (x.kind == ExclusionKind::kReading && !x.time_s) {
+      std::vector<const SetSpec*> owners;
+      for (const SetSpec& s : c.sets)
+        for (const TpsFileSpec& f : s.tps)
+          if (Normal(f.path) == x.file && (x.set.empty() || s.name == x.set) &&
+              (owners.empty() || owners.back() != &s))
+            owners.push_back(&s);
+      if (owners.size() > 1) {
+        std::string list;
+        for (const SetSpec* o : owners)
+          list += (list.empty() ? "" : ", ") + o->name;
+        check.Fail(p.node["reading"],
+                   "exclude reading: '" + x.file_as_written +
+                       "' is a TPS file of several sets (" + list +
+                       "); give the set too: {set: NAME, reading: ...}");
+      }
+      const SetSpec* owner = owners.empty() ? nullptr : owners.front();
+      if (owner == nullptr) {
+        check.Fail(p.node["reading"],
+                   "exclude reading: '" + x.file_as_written +
+                       "' is not a TPS file of " +
+                       (x.set.empty() ? std::string("any set")
+                                      : "set " + x.set) +
+                       " (write the file as under the set's tps)");
+      }
+      x.set = owner->name;
+    } else if (x.kind == ExclusionKind::kReading) {
+      std::vector<const TpsReading*> hits;
+      for (const TpsFileSpec& f : set->tps)
+        for (const TpsReading& r : f.readings)
+          if (r.station == x.station && std::isfinite(r.time_s) &&
+              std::fabs(r.time_s - *x.time_s) <= kExcludeTimeToleranceS)
+            hits.push_back(&r);
+      if (hits.size() != 1) {
+        check.Fail(p.node["time_s"],
+                   "exclude time_s: " + std::to_string(hits.size()) +
+                       " readings of station " + x.station + " in set " +
+                       x.set + " within 0.5 s of this time (the file's own "
+                       "time, before tps_time_offset_s); exactly one expected" +
+                       (hits.size() > 1 ? "; give reading: FILE:LINE instead"
+                                        : ""));
+      }
+      x.file = hits[0]->source_file;
+      x.line = hits[0]->source_line;
+      for (const TpsFileSpec& f : set->tps)
+        if (f.path == x.file) x.file_as_written = f.path_as_written;
+    }
+    c.exclusions.push_back(x);
+  }
+
   if (root["processing"]) {
     const YAML::Node p = root["processing"];
     check.RequireMap(p, "processing");
@@ -596,6 +898,7 @@ Campaign LoadCampaign(const std::string& path) {
       const std::string key = it->first.Scalar();
       if (key == "method") {
         const std::string m = check.String(it->second, "processing.method");
+        c.processing.method_given = true;
         if (m == "euler1d") {
           c.processing.method = ProcessingMethod::kEuler1d;
         } else if (m == "euler3d") {

@@ -1,4 +1,4 @@
-// Campaign file (SPEC 3.5): what was measured where, read from YAML and
+// Campaign file (docs/campaign.md): what was measured where, read from YAML and
 // validated completely before any work starts. Values are kept in the
 // file's units (gon, mgon, degrees, as the key names say); the processing
 // pipeline turns them into the SI/radian CampaignData of the estimator.
@@ -11,7 +11,9 @@
 //   or out of range; duplicate station or set names; a remap with
 //   determinant -1; files that do not exist (paths are relative to the
 //   campaign file) or are not of the kind expected; a GSI file without its
-//   station; a station used by a TPS file but not listed under `stations`.
+//   station; a station used by a TPS file but not listed under `stations`;
+//   exclusions naming a set, station, file or line that does not exist, or
+//   without a reason. A decimal comma (37,12345) is named as such.
 // imu_to_gap1_offset_gon is required unless `calibration` names a file
 // (then the file's delta is used; see estimator/campaign_processing.h for
 // the precedence of written values over the calibration file).
@@ -54,6 +56,8 @@ struct TpsFileSpec {
 
 struct SetSpec {
   std::string name;
+  // Excluded by the campaign (a kSet Exclusion): nothing else is read.
+  bool excluded = false;
   std::string imu_path;  // resolved
   std::vector<TpsFileSpec> tps;
   double tps_time_offset_s = 0.0;
@@ -65,7 +69,7 @@ struct SetSpec {
 
 // The Hz circle reading, at a station's set-up, to a network point (a
 // reference target): it turns the station orientation o into an azimuth,
-// azimuth(station -> target) = o + hz (SPEC 1), which network adjustment
+// azimuth(station -> target) = o + hz (docs/campaign.md), which network adjustment
 // software can use (`azt process --out`, estimator/network_export.h).
 // One per station: further targets would give azimuths with the same o,
 // perfectly correlated (a singular covariance matrix).
@@ -98,8 +102,50 @@ struct StationSpec {
   int yaml_line = 0;
 };
 
+// What the user excludes from the processing, each with the reason given
+// (listed in the report). Campaign key `exclude`, a list (docs/campaign.md):
+//   exclude:
+//     - {set: set04, reason: tripod knocked}                  # a whole set
+//     - {set: set02, station: TOP, reason: prism fogged}      # its readings
+//     - {reading: set03_tps.txt:7, reason: wrong target}      # file:line
+//     - {set: set05, station: BOTTOM, time_s: 1734291012.4,
+//        reason: double pointing}                             # station+time
+//     - {set: set06, imu_time_s: [120.0, 135.5],
+//        reason: someone leaned on the rail}                  # a log span
+// An excluded set's files are not read at all (they may be broken or
+// missing); an excluded file:line is skipped by the TPS reader (the line
+// may be malformed). A reading by station and time is the one reading of
+// that station in the set within kExcludeTimeToleranceS of time_s (on the
+// TPS file's time scale, before tps_time_offset_s; for GSI the time of day
+// in seconds, or "hh:mm:ss"). A log span [t0, t1] (IMU time) is not used as
+// rest: static periods are cut to avoid it, and readings in it (after
+// tps_time_offset_s) are dropped.
+enum class ExclusionKind { kSet, kStation, kReading, kImuSpan };
+
+// Half the 1 s resolution of GSI WI 560 times: a written time matches a
+// reading when within it.
+constexpr double kExcludeTimeToleranceS = 0.5;
+
+struct Exclusion {
+  ExclusionKind kind = ExclusionKind::kSet;
+  std::string set;
+  std::string station;  // kStation; kReading when given by station and time
+  // kReading: the reading's file (resolved path, as written) and line; for
+  // one given by station and time, the reading it matched.
+  std::string file;
+  std::string file_as_written;
+  int line = 0;
+  std::optional<double> time_s;  // kReading by station and time
+  double t0_s = 0.0, t1_s = 0.0;  // kImuSpan
+  std::string reason;
+  int yaml_line = 0;
+  // "set02_tps.txt:7", "set02, TOP at t = 45296 s", ... for the report.
+  std::string Describe() const;
+};
+
 struct ProcessingSpec {
   ProcessingMethod method = ProcessingMethod::kBatch;
+  bool method_given = false;  // processing.method written
   bool static_intervals_auto = true;
   std::vector<StaticInterval> static_intervals;  // when not auto
   // Gyro bias model of the batch adjustment: "auto", "constant" or
@@ -133,6 +179,7 @@ struct Campaign {
   std::vector<StationSpec> stations;
   std::vector<SetSpec> sets;
   ProcessingSpec processing;
+  std::vector<Exclusion> exclusions;  // in the campaign's order
 
   GeodeticPosition site() const;  // radians
   // How the sets' IMU logs are to be read.

@@ -2,7 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -47,7 +51,53 @@ bool LooksLikeTpsLine(const std::string& line) {
   return true;
 }
 
+// A line recognisably meant as TPS text though not a valid one: 3 to 8
+// fields when commas, semicolons and blanks all separate, the second
+// starting like a number (a decimal comma, a typo inside a number, an extra
+// word at the end, comma-separated values).
+bool LooksMeantAsTpsLine(const std::string& line) {
+  std::vector<std::string> f;
+  std::string tok;
+  for (char c : line) {
+    if (std::isspace(static_cast<unsigned char>(c)) || c == ',' || c == ';') {
+      if (!tok.empty()) f.push_back(tok);
+      tok.clear();
+    } else {
+      tok += c;
+    }
+  }
+  if (!tok.empty()) f.push_back(tok);
+  if (f.size() < 3 || f.size() > 8) return false;
+  const char c = f[1][0];
+  return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' ||
+         c == '.';
+}
+
 }  // namespace
+
+bool StripUtf8Bom(std::string* line) {
+  if (line->size() >= 3 && line->compare(0, 3, "\xEF\xBB\xBF") == 0) {
+    line->erase(0, 3);
+    return true;
+  }
+  return false;
+}
+
+std::string UtcTimeText(double unix_time_s) {
+  if (!(std::isfinite(unix_time_s) && unix_time_s > 1e8 &&
+        unix_time_s < 1e11)) {
+    return "";
+  }
+  const std::time_t whole = static_cast<std::time_t>(std::floor(unix_time_s));
+  const double frac = unix_time_s - static_cast<double>(whole);
+  std::tm tm{};
+  gmtime_r(&whole, &tm);
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%04d-%02d-%02d %02d:%02d:%04.1f UTC",
+                tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour,
+                tm.tm_min, std::min(59.9, tm.tm_sec + frac));
+  return buf;
+}
 
 const char* FileKindName(FileKind kind) {
   switch (kind) {
@@ -93,10 +143,11 @@ FileKind DetectFileKind(const std::string& path) {
     if (c == '\0') return FileKind::kUnknown;  // binary, but not KVH
   }
 
-  const std::string text(buf.begin(), buf.end());
+  std::string text(buf.begin(), buf.end());
+  StripUtf8Bom(&text);
   std::istringstream lines(text);
   std::string line;
-  int gsi8 = 0, gsi16 = 0, tps = 0, other = 0;
+  int gsi8 = 0, gsi16 = 0, tps = 0, tps_meant = 0, other = 0;
   bool csv = false;
   while (std::getline(lines, line)) {
     while (!line.empty() &&
@@ -106,7 +157,7 @@ FileKind DetectFileKind(const std::string& path) {
     const std::string lower = Lower(line);
     if (lower.find("gyro") != std::string::npos &&
         lower.find("accel") != std::string::npos &&
-        lower.find(',') != std::string::npos) {
+        lower.find_first_of(",;\t") != std::string::npos) {
       csv = true;
       break;
     }
@@ -119,6 +170,8 @@ FileKind DetectFileKind(const std::string& path) {
       if (content.find_first_not_of(" \t") == std::string::npos) continue;
       if (LooksLikeTpsLine(content)) {
         ++tps;
+      } else if (LooksMeantAsTpsLine(content)) {
+        ++tps_meant;
       } else {
         ++other;
       }
@@ -128,13 +181,23 @@ FileKind DetectFileKind(const std::string& path) {
   if (gsi16 > 0 && gsi16 >= gsi8 && other == 0 && tps == 0)
     return FileKind::kGsi16;
   if (gsi8 > 0 && other == 0 && tps == 0) return FileKind::kGsi8;
-  if (tps > 0 && other == 0) return FileKind::kTpsText;
+  if (tps > 0 && other == 0 && tps_meant == 0) return FileKind::kTpsText;
   try {
     const YAML::Node root = YAML::Load(text);
     if (root.IsMap() && root["sets"] && root["stations"]) {
       return FileKind::kCampaignYaml;
     }
   } catch (const YAML::Exception&) {
+  }
+  // Recognisably meant as one kind, with some bad lines: its reader will
+  // name them (file:line:column) rather than the file being refused.
+  const int gsi = gsi8 + gsi16;
+  const int tps_like = tps + tps_meant;
+  if (gsi > 0 && gsi > tps_like && gsi >= other) {
+    return gsi16 >= gsi8 ? FileKind::kGsi16 : FileKind::kGsi8;
+  }
+  if (tps_like > 0 && tps_like >= other && tps_like > gsi) {
+    return FileKind::kTpsText;
   }
   return FileKind::kUnknown;
 }

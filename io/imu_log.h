@@ -53,6 +53,8 @@ struct ImuLog {
   // Set when nominal and measured differ by more than 0.1 %, e.g. "measured
   // 962.4 Hz differs from nominal 1000 Hz by -3.76 %".
   std::string rate_warning;
+  // "" or "file:line: ..." when a truncated last row was dropped (KVH CSV).
+  std::string truncation_warning;
 
   long sequence_gaps = 0;    // gap events
   long missing_samples = 0;  // samples lost in them

@@ -96,8 +96,9 @@ bool ContainsNoCase(const char* b, const char* e, const char* word) {
   return false;
 }
 
-inline const char* SkipBlanks(const char* p, const char* e) {
-  while (p < e && (*p == ' ' || *p == '\t')) ++p;
+// Blanks around a field: spaces, and tabs unless the tab separates fields.
+inline const char* SkipBlanks(const char* p, const char* e, char sep = ',') {
+  while (p < e && (*p == ' ' || (*p == '\t' && sep != '\t'))) ++p;
   return p;
 }
 
@@ -212,21 +213,22 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
   return r.ptr;
 }
 
-// A double field: optional blanks around the number, then ',' or the end
-// of the line. nullptr when it is not one.
+// A double field: optional blanks around the number, then the separator
+// or the end of the line. nullptr when it is not one.
 __attribute__((always_inline)) inline const char* ParseDoubleField(
-    const char* p, const char* e, double* v, bool* finite) {
-  if (p < e && (*p == ' ' || *p == '\t')) p = SkipBlanks(p, e);
+    const char* p, const char* e, double* v, bool* finite, char sep) {
+  if (p < e && (*p == ' ' || *p == '\t')) p = SkipBlanks(p, e, sep);
   const char* q = ParseNumber(p, e, v, finite);
   if (q == nullptr) return nullptr;
-  if (q < e && (*q == ' ' || *q == '\t')) q = SkipBlanks(q, e);
-  return (q == e || *q == ',') ? q : nullptr;
+  if (q < e && (*q == ' ' || *q == '\t')) q = SkipBlanks(q, e, sep);
+  return (q == e || *q == sep) ? q : nullptr;
 }
 
 // A non-negative integer field (decimal, or hex with 0x), blanks allowed
 // around it; nullptr when it is not one.
-inline const char* ParseIntField(const char* p, const char* e, long* v) {
-  p = SkipBlanks(p, e);
+inline const char* ParseIntField(const char* p, const char* e, long* v,
+                                 char sep) {
+  p = SkipBlanks(p, e, sep);
   const char* q = p;
   if (e - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
     const auto r = std::from_chars(q + 2, e, *v, 16);
@@ -241,12 +243,12 @@ inline const char* ParseIntField(const char* p, const char* e, long* v) {
     if (q == p) return nullptr;
     *v = x;
   }
-  q = SkipBlanks(q, e);
-  return (q == e || *q == ',') ? q : nullptr;
+  q = SkipBlanks(q, e, sep);
+  return (q == e || *q == sep) ? q : nullptr;
 }
 
-inline const char* FieldEnd(const char* p, const char* e) {
-  const void* c = std::memchr(p, ',', static_cast<size_t>(e - p));
+inline const char* FieldEnd(const char* p, const char* e, char sep) {
+  const void* c = std::memchr(p, sep, static_cast<size_t>(e - p));
   return c ? static_cast<const char*>(c) : e;
 }
 
@@ -287,14 +289,19 @@ void KvhCsvReader::Fail(const char* line_begin, const char* at,
 void KvhCsvReader::FailField(const char* line_begin, const char* field,
                              const char* line_end, int column,
                              const char* expected) const {
+  const std::string text(field, FieldEnd(field, line_end, sep_));
+  std::string hint;
+  if (text.find(',') != std::string::npos) {
+    hint = " (a decimal comma? azt reads a decimal point)";
+  }
   Fail(line_begin, field,
-       column_names_[column] + ": " + expected + " expected, got '" +
-           std::string(field, FieldEnd(field, line_end)) + "'");
+       column_names_[column] + ": " + expected + " expected, got '" + text +
+           "'" + hint);
 }
 
 void KvhCsvReader::FailCount(const char* line_begin,
                              const char* line_end) const {
-  const long fields = 1 + std::count(line_begin, line_end, ',');
+  const long fields = 1 + std::count(line_begin, line_end, sep_);
   Fail(line_begin, line_begin,
        "row has " + std::to_string(fields) + " fields; the header (" +
            std::to_string(n_columns_) + " columns) expects " +
@@ -317,7 +324,12 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
     }
     if (line_end != nullptr) {
       ++line_;
+      last_line_unterminated_ = nl == nullptr;
       if (line_end > start && line_end[-1] == '\r') --line_end;
+      if (line_ == 1 && line_end - start >= 3 &&
+          std::memcmp(start, "\xEF\xBB\xBF", 3) == 0) {
+        start += 3;  // a UTF-8 byte order mark
+      }
       *begin = start;
       *end = line_end;
       return true;
@@ -364,12 +376,23 @@ void KvhCsvReader::Open(const std::string& path) {
   const char* e = nullptr;
   bool found = false;
   while (NextLine(&b, &e)) {
-    // The header row names gyro and accel columns and has commas; a
-    // preamble sentence that mentions both without commas is skipped.
-    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel") &&
-        std::memchr(b, ',', static_cast<size_t>(e - b)) != nullptr) {
-      found = true;
-      break;
+    // The header row names gyro and accel columns and has separators
+    // (commas; else semicolons; else tabs, as spreadsheets write them); a
+    // preamble sentence that mentions both without any is skipped.
+    if (ContainsNoCase(b, e, "gyro") && ContainsNoCase(b, e, "accel")) {
+      const size_t n = static_cast<size_t>(e - b);
+      const char* found_sep = nullptr;
+      for (const char c : {',', ';', '\t'}) {
+        if (std::memchr(b, c, n) != nullptr) {
+          sep_ = c;
+          found_sep = b;
+          break;
+        }
+      }
+      if (found_sep != nullptr) {
+        found = true;
+        break;
+      }
     }
     const std::string text(b, e);
     const std::string lower = Lower(text);
@@ -456,7 +479,7 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
   const char* p = b;
   int index = 0;
   for (;;) {
-    const char* fe = FieldEnd(p, e);
+    const char* fe = FieldEnd(p, e, sep_);
     const std::string field = Trim(std::string(p, fe));
     std::string name = field, unit;
     const size_t open = field.find('(');
@@ -587,15 +610,7 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
   }
 }
 
-bool KvhCsvReader::Next(ImuSample* sample) {
-  if (file_ == nullptr)
-    throw std::logic_error("KvhCsvReader::Next before Open");
-  const char* b = nullptr;
-  const char* e = nullptr;
-  do {
-    if (!NextLine(&b, &e)) return false;
-  } while (SkipBlanks(b, e) == e);  // blank lines hold no data
-
+bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
   double gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0};
   double time_value = 0.0;
   const char* time_field = b;
@@ -614,7 +629,7 @@ bool KvhCsvReader::Next(ImuSample* sample) {
     if (role == kSequence || role == kStatus) {
       long* v = role == kSequence ? &sequence : &status;
       const long hi = role == kSequence ? 127 : 255;
-      const char* q = ParseIntField(p, e, v);
+      const char* q = ParseIntField(p, e, v, sep_);
       if (__builtin_expect(q == nullptr || *v > hi, 0)) {
         FailField(b, p, e, c,
                   role == kSequence ? "an integer in 0..127"
@@ -628,14 +643,14 @@ bool KvhCsvReader::Next(ImuSample* sample) {
                                     : &temperature;
       if (role == kTime) time_field = p;
       bool finite = true;
-      const char* q = ParseDoubleField(p, e, v, &finite);
+      const char* q = ParseDoubleField(p, e, v, &finite, sep_);
       if (__builtin_expect(q == nullptr, 0)) FailField(b, p, e, c, "a number");
       if (__builtin_expect(!finite, 0)) {
         FailField(b, p, e, c, "a finite number");
       }
       p = q;
     } else {
-      p = FieldEnd(p, e);
+      p = FieldEnd(p, e, sep_);
     }
   }
   if (p != e) FailCount(b, e);
@@ -689,6 +704,46 @@ bool KvhCsvReader::Next(ImuSample* sample) {
   return true;
 }
 
+bool KvhCsvReader::Next(ImuSample* sample) {
+  if (file_ == nullptr)
+    throw std::logic_error("KvhCsvReader::Next before Open");
+  const char* b = nullptr;
+  const char* e = nullptr;
+  do {
+    if (!NextLine(&b, &e)) return false;
+  } while (SkipBlanks(b, e) == e);  // blank lines hold no data
+  try {
+    ParseRow(b, e, sample);
+  } catch (const InputError& error) {
+    // A power cut ends a log mid-row: the last row is short (fewer fields
+    // than the header) or lacks its line end. That row is dropped with a
+    // warning and the rows before it are used; a broken row anywhere else,
+    // or a complete last row with a bad value, stays an error.
+    const long fields = 1 + std::count(b, e, sep_);
+    const bool short_row = fields < n_columns_ || last_line_unterminated_;
+    const long row_line = line_;
+    const char* nb = nullptr;
+    const char* ne = nullptr;
+    bool last = true;
+    while (NextLine(&nb, &ne)) {
+      if (SkipBlanks(nb, ne) != ne) {
+        last = false;
+        break;
+      }
+    }
+    if (!(short_row && last)) throw;
+    truncation_warning_ =
+        path_ + ":" + std::to_string(row_line) +
+        ": the last row is truncated (" + std::to_string(fields) +
+        " of " + std::to_string(n_columns_) +
+        " fields; the log ends mid-row, as after a power cut) and is not "
+        "used; the " + std::to_string(stats_.samples()) +
+        " rows before it are (" + error.message() + ")";
+    return false;
+  }
+  return true;
+}
+
 ImuLog KvhCsvReader::Summary() const {
   ImuLog log;
   log.source_path = path_;
@@ -717,6 +772,7 @@ ImuLog ReadKvhCsv(const std::string& path, const ImuReadOptions& options) {
     }
   }
   ImuLog log = reader.Summary();
+  log.truncation_warning = reader.truncation_warning();
   if (reader.delta_angles() && reader.has_time_column() &&
       log.measured_rate_hz > 0.0) {
     // The streaming reader scaled delta angles with the nominal rate.

@@ -1,4 +1,10 @@
-// Reader of KVH 1750 logs in CSV form (SPEC 3.1).
+// Reader of KVH 1750 logs in CSV form (docs/formats.md).
+//
+// Fields are separated by commas, or by semicolons or tabs (as spreadsheet
+// programs write CSV in locales with a decimal comma); the header row's
+// separator is used for the whole file. Numbers have a decimal point; a
+// decimal comma is named as such in the message. A UTF-8 byte order mark
+// at the start is ignored.
 //
 // Free-text preamble lines, one header row, data rows. The header row is
 // the first row that names gyro and accelerometer columns; columns are
@@ -29,6 +35,10 @@
 // Any broken row (wrong field count, not a number, NaN/inf, time not
 // increasing, sequence outside 0-127) is an InputError naming the file,
 // the physical line (1-based), the character column and what was expected.
+// Except a truncated last row (fewer fields than the header, or no line
+// end, and nothing but blank lines after it), as a power cut leaves it:
+// that row is dropped, the rows before it are used, and
+// truncation_warning() / ImuLog::truncation_warning says which line.
 //
 // Performance: the file is read in 4 MiB blocks in one pass, without a
 // copy of the rows. Plain decimals ("-0.001320000", up to 19 digits) are
@@ -73,9 +83,15 @@ class KvhCsvReader {
   bool delta_angles() const { return gyro_delta_; }
   // Physical line number of the last line read (1-based).
   long line() const { return line_; }
+  // Field separator found in the header row: ',', ';' or '\t'.
+  char separator() const { return sep_; }
+  // "" or "file:line: the last row is truncated ..." (see above).
+  const std::string& truncation_warning() const { return truncation_warning_; }
 
  private:
   bool NextLine(const char** begin, const char** end);
+  // Parses one non-blank data row into *sample; throws InputError.
+  bool ParseRow(const char* begin, const char* end, ImuSample* sample);
   void ParseHeader(const char* begin, const char* end);
   [[noreturn]] void Fail(const char* line_begin, const char* at,
                          const std::string& message) const;
@@ -94,7 +110,10 @@ class KvhCsvReader {
   size_t end_ = 0;  // end of valid bytes in buffer_
   bool eof_ = false;
   long line_ = 0;
+  bool last_line_unterminated_ = false;  // the last line read had no '\n'
   size_t estimated_rows_ = 0;
+  char sep_ = ',';
+  std::string truncation_warning_;
 
   // Columns (index in the row; -1 absent) and unit factors.
   int n_columns_ = 0;

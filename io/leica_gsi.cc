@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "io/errors.h"
+#include "io/file_kind.h"
 #include "io/tps_text.h"
 #include "models/angle.h"
 
@@ -78,8 +79,27 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
   std::vector<TpsReading> readings;
   std::string line;
   int number = 0;
+  // Midnight: WI 560 is the time of day, so a reading after midnight reads
+  // less than the one before it. Readings are stored in the order taken;
+  // a time more than 12 h before the previous one is taken as the next day
+  // (a set lasts hours, not 12 h, and clocks are not set back by 12 h).
+  constexpr double kDayS = 86400.0;
+  constexpr double kRolloverS = 43200.0;
+  double day_offset_s = 0.0;
+  double previous_time_s = -1.0;
   while (std::getline(in, line)) {
     ++number;
+    if (number == 1) StripUtf8Bom(&line);
+    if (options.skip_lines.count(number) > 0) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos ||
+          line[0] == '#') {
+        throw InputError(path, number,
+                         "the campaign excludes this line, but it holds no "
+                         "GSI block (blank or a comment)");
+      }
+      continue;
+    }
+    if (!line.empty() && line[0] == '#') continue;  // a comment line
     while (!line.empty() &&
            std::isspace(static_cast<unsigned char>(line.back()))) {
       line.pop_back();
@@ -185,6 +205,12 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
         }
         has_time = true;
         time_s = static_cast<double>(hh * 3600 + mm * 60 + ss);
+        if (previous_time_s >= 0.0 &&
+            time_s + day_offset_s < previous_time_s - kRolloverS) {
+          day_offset_s += kDayS;
+        }
+        time_s += day_offset_s;
+        previous_time_s = time_s;
       }
     }
     if (!has_hz) continue;  // not a reading (a station or code block)
@@ -200,6 +226,11 @@ std::vector<TpsReading> ReadLeicaGsi(const std::string& path,
                        error.rfind("Hz", 0) == 0 ? hz_column : v_column);
     }
     readings.push_back(std::move(r));
+  }
+  if (!options.skip_lines.empty() && *options.skip_lines.rbegin() > number) {
+    throw InputError(path, *options.skip_lines.rbegin(),
+                     "the campaign excludes this line, but the file has only " +
+                         std::to_string(number) + " lines");
   }
   if (!options.periods.empty()) {
     if (options.periods.size() != readings.size()) {

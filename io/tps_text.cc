@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "io/errors.h"
+#include "io/file_kind.h"
 #include "models/angle.h"
 
 namespace azt {
@@ -40,6 +41,30 @@ bool ParseFinite(const std::string& s, double* v) {
   if (b < e && *b == '+') ++b;
   const auto r = std::from_chars(b, e, *v);
   return r.ec == std::errc() && r.ptr == e && std::isfinite(*v);
+}
+
+// What a field that is not a number probably is, for the message: a
+// decimal comma ("62,56123"), a letter among digits ("309.19O629").
+std::string NumberHint(const std::string& s) {
+  const size_t comma = s.find(',');
+  if (comma != std::string::npos) {
+    std::string dotted = s;
+    dotted[comma] = '.';
+    double v = 0.0;
+    if (dotted.find(',') == std::string::npos && ParseFinite(dotted, &v)) {
+      return " (a decimal comma: azt reads a decimal point, " + dotted + ")";
+    }
+    return " (commas do not separate fields: use blanks)";
+  }
+  for (size_t k = 0; k < s.size(); ++k) {
+    const char c = s[k];
+    if (std::isalpha(static_cast<unsigned char>(c)) && c != 'e' && c != 'E' &&
+        k > 0) {
+      return std::string(" (the character '") + c + "' at position " +
+             std::to_string(k + 1) + " of it is not a digit)";
+    }
+  }
+  return "";
 }
 
 std::string Format(const char* fmt, double v) {
@@ -81,24 +106,60 @@ bool ReduceToFaceOne(double hz_gon, double v_gon, int face, TpsReading* r,
   return true;
 }
 
-std::vector<TpsReading> ReadTpsText(const std::string& path) {
+std::vector<TpsReading> ReadTpsText(const std::string& path,
+                                    const std::set<int>& skip_lines) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open");
   std::vector<TpsReading> readings;
   std::string line;
   int number = 0;
+  bool first_content = true;
   while (std::getline(in, line)) {
     ++number;
+    if (number == 1) StripUtf8Bom(&line);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     const size_t hash = line.find('#');
     if (hash != std::string::npos) line.resize(hash);
     const std::vector<Field> f = Split(line);
+    if (skip_lines.count(number) > 0) {
+      if (f.empty()) {
+        throw InputError(path, number,
+                         "the campaign excludes this line, but it holds no "
+                         "reading (blank or a comment)");
+      }
+      first_content = false;
+      continue;
+    }
     if (f.empty()) continue;
+    const bool first = first_content;
+    first_content = false;
+    if (f.size() == 1 || (f.size() == 2 && line.find_first_of(",;") !=
+                                               std::string::npos)) {
+      const size_t sep = line.find_first_of(",;");
+      if (sep != std::string::npos) {
+        throw InputError(path, number,
+                         std::string("fields separated by '") + line[sep] +
+                             "'; TPS text separates station time_s hz_gon "
+                             "[v_gon [face]] by blanks",
+                         static_cast<int>(sep) + 1);
+      }
+    }
     if (f.size() < 3 || f.size() > 5) {
       throw InputError(path, number,
                        std::to_string(f.size()) +
                            " fields; expected 3 to 5: station time_s hz_gon "
                            "[v_gon [face]]",
                        f.size() > 5 ? f[5].column : 1);
+    }
+    double probe = 0.0;
+    if (first && !ParseFinite(f[1].text, &probe) &&
+        !ParseFinite(f[2].text, &probe) &&
+        f[1].text.find_first_of("0123456789") == std::string::npos) {
+      throw InputError(path, number,
+                       "a header line? time_s: a number expected, got '" +
+                           f[1].text +
+                           "'; start a header or any comment with '#'",
+                       f[1].column);
     }
     TpsReading r;
     r.station = f[0].text;
@@ -109,7 +170,8 @@ std::vector<TpsReading> ReadTpsText(const std::string& path) {
       if (!ParseFinite(f[i].text, v)) {
         throw InputError(
             path, number,
-            std::string(what) + ": a number expected, got '" + f[i].text + "'",
+            std::string(what) + ": a number expected, got '" + f[i].text +
+                "'" + NumberHint(f[i].text),
             f[i].column);
       }
     };
@@ -137,6 +199,11 @@ std::vector<TpsReading> ReadTpsText(const std::string& path) {
     readings.push_back(std::move(r));
   }
   if (in.bad()) throw InputError(path, 0, "read error");
+  if (!skip_lines.empty() && *skip_lines.rbegin() > number) {
+    throw InputError(path, *skip_lines.rbegin(),
+                     "the campaign excludes this line, but the file has only " +
+                         std::to_string(number) + " lines");
+  }
   return readings;
 }
 

@@ -6,15 +6,25 @@
 # out/elevator/report/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+echo "run-example: 1/4 checking the build dependencies (Debian packages)"
 scripts/install-deps.sh
-scripts/build.sh build >/dev/null
+# Only the azt command is built here (its libraries, no tests or
+# benchmarks: scripts/test.sh builds those); the compiler's progress is
+# shown as it goes.
+jobs="${AZT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+echo "run-example: 2/4 configuring and building the 'azt' command in build/" \
+  "($jobs parallel jobs; a few minutes the first time, seconds after)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build -j "$jobs" --target azt
 azt=build/apps/azt
 out=out/elevator
 rm -rf "$out"
+echo "run-example: 3/4 simulating the paper's elevator-shaft campaign into $out/"
 "$azt" simulate examples/scenarios/vertical_shaft.yaml --out "$out"
 # Exit status 3: the results are written but a model test rejected them
 # (the status at the top of report.txt says why); 1 and 2 write nothing.
 status=0
+echo "run-example: 4/4 processing $out/campaign.yaml into $out/report/"
 "$azt" process "$out/campaign.yaml" --out "$out/report" || status=$?
 if [ "$status" -eq 3 ]; then
   echo

@@ -526,8 +526,8 @@ extern const Command kAllanCommand = {
     "samples are bridged by linear interpolation and counted. --out DIR "
     "draws the Allan deviation (all axes, and each with its ARW and BI "
     "read-outs) and, with --psd, the PSD: data files, gnuplot scripts, PNG "
-    "and SVG. --json: SPEC "
-    "5 keys (axes -> x|y|z -> arw_deg_per_h_per_sqrt_hz, "
+    "and SVG. --json: the "
+    "keys (axes -> x|y|z -> arw_deg_per_h_per_sqrt_hz, "
     "bias_instability_deg_per_h, tau_s, adev_deg_per_h) and more.",
     {"json", "out", "taus", "points_per_decade", "psd", "psd_segment",
      "fit_gauss_markov", "gm_correlation_time_s", "rate_hz", "rotation_format"},

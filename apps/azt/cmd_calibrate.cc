@@ -92,6 +92,23 @@ int RunCalibrate(const std::vector<std::string>& positional) {
   if (FLAGS_out.empty()) {
     throw UsageError{"'calibrate' needs --out calib.yaml"};
   }
+  {
+    // --out names the file; a folder (cal/, or an existing directory) gets
+    // calib.yaml inside it, the folder created when missing.
+    std::error_code ec;
+    const bool dir = FLAGS_out.back() == '/' ||
+                     std::filesystem::is_directory(FLAGS_out, ec);
+    if (dir) {
+      std::filesystem::create_directories(FLAGS_out, ec);
+      if (ec) {
+        throw InputError(FLAGS_out, 0,
+                         "cannot create the folder: " + ec.message());
+      }
+      FLAGS_out = (std::filesystem::path(FLAGS_out) / "calib.yaml")
+                      .lexically_normal()
+                      .string();
+    }
+  }
   const ProcessOptions po = ProcessOptionsFromFlags();
   LoadedCampaign loaded = LoadCampaignData(positional[0], po);
   CampaignData data = loaded.data;

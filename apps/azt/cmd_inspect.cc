@@ -269,6 +269,11 @@ void InspectCampaign(const std::string& path, std::ostream& out,
   out << "sets:             " << c.sets.size() << "\n";
   nlohmann::json sets = nlohmann::json::array();
   for (const SetSpec& s : c.sets) {
+    if (s.excluded) {
+      out << "  " << s.name << ": excluded by the campaign\n";
+      sets.push_back({{"name", s.name}, {"excluded", true}});
+      continue;
+    }
     size_t readings = 0;
     for (const TpsFileSpec& f : s.tps) readings += f.readings.size();
     out << "  " << s.name << ": " << s.imu_path << ", " << s.tps.size()
@@ -331,7 +336,7 @@ extern const Command kInspectCommand = {
     "missing samples, CRC errors, bad status, mean rates (deg/h), mean\n"
     "specific force (g) and temperature; for TPS files the readings per\n"
     "station, faces and time span; a campaign file is validated and its\n"
-    "stations and sets listed. --json writes the SPEC 5 keys.",
+    "stations and sets listed. --json writes the keys of docs/results.md.",
     {"json", "rate_hz", "rotation_format"},
     &RunInspect};
 

@@ -32,7 +32,7 @@
 
 DEFINE_string(method, "",
               "euler1d | euler3d | batch; default: the campaign's "
-              "processing.method, else euler3d");
+              "processing.method, else batch");
 DEFINE_string(units, "gon",
               "gon | deg: angles of the report and plots in gon and mgon "
               "(default) or degrees and arc seconds; the JSON keeps gon/mgon");
@@ -246,7 +246,7 @@ extern const Command kProcessCommand = {
     "--method batch the Ceres adjustment of all sets instead (biases, scale,\n"
     "misalignment, station orientations with covariance, global test, data\n"
     "snooping on the AC readings). Default method: the campaign's\n"
-    "processing.method, else euler3d. Exit status 1 if any set failed (the\n"
+    "processing.method, else batch. Exit status 1 if any set failed (the\n"
     "others are still processed and reported on stdout; no file is written);\n"
     "3 when the results were computed and written but a model test rejected\n"
     "them (the report's status and result.json's 'status' say which).\n"

@@ -77,7 +77,7 @@ extern const Command kSimulateCommand = {
     "simulate SCENARIO.yaml --out DIR [--seed N] [--sets N] "
     "[--gross_error_mgon X]",
     "simulate IMU logs and TPS readings of a scenario",
-    "Simulates the scenario (SPEC 6; schema in sim/scenario.h and README.md):\n"
+    "Simulates the scenario (schema in sim/scenario.h and docs/commands.md):\n"
     "the true trajectory, the IMU output with its errors (paper 2.4) and the\n"
     "autocollimation readings. Writes into DIR, for each set, setNN_imu.csv\n"
     "(KVH CSV) and setNN_tps.txt, then campaign.yaml (ready for 'azt\n"

@@ -1,7 +1,7 @@
 #include "apps/azt/common_flags.h"
 
 DEFINE_string(json, "",
-              "Write the machine-readable result (SPEC 5) to this file, "
+              "Write the machine-readable result (docs/results.md) to this file, "
               "atomically; nothing is written for bad input");
 DEFINE_string(out, "",
               "Output: a folder for simulate, process, allan and montecarlo "

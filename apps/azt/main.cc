@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -55,8 +56,23 @@ void PrintCommandHelp(const Command& c, std::ostream& out) {
     for (const std::string& f : c.flags) {
       gflags::CommandLineFlagInfo info;
       if (gflags::GetCommandLineFlagInfo(f.c_str(), &info)) {
+        // Doubles as the shortest text that reads back (0.05, not
+        // 0.050000000000000003).
+        std::string default_text = info.default_value;
+        if (info.type == "double") {
+          char* end = nullptr;
+          const double v = std::strtod(default_text.c_str(), &end);
+          if (end != default_text.c_str() && *end == '\0') {
+            char buf[32];
+            for (int digits = 1; digits <= 17; ++digits) {
+              std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+              if (std::strtod(buf, nullptr) == v) break;
+            }
+            default_text = buf;
+          }
+        }
         out << "  --" << info.name << " (" << info.type << ", default '"
-            << info.default_value << "')\n      " << info.description << "\n";
+            << default_text << "')\n      " << info.description << "\n";
       }
     }
   }

@@ -982,7 +982,7 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
       !(opt.static_chunk_s >= 0.1 - 1e-12)) {
     Refuse(c,
            "knot spacing and static chunks must be >= 0.1 s (ARW weighting, "
-           "SPEC 1)");
+           "docs/conventions.md)");
   }
   for (const auto& s : c.sets) ValidateSet(c, s);
   if (UsesBiasDrift(c, opt)) {

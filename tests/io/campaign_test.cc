@@ -305,3 +305,108 @@ TEST_F(CampaignTest, BadStationPositionsAndBiasDriftNameTheLine) {
 
 }  // namespace
 }  // namespace azt
+
+namespace azt {
+namespace {
+
+TEST_F(CampaignTest, DecimalCommaIsNamed) {
+  // In a flow mapping the comma splits the entry into two.
+  InputError e = Error(Edit("{orientation_gon: 37.12345, sigma_mgon: 0.0}",
+                            "{orientation_gon: 37,12345, sigma_mgon: 0.0}"));
+  EXPECT_EQ(e.line(), 15);
+  EXPECT_NE(e.message().find("a decimal comma?"), std::string::npos)
+      << e.what();
+  EXPECT_NE(e.message().find("write orientation_gon: 37.12345"),
+            std::string::npos)
+      << e.what();
+  EXPECT_EQ(e.message().find("unknown key"), std::string::npos);
+  // In a block mapping it stays in the value.
+  e = Error(Edit("  rate_hz: 250\n", "  rate_hz: 250,5\n"));
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_NE(e.message().find("a decimal comma"), std::string::npos)
+      << e.what();
+  EXPECT_NE(e.message().find("250.5"), std::string::npos);
+}
+
+TEST_F(CampaignTest, MethodGivenOrNot) {
+  EXPECT_TRUE(LoadCampaign(Write(kGood)).processing.method_given);
+  const Campaign c = LoadCampaign(Write(Edit("  method: euler3d\n", "")));
+  EXPECT_FALSE(c.processing.method_given);
+  EXPECT_EQ(c.processing.method, ProcessingMethod::kBatch);
+}
+
+// set01 and set02 share set01_tps.txt (TOP at 1.0 s line 1, BOTTOM at
+// 5.0 s line 2); set02 also reads top.gsi.
+TEST_F(CampaignTest, ExclusionsOfEveryKind) {
+  std::ofstream(dir_ + "/set03_tps.txt") << "TOP 1.0 10,0\n";  // broken
+  const std::string text =
+      EditText(kGood, "processing:\n",
+               "  - {name: set03, imu: missing.csv, tps: set03_tps.txt}\n"
+               "processing:\n") +
+      "exclude:\n"
+      "  - {set: set03, reason: tripod knocked}\n"
+      "  - {set: set01, station: BOTTOM, reason: prism fogged}\n"
+      "  - {set: set02, reading: set01_tps.txt:2, reason: wrong target}\n"
+      "  - {set: set01, station: TOP, time_s: 1.3, reason: double pointing}\n"
+      "  - {set: set02, imu_time_s: [10, 20.5], reason: leaned on the rail}\n";
+  const Campaign c = LoadCampaign(Write(text));
+  ASSERT_EQ(c.sets.size(), 3u);
+  EXPECT_TRUE(c.sets[2].excluded);  // its files are not even looked for
+  EXPECT_FALSE(c.sets[0].excluded);
+  ASSERT_EQ(c.exclusions.size(), 5u);
+  EXPECT_EQ(c.exclusions[0].kind, ExclusionKind::kSet);
+  EXPECT_EQ(c.exclusions[0].reason, "tripod knocked");
+  EXPECT_EQ(c.exclusions[1].kind, ExclusionKind::kStation);
+  EXPECT_EQ(c.exclusions[2].kind, ExclusionKind::kReading);
+  EXPECT_EQ(c.exclusions[2].line, 2);
+  // The line is skipped in set02 only.
+  EXPECT_EQ(c.sets[1].tps[0].readings.size(), 1u);
+  EXPECT_EQ(c.sets[0].tps[0].readings.size(), 2u);
+  // By station and time: resolved to the reading's file and line.
+  EXPECT_EQ(c.exclusions[3].kind, ExclusionKind::kReading);
+  EXPECT_EQ(c.exclusions[3].line, 1);
+  EXPECT_EQ(c.exclusions[3].file_as_written, "set01_tps.txt");
+  EXPECT_EQ(c.exclusions[4].kind, ExclusionKind::kImuSpan);
+  EXPECT_EQ(c.exclusions[4].t0_s, 10.0);
+  EXPECT_EQ(c.exclusions[4].t1_s, 20.5);
+  EXPECT_NE(c.exclusions[4].Describe().find("10.000 .. 20.500"),
+            std::string::npos);
+}
+
+TEST_F(CampaignTest, ExclusionMistakesNameTheLine) {
+  struct Case {
+    std::string entry;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"{set: set09, reason: x}", "no set 'set09'"},
+      {"{set: set01}", "missing required key 'reason'"},
+      {"{set: set01, station: MIDDLE, reason: x}", "'MIDDLE' is not listed"},
+      {"{reading: other.txt:3, reason: x}", "not a TPS file of any set"},
+      {"{reading: set01_tps.txt:2, reason: x}", "several sets (set01, set02)"},
+      {"{reading: set01_tps.txt, reason: x}", "FILE:LINE expected"},
+      {"{set: set01, reading: set01_tps.txt:9, reason: x}", "only 2 lines"},
+      {"{set: set01, station: TOP, time_s: 3.0, reason: x}",
+       "0 readings of station TOP"},
+      {"{set: set01, time_s: 1.0, reason: x}", "needs set and station"},
+      {"{set: set01, imu_time_s: [5, 1], reason: x}", "after t0_s"},
+      {"{reason: x}", "set, reading (FILE:LINE) expected"},
+      {"{set: set01, reason: x, why: y}", "unknown key 'why'"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = std::string(kGood) + "exclude:\n  - " + c.entry +
+                             "\n";
+    const std::string path = Write(text);
+    try {
+      LoadCampaign(path);
+      ADD_FAILURE() << "no error for " << c.entry;
+    } catch (const InputError& e) {
+      EXPECT_NE(e.message().find(c.says), std::string::npos)
+          << c.entry << ": " << e.what();
+      EXPECT_GE(e.line(), 1) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace azt

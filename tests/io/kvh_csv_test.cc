@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/errors.h"
+#include "io/file_kind.h"
 #include "io/log_writer.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -383,14 +384,89 @@ TEST(KvhCsv, BrokenRowsNameFileLineColumn) {
   };
   for (const Case& c : cases) {
     const std::string path = dir + "/bad.csv";
+    // A row after the broken one: a broken row inside the log is an
+    // error (only a truncated last row is not; see below).
     WriteLines(path, {"KVH 1750 IMU", "Data rate (Hz): 100", head,
-                      "0.00,0,0,0,0,0,0,1", c.row});
+                      "0.00,0,0,0,0,0,0,1", c.row, "0.02,2,0,0,0,0,0,1"});
     const InputError e = ReadError(path);
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 5) << c.row;  // physical line: preamble counted
     EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
     EXPECT_NE(e.message().find(c.says), std::string::npos) << e.what();
   }
+}
+
+TEST(KvhCsv, SemicolonAndTabSeparatorsAndByteOrderMark) {
+  const std::string dir = test::TempDir();
+  const std::vector<std::string> comma = {
+      "KVH 1750 IMU", "Data rate (Hz): 100",
+      "Time (s),Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+      "(g),Accel Y (g),Accel Z (g)",
+      "0.00,0,0.001,-0.002,0.003,0.01,-0.02,1.0",
+      "0.01,1,0.004,-0.005,0.006,0.02,-0.03,0.99"};
+  WriteLines(dir + "/comma.csv", comma);
+  const ImuLog reference = ReadKvhCsv(dir + "/comma.csv");
+  ASSERT_EQ(reference.samples.size(), 2u);
+  for (const char sep : {';', '\t'}) {
+    std::vector<std::string> lines = comma;
+    for (std::size_t k = 2; k < lines.size(); ++k)
+      for (char& ch : lines[k])
+        if (ch == ',') ch = sep;
+    lines[0] = "\xEF\xBB\xBF" + lines[0];  // a byte order mark first
+    const std::string path = dir + "/sep.csv";
+    WriteLines(path, lines);
+    EXPECT_EQ(DetectFileKind(path), FileKind::kKvhCsv) << int(sep);
+    const ImuLog log = ReadKvhCsv(path);
+    ASSERT_EQ(log.samples.size(), 2u) << int(sep);
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_EQ(log.samples[k].time_s, reference.samples[k].time_s);
+      EXPECT_EQ(log.samples[k].omega_ib_c_rad_s,
+                reference.samples[k].omega_ib_c_rad_s);
+      EXPECT_EQ(log.samples[k].f_ib_c_m_s2, reference.samples[k].f_ib_c_m_s2);
+    }
+  }
+  // Semicolons with a decimal comma in the numbers: named as such.
+  WriteLines(dir + "/dc.csv",
+             {"Time (s);Sequence;Gyro X (deg/s);Gyro Y (deg/s);Gyro Z "
+              "(deg/s);Accel X (g);Accel Y (g);Accel Z (g)",
+              "0,00;0;0;0;0;0;0;1"});
+  const InputError e = ReadError(dir + "/dc.csv");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(e.column(), 1);
+  EXPECT_NE(e.message().find("decimal comma"), std::string::npos) << e.what();
+}
+
+TEST(KvhCsv, TruncatedLastRowIsAWarningAndTheRestIsUsed) {
+  const std::string dir = test::TempDir();
+  const std::string head =
+      "Time (s),Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+      "(g),Accel Y (g),Accel Z (g)";
+  const std::string path = dir + "/cut.csv";
+  // A power cut: the last row stops mid-number, without a line end.
+  {
+    std::ofstream out(path);
+    out << "Data rate (Hz): 100\n" << head << "\n0.00,0,0,0,0,0,0,1\n"
+        << "0.01,1,0,0,0,0,0,1\n0.02,2,0.00";
+  }
+  const ImuLog log = ReadKvhCsv(path);
+  EXPECT_EQ(log.samples.size(), 2u);
+  EXPECT_NE(log.truncation_warning.find(path + ":5:"), std::string::npos)
+      << log.truncation_warning;
+  EXPECT_NE(log.truncation_warning.find("the 2 rows before it are"),
+            std::string::npos);
+  // The same short row with its line end and blank lines after it: still
+  // the last row, still a warning.
+  WriteLines(path, {"Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1",
+                    "0.01,1,0,0", "", ""});
+  EXPECT_NE(ReadKvhCsv(path).truncation_warning.find(":4:"),
+            std::string::npos);
+  // A complete log has none.
+  WriteLines(path, {"Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1"});
+  EXPECT_TRUE(ReadKvhCsv(path).truncation_warning.empty());
+  // A complete last row with a bad value is an error, not a truncation.
+  WriteLines(path, {"Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1",
+                    "0.01,1,0,x,0,0,0,1"});
+  EXPECT_EQ(ReadError(path).line(), 4);
 }
 
 TEST(KvhCsv, BadHeadersAndPreamble) {

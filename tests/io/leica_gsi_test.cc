@@ -117,3 +117,61 @@ TEST(LeicaGsi, Errors) {
 
 }  // namespace
 }  // namespace azt
+
+namespace azt {
+namespace {
+
+TEST(LeicaGsiField, TimesAcrossMidnightKeepIncreasing) {
+  const auto r = ReadLeicaGsi(
+      Write("*110001+0000000000000001 21.022+0000000003545100 "
+            "560.00+0000000000235950\n"
+            "*110002+0000000000000002 21.022+0000000003545110 "
+            "560.00+0000000000000010\n"
+            "*110003+0000000000000003 21.022+0000000003545120 "
+            "560.00+0000000000000130\n"),
+      {"TOP", {}, {}});
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[0].time_s, 23 * 3600 + 59 * 60 + 50);
+  EXPECT_EQ(r[1].time_s, 86400 + 10);  // 00:00:10 of the next day
+  EXPECT_EQ(r[2].time_s, 86400 + 90);
+  // A small step back (a clock corrected by a minute) is no new day.
+  const auto s = ReadLeicaGsi(
+      Write("*110001+0000000000000001 21.022+0000000003545100 "
+            "560.00+0000000000120100\n"
+            "*110002+0000000000000002 21.022+0000000003545110 "
+            "560.00+0000000000120000\n"),
+      {"TOP", {}, {}});
+  EXPECT_EQ(s[1].time_s, 12 * 3600);
+}
+
+TEST(LeicaGsiField, CommentsByteOrderMarkAndExcludedLines) {
+  const std::string path =
+      Write("\xEF\xBB\xBF# station TOP, instrument TS60\n"
+            "*110001+0000000000000001 21.022+0000000003545100\n"
+            "*110002+000000000000000X 21.022+00000000035451O0\n"  // excluded
+            "# the next is good again\n"
+            "*110003+0000000000000003 21.022+0000000003545120\n");
+  GsiReadOptions o;
+  o.station = "TOP";
+  o.skip_lines = {3};
+  const auto r = ReadLeicaGsi(path, o);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].source_line, 2);
+  EXPECT_EQ(r[1].source_line, 5);
+  EXPECT_NEAR(RadToGon(r[1].hz_rad), 35.4512, 1e-9);
+  // Not excluded, the bad word is named with its line and column.
+  o.skip_lines.clear();
+  try {
+    ReadLeicaGsi(path, o);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_GT(e.column(), 0);
+  }
+  // Excluding a comment line is an error.
+  o.skip_lines = {4};
+  EXPECT_THROW(ReadLeicaGsi(path, o), InputError);
+}
+
+}  // namespace
+}  // namespace azt

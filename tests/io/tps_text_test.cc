@@ -101,3 +101,70 @@ TEST(TpsText, ErrorsNameLineAndColumn) {
 
 }  // namespace
 }  // namespace azt
+
+namespace azt {
+namespace {
+
+// The mistakes of hand-edited files: each names line, column and cause.
+TEST(TpsTextField, BadLinesNameLineColumnAndCause) {
+  struct Case {
+    std::string line;
+    int column;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"TOP 35,20 62.56123 100.0012 1", 5, "a decimal comma"},
+      {"TOP 35.20 62,56123 100.0012 1", 11, "decimal point, 62.56123"},
+      {"TOP 35.20 309.19O629 100.0012 1", 11, "'O' at position 7"},
+      {"TOP 35.20 62.56123 100.0012 1 ok", 31, "6 fields"},
+      {"TOP,35.20,62.56123,100.0012,1", 4, "separated by ','"},
+      {"TOP;35.20;62.56123", 4, "separated by ';'"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = Error("# station time_s hz_gon v_gon face\n"
+                               "TOP 30.00 62.56120 100.0012 1\n" +
+                               c.line + "\n");
+    EXPECT_EQ(e.line(), 3) << c.line;
+    EXPECT_EQ(e.column(), c.column) << c.line << ": " << e.what();
+    EXPECT_NE(e.message().find(c.says), std::string::npos) << e.what();
+  }
+  // An uncommented header line.
+  const InputError h = Error("station time_s hz_gon v_gon face\n"
+                             "TOP 30.00 62.56120 100.0012 1\n");
+  EXPECT_EQ(h.line(), 1);
+  EXPECT_NE(h.message().find("a header line?"), std::string::npos);
+  EXPECT_NE(h.message().find("'#'"), std::string::npos);
+}
+
+TEST(TpsTextField, ByteOrderMarkAndWindowsLineEnds) {
+  const auto r = ReadTpsText(
+      Write("\xEF\xBB\xBFTOP 35.20 62.56123 100.0012 1\r\nBOTTOM 40 1.5\r\n"));
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].station, "TOP");  // not "\xEF\xBB\xBFTOP"
+  EXPECT_EQ(r[1].station, "BOTTOM");
+  EXPECT_NEAR(RadToGon(r[1].hz_rad), 1.5, 1e-12);
+}
+
+TEST(TpsTextField, ExcludedLinesAreNotParsed) {
+  const std::string path = Write(
+      "# comment\n"
+      "TOP 30.00 62.56120 100.0012 1\n"
+      "TOP 35,20 62,56123 100,0012 1\n"  // line 3: malformed, excluded
+      "TOP 40.00 62.56125 100.0012 1\n");
+  const auto r = ReadTpsText(path, {3});
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].source_line, 2);
+  EXPECT_EQ(r[1].source_line, 4);
+  // Excluding a comment line or a line beyond the end is an error.
+  EXPECT_THROW(ReadTpsText(path, {1}), InputError);
+  try {
+    ReadTpsText(path, {9});
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 9);
+    EXPECT_NE(e.message().find("only 4 lines"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace azt

@@ -33,3 +33,4 @@ set_tests_properties(sim.gross_error PROPERTIES
 add_test(NAME sim.gross_error_montecarlo COMMAND sim_gross_error_test
          --gtest_filter=GrossErrorMonteCarlo.*)
 set_tests_properties(sim.gross_error_montecarlo PROPERTIES LABELS long)
+azt_test(sim field_campaign DEPS azt::sim)
