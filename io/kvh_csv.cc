@@ -749,6 +749,7 @@ ImuLog KvhCsvReader::Summary() const {
   log.source_path = path_;
   log.kind = ImuLogKind::kKvhCsv;
   stats_.Finish(nominal_rate_hz_, col_time_ >= 0, &log);
+  log.truncation_warning = truncation_warning_;
   return log;
 }
 

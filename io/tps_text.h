@@ -3,7 +3,7 @@
 //   TOP        35.20    62.56123    100.0012   1
 // Whitespace-separated; '#' starts a comment; v_gon (default 100 gon) and
 // face (default 1) optional. Face-II readings are reduced to face I
-// (SPEC 1): Hz_I = Hz_II - 200 gon (wrapped to [0, 400)), V_I = 400 gon -
+// (docs/conventions.md): Hz_I = Hz_II - 200 gon (wrapped to [0, 400)), V_I = 400 gon -
 // V_II. A face that contradicts the zenith angle (face 1 with V > 200 gon
 // or face 2 with V < 200 gon) is refused: it would silently turn the
 // reading by 200 gon.

@@ -94,16 +94,12 @@ int RunCalibrate(const std::vector<std::string>& positional) {
   }
   {
     // --out names the file; a folder (cal/, or an existing directory) gets
-    // calib.yaml inside it, the folder created when missing.
+    // calib.yaml inside it, the folder created when missing (just before
+    // writing: bad input leaves nothing behind).
     std::error_code ec;
     const bool dir = FLAGS_out.back() == '/' ||
                      std::filesystem::is_directory(FLAGS_out, ec);
     if (dir) {
-      std::filesystem::create_directories(FLAGS_out, ec);
-      if (ec) {
-        throw InputError(FLAGS_out, 0,
-                         "cannot create the folder: " + ec.message());
-      }
       FLAGS_out = (std::filesystem::path(FLAGS_out) / "calib.yaml")
                       .lexically_normal()
                       .string();
@@ -261,6 +257,16 @@ int RunCalibrate(const std::vector<std::string>& positional) {
                                 RadToGon(r.max_ride_rotation_rad(2))};
   j["messages"] = r.messages;
 
+  const std::filesystem::path out_folder =
+      std::filesystem::path(FLAGS_out).parent_path();
+  if (!out_folder.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_folder, ec);
+    if (ec) {
+      throw InputError(out_folder.string(), 0,
+                       "cannot create the folder: " + ec.message());
+    }
+  }
   WriteCalibrationFile(FLAGS_out, file);
   if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, j.dump(2) + "\n");
   std::cout << out.str();

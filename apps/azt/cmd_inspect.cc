@@ -92,7 +92,11 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
                                     : std::string("unknown"))
       << " nominal\n"
       << "duration:         " << Fixed(duration, 3)
-      << " s (t = " << Fixed(t0, 6) << " .. " << Fixed(t1, 6) << " s)\n"
+      << " s (t = " << Fixed(t0, 6) << " .. " << Fixed(t1, 6) << " s"
+      << (UtcTimeText(t0).empty()
+              ? std::string()
+              : " = " + UtcTimeText(t0) + " .. " + UtcTimeText(t1))
+      << ")\n"
       << "sequence gaps:    " << log.sequence_gaps << " ("
       << log.missing_samples << " missing samples)\n";
   for (size_t k = 0; k < log.gaps.size() && k < 5; ++k) {
@@ -146,6 +150,9 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
     }
   }
   if (!log.rate_warning.empty()) out << "warning:          " << log.rate_warning << "\n";
+  if (!log.truncation_warning.empty()) {
+    out << "warning:          " << log.truncation_warning << "\n";
+  }
   if (!timed && n > 0) {
     out << "note:             format A has no time stamps; --rate_hz gives the "
            "time base\n";
@@ -162,6 +169,7 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
                              ? nlohmann::json(log.nominal_rate_hz)
                              : nlohmann::json(nullptr);
   j["rate_warning"] = log.rate_warning;
+  j["truncation_warning"] = log.truncation_warning;
   j["duration_s"] = NumberOrNull(duration);
   j["t0_s"] = NumberOrNull(t0);
   j["t1_s"] = NumberOrNull(t1);

@@ -1,5 +1,8 @@
 # The command line is tested too: exit codes and output of azt itself.
 add_test(NAME apps.help COMMAND azt --help)
+# Option defaults as the shortest text that reads back (0.05, not
+# 0.050000000000000003).
+add_test(NAME apps.help_defaults COMMAND sh -c "$<TARGET_FILE:azt> help process | grep -q \"velocity_threshold_m_s (double, default '0.05')\" && ! $<TARGET_FILE:azt> help process | grep -q '00000000'")
 set_tests_properties(apps.help PROPERTIES PASS_REGULAR_EXPRESSION "commands:")
 add_test(NAME apps.unknown_command COMMAND azt frobnicate)
 set_tests_properties(apps.unknown_command PROPERTIES WILL_FAIL TRUE)
@@ -179,7 +182,7 @@ add_test(NAME apps.calibrate_setup COMMAND sh -c
 set_tests_properties(apps.calibrate_setup PROPERTIES FIXTURES_SETUP calib_files
   FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED)
 add_test(NAME apps.calibrate COMMAND sh -c
-  "( rm -f ${C}/cal/calib.yaml ${C}/cal/cal.json && ${AZT} calibrate ${C}/cal/campaign.yaml --out ${C}/cal/calib.yaml --json ${C}/cal/cal.json --imu_id KVH-4711 && grep -q '^format: azt-calibration/1' ${C}/cal/calib.yaml && grep -q 'KVH-4711' ${C}/cal/calib.yaml && grep -q 'azt_version: \"0.1.0\"' ${C}/cal/calib.yaml && grep -q '\"imu_to_gap1_offset_sigma_mgon\"' ${C}/cal/cal.json && grep -q '\"gyro_scale_sigma_ppm\"' ${C}/cal/cal.json && grep -q '\"correlation\"' ${C}/cal/cal.json ) || echo AZT_CHECK_FAILED")
+  "( rm -f ${C}/cal/calib.yaml ${C}/cal/cal.json && ${AZT} calibrate ${C}/cal/campaign.yaml --out ${C}/cal/ --json ${C}/cal/cal.json --imu_id KVH-4711 && grep -q '^format: azt-calibration/1' ${C}/cal/calib.yaml && grep -q 'KVH-4711' ${C}/cal/calib.yaml && grep -q 'azt_version: \"0.1.0\"' ${C}/cal/calib.yaml && grep -q '\"imu_to_gap1_offset_sigma_mgon\"' ${C}/cal/cal.json && grep -q '\"gyro_scale_sigma_ppm\"' ${C}/cal/cal.json && grep -q '\"correlation\"' ${C}/cal/cal.json ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.calibrate PROPERTIES FIXTURES_REQUIRED calib_files
   FIXTURES_SETUP calib_file FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED
   PASS_REGULAR_EXPRESSION
@@ -232,3 +235,12 @@ add_test(NAME apps.calibrate_null_delta COMMAND sh -c
 set_tests_properties(apps.calibrate_null_delta PROPERTIES FIXTURES_REQUIRED calib_files
   FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
   "onlyz_campaign\\.yaml:[0-9]+: imu_to_gap1_offset_gon is not given and the calibration file [^\n]*onlyz\\.yaml has no delta.*calibration used: +scale z 20\\.00 \\+- 2\\.00 ppm")
+
+# Hand-edited field files: the reader of the kind they are meant as names
+# the line (not "not a file azt knows"); tab-separated KVH CSV is read.
+set(FIELD_DIR "${CMAKE_CURRENT_BINARY_DIR}/field")
+file(MAKE_DIRECTORY "${FIELD_DIR}")
+add_test(NAME apps.inspect_tps_decimal_comma COMMAND sh -c
+  "printf 'TOP 30.00 62.56120 100.0012 1\\nTOP 35.20 62,56123 100.0012 1\\n' > ${FIELD_DIR}/dc.txt; $<TARGET_FILE:azt> inspect ${FIELD_DIR}/dc.txt 2> ${FIELD_DIR}/dc.err; test $? -eq 1 && grep -q 'dc.txt:2:11: hz_gon: a number expected.*a decimal comma' ${FIELD_DIR}/dc.err")
+add_test(NAME apps.inspect_kvh_tab_separated COMMAND sh -c
+  "printf 'Data rate (Hz): 100\\nTime (s)\\tGyro X (deg/s)\\tGyro Y (deg/s)\\tGyro Z (deg/s)\\tAccel X (g)\\tAccel Y (g)\\tAccel Z (g)\\n0.00\\t0\\t0\\t0\\t0\\t0\\t1\\n0.01\\t0\\t0\\t0\\t0\\t0\\t1\\n0.02\\t0\\t0' > ${FIELD_DIR}/tab.csv; $<TARGET_FILE:azt> inspect ${FIELD_DIR}/tab.csv > ${FIELD_DIR}/tab.out 2>&1 && grep -q 'samples: *2' ${FIELD_DIR}/tab.out && grep -q 'tab.csv:5' ${FIELD_DIR}/tab.out")

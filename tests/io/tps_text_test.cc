@@ -158,7 +158,7 @@ TEST(TpsTextField, ExcludedLinesAreNotParsed) {
   // Excluding a comment line or a line beyond the end is an error.
   EXPECT_THROW(ReadTpsText(path, {1}), InputError);
   try {
-    ReadTpsText(path, {9});
+    ReadTpsText(path, {3, 9});
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 9);

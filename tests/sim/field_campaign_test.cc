@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -151,12 +152,13 @@ FieldFiles WriteFieldCampaign(const std::string& dir, bool with_offset) {
   return f;
 }
 
-const Finding* FindFinding(const ProcessResult& r, const std::string& check,
-                           const std::string& set) {
+std::optional<Finding> FindFinding(const ProcessResult& r,
+                                   const std::string& check,
+                                   const std::string& set) {
   for (const Finding& f : r.AllFindings()) {
-    if (f.check == check && f.set == set) return &f;
+    if (f.check == check && f.set == set) return f;
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 TEST(FieldCampaign, HandWrittenCampaignProcessesEndToEnd) {
@@ -169,18 +171,18 @@ TEST(FieldCampaign, HandWrittenCampaignProcessesEndToEnd) {
   ASSERT_TRUE(r.failed_sets.empty());
 
   // The exclusions are notes with the user's reason.
-  const Finding* set03 = FindFinding(r, "excluded", "set03");
-  ASSERT_NE(set03, nullptr);
+  const std::optional<Finding> set03 = FindFinding(r, "excluded", "set03");
+  ASSERT_TRUE(set03.has_value());
   EXPECT_EQ(set03->severity, FindingSeverity::kNote);
   EXPECT_NE(set03->message.find("tripod knocked during the ride"),
             std::string::npos);
-  const Finding* reading = FindFinding(r, "excluded", "set02");
-  ASSERT_NE(reading, nullptr);
+  const std::optional<Finding> reading = FindFinding(r, "excluded", "set02");
+  ASSERT_TRUE(reading.has_value());
   EXPECT_EQ(reading->where, "tps2.txt:" + std::to_string(f.bad_line));
   EXPECT_NE(reading->message.find("decimal comma"), std::string::npos);
   // The truncated last row: a warning naming its line, the log used.
-  const Finding* cut = FindFinding(r, "truncated_row", "set02");
-  ASSERT_NE(cut, nullptr);
+  const std::optional<Finding> cut = FindFinding(r, "truncated_row", "set02");
+  ASSERT_TRUE(cut.has_value());
   EXPECT_EQ(cut->severity, FindingSeverity::kWarning);
   EXPECT_NE(cut->where.find("set02_imu.csv:"), std::string::npos);
 
