@@ -112,23 +112,32 @@ std::vector<StaticPeriod> CutSpans(const std::vector<StaticPeriod>& periods,
         next.push_back(p);
         continue;
       }
-      const StaticPeriod pieces[2] = {{p.t0_s, x->t0_s, 0, 0},
-                                      {x->t1_s, p.t1_s, 0, 0}};
+      // The span [t0, t1] is closed: the piece before it ends at the last
+      // sample before t0, the piece after it starts at the first after t1.
+      auto first_at_or_after = [&](double t) {
+        return static_cast<std::size_t>(
+            std::lower_bound(samples.begin(), samples.end(), t,
+                             [](const ImuSample& a, double v) {
+                               return a.time_s < v;
+                             }) -
+            samples.begin());
+      };
+      auto first_after = [&](double t) {
+        return static_cast<std::size_t>(
+            std::upper_bound(samples.begin(), samples.end(), t,
+                             [](double v, const ImuSample& a) {
+                               return v < a.time_s;
+                             }) -
+            samples.begin());
+      };
+      StaticPeriod pieces[2] = {p, p};
+      pieces[0].end = std::min(p.end, first_at_or_after(x->t0_s));
+      pieces[1].begin = std::max(p.begin, first_after(x->t1_s));
       for (StaticPeriod q : pieces) {
-        if (!(q.t1_s - q.t0_s >= min_static_s)) continue;
-        auto at = [&](double t) {
-          return static_cast<std::size_t>(
-              std::lower_bound(samples.begin(), samples.end(), t,
-                               [](const ImuSample& a, double v) {
-                                 return a.time_s < v;
-                               }) -
-              samples.begin());
-        };
-        q.begin = std::max(p.begin, at(q.t0_s));
-        q.end = std::min(p.end, at(std::nextafter(q.t1_s, 1e300)));
         if (q.end <= q.begin) continue;
         q.t0_s = samples[q.begin].time_s;
         q.t1_s = samples[q.end - 1].time_s;
+        if (!(q.t1_s - q.t0_s >= min_static_s)) continue;
         next.push_back(q);
       }
     }

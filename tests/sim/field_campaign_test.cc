@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "estimator/campaign_processing.h"
 #include "models/angle.h"
@@ -98,6 +99,7 @@ struct FieldFiles {
   std::string dir;
   double bottom_truth_gon = 0.0;
   int bad_line = 0;
+  std::vector<double> set02_times_s;  // IMU time of set02's readings
 };
 
 FieldFiles WriteFieldCampaign(const std::string& dir, bool with_offset) {
@@ -114,6 +116,8 @@ FieldFiles WriteFieldCampaign(const std::string& dir, bool with_offset) {
   WriteGsi(dir + "/top1.gsi", r.sets[0].readings, "TOP");
   WriteGsi(dir + "/bottom1.gsi", r.sets[0].readings, "BOTTOM");
   f.bad_line = WriteTpsText(dir + "/tps2.txt", r.sets[1].readings, 2);
+  for (const TpsReading& rd : r.sets[1].readings)
+    f.set02_times_s.push_back(rd.time_s);
   // A power cut: the last row of set02's log ends mid-row.
   {
     std::ofstream log(dir + "/" + r.sets[1].imu_file, std::ios::app);
@@ -225,6 +229,59 @@ TEST(FieldCampaign, ForgottenClockOffsetIsProposed) {
   }
   EXPECT_NE(r.sets[0].error.find("top1.gsi:"), std::string::npos);
   EXPECT_NE(r.sets[1].error.find("tps2.txt:"), std::string::npos);
+}
+
+// A station's readings in a set and a span of a log, excluded: the readings
+// are dropped (the report says how many), the span is no longer rest.
+TEST(FieldCampaign, StationAndLogSpanExclusionsAreApplied) {
+  const FieldFiles f = WriteFieldCampaign(test::TempDir(), true);
+  // 40 s into the first 70 s rest of set02: what is left of it (about
+  // 30 s) is still longer than the 10 s alignment minimum.
+  constexpr double kSpanEndS = 40.0;
+  {
+    std::ofstream c(f.dir + "/field.yaml", std::ios::app);
+    c << "  - {set: set01, station: BOTTOM, reason: prism fogged}\n"
+         "  - {set: set02, imu_time_s: [0, " << kSpanEndS
+      << "], reason: someone leaned on the platform}\n";
+  }
+  int in_span = 0;
+  for (std::size_t k = 0; k < f.set02_times_s.size(); ++k) {
+    // The malformed reading (index 2) is excluded by its line already.
+    if (k != 2 && f.set02_times_s[k] <= kSpanEndS) ++in_span;
+  }
+  ASSERT_GT(in_span, 0);  // the span must drop something to be a test
+  CampaignProcessOptions options;
+  const ProcessResult r = ProcessCampaignFile(f.dir + "/field.yaml", options);
+  ASSERT_EQ(r.sets.size(), 2u);
+  for (const SetResult& s : r.sets) ASSERT_TRUE(s.ok) << s.name << s.error;
+  bool station_note = false, span_note = false;
+  for (const Finding& x : r.AllFindings()) {
+    if (x.check != "excluded") continue;
+    if (x.set == "set01" && x.station == "BOTTOM") {
+      station_note = true;
+      EXPECT_NE(x.message.find("prism fogged; 4 reading(s) dropped"),
+                std::string::npos)
+          << x.message;
+    }
+    if (x.set == "set02" && x.message.find("leaned") != std::string::npos) {
+      span_note = true;
+      EXPECT_NE(x.message.find(std::to_string(in_span) + " reading(s) dropped"),
+                std::string::npos)
+          << x.message;
+    }
+  }
+  EXPECT_TRUE(station_note);
+  EXPECT_TRUE(span_note);
+  // set01: no BOTTOM reading is used.
+  for (const StaticPeriodReport& p : r.sets[0].static_periods)
+    for (const std::string& st : p.stations) EXPECT_NE(st, "BOTTOM");
+  // set02: the first rest starts after the span.
+  ASSERT_FALSE(r.sets[1].static_periods.empty());
+  EXPECT_GT(r.sets[1].static_periods[0].t0_s, kSpanEndS);
+  int readings = 0;
+  for (const StaticPeriodReport& p : r.sets[1].static_periods)
+    readings += p.readings;
+  EXPECT_EQ(readings, 12 - 1 - in_span);
 }
 
 }  // namespace
