@@ -13,7 +13,7 @@ scripts/install-deps.sh
 # shown as it goes.
 jobs="${AZT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 echo "run-example: 2/4 configuring and building the 'azt' command in build/" \
-  "($jobs parallel jobs; a few minutes the first time, seconds after)"
+  "($jobs parallel jobs; minutes the first time, seconds after)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j "$jobs" --target azt
 azt=build/apps/azt
