@@ -10,6 +10,7 @@ azt_library(estimator
     fft.cc
     motion_detection.cc
     pipeline.cc
+    plausibility.cc
     preprocess.cc
     network_export.cc
     process_report.cc

@@ -7,6 +7,7 @@
 
 #include "estimator/batch/batch_report.h"
 #include "estimator/batch/problem.h"
+#include "estimator/plausibility.h"
 #include "io/campaign.h"
 #include "io/errors.h"
 #include "io/file_kind.h"
@@ -175,6 +176,11 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
                    [](const AcObservation& x, const AcObservation& y) {
                      return x.time_s < y.time_s;
                    });
+  // Plausibility of the inputs (estimator/plausibility.h): the gyro and
+  // accelerometers at rest, the readings of every rest. Throws for the
+  // mistakes no estimate survives; the milder ones become findings.
+  out->findings = CheckSetPlausibility(
+      PlausibilityContext{c.site(), c.imu, MgonToRad(c.ac_sigma_mgon)}, d);
   out->ok = true;
 }
 
@@ -277,6 +283,7 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
   d.site = c.site();
   d.imu = c.imu;
   d.ac_sigma_rad = MgonToRad(c.ac_sigma_mgon);
+  out.stations_line = c.stations.empty() ? 0 : c.stations.front().yaml_line;
   if (c.imu_to_gap1_offset_gon) d.delta_rad = GonToRad(*c.imu_to_gap1_offset_gon);
   if (c.imu_to_gap1_tilt_mgon) d.epsilon_rad = MgonToRad(*c.imu_to_gap1_tilt_mgon);
   for (const StationSpec& s : c.stations) {
@@ -325,6 +332,7 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
 ProcessResult ProcessCampaignFile(const std::string& campaign_path,
                                   const CampaignProcessOptions& options) {
   LoadedCampaign loaded = LoadCampaignData(campaign_path, options.process);
+  CheckDatum(loaded.data, campaign_path, loaded.stations_line);
   ProcessOptions po = options.process;
   std::string method_note;
   if (options.method) {
@@ -384,6 +392,8 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
     if (s.ok) {
       sr = processed.sets.at(next++);
       sr.preprocess = s.preprocess;
+      sr.findings.insert(sr.findings.begin(), s.findings.begin(),
+                         s.findings.end());
     } else {
       sr.name = s.data.name;
       sr.ok = false;
@@ -395,6 +405,8 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
     }
     r.sets.push_back(std::move(sr));
   }
+  for (Finding& f : CheckKnownStationTransfers(data, r))
+    r.findings.push_back(std::move(f));
   r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
                     {"method source", method_note});
   for (const auto& kv : loaded.calibration_settings) r.settings.push_back(kv);

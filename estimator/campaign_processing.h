@@ -57,6 +57,8 @@ struct LoadedSet {
   SetData data;
   PreprocessReport preprocess;
   std::vector<std::string> notes;  // e.g. rate warnings, sequence gaps
+  // Plausibility findings of the inputs (estimator/plausibility.h).
+  std::vector<Finding> findings;
 };
 
 struct LoadedCampaign {
@@ -73,6 +75,8 @@ struct LoadedCampaign {
   std::vector<std::pair<std::string, std::string>> calibration_settings;
   // processing.bias_drift of the campaign; nullopt when not given.
   std::optional<batch::BiasDrift> campaign_bias_drift;
+  // YAML line of the first station, for messages about the datum.
+  int stations_line = 0;
 };
 
 // Reads the campaign and all its sets. Throws InputError for a bad

@@ -496,6 +496,89 @@ void ParseGrossErrors(const Parser& p, const YAML::Node& node, Scenario* s) {
   }
 }
 
+// mistakes: {gyro_units: ..., accel_units: ..., gyro_axis_flip: x|y|z,
+// tps_degrees: bool, face_two_unreduced: bool, mislabel: [{set, station,
+// reading, as}]} (after stations, static_periods and sets).
+void ParseMistakes(const Parser& p, const YAML::Node& node, Scenario* s) {
+  p.ExpectMap(node, "mistakes");
+  p.CheckKeys(node, "mistakes",
+              {"gyro_units", "accel_units", "gyro_axis_flip", "tps_degrees",
+               "face_two_unreduced", "mislabel"});
+  ScenarioMistakes& m = s->mistakes;
+  if (node["gyro_units"]) {
+    m.gyro_units = p.String(node["gyro_units"], "mistakes.gyro_units");
+    if (m.gyro_units != "rad_s_as_deg_s" && m.gyro_units != "deg_s_as_rad_s" &&
+        m.gyro_units != "delta_as_rate") {
+      p.Fail(node["gyro_units"],
+             "mistakes.gyro_units: rad_s_as_deg_s, deg_s_as_rad_s or "
+             "delta_as_rate expected");
+    }
+  }
+  if (node["accel_units"]) {
+    m.accel_units = p.String(node["accel_units"], "mistakes.accel_units");
+    if (m.accel_units != "m_s2_as_g") {
+      p.Fail(node["accel_units"], "mistakes.accel_units: m_s2_as_g expected");
+    }
+  }
+  if (node["gyro_axis_flip"]) {
+    const std::string a =
+        p.String(node["gyro_axis_flip"], "mistakes.gyro_axis_flip");
+    if (a != "x" && a != "y" && a != "z") {
+      p.Fail(node["gyro_axis_flip"],
+             "mistakes.gyro_axis_flip: x, y or z expected");
+    }
+    m.gyro_axis_flip = a[0] - 'x';
+  }
+  m.tps_degrees = p.OptionalBool(node, "tps_degrees", false, "mistakes");
+  m.face_two_unreduced =
+      p.OptionalBool(node, "face_two_unreduced", false, "mistakes");
+  if (const YAML::Node list = node["mislabel"]) {
+    if (!list.IsSequence()) {
+      p.Fail(list, "mistakes.mislabel: a list of {set: N, station: NAME, "
+                   "reading: K, as: NAME} expected");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node q = list[i];
+      const std::string what = "mistakes.mislabel[" + std::to_string(i) + "]";
+      p.ExpectMap(q, what);
+      p.CheckKeys(q, what, {"set", "station", "reading", "as"});
+      for (const char* key : {"set", "station", "reading", "as"}) {
+        if (!q[key]) p.Fail(q, what + ": key '" + key + "' is required");
+      }
+      ScenarioMislabel g;
+      g.line = LineOf(q);
+      g.set = p.Integer(q["set"], what + ".set");
+      if (g.set < 1 || g.set > s->sets.count) {
+        p.Fail(q["set"], what + ".set: a set from 1 to " +
+                             std::to_string(s->sets.count) + " expected");
+      }
+      g.station = p.String(q["station"], what + ".station");
+      int readings = 0;
+      for (const ScenarioStaticPeriod& sp : s->static_periods) {
+        if (sp.station == g.station) {
+          readings += static_cast<int>(sp.readings.size());
+        }
+      }
+      if (readings == 0) {
+        p.Fail(q["station"], what + ".station: '" + g.station +
+                                 "' is not a station with readings");
+      }
+      g.reading = p.Integer(q["reading"], what + ".reading");
+      if (g.reading < 1 || g.reading > readings) {
+        p.Fail(q["reading"], what + ".reading: a reading from 1 to " +
+                                 std::to_string(readings) + " of station " +
+                                 g.station + " expected");
+      }
+      g.as = p.String(q["as"], what + ".as");
+      if (s->StationIndex(g.as) < 0 || g.as == g.station) {
+        p.Fail(q["as"],
+               what + ".as: another station of the scenario expected");
+      }
+      m.mislabel.push_back(g);
+    }
+  }
+}
+
 }  // namespace
 
 int Scenario::StationIndex(const std::string& station_name) const {
@@ -522,7 +605,7 @@ Scenario ParseScenario(const std::string& yaml_text,
   p.CheckKeys(root, "the scenario",
               {"name", "seed", "rate_hz", "site", "imu", "trajectory",
                "stations", "tps", "imu_to_gap1", "static_periods", "sets",
-               "gross_errors"});
+               "gross_errors", "mistakes"});
   Scenario s;
   s.source_file = file_name;
   if (!root["name"]) p.Fail(root, "key 'name' is required");
@@ -606,6 +689,7 @@ Scenario ParseScenario(const std::string& yaml_text,
 
   if (const YAML::Node sets = root["sets"]) ParseSets(p, sets, &s.sets);
   if (const YAML::Node g = root["gross_errors"]) ParseGrossErrors(p, g, &s);
+  if (const YAML::Node m = root["mistakes"]) ParseMistakes(p, m, &s);
   return s;
 }
 

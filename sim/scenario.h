@@ -66,6 +66,16 @@
 //       # set: 1-based; reading: the K-th reading (1-based, time order) of
 //       # that station in that set; hz_mgon is added to its Hz (both
 //       # faces alike); recorded in truth.json under gross_errors
+//   mistakes:                         # optional: field mistakes written into
+//                                     #   the files (sim/mistakes.h), so that
+//                                     #   azt process can be tested on them
+//     gyro_units: rad_s_as_deg_s      # | deg_s_as_rad_s | delta_as_rate
+//     accel_units: m_s2_as_g          # accelerations in m/s^2 under (g)
+//     gyro_axis_flip: z               # x | y | z: that gyro column negated
+//     tps_degrees: true               # Hz and V written in degrees
+//     face_two_unreduced: true        # face-II lines without V and face
+//     mislabel:                       # readings written with another station
+//       - {set: 1, station: BOTTOM, reading: 2, as: TOP}
 //
 // Every set repeats the same trajectory with new noise (white, bias
 // instability, vibration, AC) and, with switch_on: each_set, a new switch-on
@@ -162,6 +172,32 @@ struct ScenarioGrossError {
   int line = 0;         // in the scenario file (0: not from the file)
 };
 
+// Field mistakes written into the simulated files after the simulation
+// (scenario key mistakes; applied by sim/mistakes.h). All sets carry the
+// file-wide mistakes; a mislabel names its set.
+struct ScenarioMislabel {
+  int set = 1;          // 1-based
+  std::string station;  // whose reading
+  int reading = 1;      // 1-based, in time order among that station's
+  std::string as;       // the station name written instead
+  int line = 0;
+};
+
+struct ScenarioMistakes {
+  // "", "rad_s_as_deg_s", "deg_s_as_rad_s", "delta_as_rate".
+  std::string gyro_units;
+  std::string accel_units;  // "", "m_s2_as_g"
+  int gyro_axis_flip = -1;  // -1: none; 0, 1, 2: x, y, z
+  bool tps_degrees = false;
+  bool face_two_unreduced = false;
+  std::vector<ScenarioMislabel> mislabel;
+  bool any() const {
+    return !gyro_units.empty() || !accel_units.empty() ||
+           gyro_axis_flip >= 0 || tps_degrees || face_two_unreduced ||
+           !mislabel.empty();
+  }
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;
@@ -181,6 +217,7 @@ struct Scenario {
   std::vector<ScenarioStaticPeriod> static_periods;
   SetRule sets;
   std::vector<ScenarioGrossError> gross_errors;
+  ScenarioMistakes mistakes;
 
   double duration_s() const { return points.back().t_s - points.front().t_s; }
   // Index of the station of that name, or -1.

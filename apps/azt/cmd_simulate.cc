@@ -9,6 +9,7 @@
 #include "apps/azt/command.h"
 #include "apps/azt/common_flags.h"
 #include "models/angle.h"
+#include "sim/mistakes.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
 
@@ -61,6 +62,10 @@ int RunSimulate(const std::vector<std::string>& positional) {
   std::cout << "simulated " << result.sets.size() << " set(s), "
             << result.total_samples << " samples, seed " << result.seed
             << " -> " << FLAGS_out << "/campaign.yaml, truth.json\n";
+  // The scenario's field mistakes, written into the files just made.
+  for (const std::string& m : ApplyMistakes(scenario, FLAGS_out, result)) {
+    std::cout << "mistake: " << m << "\n";
+  }
   for (const InjectedGrossError& g : result.gross_errors) {
     std::printf("gross error %+.3f mgon in %s, station %s, reading %d "
                 "(t = %.3f s)\n",

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <map>
@@ -874,6 +875,98 @@ bool RemoveReadingLinear(const CampaignData& c, const BatchOptions& opt,
   return true;
 }
 
+// An internal parameter block named in the user's terms: which set, which
+// rest (time span, IMU file, the readings in it) or ride, which station,
+// with the likely cause of its being undetermined (estimator errors must
+// never name only 'attitude_set02#0').
+std::string DescribeBlock(const CampaignData& c, const Adjustment& adj,
+                          const std::string& name) {
+  auto span = [](const SetData& s, const StaticPeriod& p) {
+    std::ostringstream m;
+    m << "t = " << p.t0_s << " .. " << p.t1_s << " s (" << s.imu_file << ")";
+    return m.str();
+  };
+  auto readings = [](const SetData& s, int period) {
+    std::map<std::string, int> count;
+    std::string first;
+    for (const AcObservation& a : s.ac) {
+      if (a.period != period) continue;
+      ++count[a.station];
+      if (first.empty())
+        first = a.source_file + ":" + std::to_string(a.source_line);
+    }
+    if (count.empty()) return std::string("no readings");
+    std::string r;
+    for (const auto& [st, n] : count)
+      r += (r.empty() ? "" : ", ") + std::to_string(n) + " reading(s) of " + st;
+    return r + " from " + first;
+  };
+  const std::size_t hash = name.find('#');
+  if (name.rfind("attitude_", 0) == 0 && hash != std::string::npos) {
+    const std::string set = name.substr(9, hash - 9);
+    const int state = std::atoi(name.c_str() + hash + 1);
+    for (const auto& sbp : adj.sets) {
+      const SetData& s = *sbp->data;
+      if (s.name != set) continue;
+      const int P = static_cast<int>(sbp->period_state.size());
+      for (int p = 0; p < P; ++p) {
+        if (sbp->period_state[p] == state) {
+          return "the attitude of set " + set + " in rest " +
+                 std::to_string(p + 1) + ", " +
+                 span(s, s.static_periods[p]) + ", " + readings(s, p) +
+                 ". Likely cause: readings in this rest that contradict each "
+                 "other or the rest's own gyro and accelerometer data (face-II "
+                 "readings not reduced, readings of two stations, angles in "
+                 "degrees, a gyro in the wrong unit or with a flipped axis) "
+                 "or a rest too short to level; check these readings and the "
+                 "rest's static interval";
+        }
+        if (p + 1 < P && sbp->period_state[p] < state &&
+            state < sbp->period_state[p + 1]) {
+          return "the attitude of set " + set + " during the ride from rest " +
+                 std::to_string(p + 1) + " (" + span(s, s.static_periods[p]) +
+                 ") to rest " + std::to_string(p + 2) + " (" +
+                 span(s, s.static_periods[p + 1]) +
+                 "). Likely cause: a gap or broken samples in the IMU log "
+                 "during the ride, or static intervals that cut the ride; "
+                 "check the log and static_intervals";
+        }
+      }
+      return "an attitude of set " + set;
+    }
+  }
+  if (name.rfind("bias_drift_", 0) == 0 || name.rfind("bias_", 0) == 0) {
+    const std::string set = name.substr(name.rfind("bias_drift_", 0) == 0
+                                            ? 11
+                                            : 5);
+    return "the gyro bias of set " + set.substr(0, set.find('#')) +
+           ". Likely cause: rests too short or too few to separate the bias "
+           "from the earth rate; give longer rests, or processing.bias_drift: "
+           "constant";
+  }
+  if (name.rfind("o_", 0) == 0) {
+    const std::string station = name.substr(2, name.find('@') - 2);
+    std::string sets;
+    for (const SetData& s : c.sets)
+      for (const AcObservation& a : s.ac)
+        if (a.station == station) {
+          if (sets.find(s.name) == std::string::npos)
+            sets += (sets.empty() ? "" : ", ") + s.name;
+        }
+    return "the orientation of station " + station + " (read in " +
+           (sets.empty() ? std::string("no set") : "sets " + sets) +
+           "). Likely cause: no transfer connects it to a known station; give "
+           "its orientation_gon, or readings of it in a set that also reads "
+           "a known station";
+  }
+  if (name == "delta") {
+    return "the IMU-to-GAP1 offset delta. Likely cause: no known station is "
+           "read; give a known station's orientation_gon, or "
+           "imu_to_gap1_offset_gon as a number";
+  }
+  return "'" + name + "'";
+}
+
 // Solve with the observability policy: eps and scale are fixed with a
 // message where the data cannot determine them; anything else is refused.
 void SolveWithPolicy(const CampaignData& c, const BatchOptions& opt, Spec spec,
@@ -908,8 +1001,8 @@ void SolveWithPolicy(const CampaignData& c, const BatchOptions& opt, Spec spec,
             "against known directions); fixed at their prior values");
         continue;
       }
-      Refuse(c,
-             "the batch adjustment cannot determine '" + name + "': " + e.what);
+      Refuse(c, "the batch adjustment cannot determine " +
+                    DescribeBlock(c, *adj, name) + " (" + e.what + ")");
     }
   }
   Refuse(c, "the batch adjustment could not settle its observability");

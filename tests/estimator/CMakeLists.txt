@@ -38,3 +38,5 @@ set_tests_properties(estimator.batch_drift_oracle PROPERTIES
 add_test(NAME estimator.batch_drift_oracle_long
          COMMAND estimator_batch_drift_oracle_test --gtest_filter=*Long.*)
 set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES LABELS long)
+# Plausibility checks of the inputs (estimator/plausibility.h), both ways.
+azt_test(estimator plausibility DEPS azt::estimator)

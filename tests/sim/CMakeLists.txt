@@ -33,3 +33,10 @@ set_tests_properties(sim.gross_error PROPERTIES
 add_test(NAME sim.gross_error_montecarlo COMMAND sim_gross_error_test
          --gtest_filter=GrossErrorMonteCarlo.*)
 set_tests_properties(sim.gross_error_montecarlo PROPERTIES LABELS long)
+# Field mistakes written by the scenario's mistakes: block, processed with
+# every method (sim/mistakes.h, estimator/plausibility.h), and clean runs of
+# every bundled scenario without a plausibility finding.
+azt_test(sim mistakes DEPS azt::sim azt::estimator)
+set(sim_mistake_out ${CMAKE_CURRENT_BINARY_DIR}/cli_mistake_face2)
+add_test(NAME sim.cli_mistake_face_two_exit1
+  COMMAND sh -c "rm -rf '${sim_mistake_out}' && mkdir -p '${sim_mistake_out}' && { cat '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml'; printf 'mistakes: {face_two_unreduced: true}\\n'; } > '${sim_mistake_out}/scenario.yaml' && $<TARGET_FILE:azt> simulate '${sim_mistake_out}/scenario.yaml' --out '${sim_mistake_out}' --sets 1 --seed 5 > /dev/null && $<TARGET_FILE:azt> process '${sim_mistake_out}/campaign.yaml' --method euler3d > '${sim_mistake_out}/out.txt' 2>&1; test $? -eq 1 && grep -q 'set01_tps.txt:[0-9]*:.*face-II reading not reduced' '${sim_mistake_out}/out.txt'")

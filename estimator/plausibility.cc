@@ -1,0 +1,450 @@
+#include "estimator/plausibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "io/errors.h"
+#include "models/angle.h"
+#include "models/imu_noise.h"
+
+namespace azt {
+namespace {
+
+std::string Num(double v, const char* fmt = "%g") {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+std::string Where(const AcObservation& a) {
+  return a.source_file + ":" + std::to_string(a.source_line);
+}
+
+std::string Span(const SetData& s, const StaticPeriod& p) {
+  return "t = " + Num(p.t0_s, "%.2f") + " .. " + Num(p.t1_s, "%.2f") + " s (" +
+         s.imu_file + ")";
+}
+
+// Rest numbers are 1-based in messages, as in the report.
+std::string RestName(const SetData& s, int period) {
+  return "rest " + std::to_string(period + 1) + " of set " + s.name;
+}
+
+// --- IMU at rest -----------------------------------------------------------
+
+// Switch-on bias bound assumed when the campaign gives none
+// (imu.bias_offset_deg_per_h absent): 5 deg/h per axis, generous for a
+// navigation-grade FOG (the KVH 1750 stays well inside it); the earth rate
+// (15.04 deg/h) is still told apart from every unit mistake (factors of
+// 57 or of the sample rate).
+constexpr double kDefaultBiasBoundDegPerH = 5.0;
+// Accelerometer bias assumed when imu.accel_bias_mg is absent: 1 mg, 1 sigma.
+constexpr double kDefaultAccelBiasMg = 1.0;
+// Noise allowance, in sigmas of the mean of the rest. Real KVH logs are not
+// white at the sample level (per-sample sigma 1.1-2 x ARW sqrt(f_s)), so the
+// ARW is doubled; 6 sigma of a normal has a two-sided probability of 2e-9,
+// so a clean rest never trips on noise.
+constexpr double kNoiseSigmas = 6.0;
+constexpr double kNonWhiteFactor = 2.0;
+// A ratio |measured| / expected beyond this factor (either way) is a unit
+// or format mistake, not an instrument error: the smallest such mistake
+// (deg/s vs rad/s, m/s^2 vs g) is a factor of 9.8.
+constexpr double kUnitRatio = 4.0;
+// Rests shorter than this are not tested (their mean is too noisy to
+// separate a bias from the earth rate).
+constexpr double kMinRestS = 2.0;
+
+std::string GyroCause(double ratio, double rate_hz) {
+  auto near = [](double r, double target) {
+    return std::fabs(std::log(r / target)) < std::log(1.5);
+  };
+  const double deg = 180.0 / kPi;
+  if (near(ratio, 1.0 / deg)) {
+    return "the log holds rad/s under a (deg/s) header (a factor 1/57.3): "
+           "fix the header, or write the rates in deg/s";
+  }
+  if (near(ratio, deg)) {
+    return "the log holds deg/s where rad/s are expected (a factor 57.3): "
+           "fix the header or the rotation format";
+  }
+  if (rate_hz > 0.0 && near(ratio, 1.0 / rate_hz)) {
+    return "the log holds delta angles (per sample) read as rates (a factor "
+           "1/" + Num(rate_hz) + " Hz): set imu.rotation_format: delta, or "
+           "write rates";
+  }
+  if (rate_hz > 0.0 && near(ratio, rate_hz)) {
+    return "the log holds rates read as delta angles (a factor " +
+           Num(rate_hz) + " Hz): set imu.rotation_format: rate";
+  }
+  return "a unit or format mistake in the gyro columns (header, "
+         "imu.rotation_format) or a broken gyro";
+}
+
+void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
+                    std::vector<Finding>* findings) {
+  const double omega_ie = kEarthRateRadPerS;
+  const double latitude = ctx.site.latitude_rad;
+  const double bias_bound_deg_per_h = ctx.imu.bias_offset_deg_per_h > 0.0
+                                          ? ctx.imu.bias_offset_deg_per_h
+                                          : kDefaultBiasBoundDegPerH;
+  // |b| <= sqrt(3) x bound (uniform per axis), plus three times the bias
+  // instability for the slow drift on top of the switch-on offset.
+  const double bias_norm_rad_s =
+      std::sqrt(3.0) *
+      DegPerHToRadPerS(bias_bound_deg_per_h +
+                       3.0 * ctx.imu.bias_instability_deg_per_h);
+  const double arw_rad_sqrt_s =
+      ArwDegPerHPerSqrtHzToRadPerSqrtS(ctx.imu.arw_deg_per_h_per_sqrt_hz);
+  const double accel_bias_m_s2 = MgToMPerS2(
+      ctx.imu.accel_bias_mg > 0.0 ? ctx.imu.accel_bias_mg : kDefaultAccelBiasMg);
+  // accel_noise in mg/sqrt(Hz) = mg sqrt(s); default 0.12 (paper Table 1)
+  // when absent.
+  const double accel_noise_m_s2_sqrt_s = MgToMPerS2(
+      ctx.imu.accel_noise_mg_per_sqrt_hz > 0.0
+          ? ctx.imu.accel_noise_mg_per_sqrt_hz
+          : 0.12);
+  const double gamma_m_s2 = NormalGravityMPerS2(latitude, ctx.site.height_m);
+
+  bool rate_done = false, up_done = false, accel_done = false;
+  for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+    const StaticPeriod& sp = s.static_periods[p];
+    const double duration_s = sp.t1_s - sp.t0_s;
+    if (!(duration_s >= kMinRestS) || sp.end <= sp.begin ||
+        sp.end > s.samples.size())
+      continue;
+    Eigen::Vector3d omega_c = Eigen::Vector3d::Zero();
+    Eigen::Vector3d f_c = Eigen::Vector3d::Zero();
+    for (std::size_t i = sp.begin; i < sp.end; ++i) {
+      omega_c += s.samples[i].omega_ib_c_rad_s;
+      f_c += s.samples[i].f_ib_c_m_s2;
+    }
+    const double n = static_cast<double>(sp.end - sp.begin);
+    omega_c /= n;
+    f_c /= n;
+    if (!(omega_c.allFinite() && f_c.allFinite())) continue;
+    // Noise of a mean over the rest: sigma = ARW / sqrt(T) per axis; the
+    // norm of a 3-vector of such noise stays below sqrt(3) k sigma.
+    const double noise_rad_s = kNoiseSigmas * kNonWhiteFactor *
+                               std::sqrt(3.0) * arw_rad_sqrt_s /
+                               std::sqrt(duration_s);
+    const double rate_tol_rad_s = bias_norm_rad_s + noise_rad_s;
+    const double f_norm = f_c.norm();
+
+    // 2. Specific force against normal gravity.
+    const double f_tol_m_s2 =
+        3.0 * std::sqrt(3.0) * accel_bias_m_s2 +
+        kNoiseSigmas * std::sqrt(3.0) * accel_noise_m_s2_sqrt_s /
+            std::sqrt(duration_s) +
+        1e-3 * gamma_m_s2;  // gravity anomalies and model, << 1 mgal x 1000
+    if (!accel_done && std::fabs(f_norm - gamma_m_s2) > f_tol_m_s2) {
+      accel_done = true;
+      const double ratio = f_norm / gamma_m_s2;
+      std::string msg = "the accelerometers read |f| = " +
+                        Num(f_norm, "%.4f") + " m/s^2 at rest, normal gravity "
+                        "here is " + Num(gamma_m_s2, "%.4f") +
+                        " m/s^2 (allowed +- " + Num(f_tol_m_s2, "%.4f") +
+                        " m/s^2 for imu.accel_bias_mg and noise)";
+      if (ratio > kUnitRatio || ratio < 1.0 / kUnitRatio) {
+        throw InputError(
+            s.imu_file, 0,
+            "set " + s.name + ", " + Span(s, sp) + ": " + msg +
+                ", a factor " + Num(ratio, "%.3g") +
+                ": the accelerations are in the wrong unit (m/s^2 under a "
+                "(g) header, or g under m/s^2); fix the header or the values");
+      }
+      findings->push_back(
+          {FindingSeverity::kModelRejected, "accel_at_rest", s.name, "",
+           Span(s, sp),
+           msg + ": an accelerometer scale or unit mistake, a wrong site "
+                 "height, or the platform was not at rest; check the log and "
+                 "the static intervals"});
+    }
+
+    // 1a. Rate norm against the earth rate.
+    const double omega_norm = omega_c.norm();
+    if (!rate_done && std::fabs(omega_norm - omega_ie) > rate_tol_rad_s) {
+      rate_done = true;
+      const double ratio = omega_norm / omega_ie;
+      const std::string msg =
+          "the gyros read |omega| = " +
+          Num(RadPerSToDegPerH(omega_norm), "%.4g") +
+          " deg/h at rest, the earth rate is 15.04 deg/h (allowed +- " +
+          Num(RadPerSToDegPerH(rate_tol_rad_s), "%.3g") +
+          " deg/h for the switch-on bias bound " +
+          Num(bias_bound_deg_per_h) + " deg/h per axis and noise)";
+      if (ratio > kUnitRatio || ratio < 1.0 / kUnitRatio) {
+        throw InputError(s.imu_file, 0,
+                         "set " + s.name + ", " + Span(s, sp) + ": " + msg +
+                             ", a factor " + Num(ratio, "%.3g") +
+                             ": likely " + GyroCause(ratio, s.rate_hz));
+      }
+      findings->push_back(
+          {FindingSeverity::kModelRejected, "gyro_rate_at_rest", s.name, "",
+           Span(s, sp),
+           msg + ": a gyro bias beyond imu.bias_offset_deg_per_h (raise it if "
+                 "the instrument's data sheet allows), a scale or unit "
+                 "mistake, or the platform turned during the rest"});
+    }
+
+    // 1b. Rate along the measured up direction against omega_ie sin(phi):
+    // a flipped gyro or accelerometer axis, or a wrong site latitude.
+    if (!up_done && f_norm > 0.5 * gamma_m_s2 && !rate_done) {
+      const Eigen::Vector3d up_c = f_c / f_norm;
+      const double omega_up = omega_c.dot(up_c);
+      const double expected_up = omega_ie * std::sin(latitude);
+      if (std::fabs(omega_up - expected_up) > rate_tol_rad_s) {
+        up_done = true;
+        const bool flipped =
+            std::fabs(omega_up + expected_up) <= rate_tol_rad_s;
+        findings->push_back(
+            {FindingSeverity::kModelRejected, "gyro_up_component", s.name, "",
+             Span(s, sp),
+             "the rate about the measured up direction (from the "
+             "accelerometers) is " +
+                 Num(RadPerSToDegPerH(omega_up), "%.4g") +
+                 " deg/h, the earth rate gives omega_ie sin(latitude) = " +
+                 Num(RadPerSToDegPerH(expected_up), "%.4g") +
+                 " deg/h at latitude " +
+                 Num(RadToDeg(latitude), "%.4f") + " deg (allowed +- " +
+                 Num(RadPerSToDegPerH(rate_tol_rad_s), "%.3g") + " deg/h): " +
+                 (flipped ? "the sign is reversed: likely a flipped gyro or "
+                            "accelerometer axis (check imu.axes and the "
+                            "log's axis signs)"
+                          : "likely a wrong site latitude, a flipped or "
+                            "swapped axis (imu.axes), or a bias beyond the "
+                            "campaign's bound") +
+                 "; fix the campaign's site or imu.axes"});
+      }
+    }
+  }
+}
+
+// --- TPS readings -----------------------------------------------------------
+
+// Face I and face II of one set-up differ by exactly 200 gon in Hz; the
+// tolerance for "about 200 gon" (and for the 180 of degrees) is 1 gon,
+// thousands of sigma_AC but far from any other plausible difference.
+constexpr double kFaceTolRad = kRadPerGon * 1.0;
+// Zenith angles of one station in one rest agree to pointing precision
+// (mgon); a difference beyond 1 gon is a mistake.
+constexpr double kZenithTolRad = kRadPerGon * 1.0;
+// A reading farther than this many sigma_AC from the mean of its rest is a
+// blunder. The deviation from the mean of n readings has sigma below
+// sigma_AC, so 10 sigma_AC has a probability < 1e-20 per reading on clean
+// data.
+constexpr double kSpreadSigmas = 10.0;
+
+double CircularMean(const std::vector<double>& a_rad) {
+  double sx = 0.0, sy = 0.0;
+  for (double a : a_rad) {
+    sx += std::cos(a);
+    sy += std::sin(a);
+  }
+  return std::atan2(sy, sx);
+}
+
+void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
+                      int period, const std::vector<const AcObservation*>& r,
+                      std::vector<Finding>* findings) {
+  const AcObservation& first = *r.front();
+  const std::string who = "station " + first.station + " in " +
+                          RestName(s, period) + " (" +
+                          Span(s, s.static_periods[period]) + ")";
+  // Face II not reduced: two readings about 200 gon apart.
+  for (const AcObservation* a : r) {
+    const double d = WrapRadSymmetric(a->hz_rad - first.hz_rad);
+    if (std::fabs(std::fabs(d) - kPi) < kFaceTolRad) {
+      const bool no_face_column = a->face == 1 && first.face == 1;
+      throw InputError(
+          a->source_file, a->source_line,
+          "Hz " + Num(RadToGon(a->hz_rad), "%.5f") + " gon differs by " +
+              Num(RadToGon(std::fabs(d)), "%.4f") + " gon from Hz " +
+              Num(RadToGon(first.hz_rad), "%.5f") + " gon at " +
+              Where(first) + " (" + who + "): a face-II reading not reduced" +
+              (no_face_column
+                   ? " - both are read as face I (no V/face columns, or face "
+                     "1 written): add the columns 'v_gon face' (V > 200 gon "
+                     "and 2 for face II) or reduce Hz_II - 200 gon"
+                   : ": give face II readings with their face column (2) and "
+                     "V > 200 gon, or reduce them to face I"));
+    }
+  }
+  // Degrees written as gon: face I and (reduced) face II 20 gon apart in Hz
+  // (180 instead of 200), or 40 gon apart in V (400 - 360).
+  std::vector<double> hz1, hz2, v1, v2;
+  const AcObservation* first2 = nullptr;
+  for (const AcObservation* a : r) {
+    (a->face == 2 ? hz2 : hz1).push_back(a->hz_rad);
+    (a->face == 2 ? v2 : v1).push_back(a->v_rad);
+    if (a->face == 2 && first2 == nullptr) first2 = a;
+  }
+  if (!hz1.empty() && !hz2.empty()) {
+    const double dhz = WrapRadSymmetric(CircularMean(hz1) - CircularMean(hz2));
+    const double dv = CircularMean(v1) - CircularMean(v2);
+    const bool hz_deg = std::fabs(std::fabs(dhz) - GonToRad(20.0)) < kFaceTolRad;
+    const bool v_deg = std::fabs(std::fabs(dv) - GonToRad(40.0)) < kFaceTolRad;
+    if (hz_deg || v_deg) {
+      throw InputError(
+          first2->source_file, first2->source_line,
+          "face I and face II of " + who + " differ by " +
+              Num(RadToGon(std::fabs(dhz)), "%.4f") + " gon in Hz and " +
+              Num(RadToGon(std::fabs(dv)), "%.4f") +
+              " gon in V after the reduction by 200 / 400 gon: the angles "
+              "are in degrees (faces 180 deg apart) written into a gon file; "
+              "convert them to gon (x 400/360)");
+    }
+  }
+  // Zenith angles (face I after reduction) of one rest agree.
+  {
+    double vmin = first.v_rad, vmax = first.v_rad;
+    const AcObservation* vmax_at = &first;
+    for (const AcObservation* a : r) {
+      vmin = std::min(vmin, a->v_rad);
+      if (a->v_rad > vmax) vmax = a->v_rad, vmax_at = a;
+    }
+    if (vmax - vmin > kZenithTolRad) {
+      findings->push_back(
+          {FindingSeverity::kWarning, "tps_zenith_spread", s.name,
+           first.station, Where(*vmax_at),
+           "the zenith angles of " + who + " spread " +
+               Num(RadToGon(vmax - vmin), "%.4f") +
+               " gon (face I after reduction): one set-up pointing at a "
+               "resting prism reads one V to mgon; likely a mistyped V, a "
+               "face-II V not reduced, or a reading of another target; check "
+               "the file"});
+    }
+  }
+  // Spread of Hz beyond sigma_AC.
+  if (r.size() >= 2 && ctx.ac_sigma_rad > 0.0) {
+    std::vector<double> hz;
+    for (const AcObservation* a : r) hz.push_back(a->hz_rad);
+    const double mean = CircularMean(hz);
+    double worst = 0.0;
+    const AcObservation* worst_at = nullptr;
+    for (const AcObservation* a : r) {
+      const double d = std::fabs(WrapRadSymmetric(a->hz_rad - mean));
+      if (d > worst) worst = d, worst_at = a;
+    }
+    if (worst > kSpreadSigmas * ctx.ac_sigma_rad) {
+      findings->push_back(
+          {FindingSeverity::kWarning, "tps_hz_spread", s.name, first.station,
+           Where(*worst_at),
+           "Hz " + Num(RadToGon(worst_at->hz_rad), "%.5f") + " gon lies " +
+               Num(RadToMgon(worst), "%.2f") + " mgon from the mean of the " +
+               std::to_string(r.size()) + " readings of " + who + ", " +
+               Num(worst / ctx.ac_sigma_rad, "%.1f") +
+               " x tps.ac_sigma_mgon: a blunder (mistyped reading, another "
+               "target, the platform touched) or a too small ac_sigma_mgon; "
+               "the batch method tests each reading, the Euler methods "
+               "average it in - check or remove the reading"});
+    }
+  }
+}
+
+void CheckTps(const PlausibilityContext& ctx, const SetData& s,
+              std::vector<Finding>* findings) {
+  std::map<int, std::vector<const AcObservation*>> by_period;
+  for (const AcObservation& a : s.ac) {
+    if (a.period >= 0 && a.period < static_cast<int>(s.static_periods.size()))
+      by_period[a.period].push_back(&a);
+  }
+  for (const auto& [period, readings] : by_period) {
+    std::map<std::string, std::vector<const AcObservation*>> by_station;
+    std::vector<std::string> order;
+    for (const AcObservation* a : readings) {
+      if (!by_station.count(a->station)) order.push_back(a->station);
+      by_station[a->station].push_back(a);
+    }
+    if (by_station.size() > 1) {
+      // The minority station (fewest readings; of equals the later one) is
+      // the likely mislabel.
+      std::string minority = order.front();
+      for (const std::string& st : order)
+        if (by_station[st].size() <= by_station[minority].size()) minority = st;
+      std::string listing;
+      for (const std::string& st : order) {
+        if (!listing.empty()) listing += ", ";
+        listing += st + " (" + std::to_string(by_station[st].size()) +
+                   " from " + Where(*by_station[st].front()) + ")";
+      }
+      const AcObservation& bad = *by_station[minority].front();
+      throw InputError(
+          bad.source_file, bad.source_line,
+          RestName(s, period) + " (" + Span(s, s.static_periods[period]) +
+              ") holds readings of " + std::to_string(by_station.size()) +
+              " stations: " + listing +
+              "; one rest is one occupation by one station: likely a reading "
+              "labelled with the wrong station (here " + minority +
+              "): fix its station name, or give static_intervals that "
+              "separate the occupations");
+    }
+    CheckStationRest(ctx, s, period, by_station[order.front()], findings);
+  }
+}
+
+}  // namespace
+
+std::vector<Finding> CheckSetPlausibility(const PlausibilityContext& context,
+                                          const SetData& set) {
+  std::vector<Finding> findings;
+  CheckImuAtRest(context, set, &findings);
+  CheckTps(context, set, &findings);
+  return findings;
+}
+
+void CheckDatum(const CampaignData& campaign, const std::string& campaign_path,
+                int stations_line) {
+  for (const StationPrior& s : campaign.stations)
+    if (s.known) return;
+  std::string names;
+  for (const StationPrior& s : campaign.stations)
+    names += (names.empty() ? "" : ", ") + s.name;
+  throw InputError(
+      campaign_path, stations_line,
+      "no station is known (stations: " + names +
+          "): the transfers give orientation differences only, every "
+          "orientation would float; give orientation_gon (and sigma_mgon) "
+          "of at least one station, e.g. TOP: {orientation_gon: 37.12345}");
+}
+
+std::vector<Finding> CheckKnownStationTransfers(const CampaignData& campaign,
+                                                const ProcessResult& result) {
+  // alpha = 0.001 two-sided: the normal quantile 3.29.
+  constexpr double kZCritical = 3.29;
+  std::map<std::string, const StationPrior*> known;
+  for (const StationPrior& s : campaign.stations)
+    if (s.known) known[s.name] = &s;
+  std::vector<Finding> findings;
+  for (const TransferResult& t : result.transfers) {
+    if (t.from == t.to || !known.count(t.from) || !known.count(t.to)) continue;
+    const StationPrior& a = *known[t.from];
+    const StationPrior& b = *known[t.to];
+    const double expected = WrapRadSymmetric(b.orientation_rad - a.orientation_rad);
+    const double misfit = WrapRadSymmetric(t.orientation_offset_rad - expected);
+    const double sigma = std::sqrt(t.sigma_rad * t.sigma_rad +
+                                   a.sigma_rad * a.sigma_rad +
+                                   b.sigma_rad * b.sigma_rad);
+    if (!(sigma > 0.0)) continue;
+    const double z = misfit / sigma;
+    if (std::fabs(z) <= kZCritical) continue;
+    findings.push_back(
+        {FindingSeverity::kWarning, "datum_consistency", t.set, t.to,
+         "t = " + Num(t.t_from_s, "%.2f") + " .. " + Num(t.t_to_s, "%.2f") +
+             " s",
+         "the transfer " + t.from + " -> " + t.to + " of set " + t.set +
+             " measures " + Num(RadToMgon(t.orientation_offset_rad), "%.2f") +
+             " mgon, the known orientations give " +
+             Num(RadToMgon(expected), "%.2f") + " mgon: misfit " +
+             Num(RadToMgon(misfit), "%.2f") + " mgon = " + Num(z, "%.1f") +
+             " sigma (> 3.29, alpha 0.001): one of the known orientations "
+             "is wrong (another network, a typo, an old value) or its "
+             "sigma_mgon too small; check orientation_gon of " + t.from +
+             " and " + t.to});
+  }
+  return findings;
+}
+
+}  // namespace azt

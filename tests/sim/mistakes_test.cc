@@ -1,0 +1,204 @@
+// The field mistakes of issue "plausible inputs" through the whole chain:
+// the scenario's `mistakes:` block writes each of them into the simulated
+// files (sim/mistakes.h), ProcessCampaignFile reads them with euler1d,
+// euler3d and batch, and none may give a wrong orientation as if all were
+// well: each ends in an error naming the cause, in a model rejection
+// (exit 3), or in the right answer within 3 sigma. Clean simulated
+// campaigns of every bundled scenario stay quiet.
+#include "sim/mistakes.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "estimator/campaign_processing.h"
+#include "io/errors.h"
+#include "models/angle.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
+#include "tests/test_util.h"
+
+namespace azt {
+namespace {
+
+std::string ExampleText(const std::string& name) {
+  std::ifstream in(std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" +
+                   name);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+enum class Outcome { kError, kRejected, kRight, kWrong };
+
+struct RunResult {
+  Outcome outcome = Outcome::kWrong;
+  std::string text;  // the error, or the findings, or the deviation
+};
+
+const char* MethodLabel(Method m) { return MethodName(m); }
+
+// Simulates (2 sets), writes the mistakes, processes with `method`.
+RunResult SimulateAndProcess(const std::string& mistakes_yaml, Method method,
+                       const std::string& dir, std::uint64_t seed) {
+  const Scenario s = ParseScenario(
+      ExampleText("vertical_shaft.yaml") + mistakes_yaml, "shaft.yaml");
+  SimulationOptions so;
+  so.out_dir = dir;
+  so.sets = 2;
+  so.seed = seed;
+  const SimulationResult sim = Simulate(s, so);
+  ApplyMistakes(s, dir, sim);
+  CampaignProcessOptions po;
+  po.method = method;
+  RunResult run;
+  ProcessResult r;
+  try {
+    r = ProcessCampaignFile(dir + "/campaign.yaml", po);
+  } catch (const InputError& e) {
+    run.outcome = Outcome::kError;
+    run.text = e.what();
+    return run;
+  }
+  if (!r.AllSetsOk()) {
+    run.outcome = Outcome::kError;
+    for (const SetResult& sr : r.sets)
+      if (!sr.ok) run.text += sr.error + "\n";
+    return run;
+  }
+  if (r.ModelRejected()) {
+    run.outcome = Outcome::kRejected;
+    for (const Finding& f : r.AllFindings())
+      if (f.severity == FindingSeverity::kModelRejected)
+        run.text += f.check + ": " + f.message + "\n";
+    return run;
+  }
+  const double truth_rad = s.stations[s.StationIndex("BOTTOM")].orientation_rad;
+  for (const StationResult& st : r.stations) {
+    if (st.name != "BOTTOM") continue;
+    const double d = WrapRadSymmetric(st.orientation_rad - truth_rad);
+    run.text = "BOTTOM " + std::to_string(RadToMgon(d)) + " mgon off, sigma " +
+               std::to_string(RadToMgon(st.sigma_rad)) + " mgon";
+    run.outcome = std::fabs(d) <= 3.0 * st.sigma_rad ? Outcome::kRight
+                                                     : Outcome::kWrong;
+  }
+  return run;
+}
+
+struct Row {
+  const char* name;
+  const char* mistakes;
+  Outcome expected;
+  const char* cause;  // in the error or finding
+};
+
+const Row kRows[] = {
+    {"gyro_rad_s", "mistakes: {gyro_units: rad_s_as_deg_s}\n", Outcome::kError,
+     "rad/s under a (deg/s) header"},
+    {"tps_degrees", "mistakes: {tps_degrees: true}\n", Outcome::kError,
+     "in degrees"},
+    {"face_two", "mistakes: {face_two_unreduced: true}\n", Outcome::kError,
+     "face-II reading not reduced"},
+    {"mislabel",
+     "mistakes: {mislabel: [{set: 1, station: BOTTOM, reading: 2, as: TOP}]}\n",
+     Outcome::kError, "labelled with the wrong station (here TOP)"},
+    {"accel_m_s2", "mistakes: {accel_units: m_s2_as_g}\n", Outcome::kError,
+     "(g)"},
+    {"gyro_flip_z", "mistakes: {gyro_axis_flip: z}\n", Outcome::kRejected,
+     "sign is reversed"},
+};
+
+class MistakeRow : public testing::TestWithParam<Row> {};
+
+TEST_P(MistakeRow, ErrorOrRejectedNamingTheCauseWithEveryMethod) {
+  const Row& row = GetParam();
+  for (Method m : {Method::kEuler1d, Method::kEuler3d, Method::kBatch}) {
+    const std::string dir = test::TempDir() + "/" + MethodLabel(m);
+    const RunResult run = SimulateAndProcess(row.mistakes, m, dir, 11);
+    EXPECT_NE(run.outcome, Outcome::kWrong)
+        << row.name << " " << MethodLabel(m) << ": " << run.text;
+    EXPECT_EQ(run.outcome, row.expected)
+        << row.name << " " << MethodLabel(m) << ": " << run.text;
+    EXPECT_NE(run.text.find(row.cause), std::string::npos)
+        << row.name << " " << MethodLabel(m) << ": " << run.text;
+    std::filesystem::remove_all(dir);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Plausibility, MistakeRow, testing::ValuesIn(kRows),
+                         [](const testing::TestParamInfo<Row>& i) {
+                           return std::string(i.param.name);
+                         });
+
+// Without mistakes the same campaign is right within 3 sigma, quiet.
+TEST(CleanShaft, RightWithEveryMethod) {
+  for (Method m : {Method::kEuler1d, Method::kEuler3d, Method::kBatch}) {
+    const std::string dir = test::TempDir() + "/" + MethodLabel(m);
+    const RunResult run = SimulateAndProcess("", m, dir, 11);
+    EXPECT_EQ(run.outcome, Outcome::kRight) << MethodLabel(m) << ": " << run.text;
+    std::filesystem::remove_all(dir);
+  }
+}
+
+TEST(Mistakes, ScenarioKeysAreValidated) {
+  const std::string base = ExampleText("vertical_shaft.yaml");
+  EXPECT_THROW(ParseScenario(base + "mistakes: {gyro_units: furlongs}\n", "x"),
+               InputError);
+  EXPECT_THROW(ParseScenario(base + "mistakes: {typo: true}\n", "x"), InputError);
+  EXPECT_THROW(
+      ParseScenario(base + "mistakes: {mislabel: [{set: 1, station: BOTTOM, "
+                           "reading: 9, as: TOP}]}\n",
+                    "x"),
+      InputError);
+  const Scenario s = ParseScenario(
+      base + "mistakes: {gyro_axis_flip: y, face_two_unreduced: true}\n", "x");
+  EXPECT_EQ(s.mistakes.gyro_axis_flip, 1);
+  EXPECT_TRUE(s.mistakes.face_two_unreduced);
+  EXPECT_FALSE(s.mistakes.tps_degrees);
+}
+
+// The plausibility checks of estimator/plausibility.h.
+bool IsPlausibilityCheck(const std::string& check) {
+  for (const char* c : {"gyro_rate_at_rest", "gyro_up_component",
+                        "accel_at_rest", "tps_zenith_spread", "tps_hz_spread",
+                        "datum_consistency"})
+    if (check == c) return true;
+  return false;
+}
+
+// One clean set of every bundled scenario, euler3d: no set fails and no
+// plausibility check speaks (the Monte Carlo behind the false-alarm rate
+// of docs/plausibility.md is the same loop over many seeds).
+TEST(CleanScenarios, PlausibilityChecksStayQuiet) {
+  const std::string folder = std::string(AZT_SOURCE_DIR) + "/examples/scenarios";
+  int runs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scenario s = LoadScenario(entry.path().string());
+    const std::string dir =
+        test::TempDir() + "/" + entry.path().stem().string();
+    SimulationOptions so;
+    so.out_dir = dir;
+    so.sets = 1;
+    so.seed = 1000 + runs;
+    Simulate(s, so);
+    CampaignProcessOptions po;
+    po.method = Method::kEuler3d;
+    const ProcessResult r = ProcessCampaignFile(dir + "/campaign.yaml", po);
+    for (const SetResult& sr : r.sets)
+      EXPECT_TRUE(sr.ok) << entry.path().filename() << ": " << sr.error;
+    for (const Finding& f : r.AllFindings())
+      EXPECT_FALSE(IsPlausibilityCheck(f.check))
+          << entry.path().filename() << ": " << f.check << ": " << f.message;
+    std::filesystem::remove_all(dir);
+    ++runs;
+  }
+  EXPECT_GE(runs, 10);
+}
+
+}  // namespace
+}  // namespace azt
