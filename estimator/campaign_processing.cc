@@ -113,6 +113,13 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
   }
 
   if (d.static_periods.empty()) {
+    const std::string cause = NoRestCause(
+        PlausibilityContext{c.site(), c.imu, MgonToRad(c.ac_sigma_mgon)}, d);
+    if (!cause.empty()) {
+      throw InputError(spec.imu_path, 0,
+                       "set " + spec.name + ": no static period found: " +
+                           cause);
+    }
     throw InputError(spec.imu_path, 0,
                      "set " + spec.name +
                          ": no static period found in the IMU log (give "

@@ -395,6 +395,29 @@ std::vector<Finding> CheckSetPlausibility(const PlausibilityContext& context,
   return findings;
 }
 
+std::string NoRestCause(const PlausibilityContext& context,
+                        const SetData& set) {
+  if (set.samples.empty()) return "";
+  // The median of |f| over the whole log: robust to the rides, which
+  // change |f| by a few percent at most.
+  std::vector<double> f_norm;
+  f_norm.reserve(set.samples.size());
+  for (const ImuSample& x : set.samples) f_norm.push_back(x.f_ib_c_m_s2.norm());
+  std::nth_element(f_norm.begin(), f_norm.begin() + f_norm.size() / 2,
+                   f_norm.end());
+  const double median_m_s2 = f_norm[f_norm.size() / 2];
+  const double gamma_m_s2 = NormalGravityMPerS2(context.site.latitude_rad,
+                                                context.site.height_m);
+  const double ratio = median_m_s2 / gamma_m_s2;
+  if (!(ratio > kUnitRatio || ratio < 1.0 / kUnitRatio)) return "";
+  return "the accelerometers read |f| = " + Num(median_m_s2, "%.4g") +
+         " m/s^2 (median over the log), normal gravity is " +
+         Num(gamma_m_s2, "%.4f") + " m/s^2, a factor " + Num(ratio, "%.3g") +
+         ": the accelerations are in the wrong unit (m/s^2 under a (g) "
+         "header, or g under m/s^2), so no sample looks at rest; fix the "
+         "header or the values";
+}
+
 void CheckDatum(const CampaignData& campaign, const std::string& campaign_path,
                 int stations_line) {
   for (const StationPrior& s : campaign.stations)

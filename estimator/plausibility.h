@@ -47,6 +47,12 @@ struct PlausibilityContext {
 std::vector<Finding> CheckSetPlausibility(const PlausibilityContext& context,
                                           const SetData& set);
 
+// When no static period was found: the likely cause if the log's units are
+// off (the mean specific force far from normal gravity: m/s^2 under a (g)
+// header makes every sample look like motion), else "". A hint for the
+// "no static period" error.
+std::string NoRestCause(const PlausibilityContext& context, const SetData& set);
+
 // The datum: at least one station must be known (orientation_gon given),
 // else every orientation floats. Throws InputError(campaign_path,
 // stations_line, ...) when none is.

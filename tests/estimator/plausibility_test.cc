@@ -178,6 +178,16 @@ TEST(Plausibility, AccelerationsInMPerS2UnderGHeaderIsAnError) {
   EXPECT_NE(e.find("wrong unit"), std::string::npos) << e;
 }
 
+// No rest found: the median |f| of the log names m/s^2 under (g); a log
+// in the right unit gives no hint.
+TEST(Plausibility, NoRestCauseNamesAccelerometerUnits) {
+  SetData s = LevelSet(0.5, Eigen::Vector3d::Zero(), 1, 30.0, 15);
+  EXPECT_EQ(NoRestCause(Context(), s), "");
+  for (ImuSample& x : s.samples) x.f_ib_c_m_s2 *= kStandardGravityMPerS2;
+  EXPECT_NE(NoRestCause(Context(), s).find("m/s^2 under a (g) header"),
+            std::string::npos);
+}
+
 TEST(Plausibility, AccelerometerScaleOffIsRejected) {
   SetData s = LevelSet(0.5, Eigen::Vector3d::Zero(), 1, 30.0, 9);
   for (ImuSample& x : s.samples) x.f_ib_c_m_s2 *= 1.02;  // 2 %

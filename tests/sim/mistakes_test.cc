@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,10 +17,12 @@
 #include <vector>
 
 #include "estimator/campaign_processing.h"
+#include "estimator/plausibility.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
+#include "tests/sim_campaign.h"
 #include "tests/test_util.h"
 
 namespace azt {
@@ -107,7 +110,7 @@ const Row kRows[] = {
      "mistakes: {mislabel: [{set: 1, station: BOTTOM, reading: 2, as: TOP}]}\n",
      Outcome::kError, "labelled with the wrong station (here TOP)"},
     {"accel_m_s2", "mistakes: {accel_units: m_s2_as_g}\n", Outcome::kError,
-     "(g)"},
+     "m/s^2 under a (g) header"},
     {"gyro_flip_z", "mistakes: {gyro_axis_flip: z}\n", Outcome::kRejected,
      "sign is reversed"},
 };
@@ -161,40 +164,37 @@ TEST(Mistakes, ScenarioKeysAreValidated) {
   EXPECT_FALSE(s.mistakes.tps_degrees);
 }
 
-// The plausibility checks of estimator/plausibility.h.
-bool IsPlausibilityCheck(const std::string& check) {
-  for (const char* c : {"gyro_rate_at_rest", "gyro_up_component",
-                        "accel_at_rest", "tps_zenith_spread", "tps_hz_spread",
-                        "datum_consistency"})
-    if (check == c) return true;
-  return false;
-}
-
-// One clean set of every bundled scenario, euler3d: no set fails and no
-// plausibility check speaks (the Monte Carlo behind the false-alarm rate
-// of docs/plausibility.md is the same loop over many seeds).
+// Clean sets of every bundled scenario, the static periods as simulated
+// (tests/sim_campaign.h, so that the checks are tested apart from the motion
+// detection): no check throws and none speaks. The Monte Carlo behind the
+// false-alarm rate of docs/plausibility.md is the same over many seeds,
+// through the files and `azt process`.
 TEST(CleanScenarios, PlausibilityChecksStayQuiet) {
   const std::string folder = std::string(AZT_SOURCE_DIR) + "/examples/scenarios";
   int runs = 0;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     if (entry.path().extension() != ".yaml") continue;
     const Scenario s = LoadScenario(entry.path().string());
-    const std::string dir =
-        test::TempDir() + "/" + entry.path().stem().string();
     SimulationOptions so;
-    so.out_dir = dir;
-    so.sets = 1;
+    so.write_files = false;
+    so.keep_samples = true;
+    so.sets = std::min(s.sets.count, 2);
     so.seed = 1000 + runs;
-    Simulate(s, so);
-    CampaignProcessOptions po;
-    po.method = Method::kEuler3d;
-    const ProcessResult r = ProcessCampaignFile(dir + "/campaign.yaml", po);
-    for (const SetResult& sr : r.sets)
-      EXPECT_TRUE(sr.ok) << entry.path().filename() << ": " << sr.error;
-    for (const Finding& f : r.AllFindings())
-      EXPECT_FALSE(IsPlausibilityCheck(f.check))
-          << entry.path().filename() << ": " << f.check << ": " << f.message;
-    std::filesystem::remove_all(dir);
+    SimulationResult sim = Simulate(s, so);
+    const CampaignData c = test::SimulationToCampaign(s, &sim);
+    const PlausibilityContext ctx{c.site, c.imu, c.ac_sigma_rad};
+    for (const SetData& set : c.sets) {
+      std::vector<Finding> f;
+      try {
+        f = CheckSetPlausibility(ctx, set);
+      } catch (const InputError& e) {
+        ADD_FAILURE() << entry.path().filename() << ": " << e.what();
+      }
+      for (const Finding& x : f)
+        ADD_FAILURE() << entry.path().filename() << ": " << x.check << ": "
+                      << x.message;
+    }
+    EXPECT_NO_THROW(CheckDatum(c, "campaign.yaml", 1));
     ++runs;
   }
   EXPECT_GE(runs, 10);
