@@ -53,6 +53,8 @@ constexpr double kNonWhiteFactor = 2.0;
 // or format mistake, not an instrument error: the smallest such mistake
 // (deg/s vs rad/s, m/s^2 vs g) is a factor of 9.8.
 constexpr double kUnitRatio = 4.0;
+// Smallest allowance for |f| at rest, as a fraction of gravity (20 mg).
+constexpr double kAccelFloor = 0.02;
 // Rests shorter than this are not tested (their mean is too noisy to
 // separate a bias from the earth rate).
 constexpr double kMinRestS = 2.0;
@@ -134,11 +136,17 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
     const double f_norm = f_c.norm();
 
     // 2. Specific force against normal gravity.
-    const double f_tol_m_s2 =
+    // The allowance: bias and noise as the campaign states them, plus 1 mg
+    // for gravity anomalies and the model, but at least kAccelFloor of
+    // gravity: real accelerometers carry switch-on offsets and scale
+    // errors of several mg that the campaign's accel_bias_mg (a stability)
+    // does not state (the KVH 1750 record of the tests reads 6 mg low).
+    const double f_tol_m_s2 = std::max(
+        kAccelFloor * gamma_m_s2,
         3.0 * std::sqrt(3.0) * accel_bias_m_s2 +
-        kNoiseSigmas * std::sqrt(3.0) * accel_noise_m_s2_sqrt_s /
-            std::sqrt(duration_s) +
-        1e-3 * gamma_m_s2;  // gravity anomalies and model, << 1 mgal x 1000
+            kNoiseSigmas * std::sqrt(3.0) * accel_noise_m_s2_sqrt_s /
+                std::sqrt(duration_s) +
+            1e-3 * gamma_m_s2);
     if (!accel_done && std::fabs(f_norm - gamma_m_s2) > f_tol_m_s2) {
       accel_done = true;
       const double ratio = f_norm / gamma_m_s2;
@@ -156,7 +164,7 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
                 "(g) header, or g under m/s^2); fix the header or the values");
       }
       findings->push_back(
-          {FindingSeverity::kModelRejected, "accel_at_rest", s.name, "",
+          {FindingSeverity::kWarning, "accel_at_rest", s.name, "",
            Span(s, sp),
            msg + ": an accelerometer scale or unit mistake, a wrong site "
                  "height, or the platform was not at rest; check the log and "
@@ -181,8 +189,10 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
                              ", a factor " + Num(ratio, "%.3g") +
                              ": likely " + GyroCause(ratio, s.rate_hz));
       }
+      // A warning: the Euler methods estimate the bias freely; the batch's
+      // bias prior (sigma = bound / sqrt(3)) is then too tight.
       findings->push_back(
-          {FindingSeverity::kModelRejected, "gyro_rate_at_rest", s.name, "",
+          {FindingSeverity::kWarning, "gyro_rate_at_rest", s.name, "",
            Span(s, sp),
            msg + ": a gyro bias beyond imu.bias_offset_deg_per_h (raise it if "
                  "the instrument's data sheet allows), a scale or unit "
@@ -197,10 +207,17 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
       const double expected_up = omega_ie * std::sin(latitude);
       if (std::fabs(omega_up - expected_up) > rate_tol_rad_s) {
         up_done = true;
+        // A reversed sign (a flipped axis: every heading is wrong) rejects
+        // the model; any other misfit (a large bias on the up axis, a
+        // latitude off by some degrees) is a warning. The sign can be told
+        // only where the up component exceeds twice the allowance.
         const bool flipped =
-            std::fabs(omega_up + expected_up) <= rate_tol_rad_s;
+            std::fabs(omega_up + expected_up) <= rate_tol_rad_s &&
+            std::fabs(expected_up) > 2.0 * rate_tol_rad_s;
         findings->push_back(
-            {FindingSeverity::kModelRejected, "gyro_up_component", s.name, "",
+            {flipped ? FindingSeverity::kModelRejected
+                     : FindingSeverity::kWarning,
+             "gyro_up_component", s.name, "",
              Span(s, sp),
              "the rate about the measured up direction (from the "
              "accelerometers) is " +
@@ -231,6 +248,9 @@ constexpr double kFaceTolRad = kRadPerGon * 1.0;
 // Zenith angles of one station in one rest agree to pointing precision
 // (mgon); a difference beyond 1 gon is a mistake.
 constexpr double kZenithTolRad = kRadPerGon * 1.0;
+// Face-I zenith angles farther than this from 100 gon are no
+// autocollimation set-up (the simulator's scenarios allow 50 .. 150 gon).
+constexpr double kZenithRangeGon = 50.0;
 // A reading farther than this many sigma_AC from the mean of its rest is a
 // blunder. The deviation from the mean of n readings has sigma below
 // sigma_AC, so 10 sigma_AC has a probability < 1e-20 per reading on clean
@@ -295,6 +315,23 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
               " gon in V after the reduction by 200 / 400 gon: the angles "
               "are in degrees (faces 180 deg apart) written into a gon file; "
               "convert them to gon (x 400/360)");
+    }
+  }
+  // Autocollimation on the GAP1 needs a near-horizontal line of sight:
+  // with the prism's edge tilted by epsilon the Hz error grows with
+  // cot(V) (models/ac_observation.h); a face-I V outside 100 +- 50 gon is no
+  // autocollimation set-up the model was made for.
+  for (const AcObservation* a : r) {
+    if (std::fabs(a->v_rad - GonToRad(100.0)) > GonToRad(kZenithRangeGon)) {
+      findings->push_back(
+          {FindingSeverity::kWarning, "tps_zenith", s.name, first.station,
+           Where(*a),
+           "V " + Num(RadToGon(a->v_rad), "%.4f") + " gon (face I) of " + who +
+               " is far from the horizontal line of sight of autocollimation "
+               "(100 +- " + Num(kZenithRangeGon) +
+               " gon): likely a mistyped V or a reading of another target; "
+               "check the file"});
+      break;
     }
   }
   // Zenith angles (face I after reduction) of one rest agree.

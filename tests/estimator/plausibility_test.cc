@@ -5,14 +5,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "estimator/batch/problem.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "models/earth.h"
 #include "models/imu_noise.h"
+#include "tests/estimator/batch_synthetic.h"
+#include "tests/test_util.h"
 
 namespace azt {
 namespace {
@@ -142,14 +147,14 @@ TEST(Plausibility, DeltaAnglesReadAsRatesIsAnError) {
   EXPECT_NE(e.find("delta angles"), std::string::npos) << e;
 }
 
-// A bias of 3x the campaign's bound: not a unit mistake, but the model
-// (bias within the bound) is rejected.
-TEST(Plausibility, BiasBeyondTheBoundIsRejected) {
+// A bias of 6x the campaign's bound: not a unit mistake; a warning (the
+// bound the batch's bias prior uses is too tight).
+TEST(Plausibility, BiasBeyondTheBoundIsAWarning) {
   const double b = DegPerHToRadPerS(12.0);
   SetData s = LevelSet(0.0, Eigen::Vector3d(b, 0, b), 1, 60.0, 5);
   std::vector<Finding> f;
   ASSERT_NO_THROW(f = CheckSetPlausibility(Context(), s));
-  EXPECT_TRUE(Has(f, "gyro_rate_at_rest", FindingSeverity::kModelRejected));
+  EXPECT_TRUE(Has(f, "gyro_rate_at_rest", FindingSeverity::kWarning));
 }
 
 // A flipped gyro z: the rate norm is unchanged, the up component has the
@@ -163,12 +168,17 @@ TEST(Plausibility, FlippedGyroAxisIsRejected) {
   EXPECT_NE(f.front().message.find("sign is reversed"), std::string::npos);
 }
 
-TEST(Plausibility, WrongLatitudeIsRejected) {
+// S instead of N reverses the sign (rejected); the equator instead of
+// 47.4 deg N (11 deg/h off the up component) is a warning.
+TEST(Plausibility, WrongLatitudeIsReported) {
   SetData s = LevelSet(1.0, Eigen::Vector3d::Zero(), 1, 60.0, 7);
   PlausibilityContext ctx = Context();
-  ctx.site.latitude_rad = DegToRad(-kLatitudeDeg);  // S instead of N
-  const std::vector<Finding> f = CheckSetPlausibility(ctx, s);
-  EXPECT_TRUE(Has(f, "gyro_up_component", FindingSeverity::kModelRejected));
+  ctx.site.latitude_rad = DegToRad(-kLatitudeDeg);
+  EXPECT_TRUE(Has(CheckSetPlausibility(ctx, s), "gyro_up_component",
+                  FindingSeverity::kModelRejected));
+  ctx.site.latitude_rad = 0.0;
+  EXPECT_TRUE(Has(CheckSetPlausibility(ctx, s), "gyro_up_component",
+                  FindingSeverity::kWarning));
 }
 
 TEST(Plausibility, AccelerationsInMPerS2UnderGHeaderIsAnError) {
@@ -188,11 +198,57 @@ TEST(Plausibility, NoRestCauseNamesAccelerometerUnits) {
             std::string::npos);
 }
 
-TEST(Plausibility, AccelerometerScaleOffIsRejected) {
+// 5 % off is a warning; 1 % (10 mg, like real offsets) is quiet.
+TEST(Plausibility, AccelerometerScaleOffIsAWarning) {
   SetData s = LevelSet(0.5, Eigen::Vector3d::Zero(), 1, 30.0, 9);
-  for (ImuSample& x : s.samples) x.f_ib_c_m_s2 *= 1.02;  // 2 %
-  const std::vector<Finding> f = CheckSetPlausibility(Context(), s);
-  EXPECT_TRUE(Has(f, "accel_at_rest", FindingSeverity::kModelRejected));
+  for (ImuSample& x : s.samples) x.f_ib_c_m_s2 *= 1.01;
+  EXPECT_TRUE(CheckSetPlausibility(Context(), s).empty());
+  for (ImuSample& x : s.samples) x.f_ib_c_m_s2 *= 1.05 / 1.01;
+  EXPECT_TRUE(Has(CheckSetPlausibility(Context(), s), "accel_at_rest",
+                  FindingSeverity::kWarning));
+}
+
+// The real KVH 1750 record of shared/data (30 s at rest, JMU Wuerzburg,
+// latitude about 49.78 deg; z bias about 6 deg/h, |f| 6 mg low), with the
+// data sheet's ARW 0.7 and the paper's bias bound 2 deg/h: no error, no
+// rejection.
+TEST(Plausibility, RealKvhRecordIsNotRejected) {
+  AZT_SKIP_WITHOUT_SHARED_DATA(jsonl, "kvh1750_static_250hz.jsonl");
+  std::ifstream in(jsonl);
+  std::string line;
+  auto value = [&](const std::string& key) {
+    const std::size_t at = line.find("\"" + key + "\":");
+    EXPECT_NE(at, std::string::npos) << key;
+    return std::stod(line.substr(at + key.size() + 3));
+  };
+  SetData s;
+  s.name = "real";
+  s.imu_file = jsonl;
+  s.rate_hz = 250.0;
+  while (std::getline(in, line)) {
+    ImuSample x;
+    x.time_s = value("stamp");
+    x.omega_ib_c_rad_s = DegToRad(1.0) *
+                         Eigen::Vector3d(value("wx"), value("wy"), value("wz"));
+    x.f_ib_c_m_s2 = Eigen::Vector3d(value("ax"), value("ay"), value("az"));
+    s.samples.push_back(x);
+  }
+  ASSERT_GT(s.samples.size(), 7000u);
+  StaticPeriod p;
+  p.end = s.samples.size();
+  p.t0_s = s.samples.front().time_s;
+  p.t1_s = s.samples.back().time_s;
+  s.static_periods.push_back(p);
+  PlausibilityContext ctx = Context();
+  ctx.site.latitude_rad = DegToRad(49.78);
+  ctx.site.height_m = 200.0;
+  ctx.imu.arw_deg_per_h_per_sqrt_hz = 0.7;
+  std::vector<Finding> f;
+  ASSERT_NO_THROW(f = CheckSetPlausibility(ctx, s));
+  for (const Finding& x : f) {
+    EXPECT_NE(x.severity, FindingSeverity::kModelRejected) << x.message;
+    std::cout << x.check << ": " << x.message << "\n";
+  }
 }
 
 TEST(Plausibility, FaceTwoNotReducedIsAnErrorAtItsLine) {
@@ -251,6 +307,15 @@ TEST(Plausibility, ZenithSpreadIsAWarning) {
   EXPECT_TRUE(Has(f, "tps_zenith_spread", FindingSeverity::kWarning));
 }
 
+TEST(Plausibility, ZenithFarFromHorizontalIsAWarning) {
+  SetData s = LevelSet(0.5, Eigen::Vector3d::Zero(), 1, 30.0, 16);
+  AddReading(&s, "TOP", 0, 37.12345, 1, 140.0);  // steep, but plausible
+  EXPECT_TRUE(CheckSetPlausibility(Context(), s).empty());
+  AddReading(&s, "TOP", 0, 37.12345, 1, 10.0);
+  EXPECT_TRUE(Has(CheckSetPlausibility(Context(), s), "tps_zenith",
+                  FindingSeverity::kWarning));
+}
+
 TEST(Plausibility, NoKnownStationIsAnError) {
   CampaignData c;
   c.stations.push_back({"TOP", false, 0.0, 0.0});
@@ -287,6 +352,31 @@ TEST(Plausibility, KnownStationsThatDisagreeAreReported) {
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].check, "datum_consistency");
   EXPECT_EQ(f[0].severity, FindingSeverity::kWarning);
+}
+
+}  // namespace
+}  // namespace azt
+
+namespace azt {
+namespace {
+
+// An estimator error in the user's terms: with no known station the batch
+// adjustment cannot determine an orientation; its message names the
+// station (or set, rest, time span and file), the likely cause, and never
+// only an internal parameter name.
+TEST(Plausibility, BatchErrorsAreInUserTerms) {
+  test::SyntheticConfig c;
+  CampaignData cd = test::MakeSyntheticCampaign(c, 1);
+  for (StationPrior& s : cd.stations) s.known = false;
+  try {
+    batch::RunBatch(cd, batch::BatchOptions());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("Likely cause"), std::string::npos) << m;
+    EXPECT_EQ(m.find("cannot determine '"), std::string::npos) << m;
+    EXPECT_EQ(m.find("attitude_set"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

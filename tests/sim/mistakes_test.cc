@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -169,11 +171,20 @@ TEST(Mistakes, ScenarioKeysAreValidated) {
 // detection): no check throws and none speaks. The Monte Carlo behind the
 // false-alarm rate of docs/plausibility.md is the same over many seeds,
 // through the files and `azt process`.
+// AZT_PLAUSIBILITY_SEEDS=N runs N seeds per scenario (the Monte Carlo of
+// docs/plausibility.md); CI runs one.
 TEST(CleanScenarios, PlausibilityChecksStayQuiet) {
   const std::string folder = std::string(AZT_SOURCE_DIR) + "/examples/scenarios";
-  int runs = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.path().extension() != ".yaml") continue;
+  const char* env = std::getenv("AZT_PLAUSIBILITY_SEEDS");
+  const int seeds = env ? std::max(1, std::atoi(env)) : 1;
+  int runs = 0, sets_checked = 0, findings = 0;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (int k = 0; k < seeds; ++k)
+  for (const std::filesystem::path& path : files) {
+    const auto entry = std::filesystem::directory_entry(path);
     const Scenario s = LoadScenario(entry.path().string());
     SimulationOptions so;
     so.write_files = false;
@@ -189,15 +200,20 @@ TEST(CleanScenarios, PlausibilityChecksStayQuiet) {
         f = CheckSetPlausibility(ctx, set);
       } catch (const InputError& e) {
         ADD_FAILURE() << entry.path().filename() << ": " << e.what();
+        ++findings;
       }
       for (const Finding& x : f)
         ADD_FAILURE() << entry.path().filename() << ": " << x.check << ": "
                       << x.message;
+      findings += static_cast<int>(f.size());
+      ++sets_checked;
     }
     EXPECT_NO_THROW(CheckDatum(c, "campaign.yaml", 1));
     ++runs;
   }
   EXPECT_GE(runs, 10);
+  std::cout << runs << " clean campaigns, " << sets_checked
+            << " sets checked, " << findings << " plausibility findings\n";
 }
 
 }  // namespace
