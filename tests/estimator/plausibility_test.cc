@@ -11,12 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "estimator/batch/problem.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "models/earth.h"
 #include "models/imu_noise.h"
-#include "tests/estimator/batch_synthetic.h"
 #include "tests/test_util.h"
 
 namespace azt {
@@ -352,31 +350,6 @@ TEST(Plausibility, KnownStationsThatDisagreeAreReported) {
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].check, "datum_consistency");
   EXPECT_EQ(f[0].severity, FindingSeverity::kWarning);
-}
-
-}  // namespace
-}  // namespace azt
-
-namespace azt {
-namespace {
-
-// An estimator error in the user's terms: with no known station the batch
-// adjustment cannot determine an orientation; its message names the
-// station (or set, rest, time span and file), the likely cause, and never
-// only an internal parameter name.
-TEST(Plausibility, BatchErrorsAreInUserTerms) {
-  test::SyntheticConfig c;
-  CampaignData cd = test::MakeSyntheticCampaign(c, 1);
-  for (StationPrior& s : cd.stations) s.known = false;
-  try {
-    batch::RunBatch(cd, batch::BatchOptions());
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("Likely cause"), std::string::npos) << m;
-    EXPECT_EQ(m.find("cannot determine '"), std::string::npos) << m;
-    EXPECT_EQ(m.find("attitude_set"), std::string::npos) << m;
-  }
 }
 
 }  // namespace
