@@ -63,7 +63,8 @@ struct LoadedSet {
   PreprocessReport preprocess;
   std::vector<std::string> notes;  // e.g. rate warnings, sequence gaps
   // Found while loading: a truncated last log row (kWarning), what the
-  // campaign's exclusions removed from this set (kNote).
+  // campaign's exclusions removed from this set (kNote), and the
+  // plausibility findings of the inputs (estimator/plausibility.h).
   std::vector<Finding> findings;
 };
 
@@ -84,6 +85,8 @@ struct LoadedCampaign {
   // The campaign's exclusions, one kNote each with the user's reason
   // (check "excluded"); whole sets excluded are not in `sets`.
   std::vector<Finding> findings;
+  // YAML line of the first station, for messages about the datum.
+  int stations_line = 0;
 };
 
 // Reads the campaign and all its sets. Throws InputError for a bad
