@@ -10,6 +10,7 @@ azt_library(estimator
     fft.cc
     motion_detection.cc
     pipeline.cc
+    combination_tests.cc
     preprocess.cc
     network_export.cc
     process_report.cc
@@ -17,6 +18,7 @@ azt_library(estimator
     result.cc
     transfer.cc
     batch/batch_report.cc
+    batch/model_tests.cc
     batch/calibration.cc
     batch/covariance.cc
     batch/platform_track.cc

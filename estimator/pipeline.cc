@@ -8,6 +8,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "estimator/combination_tests.h"
 #include "io/errors.h"
 #include "models/angle.h"
 
@@ -25,7 +26,7 @@ std::string Num(double v, const char* fmt = "%g") {
 std::vector<StationResult> CombineStations(
     const std::vector<StationPrior>& stations,
     const std::vector<TransferResult>& transfers,
-    const Eigen::MatrixXd& covariance_rad2) {
+    const Eigen::MatrixXd& covariance_rad2, CombinationDetail* detail) {
   const std::size_t ns = stations.size();
   std::map<std::string, std::size_t> idx;
   for (std::size_t i = 0; i < ns; ++i) idx[stations[i].name] = i;
@@ -137,6 +138,12 @@ std::vector<StationResult> CombineStations(
     dx = ldlt.solve(b);
     Qxx = ldlt.solve(Eigen::MatrixXd::Identity(np, np));
   }
+  if (detail != nullptr) {
+    detail->used = used;
+    detail->v_rad = A * dx - l;
+    detail->C_rad2 = C;
+    detail->Qvv_rad2 = C - A * Qxx * A.transpose();
+  }
   for (std::size_t i = 0; i < ns; ++i) {
     if (!reached[i]) continue;
     out[i].determined = true;
@@ -233,7 +240,24 @@ ProcessResult ProcessCampaignData(const CampaignData& data,
     }
     at += n;
   }
-  result.stations = CombineStations(data.stations, result.transfers, cov_rad2);
+  // The scale factor is one per campaign: its term couples the sets too
+  // (transfer.h); the set blocks already hold it within each set.
+  {
+    const TransferNoise noise = TransferNoiseOf(data);
+    const Eigen::Index n = static_cast<Eigen::Index>(result.transfers.size());
+    for (Eigen::Index k = 0; k < n; ++k) {
+      for (Eigen::Index m = 0; m < n; ++m) {
+        const TransferResult& a = result.transfers[static_cast<std::size_t>(k)];
+        const TransferResult& b = result.transfers[static_cast<std::size_t>(m)];
+        if (a.set == b.set) continue;
+        cov_rad2(k, m) += TransferScaleCovarianceRad2(noise, a, b);
+      }
+    }
+  }
+  // The combination with its model tests: w-tests of the transfers and
+  // the loop misclosures, flagged transfers removed one at a time
+  // (combination_tests.h).
+  TestAndCombineTransfers(data.stations, cov_rad2, &result);
   result.summary = SummarizeByDirection(result.transfers);
 
   auto& st = result.settings;

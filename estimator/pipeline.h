@@ -49,10 +49,22 @@ ProcessResult ProcessCampaignData(const CampaignData& data,
 // `covariance_rad2` (all transfers, rad^2; transfers of one set are
 // correlated, transfer.h), or, when it is empty, their own sigmas as if
 // independent.
+// What the combination's w-tests need (estimator/combination_tests.h):
+// the transfers used (indices into `transfers`), their residuals
+// v = A dx - l (rad), their covariance C and the residuals' cofactor
+// Q_vv = C - A Q_xx A^T (rad^2).
+struct CombinationDetail {
+  std::vector<std::size_t> used;
+  Eigen::VectorXd v_rad;
+  Eigen::MatrixXd C_rad2;
+  Eigen::MatrixXd Qvv_rad2;
+};
+
 std::vector<StationResult> CombineStations(
     const std::vector<StationPrior>& stations,
     const std::vector<TransferResult>& transfers,
-    const Eigen::MatrixXd& covariance_rad2 = Eigen::MatrixXd());
+    const Eigen::MatrixXd& covariance_rad2 = Eigen::MatrixXd(),
+    CombinationDetail* detail = nullptr);
 
 // Mean and SD of the orientation offsets per direction (from, to), in the
 // order of first appearance.

@@ -239,13 +239,20 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
           << Fmt("%.2f", t.t_from_s) << " -> " << Fmt("%.2f", t.t_to_s)
           << " s]  heading change " << Fmt(L, u.Large(t.heading_change_rad))
           << lu << "  offset " << Fmt(L, u.Large(t.orientation_offset_rad))
-          << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su
-          << "\n";
+          << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su;
+      if (t.w_tested) {
+        out << "  w " << Fmt("%+.2f", t.w) << (t.flagged ? "  FLAGGED" : "");
+      } else if (r.method != Method::kBatch) {
+        out << "  w untestable";
+      }
+      out << "\n";
     }
     for (const LoopMisclosure& l : s.loops) {
       out << "  loop " << Join(l.stations, " -> ") << ": misclosure "
           << Fmt("%.2f", u.Small(l.misclosure_rad)) << su << " (sigma "
-          << Fmt("%.2f", u.Small(l.sigma_rad)) << ")\n";
+          << Fmt("%.2f", u.Small(l.sigma_rad)) << ")";
+      out << "  w " << Fmt("%+.2f", l.w) << (l.flagged ? "  FLAGGED" : "");
+      out << "\n";
     }
   }
   out << "\nsummary per direction (orientation offset):\n";
@@ -283,8 +290,13 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
     if (st.known && st.sigma_rad == 0.0) {
       out << " (fixed datum)\n";
     } else {
-      out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su
-          << (st.known ? " (known, adjusted)" : "") << "\n";
+      out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su;
+      if (r.sigma_scale != 1.0) {
+        out << " a priori, +- "
+            << Fmt("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
+            << " rescaled (s0 = " << Fmt("%.3f", r.sigma_scale) << ")";
+      }
+      out << (st.known ? " (known, adjusted)" : "") << "\n";
     }
   }
   if (r.batch) WriteBatchStatistics(*r.batch, u, out);
@@ -308,7 +320,8 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
                    {"exit_status", code == "failed"           ? 1
                                    : code == "model_rejected" ? 3
                                                               : 0},
-                   {"findings", FindingsToJson(r.AllFindings())}};
+                   {"findings", FindingsToJson(r.AllFindings())},
+                   {"sigma_scale", r.sigma_scale}};
   }
   json stations = json::object();
   for (const StationResult& s : r.stations) {
@@ -318,6 +331,7 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
     if (s.determined) {
       st["orientation_gon"] = RadToGon(s.orientation_rad);
       st["sigma_mgon"] = RadToMgon(s.sigma_rad);
+      st["sigma_rescaled_mgon"] = RadToMgon(s.sigma_rad * r.sigma_scale);
     } else {
       st["orientation_gon"] = nullptr;
       st["sigma_mgon"] = nullptr;
@@ -333,6 +347,10 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
                          {"orientation_offset_gon",
                           RadToGon(t.orientation_offset_rad)},
                          {"sigma_mgon", RadToMgon(t.sigma_rad)},
+                         {"sigma_rescaled_mgon",
+                          RadToMgon(t.sigma_rad * r.sigma_scale)},
+                         {"w", t.w_tested ? json(t.w) : json()},
+                         {"flagged", t.flagged},
                          {"heading_change_gon", RadToGon(t.heading_change_rad)},
                          {"t_from_s", t.t_from_s},
                          {"t_to_s", t.t_to_s},
@@ -347,7 +365,9 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
     loops.push_back({{"set", l.set},
                      {"stations", l.stations},
                      {"misclosure_mgon", RadToMgon(l.misclosure_rad)},
-                     {"sigma_mgon", RadToMgon(l.sigma_rad)}});
+                     {"sigma_mgon", RadToMgon(l.sigma_rad)},
+                     {"w", l.w},
+                     {"flagged", l.flagged}});
   }
   j["loops"] = loops;
   json summary = json::array();

@@ -73,6 +73,14 @@ struct TransferResult {
   double heading_change_rad = 0.0;      // integrated, t_from -> t_to
   double orientation_offset_rad = 0.0;  // o_to - o_from, (-pi, pi]
   double sigma_rad = 0.0;               // a priori, see transfer.h
+  // The Euler methods' w-test of this transfer in the station combination
+  // (estimator/combination_tests.h): w_i = (P v)_i / sqrt((P Q_vv P)_ii);
+  // tested false where the transfer's redundancy is too small (a station
+  // reached by this transfer alone); flagged: |w| beyond the critical
+  // value, removed from the combination.
+  double w = 0.0;
+  bool w_tested = false;
+  bool flagged = false;
 };
 
 // Station orientation from the joint combination of all transfers.
@@ -91,6 +99,10 @@ struct LoopMisclosure {
   std::vector<std::string> stations;  // A, B, ..., A
   double misclosure_rad = 0.0;
   double sigma_rad = 0.0;
+  // w = misclosure / sigma, flagged beyond the critical value (Euler
+  // methods, estimator/combination_tests.h).
+  double w = 0.0;
+  bool flagged = false;
 };
 
 // Per transfer direction (from, to): the paper's Figs. 5 and 7.
@@ -173,6 +185,10 @@ struct ProcessResult {
   // Model and plausibility tests of the campaign as a whole (see Finding);
   // those of single sets are in SetResult::findings.
   std::vector<Finding> findings;
+  // Factor the model tests rescaled the sigmas by (the a-posteriori s0,
+  // when the noise level was found off; docs/model-tests.md); 1 when not.
+  // The sigmas above stay a priori; reports give both.
+  double sigma_scale = 1.0;
 
   bool AllSetsOk() const { return failed_sets.empty(); }
   // All findings: those of the sets in set order, then the campaign's.

@@ -180,6 +180,63 @@ Eigen::MatrixXd TransferCovarianceRad2(
   return c;
 }
 
+TransferNoise TransferNoiseOf(const CampaignData& campaign) {
+  TransferNoise n;
+  n.arw_deg_per_h_per_sqrt_hz = campaign.imu.arw_deg_per_h_per_sqrt_hz;
+  n.ac_sigma_rad = campaign.ac_sigma_rad;
+  n.gyro_scale_ppm = campaign.imu.gyro_scale_ppm;
+  n.bias_instability_deg_per_h = campaign.imu.bias_instability_deg_per_h;
+  n.bias_correlation_time_s = campaign.imu.bias_correlation_time_s;
+  return n;
+}
+
+double TransferScaleCovarianceRad2(const TransferNoise& noise,
+                                   const TransferResult& a,
+                                   const TransferResult& b) {
+  if (!(noise.gyro_scale_ppm > 0.0)) return 0.0;
+  const double s = noise.gyro_scale_ppm * 1e-6;
+  return s * s * a.heading_change_rad * b.heading_change_rad;
+}
+
+Eigen::MatrixXd TransferCovarianceRad2(
+    const TransferNoise& noise, double alignment_t0_s, double alignment_t1_s,
+    const std::vector<TransferResult>& transfers) {
+  Eigen::MatrixXd c = TransferCovarianceRad2(
+      noise.arw_deg_per_h_per_sqrt_hz, alignment_t0_s, alignment_t1_s,
+      noise.ac_sigma_rad, transfers);
+  const std::size_t n = transfers.size();
+  // Bias instability (see the header): sigma_GM from BI as the simulator
+  // and the batch (0.664 / 0.6166); flicker: 0.664 BI, lag-independent.
+  if (noise.bias_instability_deg_per_h > 0.0) {
+    const double bi = DegPerHToRadPerS(noise.bias_instability_deg_per_h);
+    const double tau = noise.bias_correlation_time_s;
+    const double sigma = tau > 0.0 ? bi * 0.664 / 0.6166 : bi * 0.664;
+    const double t0 = 0.5 * (alignment_t0_s + alignment_t1_s);
+    const auto rho = [&](double dt) {
+      if (tau > 0.0) return std::exp(-std::abs(dt) / tau);
+      return std::abs(dt) < 1e-9 ? 1.0 : 0.0;
+    };
+    std::vector<double> len(n), mid(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      len[k] = transfers[k].t_to_s - transfers[k].t_from_s;
+      mid[k] = 0.5 * (transfers[k].t_to_s + transfers[k].t_from_s);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t m = 0; m < n; ++m) {
+        const double cv =
+            tau > 0.0 ? 1.0 + rho(mid[k] - mid[m]) - rho(mid[k] - t0) -
+                            rho(mid[m] - t0)
+                      : (k == m ? 2.0 : 1.0);
+        c(k, m) += len[k] * len[m] * sigma * sigma * cv;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t m = 0; m < n; ++m)
+      c(k, m) += TransferScaleCovarianceRad2(noise, transfers[k], transfers[m]);
+  return c;
+}
+
 SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
                      const TransferOptions& options) {
   if (options.method == Method::kBatch) {
@@ -314,15 +371,18 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
     t.heading_change_rad =
         track.HeadingAt(t.t_to_s) - track.HeadingAt(t.t_from_s);
     t.orientation_offset_rad = WrapRadSymmetric(o_rad[j + 1] - o_rad[j]);
-    t.sigma_rad = TransferSigmaRad(
-        campaign.imu.arw_deg_per_h_per_sqrt_hz, t.t_from_s, t.t_to_s,
-        set.samples[first.begin].time_s, set.samples[first.end - 1].time_s,
-        campaign.ac_sigma_rad, t.readings_from, t.readings_to);
     r.transfers.push_back(t);
   }
+  // The complete a priori covariance (header): ARW, AC, bias instability,
+  // scale factor; each transfer's sigma is its diagonal.
   r.transfer_covariance_rad2 = TransferCovarianceRad2(
-      campaign.imu.arw_deg_per_h_per_sqrt_hz, set.samples[first.begin].time_s,
-      set.samples[first.end - 1].time_s, campaign.ac_sigma_rad, r.transfers);
+      TransferNoiseOf(campaign), set.samples[first.begin].time_s,
+      set.samples[first.end - 1].time_s, r.transfers);
+  for (std::size_t k = 0; k < r.transfers.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    r.transfers[k].sigma_rad =
+        std::sqrt(std::max(0.0, r.transfer_covariance_rad2(i, i)));
+  }
   r.loops = FindLoops(r.transfers, r.transfer_covariance_rad2);
   const std::size_t step = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(set.rate_hz / 10.0)));

@@ -25,8 +25,27 @@
 // and [a0, a1] (the readings of the first rest lie inside the alignment):
 //   sigma^2 = q (T + T^2 / T_al - 2 T L / T_al)
 //             + sigma_ac^2 (1/n_A + 1/n_B),
-// n_A, n_B the readings. Bias instability over a ride of a minute (0.025
-// deg/h) adds < 0.1 mgon and is left out.
+// n_A, n_B the readings.
+//
+// Completed a priori (issue 11; TransferNoise, the campaign's IMU model):
+//  * gyro scale factor s (1 sigma sigma_s = gyro_scale_ppm 1e-6, one per
+//    campaign: the same IMU in every set): the heading change dh of the
+//    transfer (integrated, full turns included) is read as (1 + s) dh, so
+//      C_km += sigma_s^2 dh_k dh_m
+//    for every pair of transfers, also across sets (rotation about the one
+//    sensitive axis that carries it; a 360 deg turn at 50 ppm: 20 mgon);
+//  * bias instability: the bias at the transfer is not the alignment's.
+//    With x(t) the bias drift and t0 the alignment's mid epoch, the error
+//    is T_k (x(m_k) - x(t0)), m_k the mid epoch of the transfer; for a
+//    Gauss-Markov drift (sigma_GM = BI 0.664 / 0.6166, tau_c)
+//      C_km += T_k T_m sigma_GM^2 (1 + e^{-|m_k - m_m| / tau_c}
+//                                   - e^{-|m_k - t0| / tau_c}
+//                                   - e^{-|m_m - t0| / tau_c}),
+//    and for flicker bias (no tau_c) the lag-independent bound
+//    sigma_b = 0.664 BI (the Allan floor): var 2 sigma_b^2 per transfer,
+//    sigma_b^2 between two (the shared alignment value). KVH 1750, BI
+//    0.025 deg/h, tau_c 1000 s, a transfer of 100 s whose mid epoch is
+//    150 s after the alignment's: 0.44 mgon (the shaft: 0.26 mgon).
 //
 // Covariance of two transfers k, m of one set (same model): the gyro parts
 // share the alignment bias and overlap in time only where their intervals
@@ -71,7 +90,29 @@ struct Occupation {
 // file and line) for a reading outside every static period.
 std::vector<Occupation> FindOccupations(const SetData& set);
 
-// A priori sigma (rad) of a transfer, formula above.
+// The error model of the transfers' a priori covariance (above).
+struct TransferNoise {
+  double arw_deg_per_h_per_sqrt_hz = 0.0;
+  double ac_sigma_rad = 0.0;
+  double gyro_scale_ppm = 0.0;             // <= 0: no scale term
+  double bias_instability_deg_per_h = 0.0; // <= 0: no drift term
+  double bias_correlation_time_s = 0.0;    // <= 0: flicker bound
+};
+TransferNoise TransferNoiseOf(const CampaignData& campaign);
+
+// The complete covariance (rad^2) of a set's transfers (ARW, AC readings,
+// bias instability, scale factor); [a0_s, a1_s] is the alignment.
+Eigen::MatrixXd TransferCovarianceRad2(
+    const TransferNoise& noise, double alignment_t0_s, double alignment_t1_s,
+    const std::vector<TransferResult>& transfers);
+// The scale-factor term sigma_s^2 dh_k dh_m between two transfers (of any
+// sets).
+double TransferScaleCovarianceRad2(const TransferNoise& noise,
+                                   const TransferResult& a,
+                                   const TransferResult& b);
+
+// A priori sigma (rad) of a transfer, formula above (white gyro noise and
+// AC readings only; TransferCovarianceRad2 with TransferNoise completes it).
 double TransferSigmaRad(double arw_deg_per_h_per_sqrt_hz, double t_from_s,
                         double t_to_s, double alignment_t0_s,
                         double alignment_t1_s, double ac_sigma_rad,

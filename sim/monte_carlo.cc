@@ -30,6 +30,10 @@ struct RunOutcome {
     std::vector<double> sigma_mgon;
     std::vector<std::string> failures;
     std::optional<SnoopingRun> snooping;
+    bool processed = false;
+    bool model_rejected = false;  // a finding of kModelRejected (exit 3)
+    bool warnings = false;        // a warning, no rejection
+    std::string first_rejection;
   };
   std::vector<PerMethod> methods;
 };
@@ -97,6 +101,18 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
       continue;
     }
     if (r.batch) pm.snooping = CountSnooping(*r.batch, truth);
+    pm.processed = true;
+    pm.model_rejected = r.ModelRejected();
+    for (const Finding& f : r.AllFindings()) {
+      if (f.severity == FindingSeverity::kWarning) pm.warnings = true;
+      if (f.severity == FindingSeverity::kModelRejected &&
+          pm.first_rejection.empty()) {
+        pm.first_rejection = "seed " + std::to_string(seed) + ": [" + f.set +
+                             " " + f.station + "] " + f.check + ": " +
+                             f.message;
+      }
+    }
+    pm.warnings = pm.warnings && !pm.model_rejected;
     for (const SetResult& s : r.sets) {
       if (!s.ok) {
         pm.failures.push_back("seed " + std::to_string(seed) + ", set " +
@@ -235,6 +251,15 @@ MonteCarloResult RunMonteCarlo(const Scenario& scenario,
         v.push_back(pm.errors_mgon[k]);
       }
       ms.failed_sets += static_cast<int>(pm.failures.size());
+      if (pm.processed) {
+        ++ms.runs_processed;
+        if (pm.model_rejected) {
+          ++ms.runs_model_rejected;
+          if (ms.rejections.size() < 5) ms.rejections.push_back(pm.first_rejection);
+        } else if (pm.warnings) {
+          ++ms.runs_with_warnings;
+        }
+      }
       for (const std::string& f : pm.failures) {
         if (ms.failures.size() < 5) ms.failures.push_back(f);
       }

@@ -73,6 +73,13 @@ struct MethodStats {
   int failed_sets = 0;                      // over all runs
   std::vector<std::string> failures;        // the first few reasons
   std::vector<double> errors_mgon;          // run-major, transfer order
+  // Model tests (docs/model-tests.md), per run: processed, rejected (a
+  // finding of kModelRejected: `azt process` exits 3), with warnings but
+  // not rejected; the first reasons of the rejected runs.
+  int runs_processed = 0;
+  int runs_model_rejected = 0;
+  int runs_with_warnings = 0;
+  std::vector<std::string> rejections;
   // Method::kBatch: per run in run order (runs whose processing failed
   // are missing), and the summary.
   std::vector<SnoopingRun> snooping;

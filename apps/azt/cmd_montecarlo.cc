@@ -161,6 +161,23 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
                         {"mean_w_tests", m.mean_w_tests},
                         {"mean_mdb_mgon", m.mean_mdb_mgon}};
     }
+    // Model tests (docs/model-tests.md): runs rejected (exit status 3 of
+    // azt process) and runs with warnings only; on clean data the status
+    // is "ok" in about 1 - alpha_fw (5 %) of the runs.
+    if (m.runs_processed > 0) {
+      std::printf("           model tests: ok in %d, warnings in %d, "
+                  "rejected (exit 3) in %d of %d runs\n",
+                  m.runs_processed - m.runs_with_warnings -
+                      m.runs_model_rejected,
+                  m.runs_with_warnings, m.runs_model_rejected,
+                  m.runs_processed);
+      if (!m.rejections.empty())
+        std::printf("           e.g. %s\n", m.rejections[0].c_str());
+    }
+    jm["model_tests"] = {{"runs", m.runs_processed},
+                         {"runs_model_rejected", m.runs_model_rejected},
+                         {"runs_with_warnings", m.runs_with_warnings},
+                         {"rejections", m.rejections}};
     jm["failed_sets"] = m.failed_sets;
     jm["failures"] = m.failures;
     if (m.failed_sets > 0) {

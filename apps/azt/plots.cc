@@ -13,6 +13,7 @@
 
 #include "estimator/batch/problem.h"
 #include "estimator/chi_square.h"
+#include "estimator/combination_tests.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -55,8 +56,6 @@ std::string Column(std::string s) {
 
 std::string Colour(int i) { return kColours[i % kNumColours]; }
 
-// Critical value of the two-sided normal test at kFlagAlpha0 (3.29).
-double FlagCritical() { return NormalQuantile(1.0 - 0.5 * kFlagAlpha0); }
 
 // xtics naming the sets (only while they fit), the range one wider.
 std::string SetAxis(const std::vector<std::string>& names) {
@@ -119,15 +118,12 @@ PlotResult HeadingPlot(const std::string& dir, const ProcessResult& r,
   return WritePlot(dir, spec);
 }
 
-// The residual test on the transfers of one direction, iterated as in data
-// snooping (Baarda): with the n transfers still accepted, their mean m and
-// v_i = do_i - m, var(v_i) = sigma_i^2 (1 - 1/n) for equal sigmas, so
-//   w_i = v_i / (sigma_i sqrt(1 - 1/n))
-// is standard normal without gross error. The largest |w_i| above
-// k = N^-1(1 - alpha0/2) (3.29 for alpha0 = 0.1 %) is flagged and left out
-// of the mean, and the test repeated, down to 3 accepted transfers (with
-// two, both residuals are equal and neither can be blamed). A flagged
-// transfer is not in the final mean: its w = v / (sigma sqrt(1 + 1/n)).
+// The transfers of one direction with the flags of the library's model
+// tests (estimator/combination_tests.h: the correlated w-test of each
+// transfer in the station combination, flagged transfers removed one at a
+// time): the residual shown is the offset minus the mean of the unflagged
+// transfers of the direction, w the library's (NaN where untestable), so
+// the plot shows exactly the flags of the report.
 struct DirectionTest {
   double mean_rad = 0.0;  // of the accepted transfers
   double sd_mgon = 0.0;   // empirical, n - 1, of the accepted transfers
@@ -146,46 +142,27 @@ DirectionTest TestDirection(const std::vector<const TransferResult*>& t,
   // Offsets as differences to a reference (the reported mean), so that the
   // arithmetic mean is free of the 0/400 gon wrap.
   std::vector<double> x_mgon(n_all);
+  double sum = 0.0;
+  int n = 0;
   for (std::size_t i = 0; i < n_all; ++i) {
     x_mgon[i] = RadToMgon(
         AngleDifferenceRad(t[i]->orientation_offset_rad, reference_rad));
+    d.flagged[i] = t[i]->flagged;
+    if (t[i]->w_tested) d.w[i] = t[i]->w;
+    if (!d.flagged[i]) {
+      sum += x_mgon[i];
+      ++n;
+    }
   }
-  const double k = FlagCritical();
-  for (;;) {
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t i = 0; i < n_all; ++i) {
-      if (!d.flagged[i]) {
-        sum += x_mgon[i];
-        ++n;
-      }
-    }
-    const double mean = n > 0 ? sum / n : 0.0;
-    int worst = -1;
-    double worst_w = 0.0;
-    for (std::size_t i = 0; i < n_all; ++i) {
-      d.v_mgon[i] = x_mgon[i] - mean;
-      const double sigma_mgon = RadToMgon(t[i]->sigma_rad);
-      const double f = d.flagged[i] ? 1.0 + 1.0 / n : 1.0 - 1.0 / n;
-      d.w[i] = n >= 2 && sigma_mgon > 0.0
-                   ? d.v_mgon[i] / (sigma_mgon * std::sqrt(f))
-                   : std::nan("");
-      if (!d.flagged[i] && std::isfinite(d.w[i]) &&
-          std::abs(d.w[i]) > std::abs(worst_w)) {
-        worst = static_cast<int>(i);
-        worst_w = d.w[i];
-      }
-    }
-    d.mean_rad = reference_rad + MgonToRad(mean);
-    d.accepted = n;
-    double ss = 0.0;
-    for (std::size_t i = 0; i < n_all; ++i) {
-      if (!d.flagged[i]) ss += d.v_mgon[i] * d.v_mgon[i];
-    }
-    d.sd_mgon = n >= 2 ? std::sqrt(ss / (n - 1)) : 0.0;
-    if (n < 3 || worst < 0 || std::abs(worst_w) <= k) break;
-    d.flagged[worst] = true;
+  const double mean = n > 0 ? sum / n : 0.0;
+  double ss = 0.0;
+  for (std::size_t i = 0; i < n_all; ++i) {
+    d.v_mgon[i] = x_mgon[i] - mean;
+    if (!d.flagged[i]) ss += d.v_mgon[i] * d.v_mgon[i];
   }
+  d.mean_rad = reference_rad + MgonToRad(mean);
+  d.accepted = n;
+  d.sd_mgon = n >= 2 ? std::sqrt(ss / (n - 1)) : 0.0;
   return d;
 }
 
@@ -209,7 +186,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
       snooped.insert({o.set, o.period});
     }
   }
-  const double k = FlagCritical();
+  const double k = CombinationCritical(r);
   const int ndir = static_cast<int>(r.summary.size());
   std::ostringstream o, plot;
   o << "# azt process: orientation-offset residuals (method "
@@ -217,10 +194,11 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
     << "# residual = orientation offset of the transfer minus the mean of "
        "the unflagged transfers of its direction; sigma = the transfer's own "
        "(per-ride) sigma\n"
-    << "# w = residual / (sigma sqrt(1 -+ 1/n)), iterated as data snooping; "
-       "flags: bit 1 |w| > "
-    << F("%.2f", k) << " (alpha0 = " << kFlagAlpha0 * 100
-    << " %), bit 2 a reading of it removed by data snooping (batch)\n"
+    << "# w = the correlated w-test of the transfer in the station "
+       "combination (Euler methods; nan: untestable or batch); flags: bit 1 "
+       "flagged and removed, |w| > "
+    << F("%.2f", k) << " (family-wise alpha 5 %"
+    << "), bit 2 a reading of it removed by data snooping (batch)\n"
     << "# one block per direction (gnuplot index), in the order of the key\n"
     << "# columns: set_no x residual_" << u.small_unit << " sigma_"
     << u.small_unit << " w flags set direction\n";
@@ -245,7 +223,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
         ndir > 1 ? 0.24 * (di - 0.5 * (ndir - 1)) / (ndir - 1) : 0.0;
     for (std::size_t i = 0; i < ts.size(); ++i) {
       const TransferResult& t = *ts[i];
-      int flags = test.flagged[i] ? kFlagResidualTest : 0;
+      int flags = t.flagged ? kFlagResidualTest : 0;
       if (snooped.count({t.set, t.from_period}) ||
           snooped.count({t.set, t.to_period})) {
         flags |= kFlagDataSnooping;
@@ -276,12 +254,12 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
   if (any_residual_flag) {
     plot << ", \\\n     '' using 2:((int($6) & 1) ? $3 : 1/0) with points "
             "pt 12 ps 3 lw 2 lc rgb '#ff7f0e' title "
-         << Q(F("flagged: |w| > %.2f (residual test, α0 = %g %%)", k,
-                kFlagAlpha0 * 100));
+         << Q(F("flagged: |w| > %.2f (transfer w-test, family-wise α %g %%)",
+                k, 5.0));
   } else {
     plot << ", \\\n     keyentry with points pt 12 ps 0 lc rgb '#ff7f0e' "
             "title "
-         << Q(F("none with |w| > %.2f (α0 = %g %%)", k, kFlagAlpha0 * 100));
+         << Q(F("none with |w| > %.2f (family-wise α %g %%)", k, 5.0));
   }
   if (r.batch) {
     if (any_snooped) {
@@ -332,7 +310,7 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
     if (!by_path.count(p)) paths.push_back(p);
     by_path[p].push_back(&l);
   }
-  const double k = FlagCritical();
+  const double k = CombinationCritical(r);
   std::ostringstream o, plot;
   o << "# azt process: closed-loop misclosures (method " << MethodName(r.method)
     << "), paper Fig. 7\n"
@@ -358,8 +336,8 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
     for (const LoopMisclosure* l : by_path[paths[pi]]) {
       const double m_mgon = u.Small(l->misclosure_rad);  // or arcsec
       const double s_mgon = u.Small(l->sigma_rad);
-      const double w = s_mgon > 0.0 ? m_mgon / s_mgon : std::nan("");
-      const int flagged = std::isfinite(w) && std::abs(w) > k;
+      const double w = s_mgon > 0.0 ? l->w : std::nan("");
+      const int flagged = l->flagged ? 1 : 0;
       any_flag |= flagged != 0;
       const int no = set_no.count(l->set) ? set_no[l->set] : 0;
       o << no << " " << N(no + x_shift) << " " << N(m_mgon) << " " << N(s_mgon)
@@ -378,10 +356,10 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
   if (any_flag) {
     plot << ", \\\n     '' using 2:($6 > 0 ? $3 : 1/0) with points pt 12 "
             "ps 3 lw 2 lc rgb '#ff7f0e' title "
-         << Q(F("flagged: |w| > %.2f (α0 = %g %%)", k, kFlagAlpha0 * 100));
+         << Q(F("flagged: |w| > %.2f (family-wise α %g %%)", k, 5.0));
   } else {
     plot << ", \\\n     keyentry with points pt 12 ps 0 title "
-         << Q(F("none with |w| > %.2f (α0 = %g %%)", k, kFlagAlpha0 * 100));
+         << Q(F("none with |w| > %.2f (family-wise α %g %%)", k, 5.0));
   }
   PlotSpec spec;
   spec.name = "loops";

@@ -37,13 +37,11 @@
 namespace azt {
 namespace cli {
 
-// Critical value of the normalized residual test used to flag transfers
-// and loops: two-sided alpha0 = 0.1 %, the batch data snooping's default
-// (estimator/batch/problem.h BatchOptions::alpha0_snooping).
-constexpr double kFlagAlpha0 = 0.001;
-
-// Flag bits of a transfer in offsets.dat.
-constexpr int kFlagResidualTest = 1;  // |w| > k(alpha0), see plots.cc
+// Flag bits of a transfer in offsets.dat. The flags are the library's
+// (estimator/combination_tests.h), the same as in report.txt and
+// result.json: one family of transfer and loop tests at family-wise
+// alpha 5 %, CombinationCritical.
+constexpr int kFlagResidualTest = 1;  // flagged by the transfer w-test
 constexpr int kFlagDataSnooping = 2;  // a reading of it removed (batch)
 
 // Creates the output folder (and its parents); InputError when it cannot.

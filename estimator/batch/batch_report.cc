@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "estimator/batch/model_tests.h"
+#include "estimator/combination_tests.h"
 #include "estimator/euler_integration.h"
 #include "estimator/pipeline.h"
 #include "models/angle.h"
@@ -137,6 +139,11 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
   p.summary = SummarizeByDirection(p.transfers);
   p.settings.emplace_back("batch variance factor",
                           std::to_string(r.variance_factor));
+  // Loop misclosures: w and flags as for the Euler methods (one family of
+  // transfers and loops, combination_tests.h); the batch's own tests of
+  // the readings are its data snooping and group tests.
+  FlagLoops(CombinationCritical(p), &p);
+  AddBatchFindings(r, &p, &p.sigma_scale);
   return p;
 }
 
@@ -177,6 +184,34 @@ nlohmann::json BatchExtrasToJson(const BatchResult& r) {
                         {"iteration", o.iteration}});
   }
   j["outliers"] = outliers;
+  // Model tests (model_tests.h): the group tests in one family with the
+  // global test, and the snooping stop rule.
+  {
+    json groups = json::array();
+    for (const GroupTest& g : r.group_tests.groups) {
+      groups.push_back(
+          {{"kind", g.kind == ResidualGroupKind::kAcStation ? "ac_station"
+                                                            : "imu_set"},
+           {"set", g.set},
+           {"station", g.station},
+           {"residuals", g.residuals},
+           {"redundancy", g.redundancy},
+           {"variance_factor", g.variance_factor},
+           {"critical", g.tested ? json(g.critical) : json()},
+           {"tested", g.tested},
+           {"passed", g.passed}});
+    }
+    j["group_tests"] = {{"alpha_family", r.group_tests.alpha_family},
+                        {"alpha_test", r.group_tests.alpha_test},
+                        {"tests", r.group_tests.tests},
+                        {"groups", groups}};
+    j["snooping_stop"] = {{"stopped", r.snooping_stop.stopped},
+                          {"rule", r.snooping_stop.rule},
+                          {"set", r.snooping_stop.set},
+                          {"station", r.snooping_stop.station},
+                          {"w", r.snooping_stop.w},
+                          {"message", r.snooping_stop.message}};
+  }
   // Covariance: joint parameters, then per-ride transfers.
   std::vector<std::string> names, units;
   std::vector<double> factors;

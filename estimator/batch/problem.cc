@@ -122,6 +122,11 @@ struct Adjustment {
   // the whitened residual, for removing the reading (RemoveReadingLinear).
   std::vector<std::vector<std::pair<int, double>>> ac_rows;
   std::vector<double> ac_v;
+  // The non-AC residual rows (gyro, levelling, priors) with their set, and
+  // the tangent parameters of each set, for the group tests
+  // (model_tests.h).
+  std::vector<ResidualRow> imu_rows;
+  std::vector<int> set_parameters;
 };
 
 // Sigmas beyond which an estimate carries no information: an angle known to
@@ -751,6 +756,37 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
       row += problem.GetCostFunctionForResidualBlock(id)->num_residuals();
     }
   }
+  // The other rows, tagged with their set, for the group tests.
+  {
+    std::set<ceres::ResidualBlockId> ac_ids;
+    for (const AcRef& ref : adj.ac) ac_ids.insert(ref.id);
+    adj.imu_rows.clear();
+    adj.set_parameters.assign(c.sets.size(), 0);
+    for (const auto& b : adj.blocks) {
+      if (b.group >= 0 && b.group < static_cast<int>(c.sets.size()))
+        adj.set_parameters[b.group] += b.tangent_size;
+    }
+    std::vector<double*> pbs;
+    for (auto id : residual_ids) {
+      if (ac_ids.count(id)) continue;
+      problem.GetParameterBlocksForResidualBlock(id, &pbs);
+      int set = -1;
+      for (double* pb : pbs) {
+        auto it = adj.block_index.find(pb);
+        if (it != adj.block_index.end() && adj.blocks[it->second].group >= 0)
+          set = adj.blocks[it->second].group;
+      }
+      const int row = row_of.at(id);
+      const int nr = problem.GetCostFunctionForResidualBlock(id)->num_residuals();
+      for (int k = 0; k < nr; ++k) {
+        ResidualRow rr;
+        rr.kind = ResidualGroupKind::kImuSet;
+        rr.set = set;
+        rr.v = adj.cov.residuals()[row + k];
+        adj.imu_rows.push_back(rr);
+      }
+    }
+  }
   const double delta0 =
       BaardaNonCentrality(opt.alpha0_snooping, opt.beta_snooping);
   const Eigen::MatrixXd& Q = adj.cov.selected_covariance();
@@ -1080,6 +1116,7 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
   }
 
   // Joint adjustment with iterative data snooping.
+  for (const auto& s : c.sets) res.ac_readings += static_cast<int>(s.ac.size());
   std::unique_ptr<Adjustment> adj;
   const double k_crit = NormalQuantile(1.0 - 0.5 * opt.alpha0_snooping);
   bool solve = true;
@@ -1088,9 +1125,7 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
       adj.reset();  // one adjustment in memory at a time (peak memory)
       SolveWithPolicy(c, opt, joint, &adj, &res.messages);
     }
-    if (!opt.data_snooping ||
-        static_cast<int>(res.outliers.size()) >= opt.max_outliers)
-      break;
+    if (!opt.data_snooping) break;
     std::size_t worst = adj->diagnostics.size();
     for (std::size_t k = 0; k < adj->diagnostics.size(); ++k) {
       const AcDiagnostic& d = adj->diagnostics[k];
@@ -1103,6 +1138,31 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
         std::abs(adj->diagnostics[worst].w) <= k_crit)
       break;
     const AcDiagnostic& d = adj->diagnostics[worst];
+    // The stop rule (model_tests.h): removal stops and the set is declared
+    // inconsistent instead of snooping on through a systematic error.
+    {
+      std::vector<std::pair<std::string, std::string>> removed;
+      for (const Outlier& o : res.outliers) removed.emplace_back(o.set, o.station);
+      const int period = c.sets[d.set_index].ac[d.observation].period;
+      res.snooping_stop =
+          CheckSnoopingStop(removed, d.set, d.station, period, d.w,
+                            res.ac_readings, !res.outliers.empty());
+      if (!res.snooping_stop.stopped &&
+          static_cast<int>(res.outliers.size()) >= opt.max_outliers) {
+        res.snooping_stop.stopped = true;
+        res.snooping_stop.rule = "limit";
+        res.snooping_stop.set = d.set;
+        res.snooping_stop.station = d.station;
+        res.snooping_stop.period = period;
+        res.snooping_stop.w = d.w;
+        res.snooping_stop.removed = static_cast<int>(res.outliers.size());
+        res.snooping_stop.message =
+            "data snooping reached its limit of " +
+            std::to_string(opt.max_outliers) +
+            " removed readings with |w| still above the critical value";
+      }
+      if (res.snooping_stop.stopped) break;
+    }
     Outlier o;
     o.set = d.set;
     o.set_index = d.set_index;
@@ -1217,6 +1277,42 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
         ChiSquareQuantile(1.0 - opt.alpha_global, res.global_test.dof);
     res.global_test.passed =
         res.global_test.statistic <= res.global_test.quantile;
+  }
+
+  // Model tests (model_tests.h): groups, lost occupations.
+  res.w_critical = k_crit;
+  {
+    GroupTestInput in;
+    in.rows = adj->imu_rows;
+    for (const AcDiagnostic& d : adj->diagnostics) {
+      ResidualRow rr;
+      rr.kind = ResidualGroupKind::kAcStation;
+      rr.set = d.set_index;
+      rr.station = d.station;
+      rr.v = d.residual_rad / d.sigma_rad;
+      rr.redundancy = d.redundancy;
+      in.rows.push_back(rr);
+    }
+    for (const auto& s : c.sets) in.set_names.push_back(s.name);
+    in.set_parameters = adj->set_parameters;
+    in.num_residuals = adj->num_residuals;
+    in.num_parameters = adj->num_parameters;
+    res.group_tests = RunGroupTests(in, opt.alpha_global);
+    for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
+      const SetData& s = c.sets[si];
+      std::map<std::pair<int, std::string>, std::pair<int, int>> occ;
+      for (std::size_t k = 0; k < s.ac.size(); ++k) {
+        auto& n = occ[{s.ac[k].period, s.ac[k].station}];
+        ++n.first;
+        n.second += joint.excluded.count({si, static_cast<int>(k)}) ? 1 : 0;
+      }
+      for (const auto& [key, n] : occ) {
+        if (n.first > 0 && n.second == n.first) {
+          res.lost_occupations.push_back(
+              {s.name, key.second, key.first, n.first});
+        }
+      }
+    }
   }
 
   // Per-ride transfers: each set alone, one orientation per static period

@@ -106,6 +106,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/batch/model_tests.h"
 #include "estimator/set_data.h"
 #include "models/rotation.h"
 
@@ -280,6 +281,14 @@ struct BatchResult {
   int num_residuals = 0;
   int num_parameters = 0;  // tangent, variable
   double solve_time_s = 0.0;
+  // Model tests (model_tests.h): the group tests with the global test in
+  // one family, the snooping stop rule, the occupations left without any
+  // reading, the w-test's critical value and the readings given.
+  GroupTestSummary group_tests;
+  SnoopingStop snooping_stop;
+  std::vector<LostOccupation> lost_occupations;
+  double w_critical = 0.0;
+  int ac_readings = 0;
 };
 
 // Whether the Gauss-Markov bias model applies to this campaign and options;

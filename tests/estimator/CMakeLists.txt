@@ -38,3 +38,6 @@ set_tests_properties(estimator.batch_drift_oracle PROPERTIES
 add_test(NAME estimator.batch_drift_oracle_long
          COMMAND estimator_batch_drift_oracle_test --gtest_filter=*Long.*)
 set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES LABELS long)
+# Model tests that act (issue 11): group tests, snooping stop rule, the
+# Euler transfer w-tests, and the issue's three cases on the simulator.
+azt_test(estimator model_tests DEPS azt::estimator azt::sim)

@@ -1,0 +1,360 @@
+#include "estimator/batch/model_tests.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "estimator/batch/problem.h"
+#include "estimator/chi_square.h"
+#include "models/angle.h"
+
+namespace azt {
+namespace batch {
+namespace {
+
+std::string Fmt(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+std::string RestText(int period) {
+  return period >= 0 ? "rest " + std::to_string(period + 1) : std::string();
+}
+
+}  // namespace
+
+GroupTestSummary RunGroupTests(const GroupTestInput& in, double alpha_family) {
+  GroupTestSummary out;
+  out.alpha_family = alpha_family;
+  const std::size_t ns = in.set_names.size();
+  // AC groups per station (first appearance order) and IMU groups per set.
+  std::map<std::string, std::size_t> station_group;
+  std::vector<GroupTest> ac_groups;
+  std::vector<GroupTest> imu(ns);
+  std::vector<double> ac_hat_of_set(ns, 0.0);
+  double ac_redundancy = 0.0;
+  for (std::size_t s = 0; s < ns; ++s) {
+    imu[s].kind = ResidualGroupKind::kImuSet;
+    imu[s].set = in.set_names[s];
+  }
+  for (const ResidualRow& r : in.rows) {
+    if (r.kind == ResidualGroupKind::kAcStation) {
+      auto it = station_group.find(r.station);
+      if (it == station_group.end()) {
+        it = station_group.emplace(r.station, ac_groups.size()).first;
+        GroupTest g;
+        g.kind = ResidualGroupKind::kAcStation;
+        g.station = r.station;
+        ac_groups.push_back(g);
+      }
+      GroupTest& g = ac_groups[it->second];
+      ++g.residuals;
+      g.omega += r.v * r.v;
+      g.redundancy += std::max(0.0, r.redundancy);
+      ac_redundancy += std::max(0.0, r.redundancy);
+      if (r.set >= 0 && r.set < static_cast<int>(ns))
+        ac_hat_of_set[r.set] += 1.0 - std::max(0.0, r.redundancy);
+    } else if (r.set >= 0 && r.set < static_cast<int>(ns)) {
+      ++imu[r.set].residuals;
+      imu[r.set].omega += r.v * r.v;
+    }
+  }
+  // IMU redundancy: the exact total shared in proportion to each set's
+  // residuals minus its own parameters (see the header).
+  const double r_total =
+      static_cast<double>(in.num_residuals - in.num_parameters);
+  const double r_imu = std::max(0.0, r_total - ac_redundancy);
+  std::vector<double> weight(ns, 0.0);
+  double weight_sum = 0.0;
+  for (std::size_t s = 0; s < ns; ++s) {
+    const int u_s = s < in.set_parameters.size() ? in.set_parameters[s] : 0;
+    weight[s] = std::max(
+        0.0, imu[s].residuals - u_s + ac_hat_of_set[s]);
+    weight_sum += weight[s];
+  }
+  for (std::size_t s = 0; s < ns; ++s) {
+    imu[s].redundancy = weight_sum > 0.0 ? r_imu * weight[s] / weight_sum : 0.0;
+  }
+  for (GroupTest& g : ac_groups) out.groups.push_back(g);
+  for (GroupTest& g : imu) out.groups.push_back(g);
+
+  // Sidak level over the tested groups and the global test.
+  int tested = 0;
+  for (GroupTest& g : out.groups) {
+    g.tested = g.redundancy >= 1.0;
+    tested += g.tested ? 1 : 0;
+  }
+  out.tests = tested + 1;
+  out.alpha_test =
+      1.0 - std::pow(1.0 - alpha_family, 1.0 / static_cast<double>(out.tests));
+  for (GroupTest& g : out.groups) {
+    g.alpha = out.alpha_test;
+    if (g.redundancy > 0.0) g.variance_factor = g.omega / g.redundancy;
+    if (!g.tested) continue;
+    g.critical =
+        ChiSquareQuantile(1.0 - out.alpha_test, g.redundancy) / g.redundancy;
+    g.passed = g.variance_factor <= g.critical;
+  }
+  return out;
+}
+
+SnoopingStop CheckSnoopingStop(
+    const std::vector<std::pair<std::string, std::string>>& removed,
+    const std::string& set, const std::string& station, int period, double w,
+    int total_readings, bool after_removal) {
+  SnoopingStop stop;
+  stop.set = set;
+  stop.station = station;
+  stop.period = period;
+  stop.w = w;
+  stop.removed = static_cast<int>(removed.size());
+  int same = 0;
+  for (const auto& [s, st] : removed) same += (s == set && st == station);
+  const std::string w_text = Fmt("%.1f", w);
+  if (same + 1 > kMaxRemovedPerOccupation) {
+    stop.stopped = true;
+    stop.rule = "per_station";
+    stop.message = "data snooping would remove reading " +
+                   std::to_string(same + 1) + " of station " + station +
+                   " in set " + set + " (w = " + w_text + "); more than " +
+                   std::to_string(kMaxRemovedPerOccupation) +
+                   " per station and set is not a gross error but a "
+                   "systematic one: the set is inconsistent";
+  } else if (static_cast<double>(removed.size() + 1) >
+             kMaxRemovedFraction * static_cast<double>(total_readings)) {
+    stop.stopped = true;
+    stop.rule = "fraction";
+    stop.message = "data snooping would remove " +
+                   std::to_string(removed.size() + 1) + " of " +
+                   std::to_string(total_readings) +
+                   " readings (more than 10 %; next: station " + station +
+                   " in set " + set + ", w = " + w_text +
+                   "): the model does not fit these data";
+  } else if (after_removal && std::abs(w) > kMaxWAfterRemoval) {
+    stop.stopped = true;
+    stop.rule = "w_after_removal";
+    stop.message = "after removing " + std::to_string(removed.size()) +
+                   " reading(s), |w| is still " + Fmt("%.1f", std::abs(w)) +
+                   " > 10 (station " + station + " in set " + set +
+                   "): a systematic error, not a blunder";
+  }
+  return stop;
+}
+
+std::string LikelyCausesText() {
+  return "likely causes: units (Hz/V in degrees instead of gon, a gyro "
+         "logged in rad/s under a deg/s header), face reduction (face-II "
+         "readings not reduced, Hz off by 200 gon), a mislabelled station, "
+         "a clock offset between the total station and the IMU "
+         "(tps_time_offset_s)";
+}
+
+void AddBatchFindings(const BatchResult& r, ProcessResult* p,
+                      double* sigma_scale) {
+  *sigma_scale = 1.0;
+  std::vector<Finding> rejected, warnings, notes;
+  const GroupTestSummary& gt = r.group_tests;
+  const std::string family =
+      "family-wise alpha " + Fmt("%g", gt.alpha_family * 100.0) + " % over " +
+      std::to_string(gt.tests) + " tests (global + groups), each at " +
+      Fmt("%.3g", gt.alpha_test * 100.0) + " %";
+
+  // 1. The snooping stop rule.
+  if (r.snooping_stop.stopped) {
+    Finding f;
+    f.severity = FindingSeverity::kModelRejected;
+    f.check = "snooping_stop";
+    f.set = r.snooping_stop.set;
+    f.station = r.snooping_stop.station;
+    f.where = RestText(r.snooping_stop.period);
+    f.message = r.snooping_stop.message + "; " + LikelyCausesText();
+    rejected.push_back(f);
+  }
+  // 2. w-tests still beyond the critical value (stop, or snooping off).
+  {
+    const AcDiagnostic* worst = nullptr;
+    int beyond = 0;
+    for (const AcDiagnostic& d : r.ac) {
+      if (!(std::abs(d.w) > r.w_critical)) continue;
+      ++beyond;
+      if (worst == nullptr || std::abs(d.w) > std::abs(worst->w)) worst = &d;
+    }
+    if (worst != nullptr && r.w_critical > 0.0) {
+      Finding f;
+      f.severity = FindingSeverity::kModelRejected;
+      f.check = "w_test";
+      f.set = worst->set;
+      f.station = worst->station;
+      f.where = "reading " + std::to_string(worst->observation + 1);
+      f.message = std::to_string(beyond) +
+                  " AC reading(s) still beyond the w-test's critical value " +
+                  Fmt("%.2f", r.w_critical) + " after data snooping; worst w = " +
+                  Fmt("%.1f", worst->w) + " (residual " +
+                  Fmt("%.2f", RadToMgon(worst->residual_rad)) + " mgon)";
+      rejected.push_back(f);
+    }
+  }
+  // 3. Occupations that lost every reading.
+  for (const LostOccupation& lo : r.lost_occupations) {
+    Finding f;
+    f.severity = FindingSeverity::kModelRejected;
+    f.check = "station_lost";
+    f.set = lo.set;
+    f.station = lo.station;
+    f.where = RestText(lo.period);
+    f.message = "all " + std::to_string(lo.readings) + " reading(s) of station " +
+                lo.station + " in this rest were removed by data snooping: the "
+                "set gives no transfer to or from it; " + LikelyCausesText();
+    rejected.push_back(f);
+  }
+  // 4. Group tests: noise level (warning) or model (rejected).
+  bool noise_off = false;
+  const GroupTest* worst_group = nullptr;
+  for (const GroupTest& g : gt.groups) {
+    if (!g.tested || g.passed) continue;
+    if (worst_group == nullptr ||
+        g.variance_factor / g.critical >
+            worst_group->variance_factor / worst_group->critical)
+      worst_group = &g;
+  }
+  for (const GroupTest& g : gt.groups) {
+    if (!g.tested || g.passed) continue;
+    Finding f;
+    f.check = g.kind == ResidualGroupKind::kAcStation ? "group_ac_station"
+                                                      : "group_imu_set";
+    f.set = g.set;
+    f.station = g.station;
+    const std::string what =
+        g.kind == ResidualGroupKind::kAcStation
+            ? "the AC readings of station " + g.station
+            : "the IMU residuals (gyro, levelling) of set " + g.set;
+    const std::string stat = "variance factor " + Fmt("%.3g", g.variance_factor) +
+                             " (redundancy " + Fmt("%.1f", g.redundancy) +
+                             ", critical " + Fmt("%.3g", g.critical) + "; " +
+                             family + ")";
+    if (g.variance_factor > kModelErrorVarianceFactor) {
+      f.severity = FindingSeverity::kModelRejected;
+      f.message = what + " are inconsistent as a whole: " + stat +
+                  ", beyond a noise level (sigma off by more than a factor "
+                  "2); " +
+                  (g.kind == ResidualGroupKind::kAcStation
+                       ? LikelyCausesText()
+                       : std::string("likely causes: gyro units (rad/s "
+                                     "under a deg/s header), rotation "
+                                     "inside a rest, a wrong IMU model"));
+      rejected.push_back(f);
+    } else {
+      noise_off = true;
+      f.severity = FindingSeverity::kWarning;
+      f.message =
+          "noise level off: " + what + " give " + stat +
+          "; no single reading stands out, so the a-priori noise (" +
+          (g.kind == ResidualGroupKind::kAcStation ? "ac_sigma_mgon"
+                                                   : "imu ARW") +
+          ") is likely too small (real KVH 1750s: ARW 0.62-0.71 against a "
+          "data sheet 0.55 deg/h/sqrt(Hz)); sigmas rescaled, see below";
+      warnings.push_back(f);
+    }
+  }
+  // The global test in the same family.
+  const double dof = r.global_test.dof;
+  bool global_rejected = false;
+  if (dof > 0.0) {
+    const double q = ChiSquareQuantile(1.0 - gt.alpha_test, dof);
+    global_rejected = r.global_test.statistic > q;
+    if (global_rejected && rejected.empty() &&
+        r.variance_factor <= kModelErrorVarianceFactor) {
+      noise_off = true;
+      if (worst_group == nullptr) {
+        Finding f;
+        f.severity = FindingSeverity::kWarning;
+        f.check = "global_test";
+        f.message = "noise level off: global variance factor s0^2 = " +
+                    Fmt("%.3g", r.variance_factor) + " (dof " +
+                    Fmt("%.0f", dof) + ", critical " + Fmt("%.3g", q / dof) +
+                    "; " + family + ") while no group stands out; sigmas "
+                    "rescaled, see below";
+        warnings.push_back(f);
+      }
+    } else if (global_rejected && rejected.empty()) {
+      Finding f;
+      f.severity = FindingSeverity::kModelRejected;
+      f.check = "global_test";
+      f.message = "global variance factor s0^2 = " +
+                  Fmt("%.3g", r.variance_factor) +
+                  " is beyond a noise level (> 4); " + LikelyCausesText();
+      rejected.push_back(f);
+    }
+  }
+  if (noise_off && rejected.empty()) {
+    *sigma_scale = std::sqrt(std::max(1.0, r.variance_factor));
+    Finding f;
+    f.severity = FindingSeverity::kWarning;
+    f.check = "sigma_rescaled";
+    f.message = "sigmas rescaled by s0 = sqrt(" + Fmt("%.3g", r.variance_factor) +
+                ") = " + Fmt("%.3f", *sigma_scale) +
+                "; report and result.json give both the a-priori and the "
+                "rescaled sigma";
+    warnings.push_back(f);
+  }
+  // Where rejected: point at the worst group as well.
+  if (!rejected.empty() && worst_group != nullptr) {
+    bool already = false;
+    for (const Finding& f : rejected)
+      already |= f.check.rfind("group_", 0) == 0;
+    if (!already) {
+      Finding f;
+      f.severity = FindingSeverity::kNote;
+      f.check = "worst_group";
+      f.set = worst_group->set;
+      f.station = worst_group->station;
+      f.message = "worst residual group: variance factor " +
+                  Fmt("%.3g", worst_group->variance_factor) + " (critical " +
+                  Fmt("%.3g", worst_group->critical) + ")";
+      notes.push_back(f);
+    }
+  }
+  // 5. Removed readings (notes).
+  for (const Outlier& o : r.outliers) {
+    Finding f;
+    f.severity = FindingSeverity::kNote;
+    f.check = "snooping_removed";
+    f.set = o.set;
+    f.station = o.station;
+    f.where = "reading " + std::to_string(o.observation + 1) + ", " +
+              RestText(o.period);
+    f.message = "removed by data snooping: w = " + Fmt("%.1f", o.w) +
+                ", residual " + Fmt("%.2f", RadToMgon(o.residual_rad)) +
+                " mgon";
+    notes.push_back(f);
+  }
+
+  // Attach: to the set named, else to the campaign; worst first.
+  auto attach = [&](const Finding& f) {
+    for (SetResult& s : p->sets) {
+      if (!f.set.empty() && s.name == f.set) {
+        s.findings.push_back(f);
+        return;
+      }
+    }
+    p->findings.push_back(f);
+  };
+  std::stable_sort(rejected.begin(), rejected.end(),
+                   [](const Finding& a, const Finding& b) {
+                     auto rank = [](const Finding& f) {
+                       if (f.check == "snooping_stop") return 0;
+                       if (f.check == "station_lost") return 1;
+                       if (f.check == "w_test") return 2;
+                       return 3;
+                     };
+                     return rank(a) < rank(b);
+                   });
+  for (const Finding& f : rejected) attach(f);
+  for (const Finding& f : warnings) attach(f);
+  for (const Finding& f : notes) attach(f);
+}
+
+}  // namespace batch
+}  // namespace azt

@@ -1,0 +1,380 @@
+// Model tests that act (issue 11): each check fires on its mistake and
+// stays quiet on clean data. Unit tests of the group tests, the snooping
+// stop rule and the transfer w-tests, and the simulator as oracle for the
+// three cases of the issue (Hz/V in degrees, a gyro in rad/s under a deg/s
+// header, face-II readings not reduced) and the ARW mismatch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "estimator/batch/batch_report.h"
+#include "estimator/batch/model_tests.h"
+#include "estimator/batch/problem.h"
+#include "estimator/chi_square.h"
+#include "estimator/combination_tests.h"
+#include "estimator/pipeline.h"
+#include "estimator/transfer.h"
+#include "models/angle.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
+#include "tests/sim_campaign.h"
+
+namespace azt {
+namespace {
+
+using batch::CheckSnoopingStop;
+using batch::GroupTestInput;
+using batch::ResidualGroupKind;
+using batch::ResidualRow;
+using batch::RunGroupTests;
+
+// ---------------------------------------------------------------- groups
+
+GroupTestInput SyntheticGroups(double imu_scale, double ac_scale,
+                               std::uint64_t seed) {
+  // Two sets of 600 IMU rows each with 100 own parameters, 3 stations of 8
+  // readings with redundancy 0.75 each; global dof = n - u exactly.
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01;
+  GroupTestInput in;
+  in.set_names = {"s1", "s2"};
+  in.set_parameters = {100, 100};
+  const double r_ac = 0.75;
+  int ac = 0;
+  for (int s = 0; s < 2; ++s) {
+    for (int k = 0; k < 600; ++k) {
+      ResidualRow r;
+      r.set = s;
+      // E[v^2] = redundancy share: 500 of 600 rows' worth.
+      r.v = imu_scale * n01(rng) * std::sqrt(500.0 / 600.0);
+      in.rows.push_back(r);
+    }
+    for (const char* st : {"A", "B", "C"}) {
+      for (int k = 0; k < 4; ++k) {
+        ResidualRow r;
+        r.kind = ResidualGroupKind::kAcStation;
+        r.set = s;
+        r.station = st;
+        r.redundancy = r_ac;
+        r.v = ac_scale * n01(rng) * std::sqrt(r_ac);
+        in.rows.push_back(r);
+        ++ac;
+      }
+    }
+  }
+  in.num_residuals = 1200 + ac;
+  // u = set parameters + the AC readings' hat share.
+  in.num_parameters = 200 + static_cast<int>(std::lround(ac * (1 - r_ac)));
+  return in;
+}
+
+TEST(GroupTests, RedundancySharedExactlyAndSidakLevel) {
+  const auto g = RunGroupTests(SyntheticGroups(1.0, 1.0, 1), 0.05);
+  ASSERT_EQ(g.groups.size(), 5u);  // 3 stations + 2 sets
+  double r = 0.0;
+  for (const auto& x : g.groups) r += x.redundancy;
+  EXPECT_NEAR(r, 1224 - 206, 1e-9);  // n - u
+  EXPECT_NEAR(g.groups[0].redundancy, 8 * 0.75, 1e-12);
+  EXPECT_NEAR(g.groups[3].redundancy, 500.0, 1e-9);
+  EXPECT_EQ(g.tests, 6);
+  EXPECT_NEAR(1.0 - std::pow(1.0 - g.alpha_test, 6), 0.05, 1e-12);
+}
+
+TEST(GroupTests, FalseAlarmRateMatchesFamilyAlpha) {
+  // 2000 clean campaigns: the share with any rejected group is at most
+  // alpha_fw (5 %; the global test is the sixth member of the family). 99 %
+  // interval of a binomial proportion at p = 0.05 - 1/6 share, n = 2000:
+  // +- 2.58 sqrt(p (1 - p) / n) = +- 1.3 %.
+  int any = 0;
+  const int n = 2000;
+  double alpha5 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto g = RunGroupTests(SyntheticGroups(1.0, 1.0, 100 + i), 0.05);
+    alpha5 = 1.0 - std::pow(1.0 - g.alpha_test, 5);
+    bool rej = false;
+    for (const auto& x : g.groups) rej |= x.tested && !x.passed;
+    any += rej;
+  }
+  const double rate = static_cast<double>(any) / n;
+  const double half = 2.58 * std::sqrt(alpha5 * (1 - alpha5) / n);
+  EXPECT_NEAR(rate, alpha5, half) << "rate " << rate << " expected " << alpha5;
+}
+
+TEST(GroupTests, NoisyGyroRejectsItsSetsOnly) {
+  // ARW 0.65 against 0.55: variance factor (0.65 / 0.55)^2 = 1.40.
+  const auto g = RunGroupTests(SyntheticGroups(0.65 / 0.55, 1.0, 7), 0.05);
+  for (const auto& x : g.groups) {
+    if (x.kind == ResidualGroupKind::kImuSet) {
+      EXPECT_FALSE(x.passed) << x.set;
+      EXPECT_NEAR(x.variance_factor, 1.40, 0.2);
+      EXPECT_LT(x.variance_factor, batch::kModelErrorVarianceFactor);
+    }
+  }
+}
+
+// ------------------------------------------------------------- stop rule
+
+TEST(SnoopingStop, EachRuleFiresAndStaysQuiet) {
+  using V = std::vector<std::pair<std::string, std::string>>;
+  // A first blunder: removal goes ahead.
+  EXPECT_FALSE(CheckSnoopingStop({}, "s1", "A", 0, 40.0, 60, false).stopped);
+  // A second reading of the same station in the set: still allowed.
+  EXPECT_FALSE(
+      CheckSnoopingStop(V{{"s1", "A"}}, "s1", "A", 0, 5.0, 60, true).stopped);
+  // A third: the set is inconsistent.
+  const auto s3 = CheckSnoopingStop(V{{"s1", "A"}, {"s1", "A"}}, "s1", "A", 0,
+                                    5.0, 60, true);
+  EXPECT_TRUE(s3.stopped);
+  EXPECT_EQ(s3.rule, "per_station");
+  EXPECT_NE(s3.message.find("set s1"), std::string::npos);
+  // More than 10 % of the readings: 3 of 24 (12.5 %).
+  const auto f = CheckSnoopingStop(V{{"s1", "A"}, {"s2", "B"}}, "s3", "C", 0,
+                                   5.0, 24, true);
+  EXPECT_TRUE(f.stopped);
+  EXPECT_EQ(f.rule, "fraction");
+  // |w| still > 10 after a removal.
+  const auto w = CheckSnoopingStop(V{{"s1", "A"}}, "s2", "B", 0, -719.0, 60,
+                                   true);
+  EXPECT_TRUE(w.stopped);
+  EXPECT_EQ(w.rule, "w_after_removal");
+  EXPECT_FALSE(
+      CheckSnoopingStop(V{{"s1", "A"}}, "s2", "B", 0, 9.0, 60, true).stopped);
+}
+
+// ------------------------------------------------------ transfer w-tests
+
+// A 10-set shaft campaign's transfers (TOP known, BOTTOM unknown,
+// top-bottom-top) with their complete a priori covariance; errors drawn
+// from it.
+struct ShaftTransfers {
+  std::vector<StationPrior> stations;
+  std::vector<TransferResult> transfers;
+  Eigen::MatrixXd cov;
+};
+
+ShaftTransfers MakeShaft(int sets) {
+  ShaftTransfers s;
+  s.stations = {{"TOP", true, 0.0, 0.0}, {"BOTTOM", false, 0.0, 0.0}};
+  TransferNoise noise;
+  noise.arw_deg_per_h_per_sqrt_hz = 0.55;
+  noise.ac_sigma_rad = MgonToRad(0.5);
+  noise.bias_instability_deg_per_h = 0.025;
+  noise.bias_correlation_time_s = 1000.0;
+  const int n = 2 * sets;
+  s.cov = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < sets; ++k) {
+    std::vector<TransferResult> t(2);
+    t[0].set = t[1].set = "set" + std::to_string(k + 1);
+    t[0].from = "TOP";
+    t[0].to = "BOTTOM";
+    t[1].from = "BOTTOM";
+    t[1].to = "TOP";
+    t[0].from_period = 0;
+    t[0].to_period = 1;
+    t[1].from_period = 1;
+    t[1].to_period = 2;
+    t[0].t_from_s = 47.0;
+    t[0].t_to_s = 150.0;
+    t[1].t_from_s = 150.0;
+    t[1].t_to_s = 252.0;
+    for (auto& x : t) x.readings_from = x.readings_to = 4;
+    t[0].orientation_offset_rad = 1.0;
+    t[1].orientation_offset_rad = -1.0;
+    s.cov.block(2 * k, 2 * k, 2, 2) =
+        TransferCovarianceRad2(noise, 0.0, 70.0, t);
+    s.transfers.insert(s.transfers.end(), t.begin(), t.end());
+  }
+  return s;
+}
+
+void AddErrors(const ShaftTransfers& base, std::mt19937_64* rng,
+               std::vector<TransferResult>* t) {
+  std::normal_distribution<double> n01;
+  Eigen::LLT<Eigen::MatrixXd> llt(base.cov);
+  Eigen::VectorXd z(base.cov.rows());
+  for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = n01(*rng);
+  const Eigen::VectorXd e = llt.matrixL() * z;
+  *t = base.transfers;
+  for (std::size_t k = 0; k < t->size(); ++k)
+    (*t)[k].orientation_offset_rad += e(static_cast<Eigen::Index>(k));
+}
+
+TEST(TransferTests, BlunderOfFifteenMgonFlaggedIn95PercentOfRuns) {
+  // Issue 11: a 15 mgon blunder in one transfer of a 10-set campaign is
+  // flagged in >= 95 % of the runs; clean runs flag at most alpha_fw.
+  const ShaftTransfers s = MakeShaft(10);
+  std::mt19937_64 rng(11);
+  const int runs = 400;
+  int detected = 0, clean_flags = 0;
+  for (int i = 0; i < runs; ++i) {
+    std::vector<TransferResult> t;
+    AddErrors(s, &rng, &t);
+    const auto clean = TestTransfers(s.stations, t, s.cov, 10);
+    clean_flags += !clean.removal_order.empty();
+    const std::size_t bad = static_cast<std::size_t>(i % 20);
+    t[bad].orientation_offset_rad += MgonToRad(15.0);
+    const auto r = TestTransfers(s.stations, t, s.cov, 10);
+    detected += r.flagged[bad] && !r.stopped;
+    EXPECT_TRUE(r.tested[bad] || r.flagged[bad]);
+  }
+  EXPECT_GE(detected, 0.95 * runs) << detected << " of " << runs;
+  // Transfers only (the loops are not tested here): expected rate
+  // 1 - (1 - alpha)^20 = 3.4 %, 99 % interval +- 2.4 % at 400 runs.
+  const auto ref = TestTransfers(s.stations, s.transfers, s.cov, 10);
+  const double p = 1.0 - std::pow(1.0 - ref.alpha_test, 20);
+  EXPECT_NEAR(static_cast<double>(clean_flags) / runs, p,
+              2.58 * std::sqrt(p * (1 - p) / runs) + 0.005);
+}
+
+TEST(TransferTests, SingleTransferStationIsUntestable) {
+  ShaftTransfers s = MakeShaft(1);
+  s.transfers.resize(1);
+  s.cov = s.cov.topLeftCorner(1, 1).eval();
+  s.transfers[0].orientation_offset_rad += MgonToRad(50.0);
+  const auto r = TestTransfers(s.stations, s.transfers, s.cov, 0);
+  EXPECT_FALSE(r.tested[0]);
+  EXPECT_FALSE(r.flagged[0]);
+}
+
+TEST(TransferNoise, CompletedSigmaAddsDriftAndScale) {
+  std::vector<TransferResult> t(1);
+  t[0].t_from_s = 60.0;
+  t[0].t_to_s = 160.0;
+  t[0].heading_change_rad = 2.0 * M_PI;  // one turn
+  t[0].readings_from = t[0].readings_to = 6;
+  TransferNoise white;
+  white.arw_deg_per_h_per_sqrt_hz = 0.55;
+  white.ac_sigma_rad = MgonToRad(0.5);
+  TransferNoise full = white;
+  full.gyro_scale_ppm = 50.0;
+  full.bias_instability_deg_per_h = 0.025;
+  full.bias_correlation_time_s = 1000.0;
+  const double v0 = TransferCovarianceRad2(white, 0.0, 120.0, t)(0, 0);
+  const double v1 = TransferCovarianceRad2(full, 0.0, 120.0, t)(0, 0);
+  // Scale: (50e-6 * 2 pi)^2; drift: T^2 sigma_GM^2 2 (1 - e^{-50/1000}),
+  // mid epoch 110 s, alignment mid 60 s.
+  const double s = 50e-6 * 2.0 * M_PI;
+  const double sgm = DegToRad(0.025 / 3600.0) * 0.664 / 0.6166;
+  const double drift =
+      100.0 * 100.0 * sgm * sgm * 2.0 * (1.0 - std::exp(-50.0 / 1000.0));
+  EXPECT_NEAR(v1 - v0, s * s + drift, 1e-6 * (s * s + drift));
+  // Same as the old white-only sigma without the extra terms.
+  EXPECT_NEAR(std::sqrt(v0),
+              TransferSigmaRad(0.55, 60.0, 160.0, 0.0, 120.0, MgonToRad(0.5),
+                               6, 6),
+              1e-12);
+}
+
+// -------------------------------------------- the simulator as oracle
+
+CampaignData SimulateShaft(int sets, std::uint64_t seed, double arw_true) {
+  Scenario sc = test::ExampleScenario("vertical_shaft.yaml");
+  const double arw_campaign = sc.imu.model.arw_deg_per_h_per_sqrt_hz;
+  sc.imu.model.arw_deg_per_h_per_sqrt_hz = arw_true;
+  SimulationOptions opt;
+  opt.write_files = false;
+  opt.keep_samples = true;
+  opt.sets = sets;
+  opt.seed = seed;
+  SimulationResult r = Simulate(sc, opt);
+  CampaignData c = test::SimulationToCampaign(sc, &r);
+  c.imu.arw_deg_per_h_per_sqrt_hz = arw_campaign;
+  return c;
+}
+
+ProcessResult Batch(const CampaignData& c) {
+  const batch::BatchResult br = batch::RunBatch(c, batch::BatchOptions());
+  ProcessResult p = batch::BatchToProcessResult(c, br);
+  return p;
+}
+
+bool HasFinding(const ProcessResult& p, FindingSeverity sev,
+                const std::string& check_prefix, std::string* text = nullptr) {
+  for (const Finding& f : p.AllFindings()) {
+    if (f.severity == sev && f.check.rfind(check_prefix, 0) == 0) {
+      if (text) *text = "[" + f.set + " " + f.station + "] " + f.message;
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(ModelTestsOracle, CleanShaftPassesEulerAndBatch) {
+  const CampaignData c = SimulateShaft(3, 5, 0.55);
+  ProcessOptions po;
+  po.method = Method::kEuler3d;
+  const ProcessResult e = ProcessCampaignData(c, po);
+  EXPECT_FALSE(e.ModelRejected());
+  for (const auto& t : e.transfers) EXPECT_TRUE(t.w_tested);
+  const ProcessResult b = Batch(c);
+  EXPECT_FALSE(b.ModelRejected());
+  EXPECT_EQ(b.sigma_scale, 1.0);
+}
+
+TEST(ModelTestsOracle, HzVInDegreesRejected) {
+  CampaignData c = SimulateShaft(3, 6, 0.55);
+  for (auto& s : c.sets)
+    for (auto& a : s.ac) {
+      a.hz_rad *= 0.9;  // degrees read as gon
+      a.v_rad *= 0.9;
+    }
+  const ProcessResult b = Batch(c);
+  std::string text;
+  EXPECT_TRUE(b.ModelRejected());
+  EXPECT_TRUE(HasFinding(b, FindingSeverity::kModelRejected, "", &text));
+  EXPECT_NE(text.find("units"), std::string::npos) << text;
+  EXPECT_NE(text.find("set"), std::string::npos) << text;
+}
+
+TEST(ModelTestsOracle, GyroInRadPerSUnderDegHeaderRejected) {
+  CampaignData c = SimulateShaft(3, 7, 0.55);
+  for (auto& s : c.sets)
+    for (auto& x : s.samples) x.omega_ib_c_rad_s /= 57.2958;
+  const ProcessResult b = Batch(c);
+  std::string text;
+  EXPECT_TRUE(b.ModelRejected());
+  EXPECT_TRUE(HasFinding(b, FindingSeverity::kModelRejected, "", &text));
+  EXPECT_NE(text.find("station"), std::string::npos) << text;
+  ProcessOptions po;
+  po.method = Method::kEuler3d;
+  EXPECT_TRUE(ProcessCampaignData(c, po).ModelRejected());
+}
+
+TEST(ModelTestsOracle, FaceTwoNotReducedRejectedByEuler) {
+  CampaignData c = SimulateShaft(3, 8, 0.55);
+  int changed = 0;
+  for (auto& s : c.sets)
+    for (auto& a : s.ac)
+      if (a.face == 2) {
+        a.hz_rad = WrapRad0To2Pi(a.hz_rad + M_PI);
+        ++changed;
+      }
+  ASSERT_GT(changed, 0);
+  for (Method m : {Method::kEuler1d, Method::kEuler3d}) {
+    ProcessOptions po;
+    po.method = m;
+    const ProcessResult e = ProcessCampaignData(c, po);
+    std::string text;
+    EXPECT_TRUE(e.ModelRejected()) << MethodName(m);
+    EXPECT_TRUE(HasFinding(e, FindingSeverity::kModelRejected, "", &text));
+    EXPECT_NE(text.find("face reduction"), std::string::npos) << text;
+  }
+  EXPECT_TRUE(Batch(c).ModelRejected());
+}
+
+TEST(ModelTestsOracle, ArwMismatchWarnsAndRescales) {
+  // Simulated ARW 0.65, the campaign says 0.55: a warning, sigmas rescaled
+  // by s0 > 1, not rejected.
+  const CampaignData c = SimulateShaft(3, 9, 0.65);
+  const ProcessResult b = Batch(c);
+  EXPECT_FALSE(b.ModelRejected());
+  EXPECT_TRUE(HasFinding(b, FindingSeverity::kWarning, "group_imu_set"));
+  EXPECT_GT(b.sigma_scale, 1.05);
+  EXPECT_LT(b.sigma_scale, 1.3);
+}
+
+}  // namespace
+}  // namespace azt
