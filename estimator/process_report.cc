@@ -152,11 +152,27 @@ void WriteProcessStatus(const ProcessResult& r, std::ostream& out) {
   } else {
     out << "status: model tests passed\n";
   }
-  // Rejections first, then warnings, then notes.
+  // Rejections first, then warnings, then notes; within a severity the
+  // direct causes (stop rules, lost stations, inconsistent readings) before
+  // their consequences (w-tests left, groups), so that the first line
+  // names the worst set, station and rest (docs/model-tests.md).
+  std::vector<Finding> ordered = findings;
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const Finding& a, const Finding& b) {
+                     auto rank = [](const Finding& f) {
+                       static const char* kOrder[] = {
+                           "snooping_stop", "station_lost", "transfer_stop",
+                           "occupation_spread", "loop_misclosure", "w_test"};
+                       for (int i = 0; i < 6; ++i)
+                         if (f.check == kOrder[i]) return i;
+                       return 6;
+                     };
+                     return rank(a) < rank(b);
+                   });
   for (FindingSeverity sev :
        {FindingSeverity::kModelRejected, FindingSeverity::kWarning,
         FindingSeverity::kNote}) {
-    for (const Finding& f : findings) {
+    for (const Finding& f : ordered) {
       if (f.severity != sev) continue;
       out << "  " << FindingSeverityName(f.severity) << ": ";
       std::vector<std::string> ctx;

@@ -356,6 +356,50 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
                    a.hz_rad);
     }
     o_rad[j] = CircularMean(oi);
+    // Readings of one occupation must agree (model test, issue 11): each
+    // o_i deviates from their mean by the AC noise and the heading's
+    // random walk between the readings, sigma_d^2 <= sigma_AC^2 + q span.
+    // A deviation beyond 10 sigma_d (the stop rule's |w| > 10,
+    // docs/model-tests.md) is no noise: readings in degrees, face II not
+    // reduced, two stations under one name.
+    if (oi.size() >= 2) {
+      const double arw =
+          ArwDegPerHPerSqrtHzToRadPerSqrtS(campaign.imu.arw_deg_per_h_per_sqrt_hz);
+      double t_lo = set.ac[occ[j].readings.front()].time_s, t_hi = t_lo;
+      for (int i : occ[j].readings) {
+        t_lo = std::min(t_lo, set.ac[i].time_s);
+        t_hi = std::max(t_hi, set.ac[i].time_s);
+      }
+      const double sigma_d =
+          std::sqrt(campaign.ac_sigma_rad * campaign.ac_sigma_rad +
+                    arw * arw * (t_hi - t_lo));
+      double worst = 0.0;
+      std::size_t worst_i = 0;
+      for (std::size_t i = 0; i < oi.size(); ++i) {
+        const double d = std::abs(AngleDifferenceRad(oi[i], o_rad[j]));
+        if (d > worst) worst = d, worst_i = i;
+      }
+      if (sigma_d > 0.0 && worst > 10.0 * sigma_d) {
+        const AcObservation& a = set.ac[occ[j].readings[worst_i]];
+        Finding f;
+        f.severity = FindingSeverity::kModelRejected;
+        f.check = "occupation_spread";
+        f.set = set.name;
+        f.station = occ[j].station;
+        f.where = a.source_file.empty()
+                      ? "rest " + std::to_string(occ[j].period + 1)
+                      : a.source_file + ":" + std::to_string(a.source_line);
+        f.message = "the " + std::to_string(oi.size()) +
+                    " readings of station " + occ[j].station + " in rest " +
+                    std::to_string(occ[j].period + 1) + " disagree by up to " +
+                    std::to_string(RadToMgon(worst)) + " mgon from their mean "
+                    "(expected <= 10 x " + std::to_string(RadToMgon(sigma_d)) +
+                    " mgon): likely causes: units (Hz/V in degrees instead of "
+                    "gon), face reduction (face-II readings not reduced, Hz "
+                    "off by 200 gon), two stations under one name";
+        r.findings.push_back(f);
+      }
+    }
   }
   for (std::size_t j = 0; j + 1 < occ.size(); ++j) {
     TransferResult t;

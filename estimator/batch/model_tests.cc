@@ -241,9 +241,8 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
                   "2); " +
                   (g.kind == ResidualGroupKind::kAcStation
                        ? LikelyCausesText()
-                       : std::string("likely causes: gyro units (rad/s "
-                                     "under a deg/s header), rotation "
-                                     "inside a rest, a wrong IMU model"));
+                       : "a rotation inside a rest, a wrong IMU model, or " +
+                             LikelyCausesText());
       rejected.push_back(f);
     } else {
       noise_off = true;

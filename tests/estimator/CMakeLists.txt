@@ -41,3 +41,8 @@ set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES LABELS long)
 # Model tests that act (issue 11): group tests, snooping stop rule, the
 # Euler transfer w-tests, and the issue's three cases on the simulator.
 azt_test(estimator model_tests DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.model_tests PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-ModelTestsLong.*")
+add_test(NAME estimator.model_tests_long COMMAND estimator_model_tests_test
+         --gtest_filter=ModelTestsLong.*)
+set_tests_properties(estimator.model_tests_long PROPERTIES LABELS long)

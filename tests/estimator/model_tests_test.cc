@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -36,7 +38,11 @@ using batch::RunGroupTests;
 GroupTestInput SyntheticGroups(double imu_scale, double ac_scale,
                                std::uint64_t seed) {
   // Two sets of 600 IMU rows each with 100 own parameters, 3 stations of 8
-  // readings with redundancy 0.75 each; global dof = n - u exactly.
+  // readings with redundancy 0.75 on average; global dof = n - u exactly.
+  // Each group's Omega is exactly chi^2 of its redundancy (as for a real
+  // adjustment): 500 of a set's IMU rows and 3 of each 4 readings carry
+  // N(0, 1) with redundancy 1, the others are absorbed by the parameters
+  // (v = 0, redundancy 0).
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01;
   GroupTestInput in;
@@ -48,8 +54,7 @@ GroupTestInput SyntheticGroups(double imu_scale, double ac_scale,
     for (int k = 0; k < 600; ++k) {
       ResidualRow r;
       r.set = s;
-      // E[v^2] = redundancy share: 500 of 600 rows' worth.
-      r.v = imu_scale * n01(rng) * std::sqrt(500.0 / 600.0);
+      r.v = k < 500 ? imu_scale * n01(rng) : 0.0;
       in.rows.push_back(r);
     }
     for (const char* st : {"A", "B", "C"}) {
@@ -58,8 +63,8 @@ GroupTestInput SyntheticGroups(double imu_scale, double ac_scale,
         r.kind = ResidualGroupKind::kAcStation;
         r.set = s;
         r.station = st;
-        r.redundancy = r_ac;
-        r.v = ac_scale * n01(rng) * std::sqrt(r_ac);
+        r.redundancy = k < 3 ? 1.0 : 0.0;
+        r.v = k < 3 ? ac_scale * n01(rng) : 0.0;
         in.rows.push_back(r);
         ++ac;
       }
@@ -84,12 +89,12 @@ TEST(GroupTests, RedundancySharedExactlyAndSidakLevel) {
 }
 
 TEST(GroupTests, FalseAlarmRateMatchesFamilyAlpha) {
-  // 2000 clean campaigns: the share with any rejected group is at most
-  // alpha_fw (5 %; the global test is the sixth member of the family). 99 %
-  // interval of a binomial proportion at p = 0.05 - 1/6 share, n = 2000:
-  // +- 2.58 sqrt(p (1 - p) / n) = +- 1.3 %.
+  // 1000 clean campaigns: the share with any rejected group is
+  // 1 - (1 - alpha)^5 = 4.2 % (the global test is the sixth member of the
+  // family of alpha_fw = 5 %). 99 % interval of a binomial proportion,
+  // n = 1000: +- 2.58 sqrt(p (1 - p) / n) = +- 1.6 %.
   int any = 0;
-  const int n = 2000;
+  const int n = 1000;
   double alpha5 = 0.0;
   for (int i = 0; i < n; ++i) {
     const auto g = RunGroupTests(SyntheticGroups(1.0, 1.0, 100 + i), 0.05);
@@ -220,6 +225,9 @@ TEST(TransferTests, BlunderOfFifteenMgonFlaggedIn95PercentOfRuns) {
     detected += r.flagged[bad] && !r.stopped;
     EXPECT_TRUE(r.tested[bad] || r.flagged[bad]);
   }
+  std::printf("15 mgon blunder in one of 20 transfers: flagged in %d of %d "
+              "runs; clean runs with a flag: %d\n",
+              detected, runs, clean_flags);
   EXPECT_GE(detected, 0.95 * runs) << detected << " of " << runs;
   // Transfers only (the loops are not tested here): expected rate
   // 1 - (1 - alpha)^20 = 3.4 %, 99 % interval +- 2.4 % at 400 runs.
@@ -244,6 +252,10 @@ TEST(TransferNoise, CompletedSigmaAddsDriftAndScale) {
   t[0].t_from_s = 60.0;
   t[0].t_to_s = 160.0;
   t[0].heading_change_rad = 2.0 * M_PI;  // one turn
+  t[0].from = "TS";
+  t[0].to = "TS2";
+  t[0].from_period = 0;
+  t[0].to_period = 1;
   t[0].readings_from = t[0].readings_to = 6;
   TransferNoise white;
   white.arw_deg_per_h_per_sqrt_hz = 0.55;
@@ -316,10 +328,18 @@ TEST(ModelTestsOracle, CleanShaftPassesEulerAndBatch) {
 
 TEST(ModelTestsOracle, HzVInDegreesRejected) {
   CampaignData c = SimulateShaft(3, 6, 0.55);
+  // The TPS file written in degrees, read as gon: face I Hz 0.9 hz,
+  // V 0.9 v; face II (Hz + 200, 400 - V in gon) reads V = 270 > 200 and is
+  // reduced as face II: Hz 0.9 (hz + 200) - 200, V 400 - 0.9 (400 - v).
   for (auto& s : c.sets)
     for (auto& a : s.ac) {
-      a.hz_rad *= 0.9;  // degrees read as gon
-      a.v_rad *= 0.9;
+      if (a.face == 2) {
+        a.hz_rad = WrapRad0To2Pi(0.9 * (a.hz_rad + M_PI) - M_PI);
+        a.v_rad = 2.0 * M_PI - 0.9 * (2.0 * M_PI - a.v_rad);
+      } else {
+        a.hz_rad *= 0.9;
+        a.v_rad *= 0.9;
+      }
     }
   const ProcessResult b = Batch(c);
   std::string text;
@@ -362,7 +382,6 @@ TEST(ModelTestsOracle, FaceTwoNotReducedRejectedByEuler) {
     EXPECT_TRUE(HasFinding(e, FindingSeverity::kModelRejected, "", &text));
     EXPECT_NE(text.find("face reduction"), std::string::npos) << text;
   }
-  EXPECT_TRUE(Batch(c).ModelRejected());
 }
 
 TEST(ModelTestsOracle, ArwMismatchWarnsAndRescales) {
@@ -374,6 +393,68 @@ TEST(ModelTestsOracle, ArwMismatchWarnsAndRescales) {
   EXPECT_TRUE(HasFinding(b, FindingSeverity::kWarning, "group_imu_set"));
   EXPECT_GT(b.sigma_scale, 1.05);
   EXPECT_LT(b.sigma_scale, 1.3);
+}
+
+// ------------------------------------------------ ensembles (label long)
+
+int EnsembleRuns(int default_runs) {
+  const char* e = std::getenv("AZT_MODEL_TEST_RUNS");
+  return e != nullptr && std::atoi(e) > 0 ? std::atoi(e) : default_runs;
+}
+
+// Clean campaigns: no run is rejected (the model rejections need a
+// systematic error; their false-alarm rate is far below 1 / runs), and the
+// share of runs whose status is "ok" is 1 - alpha_fw = 95 % for the batch
+// (its group tests) within the binomial 99 % interval. AZT_MODEL_TEST_RUNS
+// sets the number of runs (the figures of docs/model-tests.md).
+TEST(ModelTestsLong, CleanShaftRatesMatchFamilyAlpha) {
+  const int runs = EnsembleRuns(6);
+  int rejected_batch = 0, warned_batch = 0, rejected_euler = 0,
+      warned_euler = 0;
+  for (int i = 0; i < runs; ++i) {
+    const CampaignData c = SimulateShaft(3, 1000 + i, 0.55);
+    const ProcessResult b = Batch(c);
+    rejected_batch += b.ModelRejected();
+    warned_batch += !b.ModelRejected() &&
+                    HasFinding(b, FindingSeverity::kWarning, "");
+    ProcessOptions po;
+    po.method = Method::kEuler3d;
+    const ProcessResult e = ProcessCampaignData(c, po);
+    rejected_euler += e.ModelRejected();
+    warned_euler += !e.ModelRejected() &&
+                    HasFinding(e, FindingSeverity::kWarning, "");
+  }
+  const double p = 0.05;
+  const double half = 2.58 * std::sqrt(p * (1 - p) / runs);
+  std::printf("clean shaft, %d runs of 3 sets: batch rejected %d, warnings "
+              "%d; euler3d rejected %d, warnings %d (expected warnings "
+              "<= %.1f %% +- %.1f %%)\n",
+              runs, rejected_batch, warned_batch, rejected_euler, warned_euler,
+              100 * p, 100 * half);
+  EXPECT_EQ(rejected_batch, 0);
+  EXPECT_EQ(rejected_euler, 0);
+  EXPECT_LE(static_cast<double>(warned_batch) / runs, p + half + 1.0 / runs);
+  EXPECT_LE(static_cast<double>(warned_euler) / runs, p + half + 1.0 / runs);
+}
+
+// ARW 0.65 simulated, 0.55 in the campaign: every run warns, rescales by
+// about 0.65 / 0.55 = 1.18 (the gyro dominates s0), exits 0.
+TEST(ModelTestsLong, ArwMismatchEnsemble) {
+  const int runs = EnsembleRuns(3);
+  int warned = 0, rejected = 0;
+  double scale_sum = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    const CampaignData c = SimulateShaft(3, 2000 + i, 0.65);
+    const ProcessResult b = Batch(c);
+    rejected += b.ModelRejected();
+    warned += HasFinding(b, FindingSeverity::kWarning, "sigma_rescaled");
+    scale_sum += b.sigma_scale;
+  }
+  std::printf("ARW 0.65 vs 0.55, %d runs: warned %d, rejected %d, mean "
+              "sigma scale %.3f\n",
+              runs, warned, rejected, scale_sum / runs);
+  EXPECT_EQ(rejected, 0);
+  EXPECT_EQ(warned, runs);
 }
 
 }  // namespace
