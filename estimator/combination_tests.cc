@@ -111,10 +111,11 @@ TransferTests TestTransfers(const std::vector<StationPrior>& stations,
     const std::size_t removed = out.removal_order.size();
     // A transfer sharing an occupation (set, rest) with a removed one: the
     // occupation's readings are the blunder, both its transfers carry it.
-    bool shares = false;
+    bool shares = false, same_set = false;
     for (std::size_t k : out.removal_order) {
       const TransferResult& a = transfers[k];
       const TransferResult& b = transfers[worst];
+      same_set |= a.set == b.set;
       shares |= a.set == b.set &&
                 (a.from_period == b.to_period || a.to_period == b.from_period);
     }
@@ -132,16 +133,16 @@ TransferTests TestTransfers(const std::vector<StationPrior>& stations,
                          "): the model does not fit these data";
       break;
     }
-    if (removed > 0 && !shares &&
+    if (removed > 0 && same_set && !shares &&
         std::abs(out.w[worst]) > batch::kMaxWAfterRemoval) {
       out.stopped = true;
       out.stop_transfer = worst;
       out.stop_message =
           "after removing " + std::to_string(removed) +
           " transfer(s), |w| is still " + Fmt("%.1f", std::abs(out.w[worst])) +
-          " > 10 (set " + transfers[worst].set + " " +
+          " > 10 in the same set (set " + transfers[worst].set + " " +
           TransferName(transfers[worst]) +
-          "): a systematic error, not a blunder";
+          "): a systematic error of the set, not a blunder";
       break;
     }
     out.flagged[worst] = true;

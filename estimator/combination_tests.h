@@ -28,8 +28,9 @@
 // transfers, ends the removal and rejects the model (exit status 3) when
 // more than max(2, 10 % of the transfers) would be removed (two: a blunder
 // in the readings of one occupation corrupts both transfers that touch
-// it), or when after a removal the largest |w| is still above 10 and its
-// transfer shares no occupation with a removed one.
+// it), or when after a removal the largest |w| is still above 10 in a set
+// that lost a transfer, and its transfer shares no occupation with the
+// removed one.
 //
 // LOOPS. A misclosure m of a loop A -> B -> A with its sigma (transfer.h)
 // gives w = m / sigma, flagged beyond k (a warning); beyond 10 with no

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -21,6 +22,13 @@ const StationPrior* FindStation(const CampaignData& c, const std::string& n) {
     if (s.name == n) return &s;
   }
   return nullptr;
+}
+
+// An angle in mgon with one decimal, for messages.
+std::string MgonText(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f", RadToMgon(rad));
+  return buf;
 }
 
 // Circular mean of angles (rad).
@@ -373,30 +381,52 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
       const double sigma_d =
           std::sqrt(campaign.ac_sigma_rad * campaign.ac_sigma_rad +
                     arw * arw * (t_hi - t_lo));
+      // Deviations from the medoid (the reading closest to all others), so
+      // that one blunder does not drag the centre: one reading beyond is a
+      // blunder (warning: the Euler methods keep it, its transfers are
+      // tested in the combination; the batch removes it), two or more are
+      // a systematic error of the occupation (model rejected).
+      std::size_t medoid = 0;
+      double best = -1.0;
+      for (std::size_t a = 0; a < oi.size(); ++a) {
+        double sum = 0.0;
+        for (std::size_t b = 0; b < oi.size(); ++b)
+          sum += std::abs(AngleDifferenceRad(oi[a], oi[b]));
+        if (best < 0.0 || sum < best) best = sum, medoid = a;
+      }
       double worst = 0.0;
       std::size_t worst_i = 0;
+      int beyond = 0;
       for (std::size_t i = 0; i < oi.size(); ++i) {
-        const double d = std::abs(AngleDifferenceRad(oi[i], o_rad[j]));
+        const double d = std::abs(AngleDifferenceRad(oi[i], oi[medoid]));
+        if (d > 10.0 * sigma_d) ++beyond;
         if (d > worst) worst = d, worst_i = i;
       }
-      if (sigma_d > 0.0 && worst > 10.0 * sigma_d) {
+      if (sigma_d > 0.0 && beyond > 0) {
         const AcObservation& a = set.ac[occ[j].readings[worst_i]];
         Finding f;
-        f.severity = FindingSeverity::kModelRejected;
+        f.severity = beyond >= 2 ? FindingSeverity::kModelRejected
+                                 : FindingSeverity::kWarning;
         f.check = "occupation_spread";
         f.set = set.name;
         f.station = occ[j].station;
         f.where = a.source_file.empty()
                       ? "rest " + std::to_string(occ[j].period + 1)
                       : a.source_file + ":" + std::to_string(a.source_line);
-        f.message = "the " + std::to_string(oi.size()) +
-                    " readings of station " + occ[j].station + " in rest " +
-                    std::to_string(occ[j].period + 1) + " disagree by up to " +
-                    std::to_string(RadToMgon(worst)) + " mgon from their mean "
-                    "(expected <= 10 x " + std::to_string(RadToMgon(sigma_d)) +
-                    " mgon): likely causes: units (Hz/V in degrees instead of "
-                    "gon), face reduction (face-II readings not reduced, Hz "
-                    "off by 200 gon), two stations under one name";
+        f.message =
+            std::to_string(beyond) + " of the " + std::to_string(oi.size()) +
+            " readings of station " + occ[j].station + " in rest " +
+            std::to_string(occ[j].period + 1) + " deviate by up to " +
+            MgonText(worst) + " mgon from the others (expected <= 10 x " +
+            MgonText(sigma_d) + " mgon)" +
+            (beyond >= 2
+                 ? ": the occupation is inconsistent; likely causes: units "
+                   "(Hz/V in degrees instead of gon), face reduction (face-II "
+                   "readings not reduced, Hz off by 200 gon), two stations "
+                   "under one name"
+                 : ": a blunder in this reading; the Euler methods keep it "
+                   "(its transfers are tested below), the batch method "
+                   "removes it by data snooping");
         r.findings.push_back(f);
       }
     }

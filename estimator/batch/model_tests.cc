@@ -100,6 +100,10 @@ GroupTestSummary RunGroupTests(const GroupTestInput& in, double alpha_family) {
   return out;
 }
 
+// The third rule applies within a set (model_tests.h gives the rules): a
+// second blunder of |w| > 10 in the same set is far less likely than a
+// systematic error of the set that the first removal did not explain;
+// blunders in different sets are independent and removed one by one.
 SnoopingStop CheckSnoopingStop(
     const std::vector<std::pair<std::string, std::string>>& removed,
     const std::string& set, const std::string& station, int period, double w,
@@ -111,7 +115,11 @@ SnoopingStop CheckSnoopingStop(
   stop.w = w;
   stop.removed = static_cast<int>(removed.size());
   int same = 0;
-  for (const auto& [s, st] : removed) same += (s == set && st == station);
+  bool same_set = false;
+  for (const auto& [s, st] : removed) {
+    same += (s == set && st == station);
+    same_set |= s == set;
+  }
   const std::string w_text = Fmt("%.1f", w);
   if (same + 1 > kMaxRemovedPerOccupation) {
     stop.stopped = true;
@@ -132,13 +140,13 @@ SnoopingStop CheckSnoopingStop(
                    " readings (more than 10 %; next: station " + station +
                    " in set " + set + ", w = " + w_text +
                    "): the model does not fit these data";
-  } else if (after_removal && std::abs(w) > kMaxWAfterRemoval) {
+  } else if (after_removal && same_set && std::abs(w) > kMaxWAfterRemoval) {
     stop.stopped = true;
     stop.rule = "w_after_removal";
     stop.message = "after removing " + std::to_string(removed.size()) +
                    " reading(s), |w| is still " + Fmt("%.1f", std::abs(w)) +
-                   " > 10 (station " + station + " in set " + set +
-                   "): a systematic error, not a blunder";
+                   " > 10 in the same set (station " + station + " in set " +
+                   set + "): a systematic error of the set, not a blunder";
   }
   return stop;
 }

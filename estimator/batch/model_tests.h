@@ -44,10 +44,10 @@
 //  * more than 10 % of all readings (kMaxRemovedFraction: at alpha0 =
 //    0.1 % a clean campaign removes 0.1 % of its readings; 10 % is no
 //    longer gross errors but a wrong model), or
-//  * when after a removal the largest |w| is still above 10
-//    (kMaxWAfterRemoval: a second blunder of that size in the same
-//    campaign is far less likely than a systematic error that the first
-//    removal did not explain; w = 10 is a 5 mgon error at sigma_AC 0.5).
+//  * when after a removal the largest |w| is still above 10 in the same set
+//    (kMaxWAfterRemoval: a second blunder of that size in one set is far
+//    less likely than a systematic error of the set the first removal did
+//    not explain; w = 10 is 5 mgon at sigma_AC 0.5; other sets: one by one).
 // A set that loses every reading of a station (snooping or not) is never
 // dropped silently: it is a model rejection naming set and station.
 #ifndef AZT_ESTIMATOR_BATCH_MODEL_TESTS_H_

@@ -140,11 +140,14 @@ TEST(SnoopingStop, EachRuleFiresAndStaysQuiet) {
                                    5.0, 24, true);
   EXPECT_TRUE(f.stopped);
   EXPECT_EQ(f.rule, "fraction");
-  // |w| still > 10 after a removal.
-  const auto w = CheckSnoopingStop(V{{"s1", "A"}}, "s2", "B", 0, -719.0, 60,
+  // |w| still > 10 after a removal in the same set.
+  const auto w = CheckSnoopingStop(V{{"s1", "A"}}, "s1", "B", 0, -719.0, 60,
                                    true);
   EXPECT_TRUE(w.stopped);
   EXPECT_EQ(w.rule, "w_after_removal");
+  // A second blunder in another set is removed on its own.
+  EXPECT_FALSE(
+      CheckSnoopingStop(V{{"s1", "A"}}, "s2", "B", 0, -30.0, 60, true).stopped);
   EXPECT_FALSE(
       CheckSnoopingStop(V{{"s1", "A"}}, "s2", "B", 0, 9.0, 60, true).stopped);
 }

@@ -81,6 +81,9 @@ CampaignData MakeCampaign() {
   c.name = "synthetic shaft";
   c.site.latitude_rad = kLatitudeRad;
   c.imu.arw_deg_per_h_per_sqrt_hz = 0.55;
+  // The synthetic logs carry white rate noise only: no bias instability
+  // in the campaign's model either (its a-priori term, transfer.h).
+  c.imu.bias_instability_deg_per_h = 0.0;
   c.ac_sigma_rad = MgonToRad(0.5);
   c.delta_rad = kDeltaRad;
   c.epsilon_rad = 0.0;
