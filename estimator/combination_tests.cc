@@ -107,6 +107,18 @@ TransferTests TestTransfers(const std::vector<StationPrior>& stations,
       }
     }
     if (worst == n || !(std::abs(out.w[worst]) > out.critical)) break;
+    // Another transfer with the same |w| (to 1e-6): their w-tests are
+    // perfectly correlated (one loop is all the redundancy, e.g. a single
+    // set A -> B -> A) and cannot tell which is wrong: none is removed;
+    // the loop test reports the misfit.
+    bool tied = false;
+    for (std::size_t k : active) {
+      if (k != worst && out.tested[k] &&
+          std::abs(std::abs(out.w[k]) - std::abs(out.w[worst])) <=
+              1e-6 * std::abs(out.w[worst]))
+        tied = true;
+    }
+    if (tied) break;
     // The stop rule (batch/model_tests.h), for transfers.
     const std::size_t removed = out.removal_order.size();
     // A transfer sharing an occupation (set, rest) with a removed one: the

@@ -21,7 +21,10 @@
 // k = N^-1(1 - alpha / 2) (10 sets top-bottom-top: 20 transfers + 10
 // loops, alpha = 0.171 %, k = 3.14).
 //
-// REMOVAL. The transfer of largest |w| above k is flagged, listed, removed
+// REMOVAL. (Not where another transfer has the same |w|: with one loop as
+// the only redundancy the tests cannot tell which transfer is wrong; the
+// loop test reports it.) The transfer of largest |w| above k is flagged,
+// listed, removed
 // and the combination repeated, one at a time, until none is left above k
 // (a warning per flagged transfer: the result stands without it). The
 // stop rule of the batch's data snooping (batch/model_tests.h), for
