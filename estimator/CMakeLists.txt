@@ -11,6 +11,7 @@ azt_library(estimator
     motion_detection.cc
     pipeline.cc
     plausibility.cc
+    combination_tests.cc
     preprocess.cc
     network_export.cc
     process_report.cc
@@ -19,6 +20,7 @@ azt_library(estimator
     result.cc
     transfer.cc
     batch/batch_report.cc
+    batch/model_tests.cc
     batch/calibration.cc
     batch/covariance.cc
     batch/platform_track.cc

@@ -178,11 +178,27 @@ void WriteProcessStatus(const ProcessResult& r, std::ostream& out) {
   } else {
     out << "status: model tests passed\n";
   }
-  // Rejections first, then warnings, then notes.
+  // Rejections first, then warnings, then notes; within a severity the
+  // direct causes (stop rules, lost stations, inconsistent readings) before
+  // their consequences (w-tests left, groups), so that the first line
+  // names the worst set, station and rest (docs/model-tests.md).
+  std::vector<Finding> ordered = findings;
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const Finding& a, const Finding& b) {
+                     auto rank = [](const Finding& f) {
+                       static const char* kOrder[] = {
+                           "snooping_stop", "station_lost", "transfer_stop",
+                           "occupation_spread", "loop_misclosure", "w_test"};
+                       for (int i = 0; i < 6; ++i)
+                         if (f.check == kOrder[i]) return i;
+                       return 6;
+                     };
+                     return rank(a) < rank(b);
+                   });
   for (FindingSeverity sev :
        {FindingSeverity::kModelRejected, FindingSeverity::kWarning,
         FindingSeverity::kNote}) {
-    for (const Finding& f : findings) {
+    for (const Finding& f : ordered) {
       if (f.severity != sev) continue;
       out << "  " << FindingSeverityName(f.severity) << ": ";
       std::vector<std::string> ctx;
@@ -265,13 +281,20 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
           << Fmt("%.2f", t.t_from_s) << " -> " << Fmt("%.2f", t.t_to_s)
           << " s]  heading change " << Fmt(L, u.Large(t.heading_change_rad))
           << lu << "  offset " << Fmt(L, u.Large(t.orientation_offset_rad))
-          << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su
-          << "\n";
+          << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su;
+      if (t.w_tested) {
+        out << "  w " << Fmt("%+.2f", t.w) << (t.flagged ? "  FLAGGED" : "");
+      } else if (r.method != Method::kBatch) {
+        out << "  w untestable";
+      }
+      out << "\n";
     }
     for (const LoopMisclosure& l : s.loops) {
       out << "  loop " << Join(l.stations, " -> ") << ": misclosure "
           << Fmt("%.2f", u.Small(l.misclosure_rad)) << su << " (sigma "
-          << Fmt("%.2f", u.Small(l.sigma_rad)) << ")\n";
+          << Fmt("%.2f", u.Small(l.sigma_rad)) << ")";
+      out << "  w " << Fmt("%+.2f", l.w) << (l.flagged ? "  FLAGGED" : "");
+      out << "\n";
     }
   }
   out << "\nsummary per direction (orientation offset):\n";
@@ -309,8 +332,13 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
     if (st.known && st.sigma_rad == 0.0) {
       out << " (fixed datum)\n";
     } else {
-      out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su
-          << (st.known ? " (known, adjusted)" : "") << "\n";
+      out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su;
+      if (r.sigma_scale != 1.0) {
+        out << " a priori, +- "
+            << Fmt("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
+            << " rescaled (s0 = " << Fmt("%.3f", r.sigma_scale) << ")";
+      }
+      out << (st.known ? " (known, adjusted)" : "") << "\n";
     }
   }
   if (r.batch) WriteBatchStatistics(*r.batch, u, out);
@@ -334,7 +362,8 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
                    {"exit_status", code == "failed"           ? 1
                                    : code == "model_rejected" ? 3
                                                               : 0},
-                   {"findings", FindingsToJson(r.AllFindings())}};
+                   {"findings", FindingsToJson(r.AllFindings())},
+                   {"sigma_scale", r.sigma_scale}};
   }
   json stations = json::object();
   for (const StationResult& s : r.stations) {
@@ -344,6 +373,7 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
     if (s.determined) {
       st["orientation_gon"] = RadToGon(s.orientation_rad);
       st["sigma_mgon"] = RadToMgon(s.sigma_rad);
+      st["sigma_rescaled_mgon"] = RadToMgon(s.sigma_rad * r.sigma_scale);
     } else {
       st["orientation_gon"] = nullptr;
       st["sigma_mgon"] = nullptr;
@@ -359,6 +389,10 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
                          {"orientation_offset_gon",
                           RadToGon(t.orientation_offset_rad)},
                          {"sigma_mgon", RadToMgon(t.sigma_rad)},
+                         {"sigma_rescaled_mgon",
+                          RadToMgon(t.sigma_rad * r.sigma_scale)},
+                         {"w", t.w_tested ? json(t.w) : json()},
+                         {"flagged", t.flagged},
                          {"heading_change_gon", RadToGon(t.heading_change_rad)},
                          {"t_from_s", t.t_from_s},
                          {"t_to_s", t.t_to_s},
@@ -373,7 +407,9 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
     loops.push_back({{"set", l.set},
                      {"stations", l.stations},
                      {"misclosure_mgon", RadToMgon(l.misclosure_rad)},
-                     {"sigma_mgon", RadToMgon(l.sigma_rad)}});
+                     {"sigma_mgon", RadToMgon(l.sigma_rad)},
+                     {"w", l.w},
+                     {"flagged", l.flagged}});
   }
   j["loops"] = loops;
   json summary = json::array();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -21,6 +22,13 @@ const StationPrior* FindStation(const CampaignData& c, const std::string& n) {
     if (s.name == n) return &s;
   }
   return nullptr;
+}
+
+// An angle in mgon with one decimal, for messages.
+std::string MgonText(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.1f", RadToMgon(rad));
+  return buf;
 }
 
 // Circular mean of angles (rad).
@@ -180,6 +188,63 @@ Eigen::MatrixXd TransferCovarianceRad2(
   return c;
 }
 
+TransferNoise TransferNoiseOf(const CampaignData& campaign) {
+  TransferNoise n;
+  n.arw_deg_per_h_per_sqrt_hz = campaign.imu.arw_deg_per_h_per_sqrt_hz;
+  n.ac_sigma_rad = campaign.ac_sigma_rad;
+  n.gyro_scale_ppm = campaign.imu.gyro_scale_ppm;
+  n.bias_instability_deg_per_h = campaign.imu.bias_instability_deg_per_h;
+  n.bias_correlation_time_s = campaign.imu.bias_correlation_time_s;
+  return n;
+}
+
+double TransferScaleCovarianceRad2(const TransferNoise& noise,
+                                   const TransferResult& a,
+                                   const TransferResult& b) {
+  if (!(noise.gyro_scale_ppm > 0.0)) return 0.0;
+  const double s = noise.gyro_scale_ppm * 1e-6;
+  return s * s * a.heading_change_rad * b.heading_change_rad;
+}
+
+Eigen::MatrixXd TransferCovarianceRad2(
+    const TransferNoise& noise, double alignment_t0_s, double alignment_t1_s,
+    const std::vector<TransferResult>& transfers) {
+  Eigen::MatrixXd c = TransferCovarianceRad2(
+      noise.arw_deg_per_h_per_sqrt_hz, alignment_t0_s, alignment_t1_s,
+      noise.ac_sigma_rad, transfers);
+  const std::size_t n = transfers.size();
+  // Bias instability (see the header): sigma_GM from BI as the simulator
+  // and the batch (0.664 / 0.6166); flicker: 0.664 BI, lag-independent.
+  if (noise.bias_instability_deg_per_h > 0.0) {
+    const double bi = DegPerHToRadPerS(noise.bias_instability_deg_per_h);
+    const double tau = noise.bias_correlation_time_s;
+    const double sigma = tau > 0.0 ? bi * 0.664 / 0.6166 : bi * 0.664;
+    const double t0 = 0.5 * (alignment_t0_s + alignment_t1_s);
+    const auto rho = [&](double dt) {
+      if (tau > 0.0) return std::exp(-std::abs(dt) / tau);
+      return std::abs(dt) < 1e-9 ? 1.0 : 0.0;
+    };
+    std::vector<double> len(n), mid(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      len[k] = transfers[k].t_to_s - transfers[k].t_from_s;
+      mid[k] = 0.5 * (transfers[k].t_to_s + transfers[k].t_from_s);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t m = 0; m < n; ++m) {
+        const double cv =
+            tau > 0.0 ? 1.0 + rho(mid[k] - mid[m]) - rho(mid[k] - t0) -
+                            rho(mid[m] - t0)
+                      : (k == m ? 2.0 : 1.0);
+        c(k, m) += len[k] * len[m] * sigma * sigma * cv;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t m = 0; m < n; ++m)
+      c(k, m) += TransferScaleCovarianceRad2(noise, transfers[k], transfers[m]);
+  return c;
+}
+
 SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
                      const TransferOptions& options) {
   if (options.method == Method::kBatch) {
@@ -299,6 +364,72 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
                    a.hz_rad);
     }
     o_rad[j] = CircularMean(oi);
+    // Readings of one occupation must agree (model test, issue 11): each
+    // o_i deviates from their mean by the AC noise and the heading's
+    // random walk between the readings, sigma_d^2 <= sigma_AC^2 + q span.
+    // A deviation beyond 10 sigma_d (the stop rule's |w| > 10,
+    // docs/model-tests.md) is no noise: readings in degrees, face II not
+    // reduced, two stations under one name.
+    if (oi.size() >= 2) {
+      const double arw =
+          ArwDegPerHPerSqrtHzToRadPerSqrtS(campaign.imu.arw_deg_per_h_per_sqrt_hz);
+      double t_lo = set.ac[occ[j].readings.front()].time_s, t_hi = t_lo;
+      for (int i : occ[j].readings) {
+        t_lo = std::min(t_lo, set.ac[i].time_s);
+        t_hi = std::max(t_hi, set.ac[i].time_s);
+      }
+      const double sigma_d =
+          std::sqrt(campaign.ac_sigma_rad * campaign.ac_sigma_rad +
+                    arw * arw * (t_hi - t_lo));
+      // Deviations from the medoid (the reading closest to all others), so
+      // that one blunder does not drag the centre: one reading beyond is a
+      // blunder (warning: the Euler methods keep it, its transfers are
+      // tested in the combination; the batch removes it), two or more are
+      // a systematic error of the occupation (model rejected).
+      std::size_t medoid = 0;
+      double best = -1.0;
+      for (std::size_t a = 0; a < oi.size(); ++a) {
+        double sum = 0.0;
+        for (std::size_t b = 0; b < oi.size(); ++b)
+          sum += std::abs(AngleDifferenceRad(oi[a], oi[b]));
+        if (best < 0.0 || sum < best) best = sum, medoid = a;
+      }
+      double worst = 0.0;
+      std::size_t worst_i = 0;
+      int beyond = 0;
+      for (std::size_t i = 0; i < oi.size(); ++i) {
+        const double d = std::abs(AngleDifferenceRad(oi[i], oi[medoid]));
+        if (d > 10.0 * sigma_d) ++beyond;
+        if (d > worst) worst = d, worst_i = i;
+      }
+      if (sigma_d > 0.0 && beyond > 0) {
+        const AcObservation& a = set.ac[occ[j].readings[worst_i]];
+        Finding f;
+        f.severity = beyond >= 2 ? FindingSeverity::kModelRejected
+                                 : FindingSeverity::kWarning;
+        f.check = "occupation_spread";
+        f.set = set.name;
+        f.station = occ[j].station;
+        f.where = a.source_file.empty()
+                      ? "rest " + std::to_string(occ[j].period + 1)
+                      : a.source_file + ":" + std::to_string(a.source_line);
+        f.message =
+            std::to_string(beyond) + " of the " + std::to_string(oi.size()) +
+            " readings of station " + occ[j].station + " in rest " +
+            std::to_string(occ[j].period + 1) + " deviate by up to " +
+            MgonText(worst) + " mgon from the others (expected <= 10 x " +
+            MgonText(sigma_d) + " mgon)" +
+            (beyond >= 2
+                 ? ": the occupation is inconsistent; likely causes: units "
+                   "(Hz/V in degrees instead of gon), face reduction (face-II "
+                   "readings not reduced, Hz off by 200 gon), two stations "
+                   "under one name"
+                 : ": a blunder in this reading; the Euler methods keep it "
+                   "(its transfers are tested below), the batch method "
+                   "removes it by data snooping");
+        r.findings.push_back(f);
+      }
+    }
   }
   for (std::size_t j = 0; j + 1 < occ.size(); ++j) {
     TransferResult t;
@@ -314,15 +445,18 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
     t.heading_change_rad =
         track.HeadingAt(t.t_to_s) - track.HeadingAt(t.t_from_s);
     t.orientation_offset_rad = WrapRadSymmetric(o_rad[j + 1] - o_rad[j]);
-    t.sigma_rad = TransferSigmaRad(
-        campaign.imu.arw_deg_per_h_per_sqrt_hz, t.t_from_s, t.t_to_s,
-        set.samples[first.begin].time_s, set.samples[first.end - 1].time_s,
-        campaign.ac_sigma_rad, t.readings_from, t.readings_to);
     r.transfers.push_back(t);
   }
+  // The complete a priori covariance (header): ARW, AC, bias instability,
+  // scale factor; each transfer's sigma is its diagonal.
   r.transfer_covariance_rad2 = TransferCovarianceRad2(
-      campaign.imu.arw_deg_per_h_per_sqrt_hz, set.samples[first.begin].time_s,
-      set.samples[first.end - 1].time_s, campaign.ac_sigma_rad, r.transfers);
+      TransferNoiseOf(campaign), set.samples[first.begin].time_s,
+      set.samples[first.end - 1].time_s, r.transfers);
+  for (std::size_t k = 0; k < r.transfers.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    r.transfers[k].sigma_rad =
+        std::sqrt(std::max(0.0, r.transfer_covariance_rad2(i, i)));
+  }
   r.loops = FindLoops(r.transfers, r.transfer_covariance_rad2);
   const std::size_t step = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(set.rate_hz / 10.0)));
