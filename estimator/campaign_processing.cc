@@ -61,6 +61,50 @@ ImuLog ReadLog(const std::string& path, const ImuReadOptions& options) {
   }
 }
 
+// Hand-given rests are tested like detected ones (estimator/
+// motion_detection.h, stage 3): a span at either end that still moves is a
+// warning naming the set and the span.
+void AddManualRestFindings(const SetData& d,
+                           const MotionDetectionOptions& motion,
+                           LoadedSet* out) {
+  for (std::size_t i = 0; i < d.static_periods.size(); ++i) {
+    const StaticPeriod& p = d.static_periods[i];
+    const SettleCheck check = CheckSettled(d.samples, d.rate_hz, p, motion);
+    if (!check.moves) continue;
+    Finding f;
+    f.severity = FindingSeverity::kWarning;
+    f.check = "static_interval_moves";
+    f.set = d.name;
+    std::string spans;
+    if (!check.settled) {
+      spans = "[" + Num(p.t0_s, "%.2f") + ", " + Num(p.t1_s, "%.2f") + "]";
+      f.message = "the hand-given static interval " + spans +
+                  " s never settles into the IMU noise: the platform turns "
+                  "or accelerates throughout";
+    } else {
+      if (check.period.t0_s > p.t0_s) {
+        spans += "[" + Num(p.t0_s, "%.2f") + ", " +
+                 Num(check.period.t0_s, "%.2f") + "]";
+      }
+      if (check.period.t1_s < p.t1_s) {
+        if (!spans.empty()) spans += " and ";
+        spans += "[" + Num(check.period.t1_s, "%.2f") + ", " +
+                 Num(p.t1_s, "%.2f") + "]";
+      }
+      f.message = "the hand-given static interval [" + Num(p.t0_s, "%.2f") +
+                  ", " + Num(p.t1_s, "%.2f") + "] s still moves in " + spans +
+                  " s (rate or specific force differ from the rest's mean "
+                  "beyond the IMU noise; the platform settles after the "
+                  "ride); the rest is modelled as one attitude, so this "
+                  "motion goes into the transfer: start the interval at " +
+                  Num(check.period.t0_s, "%.2f") + " s and end it at " +
+                  Num(check.period.t1_s, "%.2f") + " s, or use 'auto'";
+    }
+    f.where = "t = " + spans + " s (" + d.imu_file + ")";
+    out->findings.push_back(std::move(f));
+  }
+}
+
 // Reads one set; throws InputError.
 void LoadSet(const Campaign& c, const SetSpec& spec,
              const ProcessOptions& options, LoadedSet* out) {
@@ -91,7 +135,9 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
   out->preprocess = Preprocess(options.preprocess, d.rate_hz, &d.samples);
 
   // Static periods: the set's intervals, else the campaign's default
-  // (intervals or auto).
+  // (intervals or auto), tested against the campaign imu's noise.
+  const MotionDetectionOptions motion =
+      MotionOptionsForImu(options.motion, c.imu);
   const std::vector<StaticInterval>* manual = nullptr;
   if (spec.static_intervals) {
     manual = &*spec.static_intervals;
@@ -107,8 +153,9 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
       throw InputError(c.path, spec.yaml_line, "set " + spec.name + ": " + error);
     }
     out->notes.push_back("static periods from the campaign's intervals");
+    AddManualRestFindings(d, motion, out);
   } else {
-    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, options.motion);
+    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, motion);
   }
 
   if (d.static_periods.empty()) {
@@ -398,14 +445,21 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
                     {"method source", method_note});
   for (const auto& kv : loaded.calibration_settings) r.settings.push_back(kv);
-  const MotionDetectionOptions& m = po.motion;
+  const MotionDetectionOptions m =
+      MotionOptionsForImu(po.motion, loaded.data.imu);
   r.settings.emplace_back(
       "motion detection",
-      "velocity > " + Num(m.velocity_threshold_m_s) + " m/s (accel quiet <= " +
-          Num(m.accel_threshold_m_s2) + " m/s^2), rate above earth rate > " +
-          Num(RadToDeg(m.rotation_threshold_rad_s)) + " deg/s over " +
-          Num(m.rate_window_s) + " s, min static " + Num(m.min_static_s) +
-          " s, margin " + Num(m.edge_margin_s) + " s");
+      "noise model (docs/rests.md): window " + Num(m.window_s) +
+          " s, step " + Num(m.step_s) + " s, alpha change " +
+          Num(m.alpha_change) + ", alpha settle " + Num(m.alpha_settle) +
+          ", cruise above " + Num(m.velocity_threshold_m_s) +
+          " m/s, min static " + Num(m.min_static_s) + " s, noise " +
+          (m.gyro_noise_rad_per_sqrt_s > 0.0
+               ? "from the campaign imu"
+               : std::string("estimated from each log")));
+  for (const LoadedSet& s : loaded.sets) {
+    for (const Finding& f : s.findings) r.findings.push_back(f);
+  }
   r.settings.emplace_back(
       "outlier threshold",
       po.preprocess.max_rate_step_rad_s > 0.0

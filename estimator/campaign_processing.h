@@ -57,6 +57,7 @@ struct LoadedSet {
   SetData data;
   PreprocessReport preprocess;
   std::vector<std::string> notes;  // e.g. rate warnings, sequence gaps
+  std::vector<Finding> findings;   // e.g. a hand-given rest that moves
 };
 
 struct LoadedCampaign {

@@ -3,126 +3,456 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 
+#include "estimator/chi_square.h"
 #include "models/earth.h"
+#include "models/imu_noise.h"
+#include "models/rotation.h"
 
 namespace azt {
 namespace {
 
-// Runs of true in `stat` as [begin, end) sample ranges, after dropping the
-// runs shorter than min_samples and trimming margin samples on both sides.
-std::vector<StaticPeriod> Runs(const std::vector<ImuSample>& samples,
-                               const std::vector<char>& stat,
-                               std::size_t min_samples, std::size_t margin) {
-  std::vector<StaticPeriod> periods;
-  const std::size_t n = stat.size();
-  std::size_t k = 0;
-  while (k < n) {
-    if (!stat[k]) {
-      ++k;
+// Densities below these are taken as these (noise-free synthetic logs):
+// 1e-9 rad/sqrt(s) = 2e-4 deg/h/sqrt(Hz), 1e-8 m/s^2/sqrt(s) = 1e-6
+// mg/sqrt(Hz); far below any real IMU, far above rounding.
+constexpr double kMinGyroNoise = 1e-9;
+constexpr double kMinAccelNoise = 1e-8;
+constexpr double kEarthRadiusM = 6.371e6;
+constexpr double kGravityMS2 = 9.81;
+
+// Prefix sums of rate and specific force for O(1) window means.
+struct Sums {
+  std::vector<Eigen::Vector3d> w, f;
+  explicit Sums(const std::vector<ImuSample>& s)
+      : w(s.size() + 1, Eigen::Vector3d::Zero()),
+        f(s.size() + 1, Eigen::Vector3d::Zero()) {
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      w[k + 1] = w[k] + s[k].omega_ib_c_rad_s;
+      f[k + 1] = f[k] + s[k].f_ib_c_m_s2;
+    }
+  }
+  Eigen::Vector3d W(std::size_t a, std::size_t b) const {
+    return (w[b] - w[a]) / static_cast<double>(b - a);
+  }
+  Eigen::Vector3d F(std::size_t a, std::size_t b) const {
+    return (f[b] - f[a]) / static_cast<double>(b - a);
+  }
+};
+
+// Everything the three stages share.
+struct Context {
+  const std::vector<ImuSample>& samples;
+  Sums sums;
+  double rate_hz;
+  std::size_t m;     // window samples
+  std::size_t step;  // grid step samples
+  double var_w;      // per-sample variance of one gyro axis, (rad/s)^2
+  double var_f;      // per-sample variance of one accel axis, (m/s^2)^2
+  // Bias wander between two windows of a rest, per axis, (rad/s)^2: (2 BI)^2
+  // (the Allan floor 0.664 BI is the SD of half the difference of adjacent
+  // means; windows far apart in a long rest differ more, 2 BI covers a
+  // Gauss-Markov bias over its correlation time).
+  double var_bias_w;
+  const MotionDetectionOptions& o;
+  Context(const std::vector<ImuSample>& s, double rate,
+          const MotionDetectionOptions& opt)
+      : samples(s), sums(s), rate_hz(rate), o(opt) {
+    m = static_cast<std::size_t>(
+        std::max(2.0, std::round(opt.window_s * rate)));
+    step = static_cast<std::size_t>(
+        std::max(1.0, std::round(opt.step_s * rate)));
+    double nw = opt.gyro_noise_rad_per_sqrt_s;
+    double nf = opt.accel_noise_m_s2_per_sqrt_s;
+    if (!(nw > 0.0) || !(nf > 0.0)) {
+      const ImuNoiseEstimate e = EstimateImuNoise(s, rate, opt.window_s);
+      if (!(nw > 0.0)) nw = e.gyro_rad_per_sqrt_s;
+      if (!(nf > 0.0)) nf = e.accel_m_s2_per_sqrt_s;
+    }
+    nw = std::max(nw, kMinGyroNoise);
+    nf = std::max(nf, kMinAccelNoise);
+    // A density N (per sqrt(s)) is a per-sample sigma of N sqrt(rate).
+    var_w = nw * nw * rate;
+    var_f = nf * nf * rate;
+    var_bias_w = 4.0 * opt.gyro_bias_instability_rad_s *
+                 opt.gyro_bias_instability_rad_s;
+  }
+  // Chi-square(3) statistics of the difference of the means of [a0, a1)
+  // and [b0, b1): |d|^2 / (var (1/n_a + 1/n_b)).
+  bool SameMeans(std::size_t a0, std::size_t a1, std::size_t b0,
+                 std::size_t b1, double quantile) const {
+    const double inv_n = 1.0 / static_cast<double>(a1 - a0) +
+                         1.0 / static_cast<double>(b1 - b0);
+    const double chi_w = (sums.W(a0, a1) - sums.W(b0, b1)).squaredNorm() /
+                         (var_w * inv_n + var_bias_w);
+    const double chi_f =
+        (sums.F(a0, a1) - sums.F(b0, b1)).squaredNorm() / (var_f * inv_n);
+    return chi_w <= quantile && chi_f <= quantile;
+  }
+};
+
+// Stage 3, start side: the first grid point s >= b at which the mean over
+// the first T_j (1, 2, 4, 8 windows) equals the mean of [s + T_j, e), for
+// every T_j that leaves at least as much behind it, and goes on doing so
+// for the next kConfirmWindows windows (a single pass can be luck: the
+// noise of one window cancelling what is left of a settle). Returns e
+// when none.
+constexpr std::size_t kConfirmWindows = 2;
+
+bool StartPasses(const Context& c, std::size_t s, std::size_t e, double q) {
+  for (std::size_t mult = 1; mult <= 8; mult *= 2) {
+    const std::size_t mj = mult * c.m;
+    if (s + 2 * mj > e) break;
+    if (!c.SameMeans(s, s + mj, s + mj, e, q)) return false;
+  }
+  return true;
+}
+
+bool EndPasses(const Context& c, std::size_t b, std::size_t t, double q) {
+  for (std::size_t mult = 1; mult <= 8; mult *= 2) {
+    const std::size_t mj = mult * c.m;
+    if (t < b + 2 * mj) break;
+    if (!c.SameMeans(t - mj, t, b, t - mj, q)) return false;
+  }
+  return true;
+}
+
+std::size_t SettledStart(const Context& c, std::size_t b, std::size_t e,
+                         double q) {
+  const std::size_t confirm = kConfirmWindows * c.m;
+  std::size_t run = e;
+  for (std::size_t s = b; s + 2 * c.m <= e; s += c.step) {
+    if (!StartPasses(c, s, e, q)) {
+      run = e;
       continue;
     }
-    std::size_t b = k;
-    while (k < n && stat[k]) ++k;
-    std::size_t e = k;
-    // Trim only at ends that touch motion, not at the log's edges.
-    if (b > 0) b += margin;
-    if (e < n) e = e > margin ? e - margin : 0;
-    if (e > b && e - b >= min_samples) {
-      StaticPeriod p;
-      p.begin = b;
-      p.end = e;
-      p.t0_s = samples[b].time_s;
-      p.t1_s = samples[e - 1].time_s;
-      periods.push_back(p);
-    }
+    if (run == e) run = s;
+    if (s - run >= confirm) return run;
   }
-  return periods;
+  return run;
 }
 
-// Translation criterion with per-segment drift handling. a = |f| - g_ref,
-// its centred window mean a_w; quiet where |a_w| <= accel_threshold. The
-// velocity is integrated (trapezoid) through the accelerating parts and
-// carried through the quiet ones; a quiet segment entered with |v| <=
-// velocity_threshold is at rest and sets v back to 0 (so the velocity
-// random walk of the accelerometers never adds up over a rest), one
-// entered faster is a cruise (constant velocity, moving).
-std::vector<char> TranslationStatic(const std::vector<ImuSample>& s,
-                                    double g_ref, std::size_t half,
-                                    const MotionDetectionOptions& o) {
-  const std::size_t n = s.size();
-  std::vector<double> a(n);
-  for (std::size_t k = 0; k < n; ++k) a[k] = s[k].f_ib_c_m_s2.norm() - g_ref;
-  std::vector<double> prefix(n + 1, 0.0);
-  for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + a[k];
-  std::vector<char> stat(n, 0);
-  double v = 0.0;
-  bool in_quiet = false, quiet_at_rest = false;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0) {
-      const double dt = s[k].time_s - s[k - 1].time_s;
-      v += 0.5 * (a[k - 1] + a[k]) * dt;
+// The same from the end backwards: one past the last settled sample.
+std::size_t SettledEnd(const Context& c, std::size_t b, std::size_t e,
+                       double q) {
+  const std::size_t confirm = kConfirmWindows * c.m;
+  std::size_t run = b;
+  for (std::size_t t = e; t >= b + 2 * c.m;) {
+    if (!EndPasses(c, b, t, q)) {
+      run = b;
+    } else {
+      if (run == b) run = t;
+      if (run - t >= confirm) return run;
     }
-    const std::size_t b = k >= half ? k - half : 0;
-    const std::size_t e = std::min(n, k + half + 1);
-    const double a_w = (prefix[e] - prefix[b]) / static_cast<double>(e - b);
-    const bool quiet = std::abs(a_w) <= o.accel_threshold_m_s2;
-    if (quiet && !in_quiet) {
-      quiet_at_rest = std::abs(v) <= o.velocity_threshold_m_s;
-    }
-    in_quiet = quiet;
-    if (quiet && quiet_at_rest) {
-      v = 0.0;
-      stat[k] = 1;
+    if (t < b + 2 * c.m + c.step) break;
+    t -= c.step;
+  }
+  return run;
+}
+
+// Stage 3 on [b, e): start, end, start again (the first start is tested
+// against a mean that may still hold an unsettled end). false when
+// nothing settled is left.
+bool Settle(const Context& c, std::size_t* b, std::size_t* e) {
+  const double q = ChiSquareQuantile(1.0 - c.o.alpha_settle, 3.0);
+  std::size_t bb = *b, ee = *e;
+  bb = SettledStart(c, bb, ee, q);
+  if (bb >= ee) return false;
+  ee = SettledEnd(c, bb, ee, q);
+  if (ee <= bb) return false;
+  bb = SettledStart(c, *b, ee, q);
+  if (bb >= ee) return false;
+  // A settle the change test could not see (the edge moved by more than
+  // half a window, Delta; on clean rests it moves by 0 .. 0.3 s): a first-order decay needs about 1.3 tau from
+  // where the change test stops seeing it (rate ~18 sigma of a window
+  // mean) to where the edge test passes (~5 sigma), so Delta ~ 1.3 tau,
+  // and the angle still to come at the pass (~1.7 mgon for the KVH 1750
+  // and tau = 2 s) falls by exp(-1.3) = 0.27 over one more Delta. That
+  // margin is added; on a clean rest Delta is 0 and nothing changes.
+  const std::size_t delta_b = bb - *b, delta_e = *e - ee;
+  if (std::getenv("AZT_DEBUG_SETTLE")) {
+    std::fprintf(stderr, "settle %.2f -> %.2f (delta %.2f), end delta %.2f\n",
+                 c.samples[*b].time_s, c.samples[bb].time_s, delta_b / c.rate_hz,
+                 delta_e / c.rate_hz);
+  }
+  const std::size_t trigger = c.m / 2;
+  // (Not at the log's own ends: no ride before or after them.)
+  if (delta_b > trigger && *b > 0) bb += delta_b;
+  if (delta_e > trigger && *e < c.samples.size()) {
+    ee = ee > delta_e ? ee - delta_e : 0;
+  }
+  if (ee <= bb) return false;
+  *b = bb;
+  *e = ee;
+  return true;
+}
+
+StaticPeriod MakePeriod(const std::vector<ImuSample>& s, std::size_t b,
+                        std::size_t e) {
+  StaticPeriod p;
+  p.begin = b;
+  p.end = e;
+  p.t0_s = s[b].time_s;
+  p.t1_s = s[e - 1].time_s;
+  return p;
+}
+
+// Stage 2: dead reckoning in the frame r of the last rest (see the
+// header), with the bound of its own error.
+class DeadReckoning {
+ public:
+  DeadReckoning(const Context& c, std::size_t rest_b, std::size_t rest_e)
+      : c_(c), k_(rest_e - 1) {
+    w_ref_ = c.sums.W(rest_b, rest_e);
+    f_ref_ = c.sums.F(rest_b, rest_e);
+    n_ref_ = static_cast<double>(rest_e - rest_b);
+    // 6 sigma of the difference of two samples' rates (3 axes).
+    jump_noise_rad_s_ = 6.0 * std::sqrt(2.0 * 3.0 * c.var_w);
+  }
+  // Integrates up to sample index k_end.
+  void Advance(std::size_t k_end) {
+    const auto& s = c_.samples;
+    for (; k_ + 1 < k_end && k_ + 1 < s.size(); ++k_) {
+      const double dt = s[k_ + 1].time_s - s[k_].time_s;
+      // Trapezoid: whether a sample's rate belongs to the interval before
+      // or after it is not known; a jump of the rate between samples
+      // beyond their noise (6 sigma) makes that half-step ambiguity an
+      // attitude error of up to |jump| dt (counted in full).
+      const Eigen::Vector3d w_mid =
+          0.5 * (s[k_].omega_ib_c_rad_s + s[k_ + 1].omega_ib_c_rad_s);
+      const double jump =
+          (s[k_ + 1].omega_ib_c_rad_s - s[k_].omega_ib_c_rad_s).norm();
+      if (jump > jump_noise_rad_s_) gyro_tilt_rad_ += jump * dt;
+      const Eigen::Vector3d w_rb_b = w_mid - C_r_b_.transpose() * w_ref_;
+      C_r_b_ = C_r_b_ * ExpSO3<double>(w_rb_b * dt);
+      const Eigen::Vector3d a_r = C_r_b_ * s[k_ + 1].f_ib_c_m_s2 - f_ref_ -
+                                  2.0 * w_ref_.cross(v_r_m_s_);
+      v_r_m_s_ += a_r * dt;
+      const double speed = v_r_m_s_.norm();
+      distance_m_ += speed * dt;
+      const double cos_t =
+          std::clamp(0.5 * (C_r_b_.trace() - 1.0), -1.0, 1.0);
+      theta_rad_ = std::acos(cos_t);
+      // |(I - C) b| <= theta |b|: the bias part of the reference rate (or
+      // force) is wrong by at most that once the platform turned theta.
+      // The bias also wanders (by ~2 BI) from its mean over the rest.
+      gyro_tilt_rad_ += (theta_rad_ * c_.o.gyro_bias_bound_rad_s +
+                         2.0 * c_.o.gyro_bias_instability_rad_s) *
+                        dt;
+      const double tilt = gyro_tilt_rad_ + distance_m_ / kEarthRadiusM;
+      v_bound_m_s_ += (kGravityMS2 * tilt +
+                       theta_rad_ * c_.o.accel_bias_bound_m_s2 +
+                       2.0 * c_.o.gyro_bias_bound_rad_s * speed) *
+                      dt;
+      elapsed_s_ += dt;
     }
   }
-  return stat;
-}
+  // Is the steady candidate [b, e) (reached by Advance(b)) a rest?
+  bool IsRest(std::size_t b, std::size_t e) const {
+    const double sw = std::sqrt(c_.var_w / c_.rate_hz);  // rad/sqrt(s)
+    const double sf = std::sqrt(c_.var_f / c_.rate_hz);
+    const double t = elapsed_s_;
+    // 4 sigma of the velocity random walk, and of the ramp that the angle
+    // random walk's tilt adds (g sigma_w t^1.5 / sqrt(3)).
+    const double v_noise =
+        4.0 * (sf * std::sqrt(t) + kGravityMS2 * sw * t * std::sqrt(t / 3.0));
+    if (std::getenv("AZT_DEBUG_SETTLE")) {
+      std::fprintf(stderr, "isrest t=%.2f v=%.4f vb=%.4f vn=%.4f th=%.4f dw=%.3g df=%.3g\n",
+                   c_.samples[b].time_s, v_r_m_s_.norm(), v_bound_m_s_, v_noise, theta_rad_,
+                   (c_.sums.W(b, e) - C_r_b_.transpose() * w_ref_).norm(),
+                   (c_.sums.F(b, e) - C_r_b_.transpose() * f_ref_).norm());
+    }
+    if (v_r_m_s_.norm() >
+        c_.o.velocity_threshold_m_s + v_bound_m_s_ + v_noise) {
+      return false;
+    }
+    // Rate of the candidate against the reference's, rotated: they differ
+    // by the bias change (I - C^T) b and noise.
+    const double n = static_cast<double>(e - b);
+    const double q = ChiSquareQuantile(1.0 - c_.o.alpha_change, 3.0);
+    const double rate_noise =
+        std::sqrt(q * c_.var_w * (1.0 / n + 1.0 / n_ref_));
+    const Eigen::Vector3d d =
+        c_.sums.W(b, e) - C_r_b_.transpose() * w_ref_;
+    // The dead-reckoned attitude error (tilt, below) turns the reference
+    // rate by as much.
+    const double att_err_rad = gyro_tilt_rad_ + 4.0 * sw * std::sqrt(t);
+    if (d.norm() > rate_noise +
+                       std::min(theta_rad_, 2.0) * c_.o.gyro_bias_bound_rad_s +
+                       2.0 * std::sqrt(3.0) * c_.o.gyro_bias_instability_rad_s +
+                       att_err_rad * w_ref_.norm()) {
+      return false;
+    }
+    // Specific force likewise (a steady acceleration is no rest): they
+    // differ by the accelerometer bias change, the dead-reckoned tilt
+    // error and noise.
+    const double force_noise =
+        std::sqrt(q * c_.var_f * (1.0 / n + 1.0 / n_ref_));
+    const double tilt = gyro_tilt_rad_ + distance_m_ / kEarthRadiusM +
+                        4.0 * sw * std::sqrt(t);
+    const Eigen::Vector3d df =
+        c_.sums.F(b, e) - C_r_b_.transpose() * f_ref_;
+    return df.norm() <=
+           force_noise +
+               std::min(theta_rad_, 2.0) * c_.o.accel_bias_bound_m_s2 +
+               kGravityMS2 * tilt;
+  }
+
+ private:
+  const Context& c_;
+  std::size_t k_;
+  Eigen::Vector3d w_ref_, f_ref_;
+  double n_ref_ = 1.0;
+  double jump_noise_rad_s_ = 0.0;
+  Eigen::Matrix3d C_r_b_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d v_r_m_s_ = Eigen::Vector3d::Zero();
+  double distance_m_ = 0.0, theta_rad_ = 0.0, gyro_tilt_rad_ = 0.0;
+  double v_bound_m_s_ = 0.0, elapsed_s_ = 0.0;
+};
 
 }  // namespace
+
+MotionDetectionOptions MotionOptionsForImu(const MotionDetectionOptions& base,
+                                           const ImuErrorModel& imu) {
+  MotionDetectionOptions o = base;
+  if (!(o.gyro_noise_rad_per_sqrt_s > 0.0) &&
+      imu.arw_deg_per_h_per_sqrt_hz > 0.0) {
+    o.gyro_noise_rad_per_sqrt_s =
+        ArwDegPerHPerSqrtHzToRadPerSqrtS(imu.arw_deg_per_h_per_sqrt_hz);
+  }
+  if (!(o.accel_noise_m_s2_per_sqrt_s > 0.0) &&
+      imu.accel_noise_mg_per_sqrt_hz > 0.0) {
+    // mg/sqrt(Hz) is the same number per sqrt(s).
+    o.accel_noise_m_s2_per_sqrt_s = MgToMPerS2(imu.accel_noise_mg_per_sqrt_hz);
+  }
+  if (imu.bias_instability_deg_per_h > 0.0) {
+    o.gyro_bias_instability_rad_s =
+        DegPerHToRadPerS(imu.bias_instability_deg_per_h);
+  }
+  if (imu.bias_offset_deg_per_h > 0.0) {
+    o.gyro_bias_bound_rad_s =
+        DegPerHToRadPerS(imu.bias_offset_deg_per_h +
+                         3.0 * std::max(0.0, imu.bias_instability_deg_per_h));
+  }
+  if (imu.accel_bias_mg > 0.0) {
+    o.accel_bias_bound_m_s2 = MgToMPerS2(3.0 * imu.accel_bias_mg);
+  }
+  return o;
+}
+
+ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
+                                  double rate_hz, double window_s) {
+  ImuNoiseEstimate out;
+  const std::size_t m = static_cast<std::size_t>(
+      std::max(2.0, std::round(window_s * rate_hz)));
+  const std::size_t windows = samples.size() / m;
+  if (windows < 8 || !(rate_hz > 0.0)) return out;
+  const Sums sums(samples);
+  std::vector<double> dw, df;
+  for (std::size_t i = 0; i + 1 < windows; ++i) {
+    const std::size_t a = i * m, b = a + m, e = b + m;
+    dw.push_back((sums.W(b, e) - sums.W(a, b)).squaredNorm());
+    df.push_back((sums.F(b, e) - sums.F(a, b)).squaredNorm());
+  }
+  // Lower quartile of chi-square(3) times 2 sigma^2(T): 1.2125.
+  constexpr double kChi3LowerQuartile = 1.2125;
+  const double t_s = static_cast<double>(m) / rate_hz;
+  auto density = [&](std::vector<double>& d) {
+    std::nth_element(d.begin(), d.begin() + d.size() / 4, d.end());
+    const double var_t = d[d.size() / 4] / (2.0 * kChi3LowerQuartile);
+    return std::sqrt(var_t * t_s);
+  };
+  out.gyro_rad_per_sqrt_s = density(dw);
+  out.accel_m_s2_per_sqrt_s = density(df);
+  return out;
+}
 
 std::vector<StaticPeriod> DetectStaticPeriods(
     const std::vector<ImuSample>& samples, double rate_hz,
     const MotionDetectionOptions& options) {
   const std::size_t n = samples.size();
   if (n < 2 || !(rate_hz > 0.0)) return {};
+  const Context c(samples, rate_hz, options);
+  const std::size_t m = c.m;
+  if (n < 2 * m) return {};
   const std::size_t min_samples = static_cast<std::size_t>(
       std::max(1.0, std::ceil(options.min_static_s * rate_hz)));
-  const std::size_t margin = static_cast<std::size_t>(
-      std::max(0.0, std::round(options.edge_margin_s * rate_hz)));
 
-  const std::size_t half = static_cast<std::size_t>(
-      std::max(1.0, std::round(0.5 * options.rate_window_s * rate_hz)));
-  std::vector<char> rot_static(n, 1);
-  if (options.use_rotation) {
-    // Prefix sums of the rate for O(1) window means.
-    std::vector<Eigen::Vector3d> prefix(n + 1, Eigen::Vector3d::Zero());
-    for (std::size_t k = 0; k < n; ++k) {
-      prefix[k + 1] = prefix[k] + samples[k].omega_ib_c_rad_s;
+  // Stage 1: steady grid points, and their runs as sample ranges: a run of
+  // steady points k_a .. k_b covers [k_a - m, k_b + m).
+  const double q_change = ChiSquareQuantile(1.0 - options.alpha_change, 3.0);
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;
+  std::size_t run_a = 0, last = 0;
+  bool in_run = false;
+  for (std::size_t k = m; k + m <= n; k += c.step) {
+    const bool steady = c.SameMeans(k - m, k, k, k + m, q_change);
+    if (steady && !in_run) {
+      run_a = k;
+      in_run = true;
     }
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t b = k >= half ? k - half : 0;
-      const std::size_t e = std::min(n, k + half + 1);
-      const Eigen::Vector3d mean =
-          (prefix[e] - prefix[b]) / static_cast<double>(e - b);
-      rot_static[k] =
-          mean.norm() - kEarthRateRadPerS <= options.rotation_threshold_rad_s;
+    if (!steady && in_run) {
+      candidates.emplace_back(run_a - m, last + m);
+      in_run = false;
     }
+    if (steady) last = k;
+  }
+  if (in_run) {
+    // A run reaching the end of the log covers it to the last sample.
+    candidates.emplace_back(run_a - m, last + m + c.step >= n ? n : last + m);
+  }
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    candidates[i].first =
+        std::max(candidates[i].first, candidates[i - 1].second);
   }
 
-  std::vector<char> stat = rot_static;
-  if (options.use_velocity) {
-    std::vector<double> norms(n);
-    for (std::size_t k = 0; k < n; ++k) norms[k] = samples[k].f_ib_c_m_s2.norm();
-    std::nth_element(norms.begin(), norms.begin() + n / 2, norms.end());
-    const double g_ref = norms[n / 2];
-    const std::vector<char> trans =
-        TranslationStatic(samples, g_ref, half, options);
-    for (std::size_t k = 0; k < n; ++k) stat[k] = stat[k] && trans[k];
+  // Stage 2 and 3.
+  std::vector<StaticPeriod> periods;
+  std::unique_ptr<DeadReckoning> dr;
+  for (const auto& [b0, e0] : candidates) {
+    if (e0 <= b0 || e0 - b0 < min_samples) {
+      continue;  // too short to be a rest; a cruise integrates through it
+    }
+    std::size_t b = b0, e = e0;
+    if (!Settle(c, &b, &e) || e - b < min_samples) continue;
+    bool rest;
+    if (!dr) {
+      rest = c.sums.W(b, e).norm() - kEarthRateRadPerS <=
+             options.rotation_threshold_rad_s;
+    } else {
+      dr->Advance(b);
+      rest = dr->IsRest(b, e);
+    }
+    if (!rest) continue;
+    periods.push_back(MakePeriod(samples, b, e));
+    dr = std::make_unique<DeadReckoning>(c, b, e);
   }
-  return Runs(samples, stat, min_samples, margin);
+  return periods;
 }
 
+SettleCheck CheckSettled(const std::vector<ImuSample>& samples,
+                         double rate_hz, const StaticPeriod& period,
+                         const MotionDetectionOptions& options) {
+  SettleCheck out;
+  out.period = period;
+  if (period.end > samples.size() || period.end <= period.begin ||
+      !(rate_hz > 0.0)) {
+    return out;
+  }
+  const Context c(samples, rate_hz, options);
+  if (period.end - period.begin < 2 * c.m) return out;  // too short to test
+  std::size_t b = period.begin, e = period.end;
+  if (!Settle(c, &b, &e)) {
+    out.moves = true;
+    out.settled = false;
+    return out;
+  }
+  if (b != period.begin || e != period.end) {
+    out.moves = true;
+    out.period = MakePeriod(samples, b, e);
+  }
+  return out;
+}
 bool StaticPeriodsFromIntervals(
     const std::vector<ImuSample>& samples,
     const std::vector<std::array<double, 2>>& intervals_s,

@@ -206,9 +206,38 @@ void ParseImu(const Parser& p, const YAML::Node& node, ScenarioImu* imu) {
 
 void ParseTrajectory(const Parser& p, const YAML::Node& node, Scenario* s) {
   p.ExpectMap(node, "trajectory");
-  p.CheckKeys(node, "trajectory", {"smoothing_window_s", "points"});
+  p.CheckKeys(node, "trajectory", {"smoothing_window_s", "points", "settle"});
   s->smoothing_window_s =
       p.NonNegative(node, "smoothing_window_s", 1.0, "trajectory");
+  if (const YAML::Node st = node["settle"]) {
+    const std::string what = "trajectory.settle";
+    p.ExpectMap(st, what);
+    p.CheckKeys(st, what, {"amplitude_deg", "time_constant_s", "random_sign"});
+    const YAML::Node a = st["amplitude_deg"];
+    if (!a) p.Fail(st, what + ".amplitude_deg: a number or [min, max] is required");
+    double lo = 0.0, hi = 0.0;
+    if (a.IsSequence()) {
+      if (a.size() != 2) p.Fail(a, what + ".amplitude_deg: [min, max] expected");
+      lo = p.Number(a[0], what + ".amplitude_deg[0]");
+      hi = p.Number(a[1], what + ".amplitude_deg[1]");
+    } else {
+      lo = hi = p.Number(a, what + ".amplitude_deg");
+    }
+    if (!(lo >= 0.0 && hi >= lo && hi <= 90.0)) {
+      p.Fail(a, what + ".amplitude_deg: 0 <= min <= max <= 90 expected");
+    }
+    const double tau = p.RequiredNumber(st, "time_constant_s", what);
+    if (!(tau > 0.0)) {
+      p.Fail(st["time_constant_s"], what + ".time_constant_s: > 0 expected");
+    }
+    s->settle.enabled = true;
+    s->settle.amplitude_min_rad = DegToRad(lo);
+    s->settle.amplitude_max_rad = DegToRad(hi);
+    s->settle.time_constant_s = tau;
+    if (st["random_sign"]) {
+      s->settle.random_sign = p.Bool(st["random_sign"], what + ".random_sign");
+    }
+  }
   const YAML::Node pts = node["points"];
   if (!pts || !pts.IsSequence() || pts.size() < 2) {
     p.Fail(pts ? pts : node,

@@ -33,6 +33,15 @@
 //                                       #  roll_deg, pitch_deg, yaw_deg]
 //       - {t_s: 70}                     # or a map; missing keys keep the
 //       - {t_s: 100, up_m: -27}         #   previous point's value (first: 0)
+//     settle:                           # optional: the platform creeps on
+//       amplitude_deg: [0.5, 1.5]       #   after each ride: a number or a
+//                                       #   range drawn uniformly per ride
+//       time_constant_s: 2.0            #   tau > 0
+//       random_sign: true               #   default false (always +)
+//       # at the start t0 of every static period but the first, the yaw
+//       # rate jumps to A / tau and decays: yaw += A (1 - exp(-(t-t0)/tau))
+//       # (the offset stays: later attitudes are turned by A too); A drawn
+//       # per set and ride (docs/rests.md); readings see the true yaw
 //   stations:                           # TPS occupations, true orientations
 //     TOP:    {orientation_gon: 37.12345}            # first: known datum
 //     BOTTOM: {orientation_gon: 112.5, known: false} # known: default false
@@ -162,6 +171,15 @@ struct ScenarioGrossError {
   int line = 0;         // in the scenario file (0: not from the file)
 };
 
+// First-order settle after each ride (trajectory.settle).
+struct SettleModel {
+  bool enabled = false;
+  double amplitude_min_rad = 0.0;
+  double amplitude_max_rad = 0.0;
+  double time_constant_s = 0.0;
+  bool random_sign = false;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;
@@ -171,6 +189,7 @@ struct Scenario {
   ScenarioImu imu;
   double smoothing_window_s = 0.0;
   std::vector<SupportPoint> points;
+  SettleModel settle;
   std::vector<ScenarioStation> stations;
   double ac_sigma_rad = 0.0;
   double zenith_rad = 0.0;

@@ -27,6 +27,7 @@ namespace {
 constexpr std::uint32_t kTpsStreamKind = 1;
 // ... and the draw of a random gross error from both.
 constexpr std::uint32_t kGrossErrorStreamKind = 2;
+constexpr std::uint32_t kSettleStreamKind = 3;
 // Temperature written into the simulated log (no thermal model).
 constexpr float kSimulatedTemperatureC = 30.0f;
 constexpr long kProgressEverySamples = 8192;
@@ -260,6 +261,32 @@ std::string TruthJson(const Scenario& s, const SimulationResult& r) {
 
 }  // namespace
 
+// Set `set`'s trajectory: the scenario's, with its settles drawn
+// (trajectory.settle: amplitude uniform in [min, max], sign +-1 with equal
+// chance when random_sign) at the start of every static period but the
+// first.
+Trajectory SetTrajectory(const Scenario& s, std::uint64_t seed, int set) {
+  Trajectory traj(s);
+  if (!s.settle.enabled) return traj;
+  NormalRng rng(seed, kSettleStreamKind, static_cast<std::uint32_t>(set) + 1,
+                0, 0);
+  std::vector<SettleEvent> events;
+  for (std::size_t p = 1; p < s.static_periods.size(); ++p) {
+    SettleEvent e;
+    e.t0_s = s.static_periods[p].t0_s;
+    e.time_constant_s = s.settle.time_constant_s;
+    e.amplitude_rad = s.settle.amplitude_min_rad +
+                      rng.Uniform() * (s.settle.amplitude_max_rad -
+                                       s.settle.amplitude_min_rad);
+    if (s.settle.random_sign && rng.Uniform() < 0.5) {
+      e.amplitude_rad = -e.amplitude_rad;
+    }
+    events.push_back(e);
+  }
+  traj.SetSettles(std::move(events));
+  return traj;
+}
+
 SimulationResult Simulate(const Scenario& scenario,
                           const SimulationOptions& options) {
   const Scenario& s = scenario;
@@ -321,10 +348,10 @@ SimulationResult Simulate(const Scenario& scenario,
     gross.push_back(g);
   }
 
-  const Trajectory traj(s);
+  const Trajectory base_traj(s);
   const std::map<std::string, Eigen::Vector3d> station_enu =
-      StationPositions(s, traj);
-  const std::size_t n = traj.num_samples();
+      StationPositions(s, base_traj);
+  const std::size_t n = base_traj.num_samples();
   const long total = static_cast<long>(n) * num_sets;
   long done = 0;
   if (options.progress) options.progress(0.0);
@@ -339,6 +366,7 @@ SimulationResult Simulate(const Scenario& scenario,
       set.static_intervals_s.emplace_back(p.t0_s + set.time_origin_s,
                                           p.t1_s + set.time_origin_s);
     }
+    const Trajectory traj = SetTrajectory(s, r.seed, i);
     ImuErrorGenerator errors(s.imu, s.rate_hz, r.seed, i,
                              s.sets.new_switch_on_per_set);
     set.drawn = errors.drawn();

@@ -25,6 +25,7 @@
 #include "io/tps_reading.h"
 #include "sim/imu_errors.h"
 #include "sim/scenario.h"
+#include "sim/trajectory.h"
 
 namespace azt {
 
@@ -87,6 +88,10 @@ struct SimulationResult {
 
 // Runs the scenario. Throws InputError for a bad option or an unwritable
 // output folder; CHECK-fails only on programming errors.
+// The true trajectory of set `set` (0-based) for that seed: the
+// scenario's, with the settles of trajectory.settle drawn for that set.
+Trajectory SetTrajectory(const Scenario& scenario, std::uint64_t seed, int set);
+
 SimulationResult Simulate(const Scenario& scenario,
                           const SimulationOptions& options);
 

@@ -117,11 +117,26 @@ bool Trajectory::IsAtRest(double t0_s, double t1_s, double* moving_at_s) const {
   return true;
 }
 
+double Trajectory::SettleYawRad(double t_s) const {
+  double yaw = 0.0;
+  for (const SettleEvent& e : settles_) {
+    if (t_s > e.t0_s) {
+      yaw += e.amplitude_rad * -std::expm1(-(t_s - e.t0_s) / e.time_constant_s);
+    }
+  }
+  return yaw;
+}
+
 TrajectoryState Trajectory::At(double t_s) const {
   const double h = 1.0 / rate_hz_;
-  const TrajectoryCoordinates s0 = Smoothed(t_s);
-  const TrajectoryCoordinates sp = Smoothed(t_s + h);
-  const TrajectoryCoordinates sm = Smoothed(t_s - h);
+  TrajectoryCoordinates s0 = Smoothed(t_s);
+  TrajectoryCoordinates sp = Smoothed(t_s + h);
+  TrajectoryCoordinates sm = Smoothed(t_s - h);
+  if (!settles_.empty()) {
+    s0[5] += SettleYawRad(t_s);
+    sp[5] += SettleYawRad(t_s + h);
+    sm[5] += SettleYawRad(t_s - h);
+  }
   const TrajectoryCoordinates ds = (sp - sm) / (2.0 * h);
   const TrajectoryCoordinates dds = (sp - 2.0 * s0 + sm) / (h * h);
 

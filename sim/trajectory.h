@@ -67,6 +67,14 @@ struct TrajectoryState {
   Eigen::Vector3d f_ib_c_m_s2 = Eigen::Vector3d::Zero();
 };
 
+// A first-order settle of the yaw after a ride (scenario trajectory.settle):
+// for t > t0_s, yaw += amplitude (1 - exp(-(t - t0) / tau)).
+struct SettleEvent {
+  double t0_s = 0.0;
+  double amplitude_rad = 0.0;
+  double time_constant_s = 1.0;
+};
+
 // Six smoothed coordinates: east, north, up (m), roll, pitch, yaw (rad).
 using TrajectoryCoordinates = Eigen::Matrix<double, 6, 1>;
 
@@ -79,8 +87,16 @@ class Trajectory {
   TrajectoryCoordinates Interpolated(double t_s) const;
   // The smoothed trajectory s(t).
   TrajectoryCoordinates Smoothed(double t_s) const;
-  // Full state by central differences at the sample spacing.
+  // Full state by central differences at the sample spacing, of the
+  // smoothed trajectory plus the settles.
   TrajectoryState At(double t_s) const;
+
+  // The settles of one set (replacing any before); see SettleEvent.
+  void SetSettles(std::vector<SettleEvent> settles) {
+    settles_ = std::move(settles);
+  }
+  // Yaw added by the settles at t.
+  double SettleYawRad(double t_s) const;
 
   // True when s is exactly constant on [t0, t1]: the interpolant is constant
   // on [t0 - W/2, t1 + W/2]. Otherwise *moving_at_s is a time where it moves.
@@ -102,6 +118,7 @@ class Trajectory {
 
   std::vector<double> t_s_;
   std::vector<TrajectoryCoordinates> y_;
+  std::vector<SettleEvent> settles_;
   double window_s_ = 0.0;
   double rate_hz_ = 0.0;
   std::size_t num_samples_ = 0;

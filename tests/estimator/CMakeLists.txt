@@ -38,3 +38,6 @@ set_tests_properties(estimator.batch_drift_oracle PROPERTIES
 add_test(NAME estimator.batch_drift_oracle_long
          COMMAND estimator_batch_drift_oracle_test --gtest_filter=*Long.*)
 set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES LABELS long)
+# Rest detection on the bundled scenarios and on a settling platform
+# (simulator as oracle), and the hand-given interval check.
+azt_test(estimator rest_detection_sim DEPS azt::estimator azt::sim)
