@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 
 #include "estimator/chi_square.h"
@@ -171,11 +170,6 @@ bool Settle(const Context& c, std::size_t* b, std::size_t* e) {
   // and tau = 2 s) falls by exp(-1.3) = 0.27 over one more Delta. That
   // margin is added; on a clean rest Delta is 0 and nothing changes.
   const std::size_t delta_b = bb - *b, delta_e = *e - ee;
-  if (std::getenv("AZT_DEBUG_SETTLE")) {
-    std::fprintf(stderr, "settle %.2f -> %.2f (delta %.2f), end delta %.2f\n",
-                 c.samples[*b].time_s, c.samples[bb].time_s, delta_b / c.rate_hz,
-                 delta_e / c.rate_hz);
-  }
   const std::size_t trigger = c.m / 2;
   // (Not at the log's own ends: no ride before or after them.)
   if (delta_b > trigger && *b > 0) bb += delta_b;
@@ -248,6 +242,17 @@ class DeadReckoning {
       elapsed_s_ += dt;
     }
   }
+  // After Advance(b): is b less than 3 windows after the rest, with the
+  // attitude back within 4 sigma of the gap's angle random walk (1.2 mgon
+  // over 3 s for the KVH 1750) and the velocity within its threshold?
+  bool SameAttitude(std::size_t b) const {
+    const double sw = std::sqrt(c_.var_w / c_.rate_hz);
+    return elapsed_s_ <= 3.0 * static_cast<double>(c_.m) / c_.rate_hz &&
+           b < c_.samples.size() &&
+           theta_rad_ <= 4.0 * sw * std::sqrt(std::max(elapsed_s_, 1e-3)) &&
+           v_r_m_s_.norm() <= c_.o.velocity_threshold_m_s;
+  }
+
   // Is the steady candidate [b, e) (reached by Advance(b)) a rest?
   bool IsRest(std::size_t b, std::size_t e) const {
     const double sw = std::sqrt(c_.var_w / c_.rate_hz);  // rad/sqrt(s)
@@ -257,12 +262,6 @@ class DeadReckoning {
     // random walk's tilt adds (g sigma_w t^1.5 / sqrt(3)).
     const double v_noise =
         4.0 * (sf * std::sqrt(t) + kGravityMS2 * sw * t * std::sqrt(t / 3.0));
-    if (std::getenv("AZT_DEBUG_SETTLE")) {
-      std::fprintf(stderr, "isrest t=%.2f v=%.4f vb=%.4f vn=%.4f th=%.4f dw=%.3g df=%.3g\n",
-                   c_.samples[b].time_s, v_r_m_s_.norm(), v_bound_m_s_, v_noise, theta_rad_,
-                   (c_.sums.W(b, e) - C_r_b_.transpose() * w_ref_).norm(),
-                   (c_.sums.F(b, e) - C_r_b_.transpose() * f_ref_).norm());
-    }
     if (v_r_m_s_.norm() >
         c_.o.velocity_threshold_m_s + v_bound_m_s_ + v_noise) {
       return false;
@@ -424,6 +423,15 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       rest = dr->IsRest(b, e);
     }
     if (!rest) continue;
+    if (dr && !periods.empty() && dr->SameAttitude(b)) {
+      // A short unsteady gap (a false alarm of the change test, or a jolt
+      // that came back) after which the platform is where and as it was,
+      // within the angle noise of the gap: one rest.
+      const StaticPeriod& last_p = periods.back();
+      periods.back() = MakePeriod(samples, last_p.begin, e);
+      dr = std::make_unique<DeadReckoning>(c, last_p.begin, e);
+      continue;
+    }
     periods.push_back(MakePeriod(samples, b, e));
     dr = std::make_unique<DeadReckoning>(c, b, e);
   }

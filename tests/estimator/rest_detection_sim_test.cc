@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -129,7 +128,6 @@ TEST(RestDetectionSim, SettleBelongsToTheRide) {
           RadToMgon(std::abs(traj.At(q.t1_s - set.time_origin_s).attitude.yaw_rad -
                              traj.At(q.t0_s - set.time_origin_s).attitude.yaw_rad));
       worst_mgon = std::max(worst_mgon, turn_mgon);
-      if (std::getenv("AZT_DEBUG_SETTLE")) std::printf("rest [%.2f %.2f] turn %.3f\n", q.t0_s, q.t1_s, turn_mgon);
       EXPECT_LT(turn_mgon, 1.5) << "rest [" << q.t0_s << ", " << q.t1_s << "]";
     }
     for (const TpsReading& rd : set.readings) {
