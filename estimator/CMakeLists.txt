@@ -9,6 +9,7 @@ azt_library(estimator
     euler_integration.cc
     fft.cc
     motion_detection.cc
+    rest_check.cc
     pipeline.cc
     preprocess.cc
     network_export.cc

@@ -7,6 +7,7 @@
 
 #include "estimator/batch/batch_report.h"
 #include "estimator/batch/problem.h"
+#include "estimator/rest_check.h"
 #include "io/campaign.h"
 #include "io/errors.h"
 #include "io/file_kind.h"
@@ -460,6 +461,8 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   for (const LoadedSet& s : loaded.sets) {
     for (const Finding& f : s.findings) r.findings.push_back(f);
   }
+  // Every method models a rest as one attitude: test it (rest_check.h).
+  AddRestCheckFindings(data, m, RestCheckOptions(), &r.findings);
   r.settings.emplace_back(
       "outlier threshold",
       po.preprocess.max_rate_step_rad_s > 0.0

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "estimator/motion_detection.h"
+#include "estimator/rest_check.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 #include "sim/scenario.h"
@@ -174,6 +175,70 @@ TEST(RestDetectionSim, NoiseEstimateFromTheLog) {
   EXPECT_NEAR(e.gyro_rad_per_sqrt_s / ArwDegPerHPerSqrtHzToRadPerSqrtS(0.55),
               1.0, 0.1);
   EXPECT_NEAR(e.accel_m_s2_per_sqrt_s / MgToMPerS2(0.12), 1.0, 0.1);
+}
+
+}  // namespace
+}  // namespace azt
+
+namespace azt {
+namespace {
+
+TEST(RestCheck, RejectsAHandGivenRestThatTurnsAndPassesDetectedOnes) {
+  const Scenario s = SettleShaft();
+  SimulationResult r = SimulateSets(s, 1, 31);
+  SetData d;
+  d.name = "set01";
+  d.imu_file = "set01_imu.csv";
+  d.rate_hz = s.rate_hz;
+  d.samples = r.sets[0].samples;
+  const MotionDetectionOptions opt =
+      MotionOptionsForImu(MotionDetectionOptions(), s.imu.model);
+  std::string err;
+  ASSERT_TRUE(StaticPeriodsFromIntervals(
+      d.samples, {{{0, 70}}, {{104, 172}}, {{206, 276}}}, &d.static_periods,
+      &err));
+  const std::vector<RestCheckResult> bad = CheckRests(d, opt, {});
+  ASSERT_EQ(bad.size(), 2u);
+  EXPECT_EQ(bad[0].period, 1);
+  EXPECT_NEAR(bad[0].t0_s, 104.0, 0.01);
+  EXPECT_EQ(bad[1].period, 2);
+  CampaignData c;
+  c.sets.push_back(d);
+  std::vector<Finding> f;
+  AddRestCheckFindings(c, opt, {}, &f);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].severity, FindingSeverity::kModelRejected);
+  EXPECT_EQ(f[0].check, "rest_motion");
+  EXPECT_EQ(f[0].set, "set01");
+  EXPECT_NE(f[0].where.find("set01_imu.csv"), std::string::npos);
+  // The detected rests of the same log pass.
+  d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, opt);
+  EXPECT_TRUE(CheckRests(d, opt, {}).empty());
+}
+
+TEST(RestCheck, FalseAlarmsOnCleanRestsAtMostAlpha) {
+  // 8 sets of the clean shaft, 24 detected rests, tested at alpha 0.1 per
+  // rest (Bonferroni over the chunks: the rate is at most alpha): expected
+  // at most 2.4 rejections; more than 8 has probability < 1e-3 at 0.1.
+  const Scenario s = test::ExampleScenario("vertical_shaft.yaml");
+  SimulationResult r = SimulateSets(s, 8, 32);
+  const MotionDetectionOptions opt =
+      MotionOptionsForImu(MotionDetectionOptions(), s.imu.model);
+  RestCheckOptions rc;
+  rc.alpha = 0.1;
+  int rests = 0, rejected = 0;
+  for (SimulatedSet& set : r.sets) {
+    SetData d;
+    d.rate_hz = s.rate_hz;
+    d.samples = std::move(set.samples);
+    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, opt);
+    rests += static_cast<int>(d.static_periods.size());
+    rejected += static_cast<int>(CheckRests(d, opt, rc).size());
+  }
+  EXPECT_EQ(rests, 24);
+  EXPECT_LE(rejected, 8);
+  std::printf("rest check at alpha 0.1: %d of %d clean rests rejected\n",
+              rejected, rests);
 }
 
 }  // namespace

@@ -33,3 +33,6 @@ set_tests_properties(sim.gross_error PROPERTIES
 add_test(NAME sim.gross_error_montecarlo COMMAND sim_gross_error_test
          --gtest_filter=GrossErrorMonteCarlo.*)
 set_tests_properties(sim.gross_error_montecarlo PROPERTIES LABELS long)
+# Issue 10 (rests): the settling shaft (batch) and the trolley (all methods).
+azt_test(sim rests_montecarlo DEPS azt::sim)
+set_tests_properties(sim.rests_montecarlo PROPERTIES LABELS long)

@@ -1,0 +1,51 @@
+// The rests' own model test, after processing: every method models a rest
+// as one attitude, so a rest in which the platform still turns is a model
+// error that goes straight into the transfer. Each rest is cut into
+// chunks of chunk_s (1 s) and the mean rate of each chunk is compared
+// with the mean rate of the rest without it: at rest they differ by noise
+// alone (bias and earth rate cancel), |d|^2 / (sigma_w^2 (1/n_c + 1/n_r))
+// is chi-square with 3 degrees of freedom (sigma_w from the campaign imu's
+// ARW, else estimated from the log, estimator/motion_detection.h). A rest
+// is rejected when any chunk exceeds the chi-square quantile at
+// alpha / chunks (Bonferroni: the rest's false-alarm rate is at most
+// alpha, 1e-3 by default). The rejection names the set, the rest, the
+// chunks' time span and the IMU file (docs/rests.md).
+#ifndef AZT_ESTIMATOR_REST_CHECK_H_
+#define AZT_ESTIMATOR_REST_CHECK_H_
+
+#include <vector>
+
+#include "estimator/motion_detection.h"
+#include "estimator/result.h"
+#include "estimator/set_data.h"
+
+namespace azt {
+
+struct RestCheckOptions {
+  double alpha = 1e-3;   // per rest
+  double chunk_s = 1.0;  // the change test's window
+};
+
+struct RestCheckResult {
+  int period = -1;         // index into SetData::static_periods
+  double t0_s = 0.0;       // span of the chunks that moved
+  double t1_s = 0.0;
+  double max_chi2 = 0.0;   // largest chunk statistic
+  double threshold = 0.0;  // its quantile
+};
+
+// The rests of one set that still turn (empty: all pass).
+std::vector<RestCheckResult> CheckRests(const SetData& set,
+                                        const MotionDetectionOptions& motion,
+                                        const RestCheckOptions& options);
+
+// CheckRests for every set, as kModelRejected findings (check
+// "rest_motion").
+void AddRestCheckFindings(const CampaignData& data,
+                          const MotionDetectionOptions& motion,
+                          const RestCheckOptions& options,
+                          std::vector<Finding>* findings);
+
+}  // namespace azt
+
+#endif  // AZT_ESTIMATOR_REST_CHECK_H_

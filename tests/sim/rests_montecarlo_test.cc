@@ -1,0 +1,57 @@
+// Small Monte Carlo versions of issue 10's must-shows (the big ones are
+// measured once, docs/rests.md): through the files `azt simulate` writes
+// and the loader `azt process` uses, rests found by the noise-model
+// detection. Means within 4 standard errors; SD against the a priori
+// sigma within the chi-square 99.9 % band (1 +- 3.3 / sqrt(2 (n - 1))).
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/monte_carlo.h"
+#include "tests/test_util.h"
+
+namespace azt {
+namespace {
+
+MonteCarloResult RunRests(const std::string& name, int runs, int sets,
+                     std::vector<Method> methods) {
+  MonteCarloOptions o;
+  o.runs = runs;
+  o.threads = 2;
+  o.sets = sets;
+  o.methods = std::move(methods);
+  o.work_dir = test::TempDir();
+  return RunMonteCarlo(
+      LoadScenario(std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" +
+                   name + ".yaml"),
+      o);
+}
+
+void ExpectUnbiasedAndHonest(const MethodStats& s, int transfers) {
+  SCOPED_TRACE(MethodName(s.method));
+  EXPECT_EQ(s.failed_sets, 0) << (s.failures.empty() ? "" : s.failures[0]);
+  ASSERT_EQ(s.error.count, transfers);
+  EXPECT_LT(std::abs(s.error.mean_mgon),
+            4.0 * s.error.sd_mgon / std::sqrt(s.error.count));
+  const double band = 3.3 / std::sqrt(2.0 * (s.error.count - 1));
+  EXPECT_LT(s.error.sd_mgon, s.mean_predicted_sigma_mgon * (1.0 + band));
+}
+
+// The shaft whose car settles after each ride (tau 2 s, 0.5 .. 1.5 deg of
+// random sign): every transfer found, batch unbiased, SD within its sigma.
+TEST(RestsMonteCarlo, SettlingShaftBatch) {
+  const MonteCarloResult r = RunRests("vertical_shaft_settle", 3, 4, {Method::kBatch});
+  ExpectUnbiasedAndHonest(r.methods[0], 3 * 4 * 2);
+}
+
+// The trolley (horizontal): the old detector ran the first rest 9 s into
+// the ride and biased every method by ~80 mgon.
+TEST(RestsMonteCarlo, TrolleyAllMethods) {
+  const MonteCarloResult r = RunRests("trolley", 2, 5,
+                                 {Method::kEuler1d, Method::kEuler3d, Method::kBatch});
+  for (const MethodStats& s : r.methods) ExpectUnbiasedAndHonest(s, 2 * 5);
+}
+
+}  // namespace
+}  // namespace azt
