@@ -64,7 +64,8 @@ struct LoadedSet {
   std::vector<std::string> notes;  // e.g. rate warnings, sequence gaps
   // Found while loading: a truncated last log row (kWarning), what the
   // campaign's exclusions removed from this set (kNote), and the
-  // plausibility findings of the inputs (estimator/plausibility.h).
+  // plausibility findings of the inputs (estimator/plausibility.h), a
+  // hand-given rest that moves.
   std::vector<Finding> findings;
 };
 

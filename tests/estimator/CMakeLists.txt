@@ -49,3 +49,6 @@ set_tests_properties(estimator.model_tests PROPERTIES
 add_test(NAME estimator.model_tests_long COMMAND estimator_model_tests_test
          --gtest_filter=ModelTestsLong.*)
 set_tests_properties(estimator.model_tests_long PROPERTIES LABELS long)
+# Rest detection on the bundled scenarios and on a settling platform
+# (simulator as oracle), and the hand-given interval check.
+azt_test(estimator rest_detection_sim DEPS azt::estimator azt::sim)
