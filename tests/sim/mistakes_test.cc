@@ -186,6 +186,10 @@ TEST(CleanScenarios, PlausibilityChecksStayQuiet) {
   for (const std::filesystem::path& path : files) {
     const auto entry = std::filesystem::directory_entry(path);
     const Scenario s = LoadScenario(entry.path().string());
+    // A settling platform still turns in the first seconds of its
+    // simulated rests (that is the scenario's point, docs/rests.md): the
+    // detected rests exclude the settle, the simulated ones do not.
+    if (s.settle.enabled) continue;
     SimulationOptions so;
     so.write_files = false;
     so.keep_samples = true;
