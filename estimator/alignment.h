@@ -8,7 +8,7 @@
 // at rest f_b = C_b_n (0, 0, -g) = g (sin chi, -sin eta cos chi,
 // -cos eta cos chi), so
 //   pitch chi = atan2(f_x, sqrt(f_y^2 + f_z^2)),  roll eta = atan2(-f_y, -f_z)
-// (Jekeli 2001, 6.2). Heading from an external azimuth (SPEC 1: Hz + o_j =
+// (Jekeli 2001, 6.2). Heading from an external azimuth (docs/conventions.md: Hz + o_j =
 // heading + delta, so heading = Hz + o_j - delta for a level platform), or
 // without one by gyrocompassing: the mean rate levelled by roll and pitch,
 // w_l = Ry(chi) Rx(eta) omega_b, is Rz(-alpha) omega_ie_n =

@@ -38,7 +38,7 @@
 // with exact chi-square quantiles (estimator/chi_square.h).
 //
 // Read-outs (all reported with the tau where they were read):
-//  - ARW: the Allan deviation at tau = 1 s (IEEE 952; SPEC 1; the paper
+//  - ARW: the Allan deviation at tau = 1 s (IEEE 952; docs/conventions.md; the paper
 //    reads it so), interpolated linearly in log tau - log sigma between the
 //    computed points that bracket 1 s (the grid always holds floor and ceil
 //    of 1 s / tau0, so this is practically exact). Beside it a fit of
@@ -92,7 +92,7 @@ struct AllanOptions {
   double confidence_level = 0.683;  // two-sided, of each interval
 
   // -1/2-slope fit of the white-noise region. Below 0.1 s real KVH data are
-  // not white (SPEC 1: per-sample sigma 1.1-2 x ARW sqrt(f_s)); at 10 s the
+  // not white (docs/conventions.md: per-sample sigma 1.1-2 x ARW sqrt(f_s)); at 10 s the
   // KVH 1750 bias instability adds < 1 % to the variance.
   double arw_fit_tau_min_s = 0.1;
   double arw_fit_tau_max_s = 10.0;

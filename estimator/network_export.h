@@ -8,7 +8,7 @@
 //   (c) as a JAG3D flat observation file (directions whose group
 //       orientation the user switches off, so that they act as azimuths).
 //
-// From orientation to azimuth. A station orientation o_j (SPEC 1: azimuth
+// From orientation to azimuth. A station orientation o_j (docs/conventions.md: azimuth
 // of a line of sight = Hz + o_j) is not an observation between two points;
 // it becomes one when the station's Hz circle reading hz_T to a network
 // point T is known:  azimuth(j -> T) = o_j + hz_T. The campaign gives that
@@ -101,13 +101,13 @@ std::string CovarianceCsv(const NetworkExport& exported);
 NetworkExport ParseCovarianceCsv(const std::string& text,
                                  const std::string& file);
 
-// (a) JSON, the SPEC 5 covariance block (parameters, units, matrix in
+// (a) JSON, the docs/results.md covariance block (parameters, units, matrix in
 // mgon^2) extended by `entries` (name, kind, station | set/from/to,
 // value_gon, sigma_mgon), campaign and variance_factor.
 nlohmann::json CovarianceJson(const NetworkExport& exported);
 
 // (b) GNU Gama local XML: <gama-local><network axes-xy="ne"
-// angles="left-handed"> (azimuths clockwise from north, SPEC 1) with one
+// angles="left-handed"> (azimuths clockwise from north, docs/conventions.md) with one
 // <obs> cluster of <azimuth [from] to val/> (gon; a single azimuth takes
 // its standpoint from <obs from>) and <cov-mat dim band>
 // holding the upper band row by row in cc^2 (band = dim - 1: full).

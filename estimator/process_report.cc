@@ -465,7 +465,7 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
   for (const auto& kv : r.settings) settings[kv.first] = kv.second;
   j["settings"] = settings;
   if (r.batch) {
-    // SPEC 5 batch keys: variance_factor, global_test, outliers, covariance
+    // docs/results.md batch keys: variance_factor, global_test, outliers, covariance
     // (and diagnostics), from the joint adjustment.
     const json extras = batch::BatchExtrasToJson(*r.batch);
     for (auto it = extras.begin(); it != extras.end(); ++it) j[it.key()] = it.value();

@@ -1,5 +1,5 @@
 // The result of `azt process` for people (a text report: per set, per
-// transfer, summary, settings) and for programs (the JSON of SPEC 5).
+// transfer, summary, settings) and for programs (the JSON of docs/results.md).
 // Gon and mgon appear only here, at the edge.
 #ifndef AZT_ESTIMATOR_PROCESS_REPORT_H_
 #define AZT_ESTIMATOR_PROCESS_REPORT_H_
@@ -15,8 +15,8 @@
 namespace azt {
 
 // Angle units of the text report and plots (`azt process --units`): gon
-// with mgon for small quantities (the default, SPEC 1), or degrees with
-// arc seconds (1 mgon = 3.24 arcsec). The JSON keeps gon/mgon (SPEC 5).
+// with mgon for small quantities (the default, docs/conventions.md), or degrees with
+// arc seconds (1 mgon = 3.24 arcsec). The JSON keeps gon/mgon (docs/results.md).
 enum class ReportUnits { kGon, kDeg };
 // "gon" | "deg"; false otherwise.
 bool ParseReportUnits(const std::string& name, ReportUnits* units);
@@ -65,7 +65,7 @@ nlohmann::json FindingsToJson(const std::vector<Finding>& findings);
 void WriteProcessReport(const ProcessResult& result, std::ostream& out,
                         ReportUnits units = ReportUnits::kGon);
 
-// SPEC 5 `process`: method; stations -> name -> orientation_gon,
+// docs/results.md `process`: method; stations -> name -> orientation_gon,
 // sigma_mgon (0 fixed); status (code, model_rejected, exit_status,
 // findings); transfers (set, from, to, orientation_offset_gon,
 // sigma_mgon); plus sets, loops, summary, failed_sets, settings.

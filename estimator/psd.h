@@ -11,7 +11,7 @@
 // (deg/h)^2/Hz and as the amplitude sqrt(P) in deg/h/sqrt(Hz)].
 // Parseval per segment: sum_k P_k f_s/L = sum_n (w_n x_n)^2 / U.
 // White noise of per-sample sigma at f_s has P = 2 sigma^2 / f_s; with
-// sigma = ARW sqrt(f_s) (SPEC 1) this is P = 2 ARW^2, so
+// sigma = ARW sqrt(f_s) (docs/conventions.md) this is P = 2 ARW^2, so
 //   ARW [deg/h/sqrt(Hz)] = sqrt(P [(deg/h)^2/Hz] / 2).
 // (IEEE 952 writes the two-sided rate PSD N^2; one-sided is twice that.)
 //

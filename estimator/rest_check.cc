@@ -66,9 +66,16 @@ void AddRestCheckFindings(const CampaignData& data,
                           const MotionDetectionOptions& motion,
                           const RestCheckOptions& options,
                           std::vector<Finding>* findings) {
+  // One family over the whole campaign: the campaign's alpha is split
+  // over all its rests (Bonferroni), so that a clean campaign of any size
+  // is rejected by this test with probability at most options.alpha.
+  std::size_t rests = 0;
+  for (const SetData& set : data.sets) rests += set.static_periods.size();
+  RestCheckOptions per_rest = options;
+  per_rest.alpha = options.alpha / static_cast<double>(std::max<std::size_t>(1, rests));
   char buf[640];
   for (const SetData& set : data.sets) {
-    for (const RestCheckResult& r : CheckRests(set, motion, options)) {
+    for (const RestCheckResult& r : CheckRests(set, motion, per_rest)) {
       const StaticPeriod& p = set.static_periods[static_cast<std::size_t>(r.period)];
       Finding f;
       f.severity = FindingSeverity::kModelRejected;
@@ -81,13 +88,14 @@ void AddRestCheckFindings(const CampaignData& data,
           buf, sizeof(buf),
           "rest %d [%.2f, %.2f] s still turns between %.2f and %.2f s: a 1 s "
           "mean rate differs from the rest's by chi2 = %.1f (3 dof, limit "
-          "%.1f at alpha %.0e per rest); the rest is modelled as one "
+          "%.1f at alpha %.0e over the campaign's %zu rests); the rest is "
+          "modelled as one "
           "attitude, so the turn goes into the transfer. Likely cause: the "
           "platform settles or creeps after the ride, or a hand-given "
           "static interval includes motion; fix: let the rest start later "
           "(static_intervals: auto, or a later t0)",
           r.period + 1, p.t0_s, p.t1_s, r.t0_s, r.t1_s, r.max_chi2,
-          r.threshold, options.alpha);
+          r.threshold, options.alpha, rests);
       f.message = buf;
       findings->push_back(std::move(f));
     }

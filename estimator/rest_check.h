@@ -8,7 +8,9 @@
 // ARW, else estimated from the log, estimator/motion_detection.h). A rest
 // is rejected when any chunk exceeds the chi-square quantile at
 // alpha / chunks (Bonferroni: the rest's false-alarm rate is at most
-// alpha, 1e-3 by default). The rejection names the set, the rest, the
+// alpha). AddRestCheckFindings treats the campaign as one family: its
+// alpha (1e-3 by default) is split over all the campaign's rests, so that
+// a clean campaign of any size is rejected with probability <= 1e-3. The rejection names the set, the rest, the
 // chunks' time span and the IMU file (docs/rests.md).
 #ifndef AZT_ESTIMATOR_REST_CHECK_H_
 #define AZT_ESTIMATOR_REST_CHECK_H_
@@ -22,7 +24,8 @@
 namespace azt {
 
 struct RestCheckOptions {
-  double alpha = 1e-3;   // per rest
+  // CheckRests: per rest; AddRestCheckFindings: per campaign.
+  double alpha = 1e-3;
   double chunk_s = 1.0;  // the change test's window
 };
 

@@ -32,7 +32,7 @@ const char* MethodName(Method method);
 bool ParseMethod(const std::string& name, Method* method);
 
 // One static period as processed, with the statistics the paper's
-// alignment uses (SPEC 3.5: static means at rest, readings or not).
+// alignment uses (docs/campaign.md: static means at rest, readings or not).
 struct StaticPeriodReport {
   double t0_s = 0.0;
   double t1_s = 0.0;

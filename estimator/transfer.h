@@ -1,13 +1,13 @@
 // One set of a campaign through the Euler baseline (paper 2.3): alignment
 // on the first static period, 1D or 3D Euler integration, and the
 // transfers between consecutive occupations (static periods with AC
-// readings, SPEC 3.5), each from its own ride.
+// readings, docs/campaign.md), each from its own ride.
 //
-// Orientation of an occupation (SPEC 1: Hz + o = heading + delta):
+// Orientation of an occupation (docs/conventions.md: Hz + o = heading + delta):
 //   o_j = mean over its readings i of (A_i - Hz_i),
 // A_i the azimuth of the line of sight in autocollimation at the reading's
 // epoch t_i: for 1D A_i = heading(t_i) + delta (level platform); for 3D
-// A_i from the GAP1 model of SPEC 2 (models/ac_observation.h) with the
+// A_i from the GAP1 model of docs/conventions.md (models/ac_observation.h) with the
 // integrated attitude at t_i, delta and eps (heading + delta when level).
 // Readings are face-I reduced by the readers; the heading is taken at each
 // reading's own epoch, so the time between readings is integrated too.

@@ -1,4 +1,4 @@
-// Axis remap of the IMU case (SPEC section 1, campaign key imu.axes).
+// Axis remap of the IMU case (docs/conventions.md, campaign key imu.axes).
 //
 // imu.axes = [a, b, c] names, for case x, y and z in turn, the sensor axis
 // (with sign) that points along it: a, b, c are each one of x, y, z, +x,

@@ -1,4 +1,4 @@
-// Calibration file (SPEC 3.5 `calibration: calib.yaml`, written by
+// Calibration file (docs/campaign.md `calibration: calib.yaml`, written by
 // `azt calibrate`): the IMU-to-GAP1 misalignment delta, epsilon and the
 // gyro scale factors with their sigmas and joint covariance, in the units
 // of the file edges (delta gon, its sigma mgon; epsilon mgon; scale ppm of

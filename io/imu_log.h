@@ -1,5 +1,5 @@
-// An IMU log as the readers deliver it (KVH CSV, SPEC 3.1; KVH binary,
-// SPEC 3.2): the samples in the case frame c, SI units, plus what the
+// An IMU log as the readers deliver it (KVH CSV, docs/formats.md; KVH binary,
+// docs/formats.md): the samples in the case frame c, SI units, plus what the
 // reader found out about the log (rates, gaps, CRC errors, status flags).
 #ifndef AZT_IO_IMU_LOG_H_
 #define AZT_IO_IMU_LOG_H_

@@ -15,7 +15,7 @@ namespace azt {
 constexpr int kKvhStatusValid = 0x77;
 
 struct ImuSample {
-  double time_s = 0.0;                 // on the log's time scale (SPEC 1)
+  double time_s = 0.0;                 // on the log's time scale (docs/conventions.md)
   Eigen::Vector3d omega_ib_c_rad_s = Eigen::Vector3d::Zero();  // gyro rate
   Eigen::Vector3d f_ib_c_m_s2 = Eigen::Vector3d::Zero();  // specific force
   float temperature_c = std::numeric_limits<float>::quiet_NaN();

@@ -1,4 +1,4 @@
-// Reader of KVH 1750 binary message logs (SPEC 3.2). Big-endian.
+// Reader of KVH 1750 binary message logs (docs/formats.md). Big-endian.
 //   Format A, 36 bytes: FE 81 FF 55 | gyro x y z f32 (4-15) | accel x y z
 //     f32 in g (16-27) | status u8 (28) | sequence u8 (29) | temperature
 //     i16 deg C (30-31) | CRC (32-35) over bytes 0-31.

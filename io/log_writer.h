@@ -1,4 +1,4 @@
-// Writers of the canonical file forms (SPEC 3.1 KVH CSV, SPEC 3.3 TPS
+// Writers of the canonical file forms (docs/formats.md KVH CSV, docs/formats.md TPS
 // text). The simulator writes through these, so simulated data take the same
 // path through the readers as real data.
 #ifndef AZT_IO_LOG_WRITER_H_
@@ -34,7 +34,7 @@ class KvhCsvWriter {
   long count_ = 0;
 };
 
-// Writes TPS readings (SPEC 3.3). Readings hold face-I values; a reading
+// Writes TPS readings (docs/formats.md). Readings hold face-I values; a reading
 // with face 2 is written as a face-II reading (Hz + 200 gon, 400 gon - V).
 void WriteTpsText(const std::string& path,
                   const std::vector<TpsReading>& readings);

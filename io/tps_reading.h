@@ -1,5 +1,5 @@
 // One total-station reading on the GAP1 in autocollimation, reduced to
-// face I (SPEC section 1: Hz_II - 200 gon, 400 gon - V_II).
+// face I (docs/conventions.md: Hz_II - 200 gon, 400 gon - V_II).
 #ifndef AZT_IO_TPS_READING_H_
 #define AZT_IO_TPS_READING_H_
 

@@ -1,10 +1,10 @@
-// Autocollimation observation model of the GAP1 prism (SPEC section 2).
+// Autocollimation observation model of the GAP1 prism (docs/conventions.md).
 //
 // The GAP1 returns the beam when the total station's line of sight d is
 // perpendicular to the prism's long edge e. In case axes (x fwd, y left,
 // z up) the edge is
 //   e_c = (sin(delta) cos(eps), cos(delta) cos(eps), sin(eps)),
-// delta the IMU-to-GAP1 offset (SPEC 1: Hz + o = heading + delta when level)
+// delta the IMU-to-GAP1 offset (docs/conventions.md: Hz + o = heading + delta when level)
 // and eps the small tilt of the edge. In east-north-up the line of sight at
 // azimuth A and zenith angle V is d = (sin V sin A, sin V cos A, cos V), and
 // d . e_l = 0 gives

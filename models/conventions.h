@@ -12,7 +12,7 @@
 //   e  earth-fixed frame (WGS84 ECEF).
 //   n  navigation frame: local level north-east-down (NED) at the platform.
 //   l  local level east-north-up (ENU); used only for scenario positions
-//      and the autocollimation geometry of SPEC section 2.
+//      and the autocollimation geometry of docs/conventions.md.
 //   c  IMU case frame: the sensor case axes after the imu.axes remap,
 //      x forward, y left, z up (upright and level the accelerometer z reads
 //      about +1 g). Gyro and accelerometer samples live in this frame.
@@ -44,7 +44,7 @@
 //   omega_ie_n = w (cos phi, 0, -sin phi), w = 7.292115e-5 rad/s.
 //
 // Time
-//   Seconds on the IMU log's own time scale (SPEC section 1).
+//   Seconds on the IMU log's own time scale (docs/conventions.md).
 #ifndef AZT_MODELS_CONVENTIONS_H_
 #define AZT_MODELS_CONVENTIONS_H_
 

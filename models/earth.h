@@ -10,7 +10,7 @@
 
 namespace azt {
 
-// WGS84 / IERS earth rotation rate (rad/s), as fixed in SPEC section 1.
+// WGS84 / IERS earth rotation rate (rad/s), as fixed in docs/conventions.md.
 constexpr double kEarthRateRadPerS = 7.292115e-5;
 
 struct GeodeticPosition {

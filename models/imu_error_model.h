@@ -1,5 +1,5 @@
 // Stochastic and systematic error model of a gyro/accelerometer triad, in
-// the units of the paper and SPEC 3.5 (conversions in models/imu_noise.h).
+// the units of the paper and docs/campaign.md (conversions in models/imu_noise.h).
 // Shared by the campaign file, the simulator and the estimators.
 #ifndef AZT_MODELS_IMU_ERROR_MODEL_H_
 #define AZT_MODELS_IMU_ERROR_MODEL_H_

@@ -1,8 +1,8 @@
-// Simulation scenario (SPEC 6): what `azt simulate` reads.
+// Simulation scenario (docs/commands.md): what `azt simulate` reads.
 //
 // A scenario is a YAML file. Units are in the key names; angles in degrees
 // (attitude, site) or gon / mgon (azimuths, station orientations, AC), as
-// everywhere at the file edges (SPEC 1). Unknown keys are errors (typos must
+// everywhere at the file edges (docs/conventions.md). Unknown keys are errors (typos must
 // not be silently ignored); every error names file:line and what was
 // expected.
 //
@@ -50,7 +50,7 @@
 //     ac_sigma_mgon: 0.5                # AC reading noise, default 0.5
 //     zenith_gon: 100                   # V of the readings, default 100
 //   imu_to_gap1:
-//     offset_gon: 100.4321              # delta (SPEC 1), default 100
+//     offset_gon: 100.4321              # delta (docs/conventions.md), default 100
 //     tilt_mgon: 0.0                    # epsilon, default 0
 //     estimate_offset: false            # campaign says 'estimate' instead
 //     estimate_tilt: false
@@ -129,14 +129,14 @@ struct VibrationModel {
 };
 
 struct ScenarioImu {
-  ImuErrorModel model;                  // SPEC 3.5 keys (and gyro_scale_ppm)
+  ImuErrorModel model;                  // docs/campaign.md keys (and gyro_scale_ppm)
   double gyro_misalignment_mrad = 0.0;  // 1 sigma of each off-diagonal term
   VibrationModel vibration;
   ImuErrorSwitches errors;
 };
 
 // One support point of the trajectory: position in local east-north-up
-// metres relative to the site, attitude as z-y-x angles of SPEC 1.
+// metres relative to the site, attitude as z-y-x angles of docs/conventions.md.
 struct SupportPoint {
   double t_s = 0.0;
   Eigen::Vector3d enu_m = Eigen::Vector3d::Zero();

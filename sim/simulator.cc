@@ -399,7 +399,7 @@ SimulationResult Simulate(const Scenario& scenario,
     if (!options.progress) done += static_cast<long>(n);
     set.num_samples = static_cast<long>(n);
 
-    // Autocollimation readings at the true attitude (SPEC 2).
+    // Autocollimation readings at the true attitude (docs/conventions.md).
     NormalRng tps_rng(r.seed, kTpsStreamKind, static_cast<std::uint32_t>(i) + 1,
                       0, 0);
     std::vector<int> read_periods;

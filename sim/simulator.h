@@ -1,12 +1,12 @@
 // The simulator of paper section 2.4: from a scenario to the files of a
-// campaign (SPEC 4 `azt simulate`):
+// campaign (docs/commands.md `azt simulate`):
 //   setNN_imu.csv   canonical KVH CSV (io/log_writer.h), true output of
 //                   sim/trajectory.h plus the errors of sim/imu_errors.h;
-//   setNN_tps.txt   AC readings (SPEC 3.3), both faces, from the GAP1 model
+//   setNN_tps.txt   AC readings (docs/formats.md), both faces, from the GAP1 model
 //                   (models/ac_observation.h) at the TRUE attitude of the
 //                   reading time: Hz = A - o_station wrapped to [0, 400) gon,
 //                   plus N(0, sigma_AC) noise;
-//   campaign.yaml   SPEC 3.5, ready for `azt process`;
+//   campaign.yaml   docs/campaign.md, ready for `azt process`;
 //   truth.json      true station orientations, delta, epsilon, transfers,
 //                   drawn bias offsets and scale factors, static intervals,
 //                   the gross errors added to readings (gross_errors).

@@ -2,7 +2,7 @@
 // (paper sections 2.4.1 and 2.4.2).
 //
 // Generation (paper 2.4.1): the six coordinates (east, north, up in metres
-// relative to the site; roll, pitch, yaw in radians, SPEC 1) are linearly
+// relative to the site; roll, pitch, yaw in radians, docs/conventions.md) are linearly
 // interpolated between the support points and held constant before the
 // first and after the last one; the result f is smoothed by a centred
 // moving average of window W,
@@ -20,7 +20,7 @@
 //   acceleration a_l = (p(t + h) - 2 p(t) + p(t - h)) / h^2.
 // Body rates by the inverse of eq. (1) (Jekeli 2001, p. 112):
 //   omega_nb_b = E^-1(eta, chi) * d/dt(eta, chi, alpha).
-// Gyro output (SPEC 1: rate w.r.t. inertial space, earth rotation included):
+// Gyro output (docs/conventions.md: rate w.r.t. inertial space, earth rotation included):
 //   omega_ib_b = omega_nb_b + C_b_n (omega_ie_n + omega_en_n),
 // omega_ie_n = w (cos phi, 0, -sin phi) at the current latitude and the
 // transport rate omega_en_n from the horizontal velocity (Jekeli eq. 4.76).

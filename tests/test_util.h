@@ -27,7 +27,7 @@ constexpr double kExportValueTolGon = 1e-9;
 // GeographicLib normal gravity vs. published WGS84 values (7-8 digits given).
 constexpr double kGravityTolMPerS2 = 1e-7;
 
-// Folder that holds SPEC.md, data/ and paper/ (the ../shared beside the
+// Folder that holds docs/.md, data/ and paper/ (the ../shared beside the
 // checkout, or $AZT_SHARED_DIR).
 inline std::string SharedDir() {
   if (const char* env = std::getenv("AZT_SHARED_DIR")) return env;

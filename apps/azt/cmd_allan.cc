@@ -3,7 +3,7 @@
 // overlapping Allan deviation per gyro axis with confidence intervals, the
 // ARW read at tau = 1 s beside a -1/2-slope fit, bias instability from the
 // minimum / 0.664 and from a noise-model fit (estimator/allan.h), and
-// optionally the Welch PSD (estimator/psd.h) as CSV. JSON keys: SPEC 5.
+// optionally the Welch PSD (estimator/psd.h) as CSV. JSON keys: docs/results.md.
 //
 // A CSV log is streamed: each row goes straight into the Allan accumulator
 // (8 bytes per sample and axis) and the Welch accumulator (one segment), the
@@ -63,7 +63,7 @@ namespace {
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 // Band of the white-noise level read from the PSD (Hz): above the
 // bias-instability corner, below the sample-level colouring of real KVH
-// data (SPEC 1: not white at the sample level).
+// data (docs/conventions.md: not white at the sample level).
 constexpr double kPsdArwBandLowHz = 0.1;
 constexpr double kPsdArwBandHighHz = 1.0;
 

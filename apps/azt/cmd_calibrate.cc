@@ -207,7 +207,7 @@ int RunCalibrate(const std::vector<std::string>& positional) {
   for (const std::string& m : r.messages) out << "note: " << m << "\n";
   out << "\ncalibration written to " << FLAGS_out << "\n";
 
-  // JSON (SPEC 5 style: units in key names).
+  // JSON (docs/results.md style: units in key names).
   nlohmann::json j;
   j["campaign"] = data.name;
   j["calibration_file"] = FLAGS_out;

@@ -1,5 +1,5 @@
-// azt inspect FILE [--json F]: what a file is and what it holds (SPEC 4,
-// JSON keys SPEC 5).
+// azt inspect FILE [--json F]: what a file is and what it holds (docs/commands.md,
+// JSON keys docs/results.md).
 #include <gflags/gflags.h>
 
 #include <algorithm>

@@ -127,7 +127,7 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
     }
     jm["by_transfer"] = bt;
     jm["apriori_sigma_mgon"] = m.mean_predicted_sigma_mgon;
-    // SPEC 5: for batch the sigma its covariance predicts per transfer.
+    // docs/results.md: for batch the sigma its covariance predicts per transfer.
     if (m.method == Method::kBatch) {
       jm["predicted_sigma_mgon"] = m.mean_predicted_sigma_mgon;
     }

@@ -1,7 +1,7 @@
 // azt process CAMPAIGN.yaml [--method euler1d|euler3d|batch] [--json F]
 //             [--out DIR] [--units gon|deg] [--export csv,json,gama,jag3d]
 // A thin layer over estimator/campaign_processing.h: the readable report
-// on stdout, the SPEC 5 JSON with --json; in --out the report (report.txt),
+// on stdout, the docs/results.md JSON with --json; in --out the report (report.txt),
 // the JSON (result.json), the covariance export for network adjustment
 // (estimator/network_export.h) and the plots. All content is computed
 // before the first file is written, each file is written atomically;

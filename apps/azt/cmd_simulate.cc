@@ -1,5 +1,5 @@
 // azt simulate SCENARIO.yaml --out DIR [--seed N] [--sets N]
-//              [--gross_error_mgon X] (SPEC 4, 6).
+//              [--gross_error_mgon X] (docs/commands.md, 6).
 #include <gflags/gflags.h>
 
 #include <cmath>

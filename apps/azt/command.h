@@ -11,7 +11,7 @@
 namespace azt {
 namespace cli {
 
-// Exit status, SPEC section 4.
+// Exit status, docs/results.md.
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;

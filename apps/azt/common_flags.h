@@ -5,7 +5,7 @@
 
 #include <gflags/gflags.h>
 
-// Path of the machine-readable result (SPEC 5); empty: none. Written
+// Path of the machine-readable result (docs/results.md); empty: none. Written
 // atomically, and never when the input is bad.
 DECLARE_string(json);
 // Output folder (simulate, process, allan, montecarlo) or file

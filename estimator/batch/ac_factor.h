@@ -1,4 +1,4 @@
-// Autocollimation residual (SPEC 2): the TPS reading Hz (reduced to face I)
+// Autocollimation residual (docs/conventions.md): the TPS reading Hz (reduced to face I)
 // plus the station orientation o_j is the azimuth of the line of sight in
 // autocollimation, A_pred = AutocollimationAzimuth(C_n_b, delta, eps, V)
 // (models/ac_observation.h). The residual, angle-wrapped so that the

@@ -1,5 +1,5 @@
 // The batch adjustment in the shape of the pipeline's results
-// (estimator/result.h), and its SPEC 5 extras for `azt process --method
+// (estimator/result.h), and its docs/results.md extras for `azt process --method
 // batch`: variance_factor, global_test {statistic, quantile, passed},
 // outliers [{set, observation, w}], covariance {parameters, units, matrix}.
 // Gon, mgon, deg/h and ppm appear only here, at the edge.
@@ -22,7 +22,7 @@ namespace batch {
 ProcessResult BatchToProcessResult(const CampaignData& data,
                                    const BatchResult& result);
 
-// The batch-only keys of SPEC 5 plus diagnostics (AC redundancy numbers,
+// The batch-only keys of docs/results.md plus diagnostics (AC redundancy numbers,
 // w-tests, MDBs, calibration, per-set biases, messages). Covariance
 // matrix entries are in unit_i * unit_j of the named units: angles in
 // mgon, biases in deg/h, scale factors in ppm. Stations and calibration

@@ -1,4 +1,4 @@
-// Calibration of the IMU-to-GAP1 misalignment (delta, epsilon; SPEC 1, 2)
+// Calibration of the IMU-to-GAP1 misalignment (delta, epsilon; docs/conventions.md, 2)
 // and the gyro scale factors s_x, s_y, s_z (case axes; omega_measured =
 // (1 + s) omega_true + bias) from a calibration campaign: `azt calibrate`.
 //
@@ -14,7 +14,7 @@
 //      sigma_delta ~ ARW / (Omega cos(phi) sqrt(T_static / 2)),
 //    e.g. KVH 1750 (2.67e-6 rad/sqrt(s)) at 47.4 deg, 1400 s of statics:
 //    2.1e-3 rad = 0.13 gon; a tactical-grade IMU is no north finder.
-//  * epsilon: at V = 100 gon and level, dA/d(eps) = 0 (SPEC 2: A = beta +
+//  * epsilon: at V = 100 gon and level, dA/d(eps) = 0 (docs/conventions.md: A = beta +
 //    arccos(-cot V e_U / |e_h|)); it is seen through tilts of the platform
 //    towards the line of sight (dA/d(eps) ~ tilt angle) or zenith angles
 //    away from 100 gon (dA/d(eps) ~ cot V).

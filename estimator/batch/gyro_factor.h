@@ -1,4 +1,4 @@
-// Gyro residual between two attitude states (SPEC 1, issue 5).
+// Gyro residual between two attitude states (docs/conventions.md, issue 5).
 //
 // n is the local NED frame at the platform's current position; it rotates
 // w.r.t. inertial space at omega_in_n = omega_ie_n(phi) + omega_en_n (earth
@@ -16,7 +16,7 @@
 //   r = Log( dR_b,meas(b, s)^T dR_b,pred ) / sigma,
 //   sigma = ARW * sqrt(dt)  (rad, per axis; ARW in rad/sqrt(s)),
 // valid for intervals of 0.1 s or more (real KVH samples are not white,
-// SPEC 1). Parameters: q_n_b(k) [4], q_n_b(k+1) [4], b_c [3] rad/s, s [3];
+// docs/conventions.md). Parameters: q_n_b(k) [4], q_n_b(k+1) [4], b_c [3] rad/s, s [3];
 // b_c is the set's constant bias or, with the Gauss-Markov drift model, the
 // bias of the interval's segment (bias_drift_factor.h).
 // The static variant uses one attitude block at both ends (Ceres does not

@@ -25,7 +25,7 @@
 // (3 tangent) per knot and 3 residuals per knot interval; at 0.1 s spacing a
 // 30 s ride has 300 knots instead of 7500 at 250 Hz, and the 0.1 s interval
 // is also the shortest over which ARW weighting is valid for real KVH data
-// (SPEC 1). Between static periods the chain of knots carries the ride;
+// (docs/conventions.md). Between static periods the chain of knots carries the ride;
 // within a static period the gyro data are chunked into `static_chunk_s`
 // (1 s) residuals whose both ends are the same state, so they observe
 // bias + earth rate directly.
@@ -75,7 +75,7 @@
 // datum; a station without readings is not estimated and reported).
 //
 // Residuals: gyro_factor.h (ARW-weighted over >= 0.1 s), static_accel_factor.h
-// (levelling), ac_factor.h (SPEC 2 autocollimation, sigma_AC), prior_factor.h.
+// (levelling), ac_factor.h (docs/conventions.md autocollimation, sigma_AC), prior_factor.h.
 // Derivatives by ceres::AutoDiffCostFunction; attitude on So3LeftManifold.
 //
 // Observability: the Jacobi-scaled normal matrix is factorised with a rank

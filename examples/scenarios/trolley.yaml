@@ -1,7 +1,7 @@
 # Horizontal transfer on a trolley (paper section 3.2.1): 25 m forth and
 # back along the comparator bench in ~80 s between ~120 s alignments, one
 # TPS. Closed loop: the end occupation TS2 is in truth the same set-up as
-# TS (SPEC 3.5), so its estimated offset is the misclosure. 5 sets.
+# TS (docs/campaign.md), so its estimated offset is the misclosure. 5 sets.
 name: trolley
 seed: 2
 rate_hz: 250

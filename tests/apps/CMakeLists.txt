@@ -117,7 +117,7 @@ set_tests_properties(apps.process_batch_no_static_period PROPERTIES
   DEPENDS apps.process_no_static_period FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED
   PASS_REGULAR_EXPRESSION "set01_imu\\.csv: set set01: no static period found")
 
-# --method batch: the joint adjustment with its SPEC 5 keys.
+# --method batch: the joint adjustment with its docs/results.md keys.
 add_test(NAME apps.process_batch COMMAND sh -c
   "( rm -rf ${P}/batch && ${AZT} simulate ${TT} --out ${P}/batch --sets 2 >/dev/null && ${AZT} process ${P}/batch/campaign.yaml --method batch --json ${P}/batch/p.json && grep -q '\"method\": \"batch\"' ${P}/batch/p.json && grep -q '\"variance_factor\"' ${P}/batch/p.json && grep -q '\"global_test\"' ${P}/batch/p.json && grep -q '\"outliers\"' ${P}/batch/p.json && grep -q '\"covariance\"' ${P}/batch/p.json && grep -q '\"orientation_offset_gon\"' ${P}/batch/p.json ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.process_batch PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION

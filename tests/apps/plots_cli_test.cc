@@ -88,7 +88,7 @@ std::string Scenario(const std::string& name) {
 }
 
 // Adds add_gon to the Hz of the first reading of `station` in a TPS text
-// file (SPEC 3.3: station time_s hz_gon ...): a gross error.
+// file (docs/formats.md: station time_s hz_gon ...): a gross error.
 void AddGrossError(const std::string& tps, const std::string& station,
                    double add_gon) {
   std::ifstream in(tps);

@@ -93,13 +93,13 @@ TEST_F(ProcessExport, BatchWritesReportResultAndExports) {
 
   const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/result.json"));
   ASSERT_EQ(j["method"], "batch");
-  // The CSV read back: the values of result.json, the matrix of its SPEC 5
+  // The CSV read back: the values of result.json, the matrix of its docs/results.md
   // covariance block (mgon^2), symmetric positive definite.
   const NetworkExport csv =
       ParseCovarianceCsv(Slurp(out + "/covariance.csv"), "covariance.csv");
   const std::size_t n = csv.parameters.size();
   ASSERT_EQ(n, 1u + j["transfers"].size());  // o_TS2 and the transfers
-  std::map<std::string, std::size_t> spec;   // SPEC 5 covariance index
+  std::map<std::string, std::size_t> spec;   // docs/results.md covariance index
   for (std::size_t i = 0; i < j["covariance"]["parameters"].size(); ++i)
     spec[j["covariance"]["parameters"][i].get<std::string>()] = i;
   std::vector<std::size_t> at;

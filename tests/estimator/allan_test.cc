@@ -155,7 +155,7 @@ TEST(Allan, ConstantRateGivesZero) {
   for (const AllanPoint& p : r.points) EXPECT_EQ(p.adev_deg_per_h, 0.0);
 }
 
-// White rate noise of ARW 0.55 deg/h/sqrt(Hz) at 250 Hz for 1 h (SPEC 1):
+// White rate noise of ARW 0.55 deg/h/sqrt(Hz) at 250 Hz for 1 h (docs/conventions.md):
 // the Allan deviation at tau = 1 s equals ARW within its confidence
 // interval, the slope is -1/2, the fit agrees.
 TEST(Allan, WhiteNoiseReadsArwAtOneSecond) {

@@ -1,4 +1,4 @@
-// The batch result in the pipeline's shape and its SPEC 5 JSON keys.
+// The batch result in the pipeline's shape and its docs/results.md JSON keys.
 #include "estimator/batch/batch_report.h"
 
 #include <gtest/gtest.h>

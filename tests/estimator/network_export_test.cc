@@ -119,7 +119,7 @@ TEST_F(NetworkExportTest, CsvRoundTripEqualsResultJson) {
   ASSERT_EQ(back.parameters.size(), ex.parameters.size());
   ExpectSpd(back.covariance_rad2, "the CSV matrix");
   ExpectMatrixNear(back.covariance_rad2, ex.covariance_rad2, "CSV matrix");
-  // The values equal those of result.json (the SPEC 5 keys).
+  // The values equal those of result.json (the docs/results.md keys).
   const ProcessResult p = batch::BatchToProcessResult(*data_, *result_);
   nlohmann::json j = ProcessResultToJson(p);
   for (std::size_t i = 0; i < back.parameters.size(); ++i) {

@@ -16,7 +16,7 @@ namespace azt {
 namespace test {
 
 // White rate noise of ARW (deg/h/sqrt(Hz)) at f_s: per-sample sigma =
-// ARW sqrt(f_s) (SPEC 1, paper eq. 3 with BW = f_s).
+// ARW sqrt(f_s) (docs/conventions.md, paper eq. 3 with BW = f_s).
 inline std::vector<double> WhiteRateNoise(std::size_t n, double rate_hz,
                                           double arw_deg_per_h_per_sqrt_hz,
                                           std::mt19937_64* rng) {

@@ -1,4 +1,4 @@
-// The SPEC 5 keys of the `process` JSON and the readable report.
+// The docs/results.md keys of the `process` JSON and the readable report.
 #include "estimator/process_report.h"
 
 #include <sstream>

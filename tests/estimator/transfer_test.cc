@@ -58,7 +58,7 @@ SetData MakeShaftSet(const std::string& name, double white_sigma_rad_s,
       a.station = stations[p];
       a.time_s = rest_t0[p] + dt;
       const std::size_t k = static_cast<std::size_t>(a.time_s * kRateHz);
-      // SPEC 1, level: Hz + o = heading + delta.
+      // docs/conventions.md, level: Hz + o = heading + delta.
       a.hz_rad =
           WrapRad0To2Pi(log.truth[k].yaw_rad + kDeltaRad - GonToRad(o_gon[p]));
       a.v_rad = GonToRad(100.0);

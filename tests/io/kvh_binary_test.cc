@@ -92,7 +92,7 @@ TEST(KvhBinary, SpecTestVectorDecodesExactly) {
   EXPECT_EQ(log.kind, ImuLogKind::kKvhBinaryA);
   EXPECT_EQ(log.crc_errors, 0);
   const ImuSample& s = log.samples[0];
-  // The float32 values of the SPEC, to their printed digits.
+  // The float32 values of the docs/, to their printed digits.
   EXPECT_NEAR(s.omega_ib_c_rad_s.x(), 2.0196e-5, 0.00005e-5);
   EXPECT_NEAR(s.omega_ib_c_rad_s.y(), 5.1599e-5, 0.00005e-5);
   EXPECT_NEAR(s.omega_ib_c_rad_s.z(), -1.3111e-5, 0.00005e-5);

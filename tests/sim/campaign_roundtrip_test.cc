@@ -1,5 +1,5 @@
 // campaign.yaml as azt simulate writes it is read by io/campaign.h
-// (LoadCampaign, SPEC 3.5) as it is, with the simulated truth in it.
+// (LoadCampaign, docs/campaign.md) as it is, with the simulated truth in it.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -70,7 +70,7 @@ TEST(Simulator, AcReadingsLevelReproduceHeadingPlusDelta) {
   for (const TpsReading& rd : set.readings) {
     period = rd.time_s < 20 ? 0 : rd.time_s < 55 ? 1 : 2;
     const double o = rd.station == "A" ? 37.12345 : 112.87654;
-    // SPEC 1: Hz + o = heading + delta (platform level, V = 100 gon).
+    // docs/conventions.md: Hz + o = heading + delta (platform level, V = 100 gon).
     const double lhs = WrapGon0To400(RadToGon(rd.hz_rad) + o);
     const double rhs = WrapGon0To400(DegToGon(headings_deg[period]) + 100.4321);
     EXPECT_NEAR(RadToMgon(GonToRad(WrapGonSymmetric(lhs - rhs))), 0.0,
