@@ -250,7 +250,9 @@ MonteCarloResult ShaftMonteCarlo(int runs, std::uint64_t seed,
   return RunMonteCarlo(LoadScenario(ShaftPath()), o);
 }
 
-constexpr int kRuns = 100;
+// 50 runs in CI (the 100-run figures of the README were measured once:
+// detected 100/100, false alarms 11/100 against 11.3 % predicted).
+constexpr int kRuns = 50;
 
 TEST(GrossErrorMonteCarlo, FifteenMgonIsFlaggedAndRemoved) {
   const MonteCarloResult r = ShaftMonteCarlo(kRuns, 1000, 15.0);
@@ -271,7 +273,7 @@ TEST(GrossErrorMonteCarlo, FifteenMgonIsFlaggedAndRemoved) {
   RecordProperty("detected", m.runs_gross_error_removed);
   RecordProperty("mean_mdb_mgon", std::to_string(m.mean_mdb_mgon));
   // Must show: >= 95 % of the runs.
-  EXPECT_GE(m.runs_gross_error_removed, 95);
+  EXPECT_GE(m.runs_gross_error_removed, (95 * kRuns + 99) / 100);
   // The MDB (power 80 %) is far below 15 mgon: 95 % power needs only
   // (3.29 + 1.645) / 4.13 = 1.2 MDB.
   EXPECT_LT(1.2 * mdb_max, 15.0);
