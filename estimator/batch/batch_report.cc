@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimator/batch/model_tests.h"
@@ -66,6 +67,50 @@ double AdjustedHeadingChange(const SetData& s, const SetEstimate& e,
   const double turns =
       std::round((integrated_rad - wrapped_rad) / (2.0 * kPi));
   return wrapped_rad + 2.0 * kPi * turns;
+}
+
+// The settings of a batch run, as complete as the Euler pipeline's
+// (pipeline.cc).
+void AppendBatchSettings(
+    const CampaignData& data, const BatchResult& r,
+    std::vector<std::pair<std::string, std::string>>* settings) {
+  auto num = [](const char* fmt, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), fmt, v);
+    return std::string(buf);
+  };
+  // "value fixed" or "value estimated, sigma s mgon".
+  auto parameter = [&](const char* fmt, double value, bool estimated,
+                       double sigma_rad) {
+    return num(fmt, value) +
+           (estimated ? " estimated, sigma " +
+                            num("%.3f", RadToMgon(sigma_rad)) + " mgon"
+                      : std::string(" fixed"));
+  };
+  auto& st = *settings;
+  st.emplace_back("method", MethodName(Method::kBatch));
+  st.emplace_back("adjustment",
+                  "joint least squares of all sets (Ceres): gyro rates over "
+                  "intervals, static specific force, AC readings; one "
+                  "attitude per static period, first occupation of each "
+                  "set as the transfers' datum");
+  bool drift = false;
+  for (const SetEstimate& e : r.sets) drift |= !e.bias_drift_t_s.empty();
+  st.emplace_back("gyro bias model",
+                  drift ? "Gauss-Markov drift (bias segments)"
+                        : "one constant bias per set");
+  st.emplace_back("latitude_deg",
+                  num("%.6f", RadToDeg(data.site.latitude_rad)));
+  st.emplace_back("arw_deg_per_h_per_sqrt_hz",
+                  num("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
+  st.emplace_back("ac_sigma_mgon", num("%g", RadToMgon(data.ac_sigma_rad)));
+  st.emplace_back("imu_to_gap1_offset_gon",
+                  parameter("%.5f", RadToGon(r.delta_rad), r.delta_estimated,
+                            r.delta_sigma_rad));
+  st.emplace_back("imu_to_gap1_tilt_mgon",
+                  parameter("%.3f", RadToMgon(r.epsilon_rad),
+                            r.epsilon_estimated, r.epsilon_sigma_rad));
+  st.emplace_back("batch variance factor", num("%.4f", r.variance_factor));
 }
 
 }  // namespace
@@ -201,44 +246,7 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
     p.stations.push_back(st);
   }
   p.summary = SummarizeByDirection(p.transfers);
-  // The settings as complete as the Euler pipeline's (pipeline.cc).
-  auto num = [](const char* fmt, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), fmt, v);
-    return std::string(buf);
-  };
-  auto& st = p.settings;
-  st.emplace_back("method", MethodName(Method::kBatch));
-  st.emplace_back("adjustment",
-                  "joint least squares of all sets (Ceres): gyro rates over "
-                  "intervals, static specific force, AC readings; one "
-                  "attitude per static period, first occupation of each "
-                  "set as the transfers' datum");
-  bool drift = false;
-  for (const SetEstimate& e : r.sets) drift |= !e.bias_drift_t_s.empty();
-  st.emplace_back("gyro bias model",
-                  drift ? "Gauss-Markov drift (bias segments)"
-                        : "one constant bias per set");
-  st.emplace_back("latitude_deg",
-                  num("%.6f", RadToDeg(data.site.latitude_rad)));
-  st.emplace_back("arw_deg_per_h_per_sqrt_hz",
-                  num("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
-  st.emplace_back("ac_sigma_mgon", num("%g", RadToMgon(data.ac_sigma_rad)));
-  st.emplace_back("imu_to_gap1_offset_gon",
-                  num("%.5f", RadToGon(r.delta_rad)) +
-                      (r.delta_estimated
-                           ? " estimated, sigma " +
-                                 num("%.3f", RadToMgon(r.delta_sigma_rad)) +
-                                 " mgon"
-                           : std::string(" fixed")));
-  st.emplace_back("imu_to_gap1_tilt_mgon",
-                  num("%.3f", RadToMgon(r.epsilon_rad)) +
-                      (r.epsilon_estimated
-                           ? " estimated, sigma " +
-                                 num("%.3f", RadToMgon(r.epsilon_sigma_rad)) +
-                                 " mgon"
-                           : std::string(" fixed")));
-  st.emplace_back("batch variance factor", num("%.4f", r.variance_factor));
+  AppendBatchSettings(data, r, &p.settings);
   // Loop misclosures: w and flags as for the Euler methods (one family of
   // transfers and loops, combination_tests.h); the batch's own tests of
   // the readings are its data snooping and group tests.
