@@ -64,12 +64,13 @@ double AngleFormat::Small(double rad) const {
                                     : RadToDeg(rad) * kArcsecPerDeg;
 }
 
-// The statistics of the joint batch adjustment a geodesist checks before
-// using its result: variance factor and global test, the AC readings
-// removed by data snooping, the largest w-tests with their minimal
-// detectable biases.
-static void WriteBatchStatistics(const batch::BatchResult& b,
-                                 const AngleFormat& u, std::ostream& out) {
+namespace {
+
+// The tests of the joint batch adjustment a geodesist checks before using
+// its result: variance factor and global test, the IMU-to-GAP1 offset, the
+// AC readings removed by data snooping (named by file:line and time).
+void WriteBatchTests(const batch::BatchResult& b, const AngleFormat& u,
+                     std::ostream& out) {
   char line[256];
   out << "\njoint adjustment (batch):\n";
   std::snprintf(line, sizeof(line),
@@ -94,38 +95,48 @@ static void WriteBatchStatistics(const batch::BatchResult& b,
   out << "\n";
   if (b.outliers.empty()) {
     out << "  data snooping: no AC reading flagged\n";
-  } else {
-    out << "  data snooping removed " << b.outliers.size()
-        << " AC reading(s):\n";
-    for (const batch::Outlier& o : b.outliers) {
-      std::snprintf(line, sizeof(line),
-                    "    round %d: set %s, reading %d at %s, w = %.2f, "
-                    "residual %.2f %s\n",
-                    o.iteration, o.set.c_str(), o.observation + 1,
-                    o.station.c_str(), o.w, u.Small(o.residual_rad),
-                    u.small_unit);
-      out << line;
-    }
+    return;
   }
+  out << "  data snooping removed " << b.outliers.size()
+      << " AC reading(s):\n";
+  for (const batch::Outlier& o : b.outliers) {
+    std::snprintf(line, sizeof(line), "w = %.2f, residual %.2f %s",
+                  o.w, u.Small(o.residual_rad), u.small_unit);
+    out << "    round " << o.iteration << ": set " << o.set << ", "
+        << o.station << " at "
+        << ReadingPlace(o.source_file, o.source_line, o.time_s) << ": "
+        << line << "\n";
+  }
+}
+
+// The details behind the batch tests: the largest w-tests with their
+// redundancy numbers and minimal detectable biases, and the solver's notes.
+void WriteBatchDetails(const batch::BatchResult& b, const AngleFormat& u,
+                       std::ostream& out) {
   std::vector<const batch::AcDiagnostic*> ac;
   for (const batch::AcDiagnostic& d : b.ac) ac.push_back(&d);
   std::sort(ac.begin(), ac.end(), [](const auto* a, const auto* c) {
     return std::abs(a->w) > std::abs(c->w);
   });
+  if (ac.empty() && b.messages.empty()) return;
+  out << "\njoint adjustment (batch), details:\n";
   if (!ac.empty()) {
     out << "  largest w-tests of the AC readings (w, redundancy r, MDB):\n";
-    for (size_t k = 0; k < ac.size() && k < 5; ++k) {
-      std::snprintf(line, sizeof(line),
-                    "    set %s reading %d at %s: w = %+.2f, r = %.2f, "
-                    "MDB %.2f %s\n",
-                    ac[k]->set.c_str(), ac[k]->observation + 1,
-                    ac[k]->station.c_str(), ac[k]->w, ac[k]->redundancy,
-                    u.Small(ac[k]->mdb_rad), u.small_unit);
-      out << line;
-    }
+  }
+  char line[160];
+  for (size_t k = 0; k < ac.size() && k < 5; ++k) {
+    std::snprintf(line, sizeof(line), "w = %+.2f, r = %.2f, MDB %.2f %s",
+                  ac[k]->w, ac[k]->redundancy, u.Small(ac[k]->mdb_rad),
+                  u.small_unit);
+    out << "    set " << ac[k]->set << ", " << ac[k]->station << " at "
+        << ReadingPlace(ac[k]->source_file, ac[k]->source_line,
+                        ac[k]->time_s)
+        << ": " << line << "\n";
   }
   for (const std::string& m : b.messages) out << "  note: " << m << "\n";
 }
+
+}  // namespace
 
 void WriteRunHeader(const RunInfo& run, std::ostream& out) {
   out << run.program << " - IMU-based azimuth transfer\n"
@@ -224,83 +235,124 @@ nlohmann::json FindingsToJson(const std::vector<Finding>& findings) {
   return a;
 }
 
-void WriteProcessReport(const ProcessResult& r, std::ostream& out,
-                        ReportUnits units) {
-  const AngleFormat u(units);
+namespace {
+
+// The processing of one set: samples, static periods with their readings,
+// alignment, transfers and loops.
+void WriteSetDetails(const ProcessResult& r, const SetResult& s,
+                     const AngleFormat& u, std::ostream& out) {
   const char* L = u.large_fmt;
   const std::string lu = std::string(" ") + u.large_unit;
   const std::string su = std::string(" ") + u.small_unit;
-  out << "azimuth transfer, method " << MethodName(r.method) << "\n";
-  WriteProcessStatus(r, out);
-  for (const SetResult& s : r.sets) {
-    out << "\nset " << s.name << ": ";
-    if (!s.ok) {
-      out << "FAILED\n  " << s.error << "\n";
+  out << "\nset " << s.name << ": ";
+  if (!s.ok) {
+    out << "FAILED\n  " << s.error << "\n";
+    return;
+  }
+  out << s.samples << " samples at " << Fmt("%.3f", s.rate_hz) << " Hz";
+  if (s.preprocess.outliers > 0 || !s.preprocess.filter.empty()) {
+    out << "; " << s.preprocess.outliers << " outliers replaced";
+    if (!s.preprocess.filter.empty()) out << "; " << s.preprocess.filter;
+  }
+  out << "\n  static periods (mean rate case x y z deg/h; mean specific "
+         "force m/s^2):\n";
+  for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+    const StaticPeriodReport& sp = s.static_periods[p];
+    const Eigen::Vector3d w = sp.mean_omega_ib_c_rad_s / DegPerHToRadPerS(1.0);
+    out << "    " << p + 1 << "  [" << Fmt("%.2f", sp.t0_s) << ", "
+        << Fmt("%.2f", sp.t1_s) << "] s  rate " << Fmt("%8.3f", w.x()) << " "
+        << Fmt("%8.3f", w.y()) << " " << Fmt("%8.3f", w.z()) << "  f "
+        << Fmt("%.5f", sp.mean_f_ib_c_m_s2.x()) << " "
+        << Fmt("%.5f", sp.mean_f_ib_c_m_s2.y()) << " "
+        << Fmt("%.5f", sp.mean_f_ib_c_m_s2.z());
+    if (sp.readings > 0) {
+      out << "  " << sp.readings << " readings (" << Join(sp.stations, ", ")
+          << ")";
+    }
+    out << "\n";
+  }
+  const AlignmentReport& a = s.alignment;
+  out << "  alignment on period " << a.period + 1 << " ("
+      << Fmt("%.1f", a.duration_s) << " s): gyro bias case "
+      << Fmt("%.4f", a.gyro_bias_c_rad_s.x() / DegPerHToRadPerS(1.0)) << " "
+      << Fmt("%.4f", a.gyro_bias_c_rad_s.y() / DegPerHToRadPerS(1.0)) << " "
+      << Fmt("%.4f", a.gyro_bias_c_rad_s.z() / DegPerHToRadPerS(1.0))
+      << " deg/h";
+  if (r.method == Method::kEuler1d) {
+    out << " (z only, earth rotation included)\n";
+  } else {
+    out << "\n    roll " << Fmt("%.4f", RadToDeg(a.roll_rad))
+        << " deg, pitch " << Fmt("%.4f", RadToDeg(a.pitch_rad))
+        << " deg, heading " << Fmt(L, u.Large(a.heading_rad)) << lu
+        << " from " << a.heading_source << "\n";
+  }
+  out << "  transfers:\n";
+  for (const TransferResult& t : s.transfers) {
+    out << "    " << t.from << " -> " << t.to << "  ["
+        << Fmt("%.2f", t.t_from_s) << " -> " << Fmt("%.2f", t.t_to_s)
+        << " s]  heading change " << Fmt(L, u.Large(t.heading_change_rad))
+        << lu << "  offset " << Fmt(L, u.Large(t.orientation_offset_rad))
+        << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su;
+    if (t.w_tested) {
+      out << "  w " << Fmt("%+.2f", t.w) << (t.flagged ? "  FLAGGED" : "");
+    } else if (r.method != Method::kBatch) {
+      out << "  w untestable";
+    }
+    out << "\n";
+  }
+  for (const LoopMisclosure& l : s.loops) {
+    out << "  loop " << Join(l.stations, " -> ") << ": misclosure "
+        << Fmt("%.2f", u.Small(l.misclosure_rad)) << su << " (sigma "
+        << Fmt("%.2f", u.Small(l.sigma_rad)) << ")";
+    out << "  w " << Fmt("%+.2f", l.w) << (l.flagged ? "  FLAGGED" : "");
+    out << "\n";
+  }
+}
+
+// The station orientations with their sigma, and the datum they refer to.
+void WriteStations(const ProcessResult& r, const AngleFormat& u,
+                   std::ostream& out) {
+  const std::string lu = std::string(" ") + u.large_unit;
+  const std::string su = std::string(" ") + u.small_unit;
+  std::vector<std::string> datum;
+  for (const StationResult& st : r.stations) {
+    if (st.known) datum.push_back(st.name);
+  }
+  out << (r.batch ? "\nstations (joint adjustment of all sets"
+                  : "\nstations (joint combination of all transfers");
+  out << "; orientation = azimuth of the Hz zero, in the frame of the datum "
+      << (datum.empty() ? std::string("(none)") : Join(datum, ", ")) << "):\n";
+  for (const StationResult& st : r.stations) {
+    out << "  " << st.name << ": ";
+    if (!st.determined) {
+      out << "not determined (no transfer connects it to a known station)\n";
       continue;
     }
-    out << s.samples << " samples at " << Fmt("%.3f", s.rate_hz) << " Hz";
-    if (s.preprocess.outliers > 0 || !s.preprocess.filter.empty()) {
-      out << "; " << s.preprocess.outliers << " outliers replaced";
-      if (!s.preprocess.filter.empty()) out << "; " << s.preprocess.filter;
+    out << Fmt(u.large_fmt, u.Large(st.orientation_rad)) << lu;
+    if (st.known && st.sigma_rad == 0.0) {
+      out << " (fixed datum)\n";
+      continue;
     }
-    out << "\n  static periods (mean rate case x y z deg/h; mean specific "
-           "force m/s^2):\n";
-    for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
-      const StaticPeriodReport& sp = s.static_periods[p];
-      const Eigen::Vector3d w = sp.mean_omega_ib_c_rad_s / DegPerHToRadPerS(1.0);
-      out << "    " << p + 1 << "  [" << Fmt("%.2f", sp.t0_s) << ", "
-          << Fmt("%.2f", sp.t1_s) << "] s  rate " << Fmt("%8.3f", w.x()) << " "
-          << Fmt("%8.3f", w.y()) << " " << Fmt("%8.3f", w.z()) << "  f "
-          << Fmt("%.5f", sp.mean_f_ib_c_m_s2.x()) << " "
-          << Fmt("%.5f", sp.mean_f_ib_c_m_s2.y()) << " "
-          << Fmt("%.5f", sp.mean_f_ib_c_m_s2.z());
-      if (sp.readings > 0) {
-        out << "  " << sp.readings << " readings (" << Join(sp.stations, ", ")
-            << ")";
-      }
-      out << "\n";
+    out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su;
+    if (r.sigma_scale != 1.0) {
+      out << " a priori, +- "
+          << Fmt("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
+          << " rescaled (s0 = " << Fmt("%.3f", r.sigma_scale) << ")";
     }
-    const AlignmentReport& a = s.alignment;
-    out << "  alignment on period " << a.period + 1 << " ("
-        << Fmt("%.1f", a.duration_s) << " s): gyro bias case "
-        << Fmt("%.4f", a.gyro_bias_c_rad_s.x() / DegPerHToRadPerS(1.0)) << " "
-        << Fmt("%.4f", a.gyro_bias_c_rad_s.y() / DegPerHToRadPerS(1.0)) << " "
-        << Fmt("%.4f", a.gyro_bias_c_rad_s.z() / DegPerHToRadPerS(1.0))
-        << " deg/h";
-    if (r.method == Method::kEuler1d) {
-      out << " (z only, earth rotation included)\n";
-    } else {
-      out << "\n    roll " << Fmt("%.4f", RadToDeg(a.roll_rad))
-          << " deg, pitch " << Fmt("%.4f", RadToDeg(a.pitch_rad))
-          << " deg, heading " << Fmt(L, u.Large(a.heading_rad)) << lu
-          << " from " << a.heading_source << "\n";
-    }
-    out << "  transfers:\n";
-    for (const TransferResult& t : s.transfers) {
-      out << "    " << t.from << " -> " << t.to << "  ["
-          << Fmt("%.2f", t.t_from_s) << " -> " << Fmt("%.2f", t.t_to_s)
-          << " s]  heading change " << Fmt(L, u.Large(t.heading_change_rad))
-          << lu << "  offset " << Fmt(L, u.Large(t.orientation_offset_rad))
-          << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su;
-      if (t.w_tested) {
-        out << "  w " << Fmt("%+.2f", t.w) << (t.flagged ? "  FLAGGED" : "");
-      } else if (r.method != Method::kBatch) {
-        out << "  w untestable";
-      }
-      out << "\n";
-    }
-    for (const LoopMisclosure& l : s.loops) {
-      out << "  loop " << Join(l.stations, " -> ") << ": misclosure "
-          << Fmt("%.2f", u.Small(l.misclosure_rad)) << su << " (sigma "
-          << Fmt("%.2f", u.Small(l.sigma_rad)) << ")";
-      out << "  w " << Fmt("%+.2f", l.w) << (l.flagged ? "  FLAGGED" : "");
-      out << "\n";
-    }
+    out << (st.known ? " (known, adjusted)" : "") << "\n";
   }
-  out << "\nsummary per direction (orientation offset):\n";
+}
+
+// The transfers per direction, the loops, and every transfer the w-tests
+// flagged.
+void WriteTransferSummary(const ProcessResult& r, const AngleFormat& u,
+                          std::ostream& out) {
+  const std::string lu = std::string(" ") + u.large_unit;
+  const std::string su = std::string(" ") + u.small_unit;
+  out << "\ntransfers per direction (orientation offset):\n";
   for (const DirectionSummary& d : r.summary) {
     out << "  " << d.from << " -> " << d.to << ": n " << d.count << ", mean "
-        << Fmt(L, u.Large(d.mean_rad)) << lu << ", SD "
+        << Fmt(u.large_fmt, u.Large(d.mean_rad)) << lu << ", SD "
         << Fmt("%.2f", u.Small(d.sd_rad)) << su << "\n";
   }
   if (!r.loops.empty()) {
@@ -320,34 +372,37 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
     }
     out << "\n";
   }
-  out << (r.batch ? "\nstations (joint adjustment of all sets):\n"
-                  : "\nstations (joint combination of all transfers):\n");
-  for (const StationResult& st : r.stations) {
-    out << "  " << st.name << ": ";
-    if (!st.determined) {
-      out << "not determined (no transfer connects it to a known station)\n";
-      continue;
-    }
-    out << Fmt(L, u.Large(st.orientation_rad)) << lu;
-    if (st.known && st.sigma_rad == 0.0) {
-      out << " (fixed datum)\n";
-    } else {
-      out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su;
-      if (r.sigma_scale != 1.0) {
-        out << " a priori, +- "
-            << Fmt("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
-            << " rescaled (s0 = " << Fmt("%.3f", r.sigma_scale) << ")";
-      }
-      out << (st.known ? " (known, adjusted)" : "") << "\n";
+  for (const SetResult& s : r.sets) {
+    for (const TransferResult& t : s.transfers) {
+      if (!t.flagged) continue;
+      out << "  FLAGGED: set " << s.name << " " << t.from << " -> " << t.to
+          << " [" << Fmt("%.2f", t.t_from_s) << " -> "
+          << Fmt("%.2f", t.t_to_s) << " s], w " << Fmt("%+.2f", t.w)
+          << "\n";
     }
   }
-  if (r.batch) WriteBatchStatistics(*r.batch, u, out);
+}
+
+}  // namespace
+
+void WriteProcessReport(const ProcessResult& r, std::ostream& out,
+                        ReportUnits units) {
+  const AngleFormat u(units);
+  out << "azimuth transfer, method " << MethodName(r.method) << "\n";
+  WriteProcessStatus(r, out);
+  out << "\n== summary ==\n";
+  WriteStations(r, u, out);
+  WriteTransferSummary(r, u, out);
+  if (r.batch) WriteBatchTests(*r.batch, u, out);
+  if (!r.failed_sets.empty()) {
+    out << "\nFAILED sets: " << Join(r.failed_sets, ", ") << "\n";
+  }
+  out << "\n== details per set ==\n";
+  for (const SetResult& s : r.sets) WriteSetDetails(r, s, u, out);
+  if (r.batch) WriteBatchDetails(*r.batch, u, out);
   out << "\nsettings:\n";
   for (const auto& kv : r.settings) {
     out << "  " << kv.first << ": " << kv.second << "\n";
-  }
-  if (!r.failed_sets.empty()) {
-    out << "\nFAILED sets: " << Join(r.failed_sets, ", ") << "\n";
   }
 }
 

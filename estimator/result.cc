@@ -1,5 +1,7 @@
 #include "estimator/result.h"
 
+#include <cstdio>
+
 namespace azt {
 
 const char* MethodName(Method method) {
@@ -24,6 +26,16 @@ const char* FindingSeverityName(FindingSeverity severity) {
       return "model rejected";
   }
   return "unknown";
+}
+
+std::string ReadingPlace(const std::string& source_file, int source_line,
+                         double time_s) {
+  char t[48];
+  std::snprintf(t, sizeof(t), "t = %.2f s", time_s);
+  if (source_file.empty()) return t;
+  std::string place = source_file;
+  if (source_line > 0) place += ":" + std::to_string(source_line);
+  return place + ", " + t;
 }
 
 std::vector<Finding> ProcessResult::AllFindings() const {

@@ -142,6 +142,12 @@ struct Finding {
   std::string message;
 };
 
+// Names one total-station reading as the user finds it in their files:
+// "set01_tps.gsi:7, t = 123.45 s" (file:line when known, and the time on
+// the IMU time scale).
+std::string ReadingPlace(const std::string& source_file, int source_line,
+                         double time_s);
+
 struct PreprocessReport {
   std::size_t outliers = 0;         // samples replaced by interpolation
   std::string filter;               // "" when no low-pass filter ran

@@ -195,7 +195,8 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
       f.check = "w_test";
       f.set = worst->set;
       f.station = worst->station;
-      f.where = "reading " + std::to_string(worst->observation + 1);
+      f.where = ReadingPlace(worst->source_file, worst->source_line,
+                             worst->time_s);
       f.message = std::to_string(beyond) +
                   " AC reading(s) still beyond the w-test's critical value " +
                   Fmt("%.2f", r.w_critical) + " after data snooping; worst w = " +
@@ -330,7 +331,7 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
     f.check = "snooping_removed";
     f.set = o.set;
     f.station = o.station;
-    f.where = "reading " + std::to_string(o.observation + 1) + ", " +
+    f.where = ReadingPlace(o.source_file, o.source_line, o.time_s) + ", " +
               RestText(o.period);
     f.message = "removed by data snooping: w = " + Fmt("%.1f", o.w) +
                 ", residual " + Fmt("%.2f", RadToMgon(o.residual_rad)) +

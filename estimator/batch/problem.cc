@@ -815,6 +815,12 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
     d.set_index = ref.set;
     d.observation = ref.index;
     d.station = ref.station;
+    {
+      const AcObservation& obs = c.sets[ref.set].ac[ref.index];
+      d.time_s = obs.time_s;
+      d.source_file = obs.source_file;
+      d.source_line = obs.source_line;
+    }
     d.sigma_rad = c.ac_sigma_rad;
     const double v = adj.cov.residuals()[row];
     d.residual_rad = v * c.ac_sigma_rad;
@@ -1262,7 +1268,9 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
     o.observation = d.observation;
     o.period = c.sets[d.set_index].ac[d.observation].period;
     o.station = d.station;
-    o.time_s = c.sets[d.set_index].ac[d.observation].time_s;
+    o.time_s = d.time_s;
+    o.source_file = d.source_file;
+    o.source_line = d.source_line;
     o.w = d.w;
     o.residual_rad = d.residual_rad;
     o.iteration = round;

@@ -213,6 +213,9 @@ struct AcDiagnostic {
   int set_index = -1;
   int observation = -1;  // index into SetData::ac
   std::string station;
+  double time_s = 0.0;      // of the reading (AcObservation::time_s)
+  std::string source_file;  // where the reading came from
+  int source_line = 0;
   double residual_rad = 0.0;  // Hz + o - A_pred
   double sigma_rad = 0.0;
   double redundancy = 0.0;  // r_i = 1 - (A (A^T P A)^-1 A^T P)_ii
@@ -227,6 +230,8 @@ struct Outlier {
   int period = -1;  // static period of the reading (SetData::static_periods)
   std::string station;
   double time_s = 0.0;  // of the reading (AcObservation::time_s)
+  std::string source_file;  // where the reading came from
+  int source_line = 0;
   double w = 0.0;
   double residual_rad = 0.0;
   int iteration = 0;  // data-snooping round that removed it (1-based)

@@ -86,14 +86,14 @@ set(TT "${PROJECT_SOURCE_DIR}/examples/scenarios/turning_table_level.yaml")
 add_test(NAME apps.process_ok COMMAND sh -c
   "( rm -rf ${P}/ok && ${AZT} simulate ${TT} --out ${P}/ok --sets 2 >/dev/null && ${AZT} process ${P}/ok/campaign.yaml --method euler1d --json ${P}/ok/p.json --out ${P}/ok/out && grep -q '\"method\": \"euler1d\"' ${P}/ok/p.json && grep -q '\"orientation_offset_gon\"' ${P}/ok/p.json && grep -q '\"sigma_mgon\"' ${P}/ok/p.json && test -s ${P}/ok/out/result.json && test -s ${P}/ok/out/report.txt && test ! -e ${P}/ok/out/covariance.csv && test -s ${P}/ok/out/heading.dat ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.process_ok PROPERTIES FAIL_REGULAR_EXPRESSION "AZT_CHECK_FAILED;FAILED" PASS_REGULAR_EXPRESSION
-  "set set01: .*TS -> TS2 .*offset .*set set02: .*summary per direction.*TS: 251\\.23456 gon \\(fixed datum\\).*TS2: .* mgon")
+  "== summary ==.*TS: 251\\.23456 gon \\(fixed datum\\).*TS2: .* mgon.*transfers per direction.*== details per set ==.*set set01: .*TS -> TS2 .*offset .*set set02: ")
 
 # A reading moved into the turn: set01 fails naming the TPS file and line,
 # set02 is still processed, exit 1.
 add_test(NAME apps.process_reading_outside COMMAND sh -c
   "( rm -rf ${P}/out1 && ${AZT} simulate ${TT} --out ${P}/out1 --sets 2 >/dev/null && sed -i '3s/^\\(TS *\\)[0-9.]*/\\1140.000/' ${P}/out1/set01_tps.txt && ${AZT} process ${P}/out1/campaign.yaml; test $? -eq 1 ) || echo AZT_CHECK_FAILED")
 set_tests_properties(apps.process_reading_outside PROPERTIES FAIL_REGULAR_EXPRESSION AZT_CHECK_FAILED PASS_REGULAR_EXPRESSION
-  "set set01: FAILED\n  [^\n]*set01_tps\\.txt:3: reading of station TS at t = 140\\.000 s[^\n]*outside every static period.*set set02: [0-9]+ samples.*TS -> TS2.*FAILED sets: set01")
+  "FAILED sets: set01.*set set01: FAILED\n  [^\n]*set01_tps\\.txt:3: reading of station TS at t = 140\\.000 s[^\n]*outside every static period.*set set02: [0-9]+ samples.*TS -> TS2")
 
 add_test(NAME apps.process_station_missing COMMAND sh -c
   "( rm -rf ${P}/miss && ${AZT} simulate ${TT} --out ${P}/miss --sets 2 >/dev/null && sed -i 's/^TS2 /TSX /' ${P}/miss/set02_tps.txt && ${AZT} process ${P}/miss/campaign.yaml; test $? -eq 1 ) || echo AZT_CHECK_FAILED")

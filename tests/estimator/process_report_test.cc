@@ -1,10 +1,12 @@
 // The docs/results.md keys of the `process` JSON and the readable report.
 #include "estimator/process_report.h"
 
+#include <memory>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "estimator/batch/problem.h"
 #include "models/angle.h"
 
 namespace azt {
@@ -74,6 +76,70 @@ TEST(ProcessReport, TextNamesFailuresAndStations) {
   EXPECT_NE(s.find("fixed datum"), std::string::npos);
   EXPECT_NE(s.find("LOST: not determined"), std::string::npos);
   EXPECT_NE(s.find("FAILED sets: set02"), std::string::npos);
+}
+
+// The answer first: status, then the summary (stations, transfers per
+// direction, the batch tests with every removed reading named by its file,
+// line and time), then the details per set, then the settings.
+TEST(ProcessReport, SummaryBeforeDetailsAndReadingsByFileLine) {
+  ProcessResult r = Sample();
+  r.method = Method::kBatch;
+  auto b = std::make_shared<batch::BatchResult>();
+  batch::Outlier o;
+  o.set = "set01";
+  o.station = "BOTTOM";
+  o.observation = 6;  // the 7th reading of the set: not what a user looks for
+  o.source_file = "set01_tps.txt";
+  o.source_line = 5;
+  o.time_s = 612.4;
+  o.w = 5.12;
+  o.residual_rad = MgonToRad(4.8);
+  o.iteration = 1;
+  b->outliers.push_back(o);
+  batch::AcDiagnostic d;
+  d.set = "set01";
+  d.station = "TOP";
+  d.source_file = "set01_tps.txt";
+  d.source_line = 2;
+  d.time_s = 35.5;
+  d.w = -0.9;
+  d.redundancy = 0.83;
+  d.mdb_rad = MgonToRad(2.26);
+  b->ac.push_back(d);
+  r.batch = b;
+  r.settings.push_back({"method", "batch"});
+  std::ostringstream out;
+  WriteProcessReport(r, out);
+  const std::string s = out.str();
+  const std::size_t status = s.find("status:");
+  const std::size_t summary = s.find("== summary ==");
+  const std::size_t stations = s.find("BOTTOM: 112.87654 gon");
+  const std::size_t tests = s.find("global test:");
+  const std::size_t removed = s.find(
+      "round 1: set set01, BOTTOM at set01_tps.txt:5, t = 612.40 s: w = 5.12");
+  const std::size_t details = s.find("== details per set ==");
+  const std::size_t set01 = s.find("set set01: ");
+  const std::size_t largest = s.find(
+      "set set01, TOP at set01_tps.txt:2, t = 35.50 s: w = -0.90, r = 0.83");
+  const std::size_t settings = s.find("settings:");
+  for (std::size_t p : {status, summary, stations, tests, removed, details,
+                        set01, largest, settings}) {
+    ASSERT_NE(p, std::string::npos) << s;
+  }
+  EXPECT_LT(status, summary);
+  EXPECT_LT(summary, stations);
+  EXPECT_LT(stations, tests);
+  EXPECT_LT(tests, removed);
+  EXPECT_LT(removed, details);
+  EXPECT_LT(details, set01);
+  EXPECT_LT(set01, largest);
+  EXPECT_LT(largest, settings);
+  EXPECT_EQ(s.find("reading 7"), std::string::npos) << s;
+  const nlohmann::json j = ProcessResultToJson(r);
+  const nlohmann::json& jo = j.at("outliers").at(0);
+  EXPECT_EQ(jo.at("file"), "set01_tps.txt");
+  EXPECT_EQ(jo.at("line"), 5);
+  EXPECT_NEAR(jo.at("time_s").get<double>(), 612.4, 1e-12);
 }
 
 // --units deg: the same numbers in degrees and arc seconds
