@@ -1,5 +1,7 @@
 #include "estimator/network_export.h"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -109,34 +111,117 @@ const char* KindName(ExportParameter::Kind k) {
 
 }  // namespace
 
+namespace {
+
+int CovarianceIndex(const batch::BatchResult& r, const std::string& name,
+                    const std::string& campaign_name) {
+  for (std::size_t i = 0; i < r.covariance.parameters.size(); ++i)
+    if (r.covariance.parameters[i] == "o_" + name) return static_cast<int>(i);
+  throw InputError(
+      campaign_name, 0,
+      "station " + name + " is estimated but has no covariance entry");
+}
+
+std::string Mgon(double rad) { return Num("%.4f", RadToMgon(rad)); }
+
+// The header lines on the datum (NetworkExport::header).
+std::vector<std::string> DatumHeader(const NetworkExport& e) {
+  std::vector<std::string> h;
+  if (e.datum.empty()) {
+    h.push_back("datum: no known station");
+    return h;
+  }
+  std::string d = "datum (known stations, not exported as results):";
+  bool weighted = false;
+  for (const DatumStation& s : e.datum) {
+    d += " " + s.station + " " + Num("%.9f", RadToGon(s.orientation_rad)) +
+         " gon " +
+         (s.sigma_rad > 0.0 ? "sigma " + Mgon(s.sigma_rad) + " mgon"
+                            : std::string("fixed"));
+    weighted |= s.sigma_rad > 0.0;
+  }
+  h.push_back(d);
+  if (e.datum_sigma_included && weighted) {
+    h.push_back(
+        "station covariance INCLUDES the datum's sigma and the correlations "
+        "it induces: for a network that does not hold the datum (merged "
+        "into the network that supplied the datum it would count twice)");
+  } else {
+    h.push_back(
+        "station values and covariance are CONDITIONAL ON THE DATUM (as if "
+        "the known stations were exact at their given values): the network "
+        "must hold the datum itself" +
+        std::string(e.datum_sigma_included
+                        ? "; the datum is fixed, so there is no sigma to "
+                          "include"
+                        : "; azt process --export_datum_sigma includes the "
+                          "weighted datum's sigma"));
+  }
+  h.push_back(
+      "sigmas a-priori (not scaled by the a-posteriori variance factor)");
+  return h;
+}
+
+}  // namespace
+
 NetworkExport BuildNetworkExport(const batch::BatchResult& r,
-                                 const std::string& campaign_name) {
+                                 const std::string& campaign_name,
+                                 const ExportOptions& options) {
   NetworkExport e;
   e.campaign = campaign_name;
   e.variance_factor = r.variance_factor;
-  std::vector<int> joint_index;  // into r.covariance
+  e.datum_sigma_included = options.include_datum_sigma;
+  std::vector<int> x_index, d_index;  // into r.covariance
+  Eigen::VectorXd d_shift_rad;        // d0 - d^ of the weighted datum
+  std::vector<double> shifts;
   for (const batch::StationEstimate& s : r.stations) {
+    if (s.known) {
+      DatumStation d{s.name, s.orientation_rad, s.estimated ? s.sigma_rad : 0};
+      if (options.stations != nullptr) {
+        for (const StationSpec& st : *options.stations) {
+          if (st.name != s.name || !st.orientation_gon) continue;
+          d.orientation_rad = GonToRad(*st.orientation_gon);
+          d.sigma_rad = MgonToRad(st.sigma_mgon);
+        }
+      }
+      if (s.estimated) {
+        d_index.push_back(CovarianceIndex(r, s.name, campaign_name));
+        shifts.push_back(
+            WrapRadSymmetric(d.orientation_rad - s.orientation_rad));
+      }
+      e.datum.push_back(d);
+      continue;
+    }
     if (!s.estimated) continue;
-    int idx = -1;
-    for (std::size_t i = 0; i < r.covariance.parameters.size(); ++i) {
-      if (r.covariance.parameters[i] == "o_" + s.name)
-        idx = static_cast<int>(i);
-    }
-    if (idx < 0) {
-      throw InputError(
-          campaign_name, 0,
-          "station " + s.name + " is estimated but has no covariance entry");
-    }
     ExportParameter p;
     p.kind = ExportParameter::Kind::kStation;
     p.name = "o_" + s.name;
     p.station = s.name;
-    p.value_rad = WrapRad0To2Pi(s.orientation_rad);
-    p.sigma_rad = s.sigma_rad;
+    p.value_rad = s.orientation_rad;
     e.parameters.push_back(p);
-    joint_index.push_back(idx);
+    x_index.push_back(CovarianceIndex(r, s.name, campaign_name));
   }
-  const std::size_t ns = e.parameters.size();
+  const std::size_t ns = e.parameters.size(), nd = d_index.size();
+  const Eigen::MatrixXd& S = r.covariance.matrix;
+  Eigen::MatrixXd Sxx(ns, ns), Sxd(ns, nd), Sdd(nd, nd);
+  for (std::size_t a = 0; a < ns; ++a) {
+    for (std::size_t b = 0; b < ns; ++b) Sxx(a, b) = S(x_index[a], x_index[b]);
+    for (std::size_t b = 0; b < nd; ++b) Sxd(a, b) = S(x_index[a], d_index[b]);
+  }
+  for (std::size_t a = 0; a < nd; ++a)
+    for (std::size_t b = 0; b < nd; ++b) Sdd(a, b) = S(d_index[a], d_index[b]);
+  Eigen::VectorXd x_shift = Eigen::VectorXd::Zero(ns);
+  if (nd > 0 && !options.include_datum_sigma) {
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Sdd);
+    d_shift_rad = Eigen::Map<const Eigen::VectorXd>(shifts.data(), nd);
+    x_shift = Sxd * ldlt.solve(d_shift_rad);
+    Sxx -= Sxd * ldlt.solve(Sxd.transpose());
+  }
+  for (std::size_t a = 0; a < ns; ++a) {
+    ExportParameter& p = e.parameters[a];
+    p.value_rad = WrapRad0To2Pi(p.value_rad + x_shift(a));
+    p.sigma_rad = std::sqrt(std::max(0.0, Sxx(a, a)));
+  }
   for (const batch::TransferEstimate& t : r.transfers) {
     ExportParameter p;
     p.kind = ExportParameter::Kind::kTransfer;
@@ -155,18 +240,20 @@ NetworkExport BuildNetworkExport(const batch::BatchResult& r,
                      "the transfer covariance does not match the transfers");
   }
   e.covariance_rad2 = Eigen::MatrixXd::Zero(n, n);
-  for (std::size_t a = 0; a < ns; ++a)
-    for (std::size_t b = 0; b < ns; ++b)
-      e.covariance_rad2(a, b) =
-          r.covariance.matrix(joint_index[a], joint_index[b]);
+  e.covariance_rad2.topLeftCorner(ns, ns) = Sxx;
   if (nt > 0)
     e.covariance_rad2.block(ns, ns, nt, nt) = r.transfer_covariance.matrix;
+  e.header = DatumHeader(e);
+  if (!options.frame.empty()) {
+    e.header.insert(e.header.begin(), "frame of every value: " + options.frame);
+  }
   return e;
 }
 
 AzimuthExport BuildAzimuthExport(const NetworkExport& ex,
                                  const std::vector<StationSpec>& stations) {
   AzimuthExport out;
+  out.header = ex.header;
   std::vector<int> rows;
   for (const StationSpec& st : stations) {
     int idx = -1;
@@ -180,8 +267,10 @@ AzimuthExport BuildAzimuthExport(const NetworkExport& ex,
         out.notes.push_back(
             "station " + st.name + ": reference " + st.reference->target +
             " not exported, the orientation is " +
-            (st.orientation_gon ? "the fixed datum (not an azt result)"
-                                : "not estimated"));
+            (st.orientation_gon
+                 ? std::string(st.sigma_mgon > 0.0 ? "weighted" : "fixed") +
+                       " datum (the network's input, not an azt result)"
+                 : std::string("not estimated")));
       }
       continue;
     }
@@ -197,6 +286,7 @@ AzimuthExport BuildAzimuthExport(const NetworkExport& ex,
     a.hz_rad = GonToRad(st.reference->hz_gon);
     a.hz_sigma_rad = MgonToRad(st.reference->sigma_mgon);
     a.azimuth_rad = WrapRad0To2Pi(ex.parameters[idx].value_rad + a.hz_rad);
+    a.yaml_line = st.yaml_line;
     out.azimuths.push_back(a);
     rows.push_back(idx);
   }
@@ -219,8 +309,9 @@ std::string CovarianceCsv(const NetworkExport& ex) {
   o << "# azt covariance export for network adjustment, campaign '"
     << ex.campaign << "'\n"
     << "# batch adjustment, a-posteriori variance factor s0^2 = "
-    << Num("%.4f", ex.variance_factor) << " (covariance not scaled by it)\n"
-    << "# kind station: orientation o of the station (joint adjustment of all "
+    << Num("%.4f", ex.variance_factor) << " (covariance not scaled by it)\n";
+  for (const std::string& h : ex.header) o << "# " << h << "\n";
+  o << "# kind station: orientation o of the station (joint adjustment of all "
        "sets), azimuth of a line of sight = Hz + o, value in [0, 400) gon\n"
     << "# kind transfer: orientation offset o_to - o_from of one ride (set "
        "alone, its first occupation as datum), value in (-200, 200] gon\n"
@@ -372,8 +463,19 @@ nlohmann::json CovarianceJson(const NetworkExport& ex) {
       row.push_back(ex.covariance_rad2(i, j) * f * f);
     matrix.push_back(row);
   }
+  json datum = json::array();
+  for (const DatumStation& d : ex.datum) {
+    datum.push_back({{"station", d.station},
+                     {"orientation_gon", RadToGon(d.orientation_rad)},
+                     {"sigma_mgon", RadToMgon(d.sigma_rad)},
+                     {"kind", d.sigma_rad > 0.0 ? "weighted" : "fixed"}});
+  }
   return {{"campaign", ex.campaign},
           {"variance_factor", ex.variance_factor},
+          {"datum", datum},
+          {"conditional_on_datum", !ex.datum_sigma_included},
+          {"sigma", "a-priori"},
+          {"header", ex.header},
           {"parameters", names},
           {"units", units},
           {"matrix", matrix},
@@ -393,8 +495,9 @@ std::string GamaLocalXml(const AzimuthExport& az,
     << "<gama-local xmlns=\"http://www.gnu.org/software/gama/gama-local\">\n"
     << "<network axes-xy=\"ne\" angles=\"left-handed\">\n"
     << "<description>\n"
-    << XmlEscape(description) << "\n"
-    << "Azimuths (gon, clockwise from north) from the station orientations o "
+    << XmlEscape(description) << "\n";
+  for (const std::string& h : az.header) o << XmlEscape(h) << ".\n";
+  o << "Azimuths (gon, clockwise from north) from the station orientations o "
        "of the IMU azimuth transfer: azimuth(station -> target) = o + "
        "Hz(target). "
        "The covariance matrix is in cc^2 (1 mgon^2 = 100 cc^2). Merge the obs "
@@ -434,29 +537,51 @@ std::string GamaLocalXml(const AzimuthExport& az,
   return o.str();
 }
 
+std::string Jag3dRefusal(const AzimuthExport& az, int* yaml_line) {
+  *yaml_line = 0;
+  for (const AzimuthObservation& a : az.azimuths) {
+    for (const std::string* name : {&a.from, &a.to}) {
+      if (name->find_first_of(" \t") == std::string::npos) continue;
+      *yaml_line = a.yaml_line;
+      return "JAG3D: the name '" + *name +
+             "' has a blank, and JAG3D's flat-file reader splits on blanks "
+             "(names are not mapped); rename the station or target, or use "
+             "gama-local.xml / covariance.csv";
+    }
+  }
+  const Eigen::MatrixXd& C = az.covariance_rad2;
+  for (Eigen::Index i = 0; i < C.rows(); ++i) {
+    for (Eigen::Index j = i + 1; j < C.cols(); ++j) {
+      const double rho = C(i, j) / std::sqrt(C(i, i) * C(j, j));
+      if (std::abs(rho) <= kJag3dMaxCorrelation) continue;
+      return "JAG3D: the azimuths " + az.azimuths[i].from + "->" +
+             az.azimuths[i].to + " and " + az.azimuths[j].from + "->" +
+             az.azimuths[j].to + " are correlated (" + Num("%+.3f", rho) +
+             ") and the flat file carries no correlations; use "
+             "gama-local.xml (with its cov-mat) or covariance.csv";
+    }
+  }
+  return "";
+}
+
 std::string Jag3dDirections(const AzimuthExport& az,
                             const std::string& campaign_name) {
+  int line = 0;
+  const std::string refusal = Jag3dRefusal(az, &line);
+  if (!refusal.empty()) throw InputError(campaign_name, line, refusal);
   std::ostringstream o;
-  const std::size_t n = az.azimuths.size();
   o << "# azt: station orientations of campaign '" << campaign_name
     << "' as azimuths, JAG3D flat file (Import > Observations > Directions)\n"
     << "# columns: station target value sigma, both in gon (the project's "
        "angle unit)\n"
     << "# the values are azimuths = o + Hz(target): in the properties of the "
        "imported direction group switch the orientation parameter off (not "
-       "estimated, 0)\n"
-    << "# the flat format has no covariances; the correlations of these "
-       "azimuths (rows and columns in file order):\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    o << "#  ";
-    for (std::size_t j = 0; j < n; ++j) {
-      const double c =
-          az.covariance_rad2(i, j) /
-          std::sqrt(az.covariance_rad2(i, i) * az.covariance_rad2(j, j));
-      o << " " << Num("%+.4f", c);
-    }
-    o << "\n";
-  }
+       "estimated, 0)\n";
+  for (const std::string& h : az.header) o << "# " << h << "\n";
+  o << "# the flat format carries no correlations: this file is written "
+       "only for uncorrelated azimuths (|correlation| <= "
+    << Num("%.2f", kJag3dMaxCorrelation)
+    << "); correlated ones go through gama-local.xml or covariance.csv\n";
   for (const AzimuthObservation& a : az.azimuths) {
     o << a.from << " " << a.to << " " << Num("%.9f", RadToGon(a.azimuth_rad))
       << " " << Num("%.9f", RadToGon(a.sigma_rad)) << "\n";

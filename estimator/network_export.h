@@ -8,18 +8,19 @@
 //   (c) as a JAG3D flat observation file (directions whose group
 //       orientation the user switches off, so that they act as azimuths).
 //
-// From orientation to azimuth. A station orientation o_j (docs/conventions.md: azimuth
-// of a line of sight = Hz + o_j) is not an observation between two points;
-// it becomes one when the station's Hz circle reading hz_T to a network
+// From orientation to azimuth. A station orientation o_j (docs/conventions.md:
+// azimuth of a line of sight = Hz + o_j) is not an observation between two
+// points; it becomes one when the station's Hz circle reading hz_T to a network
 // point T is known:  azimuth(j -> T) = o_j + hz_T. The campaign gives that
 // reading per station (io/campaign.h StationReference). Since hz_T is a
 // reading with its own sigma s_T (independent of the IMU data),
 //   Cov(az) = Cov(o) + diag(s_T^2).
-// The azimuths are in the frame of the campaign's datum: with a network
-// orientation as datum they are network (grid) bearings. A fixed datum
-// station (sigma 0) is not exported: its azimuth is the network's input,
-// not an azt result. Stations without a reference are left out of (b)
-// and (c) with a note; (a) always holds every estimated orientation.
+// The azimuths are in the frame of the campaign's datum. Known stations,
+// fixed or weighted, are the datum: never exported (their azimuth is the
+// network's input, not an azt result), and the exported station
+// covariance is conditional on them (BuildNetworkExport; the headers say
+// so). Stations without a reference are left out of (b) and (c) with a
+// note; (a) always holds every estimated, unknown orientation.
 //
 // Stations and transfers: both come from the same data (the stations from
 // the joint adjustment, each transfer from its own ride with the set's
@@ -57,18 +58,57 @@ struct ExportParameter {
   double sigma_rad = 0.0;
 };
 
+// A known station of the campaign (the datum): never exported as a result.
+struct DatumStation {
+  std::string station;
+  double orientation_rad = 0.0;  // as given in the campaign
+  double sigma_rad = 0.0;        // 0: fixed
+};
+
 struct NetworkExport {
   std::string campaign;  // campaign name, for the file headers
   double variance_factor = 0.0;
   std::vector<ExportParameter> parameters;  // stations, then transfers
   Eigen::MatrixXd covariance_rad2;          // in the order of parameters
+  std::vector<DatumStation> datum;          // the known stations
+  // false: the station covariance (and values) are conditional on the
+  // datum, as if every known station were exact at its given value; true:
+  // the weighted datum's sigma is included with the correlations that
+  // follow (ExportOptions::include_datum_sigma).
+  bool datum_sigma_included = false;
+  // What the file headers say about the datum and the sigmas, one line
+  // each (without comment markers).
+  std::vector<std::string> header;
 };
 
-// The estimated station orientations (in the order of result.stations)
-// and all per-ride transfers. Throws InputError (file = campaign) when the
+struct ExportOptions {
+  // Include the sigma of the weighted known stations in the exported
+  // station covariance (for a network that does not hold the datum
+  // itself). Default: conditional on the datum, for a network that does
+  // (merging the datum's own information again would count it twice).
+  bool include_datum_sigma = false;
+  // The campaign's stations: the given orientations of the known ones.
+  // Without them the conditional values are taken at the datum's
+  // adjusted orientation.
+  const std::vector<StationSpec>* stations = nullptr;
+  // The frame of the orientations (ProcessResult::frame), for the header.
+  std::string frame;
+};
+
+// The estimated station orientations (in the order of result.stations;
+// known stations, fixed or weighted, are the datum and are left out) and
+// all per-ride transfers. Throws InputError (file = campaign) when the
 // adjustment has no covariance for an estimated station (a bug upstream).
+//
+// Conditional on the datum. With x the unknown stations and d the weighted
+// known ones (joint covariance blocks S_xx, S_xd, S_dd, adjusted d^, given
+// d0), the export holds
+//   x | d0 = x^ + S_xd S_dd^-1 (d0 - d^),   S_x|d = S_xx - S_xd S_dd^-1 S_dx
+// (the fixed-datum solution, exact for the linearised adjustment); with
+// include_datum_sigma, x^ and S_xx. A fixed datum is conditional already.
 NetworkExport BuildNetworkExport(const batch::BatchResult& result,
-                                 const std::string& campaign_name);
+                                 const std::string& campaign_name,
+                                 const ExportOptions& options = {});
 
 struct AzimuthObservation {
   std::string from;          // station
@@ -77,12 +117,14 @@ struct AzimuthObservation {
   double hz_rad = 0.0;
   double hz_sigma_rad = 0.0;
   double sigma_rad = 0.0;  // sqrt(var(o) + s_hz^2)
+  int yaml_line = 0;       // of the station in the campaign, for messages
 };
 
 struct AzimuthExport {
   std::vector<AzimuthObservation> azimuths;
   Eigen::MatrixXd covariance_rad2;
-  std::vector<std::string> notes;  // stations left out and why
+  std::vector<std::string> notes;   // stations left out and why
+  std::vector<std::string> header;  // NetworkExport::header
 };
 
 // Azimuths of the exported stations that have a reference in `stations`.
@@ -107,19 +149,27 @@ NetworkExport ParseCovarianceCsv(const std::string& text,
 nlohmann::json CovarianceJson(const NetworkExport& exported);
 
 // (b) GNU Gama local XML: <gama-local><network axes-xy="ne"
-// angles="left-handed"> (azimuths clockwise from north, docs/conventions.md) with one
-// <obs> cluster of <azimuth [from] to val/> (gon; a single azimuth takes
-// its standpoint from <obs from>) and <cov-mat dim band>
-// holding the upper band row by row in cc^2 (band = dim - 1: full).
-// The document carries no points; merge the <obs> element into the
-// network's <points-observations>. Requires at least one azimuth.
+// angles="left-handed"> (azimuths clockwise from north, docs/conventions.md)
+// with one <obs> cluster of <azimuth [from] to val/> (gon; a single azimuth
+// takes its standpoint from <obs from>) and <cov-mat dim band> holding the
+// upper band row by row in cc^2 (band = dim - 1: full). The document carries no
+// points; merge the <obs> element into the network's <points-observations>.
+// Requires at least one azimuth.
 std::string GamaLocalXml(const AzimuthExport& azimuths,
                          const std::string& description);
 
 // (c) JAG3D flat file for Import > Observations > Directions: one line
 // "station target value sigma" per azimuth (value and sigma in gon, the
-// angle unit of the project). The format has no covariances: the header
-// says so and gives the correlation matrix as comments.
+// angle unit of the project). The format has no covariances, so it is only
+// offered for azimuths that are uncorrelated (a single one, or every
+// |correlation| <= kJag3dMaxCorrelation), and JAG3D's reader splits on
+// blanks, so names with a blank are refused (not mapped: a renamed point
+// would not meet the network's own). Jag3dRefusal says why a file cannot
+// be written ("" when it can; *yaml_line the station's campaign line);
+// Jag3dDirections throws InputError (file = campaign_name) with that
+// reason.
+constexpr double kJag3dMaxCorrelation = 0.01;
+std::string Jag3dRefusal(const AzimuthExport& azimuths, int* yaml_line);
 std::string Jag3dDirections(const AzimuthExport& azimuths,
                             const std::string& campaign_name);
 

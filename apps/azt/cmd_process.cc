@@ -46,6 +46,11 @@ DEFINE_string(export, "all",
               "write, a list of csv, json, gama, jag3d, or all (default: "
               "those the campaign allows; gama and jag3d need a station "
               "'reference'), or none");
+DEFINE_bool(export_datum_sigma, false,
+            "with --out and --method batch: the exported station "
+            "covariance includes the sigma of the weighted known stations "
+            "(for a network that does not hold the datum); default: "
+            "conditional on the datum (docs/exports.md)");
 // Shared with 'simulate' (defined in cmd_simulate.cc): here the folder for
 // report.txt, result.json, the exports and the plots.
 DECLARE_string(out);
@@ -112,7 +117,11 @@ std::vector<OutFile> BuildExports(const std::string& campaign_path,
     return files;
   }
   const Campaign campaign = LoadCampaign(campaign_path);
-  const NetworkExport ex = BuildNetworkExport(*r.batch, campaign.name);
+  ExportOptions options;
+  options.include_datum_sigma = FLAGS_export_datum_sigma;
+  options.stations = &campaign.stations;
+  const NetworkExport ex = BuildNetworkExport(*r.batch, campaign.name, options);
+  for (const std::string& h : ex.header) s << "  " << h << "\n";
   if (choice.csv) files.push_back({"covariance.csv", CovarianceCsv(ex)});
   if (choice.json) {
     files.push_back({"covariance.json", CovarianceJson(ex).dump(2) + "\n"});
@@ -145,12 +154,22 @@ std::vector<OutFile> BuildExports(const std::string& campaign_path,
       if (choice.gama) {
         files.push_back({"gama-local.xml", GamaLocalXml(az, d.str())});
       }
-      if (choice.jag3d) {
+      int jag3d_line = 0;
+      const std::string jag3d_refusal =
+          choice.jag3d ? Jag3dRefusal(az, &jag3d_line) : std::string();
+      if (!jag3d_refusal.empty()) {
+        if (choice.named) {
+          throw InputError(campaign.path, jag3d_line,
+                           "--export jag3d: " + jag3d_refusal);
+        }
+        s << "  jag3d-directions.txt: not written: " << jag3d_refusal << "\n";
+      } else if (choice.jag3d) {
         files.push_back(
             {"jag3d-directions.txt", Jag3dDirections(az, campaign.name)});
       }
+      const bool jag3d = choice.jag3d && jag3d_refusal.empty();
       s << "  " << (choice.gama ? "gama-local.xml " : "")
-        << (choice.jag3d ? "jag3d-directions.txt " : "") << "with "
+        << (jag3d ? "jag3d-directions.txt " : "") << "with "
         << az.azimuths.size() << " azimuth(s):";
       for (const AzimuthObservation& a : az.azimuths)
         s << " " << a.from << "->" << a.to;
@@ -365,7 +384,8 @@ int RunProcess(const std::vector<std::string>& positional) {
 extern const Command kProcessCommand = {
     "process",
     "process CAMPAIGN.yaml [--method euler1d|euler3d|batch] [--json F] "
-    "[--out DIR] [--units gon|deg] [--export csv,json,gama,jag3d]",
+    "[--out DIR] [--units gon|deg] [--export csv,json,gama,jag3d] "
+    "[--export_datum_sigma]",
     "azimuth transfer of a campaign (Euler baseline or batch adjustment)",
     "Reads the campaign file, its IMU logs and TPS files, detects the static\n"
     "periods, aligns once per set on the first static period, integrates the\n"
@@ -389,12 +409,17 @@ extern const Command kProcessCommand = {
     "jag3d-directions.txt\n"
     "(JAG3D flat file) for the stations with a 'reference' in the campaign\n"
     "(stations: NAME: {reference: {target: POINT, hz_gon: READING}}).\n"
+    "Known stations (fixed or weighted) are the datum and are not exported;\n"
+    "the station covariance is conditional on the datum unless\n"
+    "--export_datum_sigma includes the weighted datum's sigma\n"
+    "(docs/exports.md).\n"
     "The folder belongs to the run: files of azt process's own names that an\n"
     "earlier run left and this one does not write are removed (other files\n"
     "are left alone). The report starts with a header (version, UTC time,\n"
     "command line, every input file with its size and SHA-256).\n"
     "--units deg gives the report and plots in degrees and arc seconds.",
-    {"method", "json", "out", "units", "export", "outlier_threshold_deg_s",
+    {"method", "json", "out", "units", "export", "export_datum_sigma",
+     "outlier_threshold_deg_s",
      "lowpass_hz", "velocity_threshold_m_s", "rotation_threshold_deg_s",
      "min_static_s", "min_alignment_s"},
     &RunProcess};

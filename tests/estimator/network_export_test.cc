@@ -211,17 +211,19 @@ TEST_F(NetworkExportTest, ReferenceSigmaAddsToTheDiagonalOnly) {
 
 TEST_F(NetworkExportTest, Jag3dLinesAreStationTargetValueSigma) {
   const NetworkExport ex = BuildNetworkExport(*result_, "synthetic");
-  const AzimuthExport az = BuildAzimuthExport(ex, References());
-  std::istringstream in(Jag3dDirections(az, "synthetic"));
+  // One azimuth (BOTTOM only): no correlations to lose.
+  std::vector<StationSpec> refs = References();
+  refs.pop_back();
+  const AzimuthExport az = BuildAzimuthExport(ex, refs);
+  ASSERT_EQ(az.azimuths.size(), 1u);
+  const std::string text = Jag3dDirections(az, "synthetic");
+  EXPECT_NE(text.find("# the flat format carries no correlations"),
+            std::string::npos);
+  std::istringstream in(text);
   std::string line;
   std::size_t k = 0;
-  int correlation_rows = 0;
   while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      correlation_rows += line.rfind("#   ", 0) == 0;
-      continue;
-    }
+    if (line.empty() || line[0] == '#') continue;
     std::istringstream f(line);
     std::string from, to, extra;
     double value = 0.0, sigma = 0.0;
@@ -237,8 +239,45 @@ TEST_F(NetworkExportTest, Jag3dLinesAreStationTargetValueSigma) {
     EXPECT_LT(sigma, 1.0);
     ++k;
   }
-  EXPECT_EQ(k, 2u);
-  EXPECT_EQ(correlation_rows, 2);
+  EXPECT_EQ(k, 1u);
+}
+
+TEST_F(NetworkExportTest, Jag3dRefusesCorrelatedAzimuths) {
+  const NetworkExport ex = BuildNetworkExport(*result_, "synthetic");
+  const AzimuthExport az = BuildAzimuthExport(ex, References());
+  ASSERT_EQ(az.azimuths.size(), 2u);
+  int line = -1;
+  const std::string why = Jag3dRefusal(az, &line);
+  EXPECT_NE(why.find("are correlated"), std::string::npos) << why;
+  EXPECT_NE(why.find("gama-local.xml"), std::string::npos) << why;
+  EXPECT_THROW(Jag3dDirections(az, "synthetic"), InputError);
+  // Uncorrelated (the off-diagonal removed): written.
+  AzimuthExport diag = az;
+  diag.covariance_rad2(0, 1) = diag.covariance_rad2(1, 0) = 0.0;
+  EXPECT_EQ(Jag3dRefusal(diag, &line), "");
+  EXPECT_NO_THROW(Jag3dDirections(diag, "synthetic"));
+}
+
+TEST_F(NetworkExportTest, Jag3dRefusesNamesWithBlanks) {
+  const NetworkExport ex = BuildNetworkExport(*result_, "synthetic");
+  std::vector<StationSpec> refs = References();
+  refs.pop_back();
+  refs[1].reference->target = "P 12";
+  refs[1].yaml_line = 17;
+  const AzimuthExport az = BuildAzimuthExport(ex, refs);
+  ASSERT_EQ(az.azimuths.size(), 1u);
+  int line = 0;
+  const std::string why = Jag3dRefusal(az, &line);
+  EXPECT_NE(why.find("'P 12' has a blank"), std::string::npos) << why;
+  EXPECT_EQ(line, 17);
+  try {
+    Jag3dDirections(az, "campaign.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("campaign.yaml:17"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(NetworkExport, WithoutReferencesOnlyNotes) {
@@ -330,6 +369,122 @@ TEST(NetworkExport, BadCsvNamesTheLine) {
   EXPECT_THROW(
       ParseCovarianceCsv(good.substr(0, good.rfind("o_A,")), "cut.csv"),
       InputError);
+}
+
+// Honest datum (issue 15, item 2). The same two sets with TOP weighted
+// (sigma 1 mgon) and with TOP fixed: the weighted datum is not exported,
+// the default export is conditional on it and equals the fixed-datum
+// adjustment, and --export_datum_sigma gives the joint covariance.
+class WeightedDatumTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    test::SyntheticConfig c;
+    c.seed = 7;
+    c.back_to_top = true;
+    CampaignData data = test::MakeSyntheticCampaign(c, 2);
+    fixed_ = new batch::BatchResult(RunBatch(data, batch::BatchOptions()));
+    data.stations[0].sigma_rad = MgonToRad(1.0);
+    weighted_ = new batch::BatchResult(RunBatch(data, batch::BatchOptions()));
+    StationSpec top;
+    top.name = "TOP";
+    top.orientation_gon = c.o_top_gon;
+    top.sigma_mgon = 1.0;
+    stations_ = new std::vector<StationSpec>{top};
+  }
+  static void TearDownTestSuite() {
+    delete fixed_;
+    delete weighted_;
+    delete stations_;
+  }
+  static batch::BatchResult* fixed_;
+  static batch::BatchResult* weighted_;
+  static std::vector<StationSpec>* stations_;
+};
+batch::BatchResult* WeightedDatumTest::fixed_ = nullptr;
+batch::BatchResult* WeightedDatumTest::weighted_ = nullptr;
+std::vector<StationSpec>* WeightedDatumTest::stations_ = nullptr;
+
+TEST_F(WeightedDatumTest, WeightedDatumIsNotExported) {
+  ASSERT_TRUE(weighted_->stations[0].estimated);  // TOP: weighted, adjusted
+  for (bool include : {false, true}) {
+    ExportOptions o;
+    o.include_datum_sigma = include;
+    o.stations = stations_;
+    const NetworkExport ex = BuildNetworkExport(*weighted_, "synthetic", o);
+    for (const ExportParameter& p : ex.parameters) EXPECT_NE(p.station, "TOP");
+    EXPECT_EQ(ex.parameters[0].name, "o_BOTTOM");
+    EXPECT_EQ(ex.parameters[1].name, "o_TOP2");
+    ASSERT_EQ(ex.datum.size(), 1u);
+    EXPECT_EQ(ex.datum[0].station, "TOP");
+    EXPECT_NEAR(RadToMgon(ex.datum[0].sigma_rad), 1.0, 1e-12);
+    const std::string csv = CovarianceCsv(ex);
+    EXPECT_NE(csv.find("# datum (known stations, not exported as results): "
+                       "TOP 12.345670000 gon sigma 1.0000 mgon"),
+              std::string::npos)
+        << csv;
+    EXPECT_NE(csv.find(include ? "INCLUDES the datum's sigma"
+                               : "CONDITIONAL ON THE DATUM"),
+              std::string::npos)
+        << csv;
+    const nlohmann::json j = CovarianceJson(ex);
+    EXPECT_EQ(j["conditional_on_datum"].get<bool>(), !include);
+    EXPECT_EQ(j["datum"][0]["kind"], "weighted");
+    EXPECT_EQ(j["sigma"], "a-priori");
+  }
+}
+
+TEST_F(WeightedDatumTest, ConditionalExportEqualsTheFixedDatumSolution) {
+  ExportOptions o;
+  o.stations = stations_;
+  const NetworkExport cond = BuildNetworkExport(*weighted_, "synthetic", o);
+  const NetworkExport fix = BuildNetworkExport(*fixed_, "synthetic");
+  EXPECT_NE(CovarianceCsv(fix).find("TOP 12.345670000 gon fixed"),
+            std::string::npos);
+  for (int a = 0; a < 2; ++a) {
+    // Values: the fixed-datum solution within 1 % of sigma (the two
+    // adjustments are linearised at slightly different points).
+    EXPECT_NEAR(cond.parameters[a].value_rad, fix.parameters[a].value_rad,
+                0.01 * fix.parameters[a].sigma_rad)
+        << a;
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_NEAR(cond.covariance_rad2(a, b), fix.covariance_rad2(a, b),
+                  1e-3 * fix.covariance_rad2(a, a))
+          << a << ", " << b;
+    }
+  }
+}
+
+TEST_F(WeightedDatumTest, IncludedDatumSigmaIsTheJointCovariance) {
+  ExportOptions o;
+  o.stations = stations_;
+  o.include_datum_sigma = true;
+  const NetworkExport inc = BuildNetworkExport(*weighted_, "synthetic", o);
+  o.include_datum_sigma = false;
+  const NetworkExport cond = BuildNetworkExport(*weighted_, "synthetic", o);
+  std::map<std::string, int> joint;
+  for (std::size_t i = 0; i < weighted_->covariance.parameters.size(); ++i)
+    joint[weighted_->covariance.parameters[i]] = static_cast<int>(i);
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_EQ(inc.parameters[a].sigma_rad,
+              weighted_->stations[a + 1].sigma_rad);
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_EQ(inc.covariance_rad2(a, b),
+                weighted_->covariance.matrix(joint.at(inc.parameters[a].name),
+                                             joint.at(inc.parameters[b].name)));
+    }
+    // The datum's 1 mgon adds (almost fully) to each station's variance.
+    const double added_mgon2 =
+        RadToMgon(1.0) * RadToMgon(1.0) *
+        (inc.covariance_rad2(a, a) - cond.covariance_rad2(a, a));
+    EXPECT_GT(added_mgon2, 0.9);
+    EXPECT_LT(added_mgon2, 1.0 + 1e-6);
+  }
+  // ... and correlates the stations: the off-diagonal grows by as much.
+  EXPECT_GT(RadToMgon(1.0) * RadToMgon(1.0) *
+                (inc.covariance_rad2(0, 1) - cond.covariance_rad2(0, 1)),
+            0.9);
+  ExpectSpd(inc.covariance_rad2.topLeftCorner(2, 2), "with the datum sigma");
+  ExpectSpd(cond.covariance_rad2.topLeftCorner(2, 2), "conditional");
 }
 
 }  // namespace
