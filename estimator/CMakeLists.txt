@@ -8,6 +8,7 @@ azt_library(estimator
     chi_square.cc
     euler_integration.cc
     fft.cc
+    frame.cc
     motion_detection.cc
     rest_check.cc
     pipeline.cc

@@ -554,7 +554,10 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
     p.sigma_rad = MgonToRad(s.sigma_mgon);
     if (s.position) {
       const StationPositionSpec& q = *s.position;
-      if (q.geodetic) {
+      if (q.grid) {
+        d.station_positions[s.name] =
+            GridToGeodetic(c.frame, q.easting_m, q.northing_m, q.height_m);
+      } else if (q.geodetic) {
         d.station_positions[s.name] = GeodeticPosition{
             DegToRad(q.latitude_deg), DegToRad(q.longitude_deg), q.height_m};
       } else {
@@ -563,6 +566,14 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
       }
     }
     d.stations.push_back(p);
+  }
+  // Declared frame: the datum into geodetic, the adjustment's frame.
+  out.frame = BuildFrame(c, d.station_positions, d.site);
+  for (StationPrior& p : d.stations) {
+    if (p.known) {
+      p.orientation_rad =
+          WrapRad0To2Pi(p.orientation_rad - out.frame.OffsetRad(p.name));
+    }
   }
   if (c.calibration_path) {
     out.calibration = LoadCalibrationFile(*c.calibration_path);
@@ -713,6 +724,14 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
           ? "zero-phase Butterworth 2nd order, corner " +
                 Num(po.preprocess.lowpass_corner_hz) + " Hz"
           : std::string("off"));
+  // Every orientation, transfer and azimuth in the declared frame.
+  ResultToFrame(loaded.frame, &r);
+  r.frame = loaded.frame.Description();
+  r.settings.emplace_back("frame", r.frame);
+  const std::vector<std::string> lines = loaded.frame.StationLines();
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    r.settings.emplace_back("frame " + loaded.frame.stations[i].station,
+                            lines[i]);
   return r;
 }
 

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "estimator/batch/problem.h"
+#include "estimator/frame.h"
 #include "estimator/pipeline.h"
 #include "estimator/result.h"
 #include "estimator/set_data.h"
@@ -88,6 +89,10 @@ struct LoadedCampaign {
   std::vector<Finding> findings;
   // YAML line of the first station, for messages about the datum.
   int stations_line = 0;
+  // The campaign's declared frame (estimator/frame.h): the known stations'
+  // orientations in `data` are converted from it into geodetic, and
+  // ProcessCampaignFile converts the results back.
+  FrameInfo frame;
 };
 
 // Reads the campaign and all its sets. Throws InputError for a bad

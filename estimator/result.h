@@ -189,6 +189,9 @@ struct ProcessResult {
   // when the noise level was found off; docs/model-tests.md); 1 when not.
   // The sigmas above stay a priori; reports give both.
   double sigma_scale = 1.0;
+  // The frame of every orientation, transfer and azimuth above
+  // (estimator/frame.h FrameInfo::Description); "" when not set.
+  std::string frame;
 
   bool AllSetsOk() const { return failed_sets.empty(); }
   // All findings: those of the sets in set order, then the campaign's.

@@ -329,6 +329,178 @@ bool IsImuLog(FileKind k) {
          k == FileKind::kKvhBinaryB;
 }
 
+
+// position: {easting_m, northing_m, height_m}: grid coordinates in the
+// frame's projection (ReadFrame checks that there is one).
+void ReadGridPosition(const Checker& check, const YAML::Node& pn,
+                      const std::string& what, double site_height_m,
+                      StationPositionSpec* pos) {
+  for (const char* k : {"east_m", "north_m", "up_m"}) {
+    if (pn[k]) check.Fail(pn[k], what + "." + k + ": not with easting_m");
+  }
+  pos->easting_m =
+      check.NumberIn(check.Required(pn, "easting_m", what), what + ".easting_m",
+                     -1e8, 1e8, false, false, "[-1e8, 1e8] m");
+  pos->northing_m = check.NumberIn(check.Required(pn, "northing_m", what),
+                                   what + ".northing_m", -1e8, 1e8, false,
+                                   false, "[-1e8, 1e8] m");
+  pos->height_m = site_height_m;
+  if (pn["height_m"]) {
+    pos->height_m = check.NumberIn(pn["height_m"], what + ".height_m", -12000,
+                                   12000, false, false, "[-12000, 12000] m");
+  }
+}
+
+// A station's grid_convergence_gon and deflection_eta_arcsec (ReadFrame
+// checks that the frame asks for them).
+void ReadStationFrameKeys(const Checker& check, const YAML::Node& v,
+                          StationSpec* s) {
+  if (v["grid_convergence_gon"]) {
+    s->grid_convergence_gon =
+        check.NumberIn(v["grid_convergence_gon"],
+                       s->name + ".grid_convergence_gon", -10, 10, false,
+                       false, "[-10, 10] gon");
+  }
+  if (v["deflection_eta_arcsec"]) {
+    s->deflection_eta_arcsec =
+        check.NumberIn(v["deflection_eta_arcsec"],
+                       s->name + ".deflection_eta_arcsec", -300, 300, false,
+                       false, "[-300, 300] arc seconds");
+  }
+}
+
+void ReadProjection(const Checker& check, const YAML::Node& p,
+                    FrameSpec* f) {
+  check.RequireMap(p, "frame.projection");
+  check.CheckKeys(p, "frame.projection",
+                  {"utm_zone", "hemisphere", "central_meridian_deg", "scale",
+                   "false_easting_m", "false_northing_m"});
+  f->projection = true;
+  if (p["utm_zone"]) {
+    for (const char* k : {"central_meridian_deg", "scale", "false_easting_m",
+                          "false_northing_m"}) {
+      if (p[k]) {
+        check.Fail(p[k], std::string("frame.projection.") + k +
+                             ": not with utm_zone (UTM fixes it)");
+      }
+    }
+    const double z = check.NumberIn(p["utm_zone"], "frame.projection.utm_zone",
+                                    1, 60, false, false, "[1, 60]");
+    if (z != std::floor(z)) {
+      check.Fail(p["utm_zone"], "frame.projection.utm_zone: an integer 1..60");
+    }
+    f->utm_zone = static_cast<int>(z);
+    f->central_meridian_deg = 6.0 * f->utm_zone - 183.0;
+    f->scale = 0.9996;
+    f->false_easting_m = 500000.0;
+    if (p["hemisphere"]) {
+      const std::string h =
+          check.String(p["hemisphere"], "frame.projection.hemisphere");
+      if (h != "north" && h != "south") {
+        check.Fail(p["hemisphere"],
+                   "frame.projection.hemisphere: north or south expected");
+      }
+      f->south = h == "south";
+    }
+    f->false_northing_m = f->south ? 10000000.0 : 0.0;
+    return;
+  }
+  if (p["hemisphere"]) {
+    check.Fail(p["hemisphere"], "frame.projection.hemisphere: only with "
+                                "utm_zone");
+  }
+  f->central_meridian_deg =
+      check.NumberIn(check.Required(p, "central_meridian_deg",
+                                    "frame.projection (or give utm_zone)"),
+                     "frame.projection.central_meridian_deg", -180, 360, false,
+                     false, "[-180, 360]");
+  if (p["scale"]) {
+    f->scale = check.NumberIn(p["scale"], "frame.projection.scale", 0.9, 1.1,
+                              false, false, "[0.9, 1.1]");
+  }
+  if (p["false_easting_m"]) {
+    f->false_easting_m =
+        check.Number(p["false_easting_m"], "frame.projection.false_easting_m");
+  }
+  if (p["false_northing_m"]) {
+    f->false_northing_m = check.Number(p["false_northing_m"],
+                                       "frame.projection.false_northing_m");
+  }
+}
+
+// The campaign's `frame` and what it asks of the stations: a declared
+// frame needs a position for every station, grid coordinates need a
+// projection, grid without one a convergence per station, astronomic an
+// eta per station; the per-station keys only with their frame.
+void ReadFrame(const Checker& check, const YAML::Node& root, Campaign* c) {
+  FrameSpec& f = c->frame;
+  const YAML::Node n = root["frame"];
+  if (n) {
+    check.RequireMap(n, "frame");
+    check.CheckKeys(n, "frame", {"type", "projection"});
+    f.yaml_line = n.Mark().line + 1;
+    const YAML::Node t = check.Required(n, "type", "frame");
+    const std::string type = check.String(t, "frame.type");
+    if (type == "grid") {
+      f.type = FrameSpec::Type::kGrid;
+    } else if (type == "geodetic") {
+      f.type = FrameSpec::Type::kGeodetic;
+    } else if (type == "astronomic") {
+      f.type = FrameSpec::Type::kAstronomic;
+    } else {
+      check.Fail(t, "frame.type: grid, geodetic or astronomic expected, got '" +
+                        type + "'");
+    }
+    if (n["projection"]) {
+      if (f.type != FrameSpec::Type::kGrid) {
+        check.Fail(n["projection"], "frame.projection: only with type grid");
+      }
+      ReadProjection(check, n["projection"], &f);
+    }
+  }
+  const bool grid = f.type == FrameSpec::Type::kGrid;
+  for (const StationSpec& s : c->stations) {
+    const std::string at = c->path;
+    if (f.type != FrameSpec::Type::kNone && !s.position) {
+      throw InputError(at, s.yaml_line,
+                       "station " + s.name + ": the declared frame '" +
+                           FrameTypeName(f.type) +
+                           "' needs the station's position (position: "
+                           "{latitude_deg, longitude_deg} or {east_m, "
+                           "north_m} or {easting_m, northing_m})");
+    }
+    if (s.position && s.position->grid && !(grid && f.projection)) {
+      throw InputError(at, s.position->yaml_line,
+                       "station " + s.name +
+                           ": easting_m/northing_m need a grid frame with a "
+                           "projection (frame: {type: grid, projection: "
+                           "{utm_zone: Z}})");
+    }
+    if (s.grid_convergence_gon && !(grid && !f.projection)) {
+      throw InputError(at, s.yaml_line,
+                       "station " + s.name +
+                           ".grid_convergence_gon: only with frame {type: "
+                           "grid} without a projection (a projection gives "
+                           "the convergence itself)");
+    }
+    if (grid && !f.projection && !s.grid_convergence_gon) {
+      throw InputError(at, s.yaml_line,
+                       "station " + s.name +
+                           ": frame grid without a projection needs "
+                           "grid_convergence_gon for every station");
+    }
+    const bool astro = f.type == FrameSpec::Type::kAstronomic;
+    if (s.deflection_eta_arcsec.has_value() != astro) {
+      throw InputError(at, s.yaml_line,
+                       "station " + s.name +
+                           (astro ? ": frame astronomic needs "
+                                    "deflection_eta_arcsec for every station"
+                                  : ".deflection_eta_arcsec: only with "
+                                    "frame {type: astronomic}"));
+    }
+  }
+}
+
 }  // namespace
 
 std::string Exclusion::Describe() const {
@@ -348,6 +520,20 @@ std::string Exclusion::Describe() const {
     case ExclusionKind::kImuSpan:
       std::snprintf(buf, sizeof(buf), "%.3f .. %.3f", t0_s, t1_s);
       return "set " + set + ", IMU log t = " + buf + " s";
+  }
+  return "?";
+}
+
+const char* FrameTypeName(FrameSpec::Type t) {
+  switch (t) {
+    case FrameSpec::Type::kNone:
+      return "none";
+    case FrameSpec::Type::kGrid:
+      return "grid";
+    case FrameSpec::Type::kGeodetic:
+      return "geodetic";
+    case FrameSpec::Type::kAstronomic:
+      return "astronomic";
   }
   return "?";
 }
@@ -415,7 +601,7 @@ Campaign LoadCampaign(const std::string& path) {
   check.CheckKeys(root, "the campaign",
                   {"name", "site", "imu", "tps", "imu_to_gap1_offset_gon",
                    "imu_to_gap1_tilt_mgon", "calibration", "stations", "sets",
-                   "processing", "exclude"});
+                   "processing", "exclude", "frame"});
 
   c.name = root["name"] ? check.String(root["name"], "name")
                         : fs::path(path).stem().string();
@@ -537,26 +723,35 @@ Campaign LoadCampaign(const std::string& path) {
       check.RequireMap(v, "station " + s.name);
       check.CheckKeys(v, "station " + s.name,
                       {"orientation_gon", "sigma_mgon", "reference",
-                       "position"});
+                       "position", "grid_convergence_gon",
+                       "deflection_eta_arcsec"});
+      ReadStationFrameKeys(check, v, &s);
       if (v["position"]) {
         const YAML::Node pn = v["position"];
         const std::string what = s.name + ".position";
         check.RequireMap(pn, what);
         check.CheckKeys(pn, what,
                         {"latitude_deg", "longitude_deg", "height_m",
-                         "east_m", "north_m", "up_m"});
+                         "east_m", "north_m", "up_m", "easting_m",
+                         "northing_m"});
         StationPositionSpec pos;
         pos.yaml_line = pn.Mark().line + 1;
         const bool geodetic = pn["latitude_deg"] || pn["longitude_deg"];
         const bool enu = pn["east_m"] || pn["north_m"] || pn["up_m"];
-        if (geodetic == enu) {
+        const bool grid = pn["easting_m"] || pn["northing_m"];
+        if (int(geodetic) + int(enu) + int(grid) != 1) {
           check.Fail(pn, what +
                              ": either {latitude_deg, longitude_deg, "
                              "height_m} or local offsets from the site "
-                             "{east_m, north_m, up_m} expected");
+                             "{east_m, north_m, up_m}, or grid coordinates "
+                             "{easting_m, northing_m, height_m} in the "
+                             "frame's projection expected");
         }
         pos.geodetic = geodetic;
-        if (geodetic) {
+        pos.grid = grid;
+        if (grid) {
+          ReadGridPosition(check, pn, what, c.height_m, &pos);
+        } else if (geodetic) {
           pos.latitude_deg = check.NumberIn(
               check.Required(pn, "latitude_deg", what), what + ".latitude_deg",
               -90, 90, false, false, "[-90, 90]");
@@ -644,6 +839,8 @@ Campaign LoadCampaign(const std::string& path) {
     }
     c.stations.push_back(s);
   }
+
+  ReadFrame(check, root, &c);
 
   const YAML::Node sets = check.Required(root, "sets", "the campaign");
   if (!sets.IsSequence() || sets.size() == 0) {

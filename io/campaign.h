@@ -86,12 +86,38 @@ struct StationReference {
 // or east-north-up offsets in metres from the campaign site.
 //   position: {latitude_deg: 47.41, longitude_deg: 8.50, height_m: 555}
 //   position: {east_m: -500, north_m: 0, up_m: 2}
+//   position: {easting_m: 2683000, northing_m: 1248000, height_m: 420}
+// (grid coordinates in the campaign's declared projection, FrameSpec).
 struct StationPositionSpec {
   bool geodetic = false;
+  bool grid = false;  // easting_m / northing_m in FrameSpec's projection
   double latitude_deg = 0.0, longitude_deg = 0.0, height_m = 0.0;
   double east_m = 0.0, north_m = 0.0, up_m = 0.0;
+  double easting_m = 0.0, northing_m = 0.0;
   int yaml_line = 0;
 };
+
+// The frame of the datum orientations and of the exported ones (campaign
+// key `frame`, docs/campaign.md "Frames"; estimator/frame.h converts):
+//   frame: {type: grid, projection: {utm_zone: 32}}
+//   frame: {type: grid, projection: {central_meridian_deg: 9,
+//           scale: 0.9996, false_easting_m: 500000, false_northing_m: 0}}
+//   frame: {type: grid}          # every station: grid_convergence_gon
+//   frame: {type: geodetic}
+//   frame: {type: astronomic}    # every station: deflection_eta_arcsec
+// A declared frame requires a position for every station.
+struct FrameSpec {
+  enum class Type { kNone, kGrid, kGeodetic, kAstronomic };
+  Type type = Type::kNone;  // kNone: no `frame` key
+  bool projection = false;  // grid: a transverse Mercator projection
+  int utm_zone = 0;         // 0: the parameters below were written
+  bool south = false;       // UTM hemisphere
+  double central_meridian_deg = 0.0;
+  double scale = 1.0;
+  double false_easting_m = 0.0, false_northing_m = 0.0;
+  int yaml_line = 0;
+};
+const char* FrameTypeName(FrameSpec::Type t);
 
 struct StationSpec {
   std::string name;
@@ -99,6 +125,12 @@ struct StationSpec {
   double sigma_mgon = 0.0;                // 0: fixed datum (when known)
   std::optional<StationReference> reference;  // for the network export
   std::optional<StationPositionSpec> position;  // nullopt: at the site
+  // frame grid without a projection: grid azimuth = geodetic azimuth -
+  // grid_convergence (the bearing of grid north from true north).
+  std::optional<double> grid_convergence_gon;
+  // frame astronomic: the deflection of the vertical's prime-vertical
+  // component eta (Laplace: astronomic - geodetic azimuth = eta tan(phi)).
+  std::optional<double> deflection_eta_arcsec;
   int yaml_line = 0;
 };
 
@@ -180,6 +212,7 @@ struct Campaign {
   std::vector<SetSpec> sets;
   ProcessingSpec processing;
   std::vector<Exclusion> exclusions;  // in the campaign's order
+  FrameSpec frame;
 
   GeodeticPosition site() const;  // radians
   // How the sets' IMU logs are to be read.

@@ -120,6 +120,7 @@ std::vector<OutFile> BuildExports(const std::string& campaign_path,
   ExportOptions options;
   options.include_datum_sigma = FLAGS_export_datum_sigma;
   options.stations = &campaign.stations;
+  options.frame = r.frame;
   const NetworkExport ex = BuildNetworkExport(*r.batch, campaign.name, options);
   for (const std::string& h : ex.header) s << "  " << h << "\n";
   if (choice.csv) files.push_back({"covariance.csv", CovarianceCsv(ex)});

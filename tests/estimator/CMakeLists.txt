@@ -70,3 +70,11 @@ if(NOT AZT_SANITIZE)
     FIXTURES_REQUIRED gama_local LABELS gama
     ENVIRONMENT "AZT_GAMA_LOCAL=${AZT_GAMA_DIR}/gama-local")
 endif()
+# Declared frames (issue 15): convergence, Laplace, the tunnel portal with
+# a grid datum; the Monte Carlo (AZT_FRAME_MC_RUNS, default 10) is long.
+azt_test(estimator frame DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.frame PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-FrameLong.*")
+add_test(NAME estimator.frame_long COMMAND estimator_frame_test
+         --gtest_filter=FrameLong.*)
+set_tests_properties(estimator.frame_long PROPERTIES LABELS long)

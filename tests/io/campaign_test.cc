@@ -408,5 +408,106 @@ TEST_F(CampaignTest, ExclusionMistakesNameTheLine) {
   }
 }
 
+// Declared frames (issue 15, item 1): the keys, grid positions, and what a
+// frame asks of every station, each mistake with its line.
+TEST_F(CampaignTest, FramesAndGridPositions) {
+  std::string text = Edit(
+      "  TOP:    {orientation_gon: 37.12345, sigma_mgon: 0.0}\n",
+      "  TOP:    {orientation_gon: 37.12345, position: {east_m: 10}}\n");
+  text = EditText(text, "  BOTTOM: {}\n",
+                  "  BOTTOM: {position: {easting_m: 463000.5, northing_m: "
+                  "5251000.25, height_m: 420}}\n");
+  text = EditText(text, "  TS2:\n",
+                  "  TS2: {position: {latitude_deg: 47.4, longitude_deg: "
+                  "8.5}}\nframe: {type: grid, projection: {utm_zone: 32}}\n");
+  const Campaign c = LoadCampaign(Write(text));
+  EXPECT_EQ(c.frame.type, FrameSpec::Type::kGrid);
+  EXPECT_TRUE(c.frame.projection);
+  EXPECT_EQ(c.frame.utm_zone, 32);
+  EXPECT_EQ(c.frame.central_meridian_deg, 9.0);
+  EXPECT_EQ(c.frame.scale, 0.9996);
+  EXPECT_EQ(c.frame.false_easting_m, 500000.0);
+  EXPECT_EQ(c.frame.false_northing_m, 0.0);
+  const StationSpec* b = c.FindStation("BOTTOM");
+  ASSERT_TRUE(b && b->position);
+  EXPECT_TRUE(b->position->grid);
+  EXPECT_EQ(b->position->easting_m, 463000.5);
+  EXPECT_EQ(b->position->northing_m, 5251000.25);
+  EXPECT_EQ(b->position->height_m, 420.0);
+  // Transverse Mercator by its parameters; astronomic with eta; geodetic.
+  const std::string tm = EditText(text, "projection: {utm_zone: 32}",
+                                  "projection: {central_meridian_deg: 7.5, "
+                                  "scale: 1.0, false_easting_m: 600000}");
+  const Campaign t = LoadCampaign(Write(tm));
+  EXPECT_EQ(t.frame.utm_zone, 0);
+  EXPECT_EQ(t.frame.central_meridian_deg, 7.5);
+  EXPECT_EQ(t.frame.false_easting_m, 600000.0);
+  std::string astro = Edit(
+      "  TOP:    {orientation_gon: 37.12345, sigma_mgon: 0.0}\n",
+      "  TOP:    {orientation_gon: 37.12345, deflection_eta_arcsec: 4.5, "
+      "position: {east_m: 1}}\n");
+  astro = EditText(astro, "  BOTTOM: {}\n",
+                   "  BOTTOM: {deflection_eta_arcsec: -2, position: {up_m: "
+                   "-20}}\n");
+  astro = EditText(astro, "  TS2:\n",
+                   "  TS2: {deflection_eta_arcsec: 0, position: {up_m: 0}}\n"
+                   "frame: {type: astronomic}\n");
+  const Campaign a = LoadCampaign(Write(astro));
+  EXPECT_EQ(a.frame.type, FrameSpec::Type::kAstronomic);
+  EXPECT_EQ(*a.FindStation("TOP")->deflection_eta_arcsec, 4.5);
+  EXPECT_EQ(*a.FindStation("BOTTOM")->deflection_eta_arcsec, -2.0);
+  EXPECT_EQ(LoadCampaign(Write(kGood)).frame.type, FrameSpec::Type::kNone);
+}
+
+TEST_F(CampaignTest, FrameMistakesNameTheLine) {
+  const std::string positions = EditText(
+      EditText(Edit("  BOTTOM: {}\n", "  BOTTOM: {position: {up_m: -9}}\n"),
+               "  TOP:    {orientation_gon: 37.12345, sigma_mgon: 0.0}\n",
+               "  TOP:    {orientation_gon: 37.12345, position: {up_m: "
+               "0}}\n"),
+      "  TS2:\n", "  TS2: {position: {up_m: 1}}\n");
+  auto with = [&](const std::string& frame) {
+    return EditText(positions, "sets:\n", frame + "\nsets:\n");
+  };
+  struct Case {
+    std::string text;
+    int line;
+    const char* says;
+  };
+  const Case cases[] = {
+      // A declared frame without the positions: refused at the station.
+      {Edit("  TS2:\n", "  TS2:\nframe: {type: geodetic}\n"), 15,
+       "the declared frame 'geodetic' needs the station's position"},
+      {with("frame: {type: mercator}"), 18,
+       "grid, geodetic or astronomic expected"},
+      {with("frame: {type: geodetic, projection: {utm_zone: 32}}"), 18,
+       "frame.projection: only with type grid"},
+      {with("frame: {type: grid, projection: {utm_zone: 61}}"), 18,
+       "utm_zone: a value in [1, 60]"},
+      {with("frame: {type: grid, projection: {utm_zone: 32, scale: 1}}"), 18,
+       "not with utm_zone"},
+      {with("frame: {type: grid, projection: {scale: 1}}"), 18,
+       "missing required key 'central_meridian_deg'"},
+      {with("frame: {type: grid}"), 15,
+       "frame grid without a projection needs grid_convergence_gon"},
+      {with("frame: {type: astronomic}"), 15,
+       "frame astronomic needs deflection_eta_arcsec"},
+      {EditText(with("frame: {type: geodetic}"), "  TS2: {position",
+                "  TS2: {grid_convergence_gon: 0.1, position"),
+       17, "grid_convergence_gon: only with frame {type: grid} without"},
+      {EditText(with("frame: {type: geodetic}"), "  TS2: {position: {up_m: 1}}",
+                "  TS2: {position: {easting_m: 1, northing_m: 2}}"),
+       17, "easting_m/northing_m need a grid frame with a projection"},
+      {EditText(positions, "  TS2: {position: {up_m: 1}}",
+                "  TS2: {deflection_eta_arcsec: 3, position: {up_m: 1}}"),
+       17, "deflection_eta_arcsec: only with frame {type: astronomic}"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = Error(c.text);
+    EXPECT_EQ(e.line(), c.line) << c.says << ": " << e.what();
+    EXPECT_NE(e.message().find(c.says), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace azt
