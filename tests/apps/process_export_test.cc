@@ -315,5 +315,43 @@ TEST_F(ProcessExport, FailedSetWritesNoFile) {
   EXPECT_FALSE(fs::exists(*dir_ + "/bad.json"));
 }
 
+// A weighted datum (TS, 1 mgon; issue 15): never exported; by default the
+// station covariance is conditional on it, --export_datum_sigma adds the
+// datum's variance; the headers and the report say which.
+TEST_F(ProcessExport, WeightedDatumConditionalOrIncluded) {
+  YAML::Node c = YAML::LoadFile(*dir_ + "/sim/campaign_ref.yaml");
+  c["stations"]["TS"]["sigma_mgon"] = 1.0;
+  const std::string campaign = *dir_ + "/sim/campaign_weighted.yaml";
+  std::ofstream(campaign) << YAML::Dump(c) << "\n";
+  double variance_mgon2[2] = {0.0, 0.0};
+  for (int include = 0; include < 2; ++include) {
+    const std::string out = *dir_ + "/weighted" + std::to_string(include);
+    ASSERT_EQ(RunAzt("process " + campaign + " --method batch --out " + out +
+                     (include ? " --export_datum_sigma" : "") + " >/dev/null"),
+              0);
+    const std::string text = Slurp(out + "/covariance.csv");
+    EXPECT_NE(text.find("TS 251.234560000 gon sigma 1.0000 mgon"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find(include ? "INCLUDES the datum's sigma"
+                                : "CONDITIONAL ON THE DATUM"),
+              std::string::npos);
+    EXPECT_NE(Slurp(out + "/report.txt").find("frame: none declared"),
+              std::string::npos);
+    const NetworkExport ex = ParseCovarianceCsv(text, "covariance.csv");
+    bool ts2 = false;
+    for (const ExportParameter& p : ex.parameters) {
+      EXPECT_NE(p.station, "TS");
+      if (p.station != "TS2") continue;
+      ts2 = true;
+      variance_mgon2[include] = RadToMgon(p.sigma_rad) * RadToMgon(p.sigma_rad);
+    }
+    EXPECT_TRUE(ts2);
+  }
+  const double added = variance_mgon2[1] - variance_mgon2[0];
+  EXPECT_GT(added, 0.9);
+  EXPECT_LT(added, 1.0 + 1e-3);
+}
+
 }  // namespace
 }  // namespace azt
