@@ -54,8 +54,10 @@ set_tests_properties(estimator.model_tests_long PROPERTIES LABELS long)
 azt_test(estimator rest_detection_sim DEPS azt::estimator azt::sim)
 # The real network-adjustment client (issue 15): GNU Gama's gama-local,
 # built once per build tree from ../shared/third_party (a fixture test,
-# 2-4 min on 2 cores, in parallel with the other tests; it says so and the
-# gama-local tests skip where the sources are absent). Normal build only:
+# 2-4 min on 2 idle cores, measured 10 min wall / 1 min 52 s CPU on a
+# machine at load 12 - hence the timeout; in parallel with the other
+# tests; it says so and the gama-local tests skip where the sources are
+# absent). Normal build only:
 # gama-local is a test tool, not azt code to sanitize.
 if(NOT AZT_SANITIZE)
   set(AZT_GAMA_DIR ${CMAKE_BINARY_DIR}/third_party/gama)
@@ -64,7 +66,7 @@ if(NOT AZT_SANITIZE)
                    ${PROJECT_SOURCE_DIR}/../shared/third_party/gnu-gama-2.03.tar.gz
                    ${AZT_GAMA_DIR})
   set_tests_properties(third_party.gama_local_build PROPERTIES
-    FIXTURES_SETUP gama_local TIMEOUT 900 LABELS gama)
+    FIXTURES_SETUP gama_local TIMEOUT 1800 LABELS gama)
   azt_test(estimator gama_local DEPS azt::estimator)
   set_tests_properties(estimator.gama_local PROPERTIES
     FIXTURES_REQUIRED gama_local LABELS gama
