@@ -5,7 +5,9 @@
 // the exported grid bearing of INSIDE equals the truth in grid, and
 // without the frame correction it is off by the 5.3 mgon of the meridians'
 // convergence. The Monte Carlo (FrameLong.*, label long) runs
-// AZT_FRAME_MC_RUNS runs (default 10; measured once with 400).
+// AZT_FRAME_MC_RUNS runs (default 10; measured once with 400: with the
+// frame mean -0.094 SD 1.285 mgon, sigma 1.294, 399 within 3 sigma;
+// without mean -5.436 mgon).
 #include "estimator/frame.h"
 
 #include <gtest/gtest.h>
