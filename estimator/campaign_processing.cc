@@ -650,7 +650,10 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
       }
       auto batch_result =
           std::make_shared<batch::BatchResult>(batch::RunBatch(data, bo));
+      // The rests as the batch used them (knot chain, docs/rests.md).
+      ApplyKnotMoves(batch_result->knots, &data);
       processed = batch::BatchToProcessResult(data, *batch_result);
+      AddKnotFindings(data, batch_result->knots, &processed.findings);
       processed.batch = batch_result;
     }
   } else {
@@ -699,7 +702,8 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
           (m.gyro_noise_rad_per_sqrt_s > 0.0
                ? "from the campaign imu"
                : std::string("estimated from each log")));
-  // Every method models a rest as one attitude: test it (rest_check.h).
+  // Every method models a rest as one attitude: test it (rest_check.h;
+  // the batch's rests after its knot chain).
   AddRestCheckFindings(data, m, RestCheckOptions(), &r.findings);
   r.settings.emplace_back(
       "outlier threshold",

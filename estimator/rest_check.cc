@@ -3,10 +3,46 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "estimator/chi_square.h"
 
 namespace azt {
+namespace {
+
+// Per-sample gyro white-noise variance (rad^2/s^2 per axis) of a set: the
+// campaign imu's ARW, else estimated from the log; 0 when unknown.
+double GyroSampleVariance(const SetData& set,
+                          const MotionDetectionOptions& motion,
+                          double chunk_s) {
+  double noise = motion.gyro_noise_rad_per_sqrt_s;
+  if (!(noise > 0.0)) {
+    noise = EstimateImuNoise(set.samples, set.rate_hz, chunk_s)
+                .gyro_rad_per_sqrt_s;
+  }
+  return noise > 0.0 ? noise * noise * set.rate_hz : 0.0;
+}
+
+Eigen::Vector3d RateSum(const std::vector<ImuSample>& s, std::size_t b,
+                        std::size_t e) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t k = b; k < e; ++k) sum += s[k].omega_ib_c_rad_s;
+  return sum;
+}
+
+// chi2 of the chunk [cb, ce) against the rest [b, e) without it (total:
+// the rest's RateSum).
+double ChunkChi2(const std::vector<ImuSample>& s, std::size_t b,
+                 std::size_t e, const Eigen::Vector3d& total, std::size_t cb,
+                 std::size_t ce, double var_w, double var_bias) {
+  const Eigen::Vector3d sum = RateSum(s, cb, ce);
+  const double n_c = static_cast<double>(ce - cb);
+  const double n_r = static_cast<double>(e - b) - n_c;
+  const Eigen::Vector3d d = sum / n_c - (total - sum) / n_r;
+  return d.squaredNorm() / (var_w * (1.0 / n_c + 1.0 / n_r) + var_bias);
+}
+
+}  // namespace
 
 std::vector<RestCheckResult> CheckRests(const SetData& set,
                                         const MotionDetectionOptions& motion,
@@ -14,12 +50,8 @@ std::vector<RestCheckResult> CheckRests(const SetData& set,
   std::vector<RestCheckResult> out;
   const auto& s = set.samples;
   if (s.size() < 2 || !(set.rate_hz > 0.0)) return out;
-  double noise = motion.gyro_noise_rad_per_sqrt_s;
-  if (!(noise > 0.0)) {
-    noise = EstimateImuNoise(s, set.rate_hz, options.chunk_s).gyro_rad_per_sqrt_s;
-  }
-  if (!(noise > 0.0)) return out;  // a log too short to know its noise
-  const double var_w = noise * noise * set.rate_hz;  // per sample, per axis
+  const double var_w = GyroSampleVariance(set, motion, options.chunk_s);
+  if (!(var_w > 0.0)) return out;  // a log too short to know its noise
   const double var_bias = 4.0 * motion.gyro_bias_instability_rad_s *
                           motion.gyro_bias_instability_rad_s;
   const std::size_t m = static_cast<std::size_t>(
@@ -30,9 +62,7 @@ std::vector<RestCheckResult> CheckRests(const SetData& set,
     if (e <= b) continue;
     const std::size_t chunks = (e - b) / m;
     if (chunks < 3) continue;  // too short to test
-    Eigen::Vector3d total = Eigen::Vector3d::Zero();
-    for (std::size_t k = b; k < e; ++k) total += s[k].omega_ib_c_rad_s;
-    const double n_all = static_cast<double>(e - b);
+    const Eigen::Vector3d total = RateSum(s, b, e);
     const double q_chunk =
         ChiSquareQuantile(1.0 - options.alpha / static_cast<double>(chunks), 3.0);
     RestCheckResult r;
@@ -43,13 +73,7 @@ std::vector<RestCheckResult> CheckRests(const SetData& set,
       // The last chunk takes the remainder.
       const std::size_t cb = b + c * m;
       const std::size_t ce = c + 1 == chunks ? e : cb + m;
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (std::size_t k = cb; k < ce; ++k) sum += s[k].omega_ib_c_rad_s;
-      const double n_c = static_cast<double>(ce - cb);
-      const double n_r = n_all - n_c;
-      const Eigen::Vector3d d = sum / n_c - (total - sum) / n_r;
-      const double chi2 =
-          d.squaredNorm() / (var_w * (1.0 / n_c + 1.0 / n_r) + var_bias);
+      const double chi2 = ChunkChi2(s, b, e, total, cb, ce, var_w, var_bias);
       r.max_chi2 = std::max(r.max_chi2, chi2);
       if (chi2 > q_chunk) {
         if (!moved) r.t0_s = s[cb].time_s;
@@ -99,6 +123,142 @@ void AddRestCheckFindings(const CampaignData& data,
       f.message = buf;
       findings->push_back(std::move(f));
     }
+  }
+}
+
+namespace {
+
+// Moves the turning chunks at one edge of the rest [*b, *e) (at_start:
+// its start) into the ride; returns the samples moved, [from, to).
+std::pair<std::size_t, std::size_t> MoveOneEdge(
+    const std::vector<ImuSample>& s, std::size_t m, std::size_t keep,
+    double q_edge, double var_w, double var_bias, bool at_start,
+    std::size_t* b, std::size_t* e) {
+  const std::size_t b0 = *b, e0 = *e;
+  while (*e - *b >= keep + m) {
+    const std::size_t cb = at_start ? *b : *e - m;
+    const std::size_t ce = cb + m;
+    const Eigen::Vector3d total = RateSum(s, *b, *e);
+    if (ChunkChi2(s, *b, *e, total, cb, ce, var_w, var_bias) <= q_edge) break;
+    if (at_start) {
+      *b = ce;
+    } else {
+      *e = cb;
+    }
+  }
+  return at_start ? std::make_pair(b0, *b) : std::make_pair(*e, e0);
+}
+
+}  // namespace
+
+std::vector<KnotMove> MoveTurningEdges(CampaignData* data,
+                                       const MotionDetectionOptions& motion,
+                                       const RestCheckOptions& options) {
+  std::vector<KnotMove> out;
+  std::size_t rests = 0;
+  for (const SetData& set : data->sets) rests += set.static_periods.size();
+  if (rests == 0) return out;
+  const double q_edge = ChiSquareQuantile(
+      1.0 - options.alpha / (2.0 * static_cast<double>(rests)), 3.0);
+  const double var_bias = 4.0 * motion.gyro_bias_instability_rad_s *
+                          motion.gyro_bias_instability_rad_s;
+  for (std::size_t si = 0; si < data->sets.size(); ++si) {
+    SetData& set = data->sets[si];
+    const auto& s = set.samples;
+    if (s.size() < 2 || !(set.rate_hz > 0.0)) continue;
+    const double var_w = GyroSampleVariance(set, motion, options.chunk_s);
+    if (!(var_w > 0.0)) continue;
+    const std::size_t m = static_cast<std::size_t>(
+        std::max(2.0, std::round(options.chunk_s * set.rate_hz)));
+    const std::size_t keep = std::max<std::size_t>(
+        3 * m, static_cast<std::size_t>(
+                   std::ceil(motion.min_static_s * set.rate_hz)));
+    const std::size_t P = set.static_periods.size();
+    for (std::size_t p = 0; p < P; ++p) {
+      StaticPeriod& q = set.static_periods[p];
+      std::size_t b = q.begin, e = std::min(q.end, s.size());
+      for (int edge = 0; edge < 2; ++edge) {
+        const bool at_start = edge == 0;
+        if ((at_start && p == 0) || (!at_start && p + 1 == P)) continue;
+        const auto [from, to] = MoveOneEdge(s, m, keep, q_edge, var_w,
+                                            var_bias, at_start, &b, &e);
+        if (to <= from) continue;
+        KnotMove k;
+        k.set = set.name;
+        k.set_index = static_cast<int>(si);
+        k.period = static_cast<int>(p);
+        k.at_start = at_start;
+        k.begin = from;
+        k.end = to;
+        k.t0_s = s[from].time_s;
+        k.t1_s = s[to - 1].time_s;
+        k.duration_s = static_cast<double>(to - from) / set.rate_hz;
+        out.push_back(k);
+      }
+      q.begin = b;
+      q.end = e;
+      q.t0_s = s[b].time_s;
+      q.t1_s = s[e - 1].time_s;
+    }
+  }
+  return out;
+}
+
+void ApplyKnotMoves(const std::vector<KnotMove>& moves, CampaignData* data) {
+  for (const KnotMove& k : moves) {
+    if (k.set_index < 0 ||
+        k.set_index >= static_cast<int>(data->sets.size()))
+      continue;
+    SetData& set = data->sets[static_cast<std::size_t>(k.set_index)];
+    if (k.period < 0 ||
+        k.period >= static_cast<int>(set.static_periods.size()))
+      continue;
+    StaticPeriod& q = set.static_periods[static_cast<std::size_t>(k.period)];
+    if (k.at_start) {
+      q.begin = std::max(q.begin, k.end);
+    } else {
+      q.end = std::min(q.end, k.begin);
+    }
+    q.t0_s = set.samples[q.begin].time_s;
+    q.t1_s = set.samples[q.end - 1].time_s;
+  }
+}
+
+void AddKnotFindings(const CampaignData& data,
+                     const std::vector<KnotMove>& moves,
+                     std::vector<Finding>* findings) {
+  char buf[640];
+  for (const KnotMove& k : moves) {
+    const SetData& set = data.sets.at(static_cast<std::size_t>(k.set_index));
+    int readings = 0;
+    for (const AcObservation& a : set.ac) {
+      readings += a.period == k.period && a.time_s >= k.t0_s &&
+                  a.time_s <= k.t1_s;
+    }
+    Finding f;
+    f.severity =
+        readings > 0 ? FindingSeverity::kWarning : FindingSeverity::kNote;
+    f.check = "rest_knots";
+    f.set = set.name;
+    std::snprintf(buf, sizeof(buf), "t = %.2f .. %.2f s (%s)", k.t0_s,
+                  k.t1_s, set.imu_file.c_str());
+    f.where = buf;
+    std::snprintf(
+        buf, sizeof(buf),
+        "rest %d still turns at its %s: %.2f s (t = %.2f .. %.2f s) moved "
+        "into the ride (knot chain: carried by the gyro, not modelled as "
+        "the rest's one attitude)%s",
+        k.period + 1, k.at_start ? "start" : "end", k.duration_s, k.t0_s,
+        k.t1_s,
+        readings > 0 ? "; readings in the moved span are tied to the "
+                       "attitude at their own epoch, so their time stamps "
+                       "matter: check the TPS clock"
+                     : "");
+    f.message = buf;
+    if (readings > 0) {
+      f.message += " (" + std::to_string(readings) + " reading(s))";
+    }
+    findings->push_back(std::move(f));
   }
 }
 

@@ -15,6 +15,8 @@
 #ifndef AZT_ESTIMATOR_REST_CHECK_H_
 #define AZT_ESTIMATOR_REST_CHECK_H_
 
+#include <cstddef>
+#include <string>
 #include <vector>
 
 #include "estimator/motion_detection.h"
@@ -48,6 +50,46 @@ void AddRestCheckFindings(const CampaignData& data,
                           const MotionDetectionOptions& motion,
                           const RestCheckOptions& options,
                           std::vector<Finding>* findings);
+
+// The batch's knot chain (docs/rests.md): a span at the edge of a rest
+// that still turns, moved into the ride. The batch then carries it with
+// knots (gyro pre-integration) and ties a reading in it to the attitude
+// at the reading's own epoch.
+struct KnotMove {
+  std::string set;
+  int set_index = -1;    // into CampaignData::sets
+  int period = -1;       // the rest, index into the set's static_periods
+  bool at_start = true;  // the rest's start (after a ride), else its end
+  double t0_s = 0.0;     // the span moved (first to last sample)
+  double t1_s = 0.0;
+  std::size_t begin = 0;  // its samples [begin, end)
+  std::size_t end = 0;
+  double duration_s = 0.0;  // (end - begin) / rate
+};
+
+// The edge test of the knot chain: while the chunk (chunk_s) at a rest's
+// start differs from the rest of the rest by more than the chi-square(3)
+// quantile at alpha / (2 R) (R the campaign's rests, two edges each: the
+// campaign is one family, so a clean campaign has a chunk moved with
+// probability <= alpha), it is moved into the ride; the same at the end.
+// Sequential: after a move the new edge chunk is tested at the same
+// level. Not at the log's ends (no ride before the first rest or after
+// the last: there the rest check rejects) and never below min_static_s
+// of rest or 3 chunks. Shortens data's static periods; returns the moves
+// in set, rest order (the moved spans of one edge merged).
+std::vector<KnotMove> MoveTurningEdges(CampaignData* data,
+                                       const MotionDetectionOptions& motion,
+                                       const RestCheckOptions& options);
+
+// The static periods after the knot chain: data's, shortened by moves.
+void ApplyKnotMoves(const std::vector<KnotMove>& moves, CampaignData* data);
+
+// One kNote per moved span (check "rest_knots": set, rest, seconds, where
+// the rest now begins or ends) and a kWarning when a reading lies in a
+// moved span (it is tied to the attitude at its own epoch).
+void AddKnotFindings(const CampaignData& data,
+                     const std::vector<KnotMove>& moves,
+                     std::vector<Finding>* findings);
 
 }  // namespace azt
 

@@ -29,6 +29,8 @@
 #include "estimator/batch/so3_manifold.h"
 #include "estimator/batch/static_accel_factor.h"
 #include "estimator/batch/statistics.h"
+#include "estimator/motion_detection.h"
+#include "estimator/rest_check.h"
 #include "io/errors.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
@@ -81,6 +83,8 @@ struct SetBlocks {
   const SetData* data = nullptr;
   std::vector<Quat> q;            // states
   std::vector<int> period_state;  // static period -> state
+  // AC reading -> state: its rest's, or a knot at its epoch (knot chain).
+  std::vector<int> ac_state;
   std::array<double, 3> bias{};
   std::deque<PreintegratedRotation> pre;
   std::vector<std::pair<int, int>> pre_states;  // from, to
@@ -237,6 +241,57 @@ std::vector<std::size_t> Boundaries(std::size_t a, std::size_t z,
   return b;
 }
 
+// The knot chain (docs/rests.md): a reading whose epoch lies outside its
+// rest, in the ride next to it (a rest edge that still turned and was
+// moved into the ride, estimator/rest_check.h), is tied to the attitude
+// at its own epoch: a knot at the sample nearest to it, carried from the
+// rest's attitude by the gyro pre-integration over the moved span. The
+// readings of the ride [a, z) between rests p and p + 1, as (sample,
+// reading index) with the sample strictly inside (a, z).
+std::vector<std::pair<std::size_t, int>> ReadingsInRide(const SetData& s,
+                                                        int p, std::size_t a,
+                                                        std::size_t z) {
+  std::vector<std::pair<std::size_t, int>> out;
+  const StaticPeriod& before = s.static_periods[p];
+  const StaticPeriod& after = s.static_periods[p + 1];
+  for (std::size_t k = 0; k < s.ac.size(); ++k) {
+    const AcObservation& r = s.ac[k];
+    const bool late = r.period == p && r.time_s > before.t1_s;
+    const bool early = r.period == p + 1 && r.time_s < after.t0_s;
+    if (!late && !early) continue;
+    // First sample at or after the epoch, or the one before it if nearer.
+    auto it = std::lower_bound(
+        s.samples.begin() + static_cast<std::ptrdiff_t>(a),
+        s.samples.begin() + static_cast<std::ptrdiff_t>(z), r.time_s,
+        [](const ImuSample& x, double t) { return x.time_s < t; });
+    std::size_t i = static_cast<std::size_t>(it - s.samples.begin());
+    if (i > a && (i == z || r.time_s - s.samples[i - 1].time_s <
+                                s.samples[i].time_s - r.time_s))
+      --i;
+    if (i > a && i < z) out.emplace_back(i, static_cast<int>(k));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Knot boundaries of the ride [a, z): the grid of Boundaries, split also
+// at every cut (a knot at each reading's epoch).
+std::vector<std::size_t> RideBoundaries(
+    std::size_t a, std::size_t z, std::size_t n,
+    const std::vector<std::pair<std::size_t, int>>& cuts) {
+  std::vector<std::size_t> out{a};
+  std::size_t from = a;
+  auto append = [&](std::size_t to) {
+    if (to <= from) return;
+    const auto b = Boundaries(from, to, n);
+    out.insert(out.end(), b.begin() + 1, b.end());
+    from = to;
+  };
+  for (const auto& c : cuts) append(c.first);
+  append(z);
+  return out;
+}
+
 double OrientationValue(Adjustment& adj, const Spec& spec, int set, int period,
                         const std::string& station, double** ptr) {
   if (spec.per_occupation) {
@@ -366,6 +421,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
 
     // States and pre-integrated intervals, dead-reckoning the initial values.
     sb->period_state.assign(P, -1);
+    std::map<int, int> knot_of_reading;  // reading -> knot (knot chain)
     std::vector<std::size_t> state_count_guess;
     std::size_t total_states = P;
     for (int p = 0; p + 1 < P; ++p) {
@@ -373,6 +429,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
                                  s.static_periods[p + 1].begin, n_knot)
                           .size();
     }
+    total_states += s.ac.size();  // knots at readings' epochs (knot chain)
     sb->q.reserve(total_states);  // addresses must stay put
     auto propagate = [&](std::size_t a, std::size_t z,
                          const Eigen::Vector3d& omega_in_n) {
@@ -402,9 +459,12 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
         sb->pre_states.emplace_back(sb->period_state[p], sb->period_state[p]);
       }
       if (p + 1 == P) break;
-      // Motion to the next static period: samples [end - 1, next.begin).
-      const auto kb =
-          Boundaries(sp.end - 1, s.static_periods[p + 1].begin, n_knot);
+      // Motion to the next static period: samples [end - 1, next.begin),
+      // with a knot at the epoch of each reading in it (knot chain).
+      const auto in_ride = ReadingsInRide(s, p, sp.end - 1,
+                                          s.static_periods[p + 1].begin);
+      const auto kb = RideBoundaries(
+          sp.end - 1, s.static_periods[p + 1].begin, n_knot, in_ride);
       int prev = sb->period_state[p];
       for (std::size_t k = 0; k + 1 < kb.size(); ++k) {
         add_pre(kb[k], kb[k + 1], b0, scale0);
@@ -415,6 +475,8 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
         } else {
           next = static_cast<int>(sb->q.size());
           sb->q.push_back(ToArray(RotationToQuaternion(Matrix3<double>(C))));
+          for (const auto& [sample, reading] : in_ride)
+            if (sample == kb[k + 1]) knot_of_reading[reading] = next;
         }
         sb->pre_states.emplace_back(prev, next);
         prev = next;
@@ -429,6 +491,13 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
           ps.second = sb->period_state[p];
         }
       }
+    }
+    sb->ac_state.assign(s.ac.size(), -1);
+    for (std::size_t k = 0; k < s.ac.size(); ++k) {
+      const auto knot = knot_of_reading.find(static_cast<int>(k));
+      sb->ac_state[k] = knot != knot_of_reading.end()
+                            ? knot->second
+                            : sb->period_state[s.ac[k].period];
     }
     // Gauss-Markov bias segments (bias_drift_factor.h): consecutive pre
     // intervals of one static period or one ride, up to drift_segment_s
@@ -468,7 +537,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
       const AcObservation& a = s.ac[k];
       double azimuth = 0.0;
       const Eigen::Matrix3d Cq =
-          ToQuat(sb.q[sb.period_state[a.period]]).toRotationMatrix();
+          ToQuat(sb.q[sb.ac_state[k]]).toRotationMatrix();
       if (!AutocollimationAzimuth(Cq, adj.delta, adj.epsilon, a.v_rad,
                                   &azimuth)) {
         throw InputError(
@@ -563,6 +632,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
     }
     std::vector<bool> is_static(sb.q.size(), false);
     for (int st : sb.period_state) is_static[st] = true;
+    for (int st : sb.ac_state) is_static[st] = true;  // knots with readings
     for (std::size_t k = 0; k < sb.q.size(); ++k) {
       add_block(sb.q[k].data(), 4, "attitude_" + sn + "#" + std::to_string(k),
                 is_static[k], false, &so3, sb.set_index);
@@ -673,7 +743,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
       ref.station = a.station;
       ref.id = problem.AddResidualBlock(
           AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad), loss,
-          sb.q[sb.period_state[a.period]].data(), &adj.delta, &adj.epsilon, o);
+          sb.q[sb.ac_state[k]].data(), &adj.delta, &adj.epsilon, o);
       residual_ids.push_back(ref.id);
       adj.ac.push_back(ref);
     }
@@ -1103,7 +1173,11 @@ double BiasDriftSegmentS(const ImuErrorModel& imu, const BatchOptions& opt) {
   return std::clamp(spacing, 1.0, 10.0);
 }
 
-BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
+namespace {
+
+// The joint adjustment and the per-ride transfers on the campaign's rests
+// as they are (RunBatch applies the knot chain first).
+BatchResult RunBatchOnRests(const CampaignData& c, const BatchOptions& opt) {
   const auto t_start = std::chrono::steady_clock::now();
   BatchResult res;
   if (c.sets.empty()) Refuse(c, "the campaign has no sets");
@@ -1490,6 +1564,34 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
   res.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start)
           .count();
+  return res;
+}
+
+}  // namespace
+
+BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
+  if (!opt.knot_chain) return RunBatchOnRests(c, opt);
+  // The knot chain (docs/rests.md): the rest check's chunk test on the
+  // rests' edges. Its statistic is that of the static gyro residuals
+  // (rate - bias - earth rate, chunk against the rest of the rest: bias
+  // and earth rate cancel), so it does not depend on the solve and the
+  // adjustment is solved once, on the shortened rests.
+  CampaignData knotted = c;
+  RestCheckOptions edge;
+  edge.alpha = opt.knot_chain_alpha;
+  edge.chunk_s = opt.static_chunk_s;
+  const std::vector<KnotMove> moves = MoveTurningEdges(
+      &knotted, MotionOptionsForImu(MotionDetectionOptions(), c.imu), edge);
+  BatchResult res = RunBatchOnRests(moves.empty() ? c : knotted, opt);
+  for (const KnotMove& k : moves) {
+    std::ostringstream m;
+    m << "knot chain: set " << k.set << ", rest " << k.period + 1 << ": "
+      << k.duration_s << " s at its " << (k.at_start ? "start" : "end")
+      << " (t = " << k.t0_s << " .. " << k.t1_s
+      << " s) still turned and was moved into the ride";
+    res.messages.push_back(m.str());
+  }
+  res.knots = moves;
   return res;
 }
 

@@ -107,6 +107,7 @@
 #include <vector>
 
 #include "estimator/batch/model_tests.h"
+#include "estimator/rest_check.h"
 #include "estimator/set_data.h"
 #include "models/rotation.h"
 
@@ -188,6 +189,11 @@ struct BatchOptions {
   double rank_tolerance = 1e-11;
   int max_iterations = 100;
   int num_threads = 1;
+  // Knot chain (docs/rests.md): rest edges whose 1 s chunks still turn
+  // are moved into the ride before the solve (estimator/rest_check.h,
+  // MoveTurningEdges; alpha for the whole campaign).
+  bool knot_chain = true;
+  double knot_chain_alpha = 1e-3;
 };
 
 struct StationEstimate {
@@ -289,6 +295,9 @@ struct BatchResult {
   std::vector<LostOccupation> lost_occupations;
   double w_critical = 0.0;
   int ac_readings = 0;
+  // Rest edges moved into the ride by the knot chain (set, rest, span);
+  // the adjustment used the rests shortened by them (ApplyKnotMoves).
+  std::vector<KnotMove> knots;
 };
 
 // Whether the Gauss-Markov bias model applies to this campaign and options;

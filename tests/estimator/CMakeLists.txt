@@ -52,3 +52,6 @@ set_tests_properties(estimator.model_tests_long PROPERTIES LABELS long)
 # Rest detection on the bundled scenarios and on a settling platform
 # (simulator as oracle), and the hand-given interval check.
 azt_test(estimator rest_detection_sim DEPS azt::estimator azt::sim)
+# The batch's knot chain: turning rest edges moved into the ride, readings
+# in them tied to their own epoch (docs/rests.md).
+azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
