@@ -220,6 +220,35 @@ void AddManualRestFindings(const SetData& d,
   }
 }
 
+// A reading outside every detected rest but in the steady run a rest was
+// cut from (the platform still settles there, docs/rests.md) is tied to
+// that rest; the batch ties it to the attitude at its own epoch (knot
+// chain). A note says so.
+void TieToSettlingRest(const SetData& d,
+                       const std::vector<StaticPeriod>& steady,
+                       AcObservation* a, LoadedSet* out) {
+  if (steady.size() != d.static_periods.size()) return;
+  for (std::size_t q = 0; q < steady.size(); ++q) {
+    if (a->time_s < steady[q].t0_s || a->time_s > steady[q].t1_s) continue;
+    a->period = static_cast<int>(q);
+    const StaticPeriod& p = d.static_periods[q];
+    Finding f;
+    f.severity = FindingSeverity::kNote;
+    f.check = "reading_in_settle";
+    f.set = d.name;
+    f.where = a->source_file + ":" + std::to_string(a->source_line);
+    f.message = "reading of station " + a->station + " at t = " +
+                Num(a->time_s, "%.2f") + " s lies in the settle " +
+                (a->time_s < p.t0_s ? "before" : "after") + " rest " +
+                std::to_string(q + 1) + " [" + Num(p.t0_s, "%.2f") + ", " +
+                Num(p.t1_s, "%.2f") +
+                "] s (the platform still turns there): tied to the attitude "
+                "at its own epoch (batch knot chain, docs/rests.md)";
+    out->findings.push_back(std::move(f));
+    return;
+  }
+}
+
 // Reads one set; throws InputError.
 void LoadSet(const Campaign& c, const SetSpec& spec,
              const ProcessOptions& options, LoadedSet* out) {
@@ -271,6 +300,9 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
              !c.processing.static_intervals_auto) {
     manual = &c.processing.static_intervals;
   }
+  // Detected rests: the steady runs they were cut from (a reading in the
+  // settle before a rest is tied to it, at its own epoch: knot chain).
+  std::vector<StaticPeriod> steady;
   if (manual != nullptr) {
     std::vector<std::array<double, 2>> iv;
     for (const StaticInterval& s : *manual) iv.push_back({s.t0_s, s.t1_s});
@@ -281,7 +313,8 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
     out->notes.push_back("static periods from the campaign's intervals");
     AddManualRestFindings(d, motion, out);
   } else {
-    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, motion);
+    d.static_periods =
+        DetectStaticPeriods(d.samples, d.rate_hz, motion, &steady);
   }
 
   // The campaign's exclusions for this set.
@@ -295,6 +328,7 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
   if (!spans.empty()) {
     d.static_periods = CutSpans(d.static_periods, d.samples, spans,
                                 options.motion.min_static_s);
+    steady.clear();
   }
   std::vector<int> dropped_by(c.exclusions.size(), 0);
   auto exclusion_index = [&](const Exclusion* x) {
@@ -371,6 +405,7 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
             break;
           }
         }
+        if (a.period < 0) TieToSettlingRest(d, steady, &a, out);
         if (a.period < 0) {
           outside.push_back(a);
           continue;

@@ -369,7 +369,9 @@ ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
 
 std::vector<StaticPeriod> DetectStaticPeriods(
     const std::vector<ImuSample>& samples, double rate_hz,
-    const MotionDetectionOptions& options) {
+    const MotionDetectionOptions& options,
+    std::vector<StaticPeriod>* steady) {
+  if (steady != nullptr) steady->clear();
   const std::size_t n = samples.size();
   if (n < 2 || !(rate_hz > 0.0)) return {};
   const Context c(samples, rate_hz, options);
@@ -430,9 +432,13 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       const StaticPeriod& last_p = periods.back();
       periods.back() = MakePeriod(samples, last_p.begin, e);
       dr = std::make_unique<DeadReckoning>(c, last_p.begin, e);
+      if (steady != nullptr) {
+        steady->back() = MakePeriod(samples, steady->back().begin, e0);
+      }
       continue;
     }
     periods.push_back(MakePeriod(samples, b, e));
+    if (steady != nullptr) steady->push_back(MakePeriod(samples, b0, e0));
     dr = std::make_unique<DeadReckoning>(c, b, e);
   }
   return periods;

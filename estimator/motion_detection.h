@@ -119,10 +119,16 @@ ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
                                   double rate_hz, double window_s);
 
 // Static periods of a log (time order, non-overlapping, sample indices
-// [begin, end)). rate_hz is the log's rate; it sizes the windows.
+// [begin, end)). rate_hz is the log's rate; it sizes the windows. steady
+// (when given): for each rest the steady run of stage 1 it was cut from
+// by stage 3. Between the two the platform still settles: that span
+// belongs to the ride, but a reading in it is at its station and can be
+// tied to the attitude at its own epoch (the batch's knot chain,
+// docs/rests.md).
 std::vector<StaticPeriod> DetectStaticPeriods(
     const std::vector<ImuSample>& samples, double rate_hz,
-    const MotionDetectionOptions& options);
+    const MotionDetectionOptions& options,
+    std::vector<StaticPeriod>* steady = nullptr);
 
 // The stage 3 test on a given period (e.g. a hand-given interval): the
 // part of it that has settled. moves is true when a start or end span had
