@@ -3,18 +3,22 @@
 // is tied to the attitude at its own epoch; on clean rests nothing moves.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "estimator/batch/problem.h"
+#include "estimator/campaign_processing.h"
 #include "estimator/motion_detection.h"
 #include "estimator/rest_check.h"
 #include "models/angle.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
 #include "tests/sim_campaign.h"
+#include "tests/test_util.h"
 
 namespace azt {
 namespace {
@@ -155,6 +159,57 @@ TEST(KnotChain, ReadingInAMovedSpanIsTiedToItsOwnEpoch) {
                 with.sigma_mgon[0], without.error_mgon[0],
                 without.error_mgon[1]);
   }
+}
+
+// End to end through the files: a campaign whose hand-given static
+// interval of rest 2 starts at the end of the ride, with 3+ s of the
+// settle in it, is warned (set and span); the batch moves the settle into
+// the ride (rest_knots, set and rest) and does not reject the rests.
+TEST(KnotChain, HandGivenIntervalWithSettleThroughTheFiles) {
+  const Scenario s = test::ExampleScenario("vertical_shaft_settle.yaml");
+  SimulationOptions o;
+  o.out_dir = test::TempDir() + "/knots_hand_given";
+  o.sets = 1;
+  o.seed = 45;
+  Simulate(s, o);
+  const std::string path = o.out_dir + "/campaign.yaml";
+  std::string text;
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::string key = "static_intervals: auto";
+  const std::size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, key.size(),
+               "static_intervals: [[0, 70], [104, 172], [206, 276]]");
+  std::ofstream(path) << text;
+  const ProcessResult r = ProcessCampaignFile(path, {});
+  ASSERT_TRUE(r.failed_sets.empty());
+  int warned = 0, knots = 0, rejected = 0;
+  auto check = [&](const Finding& f) {
+    if (f.check == "static_interval_moves") {
+      ++warned;
+      EXPECT_EQ(f.severity, FindingSeverity::kWarning);
+      EXPECT_EQ(f.set, "set01");
+      EXPECT_TRUE(f.where.find("[104.00, ") != std::string::npos ||
+                  f.where.find("[206.00, ") != std::string::npos)
+          << f.where;
+    }
+    if (f.check == "rest_knots") {
+      ++knots;
+      EXPECT_EQ(f.set, "set01");
+    }
+    rejected += f.severity == FindingSeverity::kModelRejected;
+  };
+  for (const Finding& f : r.findings) check(f);
+  for (const SetResult& sr : r.sets)
+    for (const Finding& f : sr.findings) check(f);
+  EXPECT_EQ(warned, 2);  // rests 2 and 3
+  EXPECT_EQ(knots, 2);
+  EXPECT_EQ(rejected, 0);
 }
 
 }  // namespace

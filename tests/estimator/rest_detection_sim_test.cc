@@ -3,6 +3,7 @@
 // settle after each ride is left to the ride; a hand-given interval that
 // holds part of the settle is flagged.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -13,6 +14,7 @@
 #include "estimator/motion_detection.h"
 #include "estimator/rest_check.h"
 #include "models/angle.h"
+#include "models/earth.h"
 #include "models/imu_noise.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
@@ -239,6 +241,125 @@ TEST(RestCheck, FalseAlarmsOnCleanRestsAtMostAlpha) {
   EXPECT_LE(rejected, 8);
   std::printf("rest check at alpha 0.1: %d of %d clean rests rejected\n",
               rejected, rests);
+}
+
+// The fixed-threshold detection of before issue 10, as a reference for
+// clean data: rest where the centred 1 s mean rate is within 0.02 deg/s
+// of the earth rate and the centred 1 s mean of |f| - g (g the median
+// |f|) within 1 mg, and the vertical velocity integrated through the
+// accelerating parts was below 5 cm/s when that quiet part began; runs of
+// at least 5 s, trimmed by 0.5 s where they touch motion.
+std::vector<StaticPeriod> FixedThresholdRests(const std::vector<ImuSample>& s,
+                                              double rate_hz) {
+  const std::size_t n = s.size();
+  const std::size_t half = static_cast<std::size_t>(std::round(0.5 * rate_hz));
+  const std::size_t trim = static_cast<std::size_t>(std::round(0.5 * rate_hz));
+  std::vector<Eigen::Vector3d> w_sum(n + 1, Eigen::Vector3d::Zero());
+  std::vector<double> f_norm(n), a_sum(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    w_sum[k + 1] = w_sum[k] + s[k].omega_ib_c_rad_s;
+    f_norm[k] = s[k].f_ib_c_m_s2.norm();
+  }
+  std::vector<double> sorted = f_norm;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double g = sorted[n / 2];
+  for (std::size_t k = 0; k < n; ++k) a_sum[k + 1] = a_sum[k] + f_norm[k] - g;
+  std::vector<char> rest(n, 0);
+  double v = 0.0;
+  bool quiet_before = false, entered_slow = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) {
+      v += 0.5 * (f_norm[k - 1] + f_norm[k] - 2.0 * g) *
+           (s[k].time_s - s[k - 1].time_s);
+    }
+    const std::size_t b = k >= half ? k - half : 0;
+    const std::size_t e = std::min(n, k + half + 1);
+    const double w = (w_sum[e] - w_sum[b]).norm() / static_cast<double>(e - b);
+    const double a = (a_sum[e] - a_sum[b]) / static_cast<double>(e - b);
+    const bool quiet = std::abs(a) <= MgToMPerS2(1.0);
+    if (quiet && !quiet_before) entered_slow = std::abs(v) <= 0.05;
+    quiet_before = quiet;
+    if (quiet && entered_slow) v = 0.0;
+    rest[k] = quiet && entered_slow &&
+              w - kEarthRateRadPerS <= DegToRad(0.02);
+  }
+  std::vector<StaticPeriod> out;
+  for (std::size_t k = 0; k < n;) {
+    if (!rest[k]) {
+      ++k;
+      continue;
+    }
+    std::size_t b = k;
+    while (k < n && rest[k]) ++k;
+    std::size_t e = k;
+    if (b > 0) b += trim;
+    if (e < n) e -= std::min(e, trim);
+    if (e > b && static_cast<double>(e - b) >= 5.0 * rate_hz) {
+      StaticPeriod p;
+      p.begin = b;
+      p.end = e;
+      p.t0_s = s[b].time_s;
+      p.t1_s = s[e - 1].time_s;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+TEST(RestDetectionSim, CleanShaftRestsAgainstTheFixedThresholds) {
+  // On the clean shaft (no settle) the noise-model detection finds the
+  // rests the fixed thresholds found, and reaches the true rest edges
+  // (the scenario's points +- half the 3 s smoothing: 70.5, 103.5, 172.5,
+  // 205.5 s) within 0.5 s at >= 90 % of the edges, never beyond them; the
+  // fixed thresholds stopped ~1 s short of them (their 0.5 s trim and half
+  // their 1 s window), so the new rests are at most 1.5 s longer at an
+  // edge. A false alarm of the edge test moves an edge inward (< 4.5 s).
+  const Scenario s = test::ExampleScenario("vertical_shaft.yaml");
+  SimulationResult r = SimulateSets(s, 8, 24);
+  const MotionDetectionOptions opt =
+      MotionOptionsForImu(MotionDetectionOptions(), s.imu.model);
+  const double half_smoothing_s = 1.5;
+  const std::vector<std::array<double, 2>> truth = {
+      {0.0, 72.0 - half_smoothing_s},
+      {102.0 + half_smoothing_s, 174.0 - half_smoothing_s},
+      {204.0 + half_smoothing_s, 276.0}};
+  double worst_true_s = 0.0, worst_old_s = 0.0;
+  int edges = 0, near = 0;
+  for (const SimulatedSet& set : r.sets) {
+    SCOPED_TRACE(set.name);
+    const std::vector<StaticPeriod> now =
+        DetectStaticPeriods(set.samples, s.rate_hz, opt);
+    const std::vector<StaticPeriod> before =
+        FixedThresholdRests(set.samples, s.rate_hz);
+    ASSERT_EQ(now.size(), 3u);
+    ASSERT_EQ(before.size(), 3u);
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      SCOPED_TRACE("rest " + std::to_string(i + 1));
+      const double t0 = now[i].t0_s - set.time_origin_s;
+      const double t1 = now[i].t1_s - set.time_origin_s;
+      // Never into the motion; inward by at most a false alarm of the
+      // edge test (its 2 s confirmation run, doubled by the margin).
+      EXPECT_GT(t0, truth[i][0] - 0.5);
+      EXPECT_LT(t1, truth[i][1] + 0.5);
+      EXPECT_LT(t0, truth[i][0] + 4.5);
+      EXPECT_GT(t1, truth[i][1] - 4.5);
+      EXPECT_LT(before[i].t0_s - now[i].t0_s, 1.5);
+      EXPECT_LT(now[i].t1_s - before[i].t1_s, 1.5);
+      for (const double d : {t0 - truth[i][0], t1 - truth[i][1]}) {
+        ++edges;
+        near += std::abs(d) <= 0.5;
+        worst_true_s = std::max(worst_true_s, std::abs(d));
+      }
+      worst_old_s = std::max({worst_old_s, before[i].t0_s - now[i].t0_s,
+                              now[i].t1_s - before[i].t1_s});
+    }
+  }
+  // At the edge test's alpha 1e-3 per test a false alarm at some edge is
+  // no rare event: most edges, not all, lie within 0.5 s.
+  EXPECT_GE(near, edges * 9 / 10);
+  std::printf("rest edges: %d of %d within 0.5 s of the true edge (worst "
+              "%.2f s); new beyond the fixed thresholds' by up to %.2f s\n",
+              near, edges, worst_true_s, worst_old_s);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // detection. Means within 4 standard errors; SD against the a priori
 // sigma within the chi-square 99.9 % band (1 +- 3.3 / sqrt(2 (n - 1))).
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -13,6 +15,12 @@
 
 namespace azt {
 namespace {
+
+// Runs of the small CI version, or AZT_RESTS_MC_RUNS for the big one.
+int Runs(int ci_runs) {
+  const char* env = std::getenv("AZT_RESTS_MC_RUNS");
+  return env != nullptr && std::atoi(env) > 0 ? std::atoi(env) : ci_runs;
+}
 
 MonteCarloResult RunRests(const std::string& name, int runs, int sets,
                      std::vector<Method> methods) {
@@ -39,18 +47,26 @@ void ExpectUnbiasedAndHonest(const MethodStats& s, int transfers) {
 }
 
 // The shaft whose car settles after each ride (tau 2 s, 0.5 .. 1.5 deg of
-// random sign): every transfer found, batch unbiased, SD within its sigma.
+// random sign): every transfer found (readings in the settle are tied to
+// knots at their epochs: no set lost), batch unbiased, SD within its sigma.
 TEST(RestsMonteCarlo, SettlingShaftBatch) {
-  const MonteCarloResult r = RunRests("vertical_shaft_settle", 3, 4, {Method::kBatch});
-  ExpectUnbiasedAndHonest(r.methods[0], 3 * 4 * 2);
+  const int runs = Runs(3);
+  const MonteCarloResult r =
+      RunRests("vertical_shaft_settle", runs, 4, {Method::kBatch});
+  ExpectUnbiasedAndHonest(r.methods[0], runs * 4 * 2);
+  std::printf("settling shaft, batch, %d runs: mean %.3f SD %.3f mgon, "
+              "sigma %.3f\n",
+              runs, r.methods[0].error.mean_mgon, r.methods[0].error.sd_mgon,
+              r.methods[0].mean_predicted_sigma_mgon);
 }
 
 // The trolley (horizontal): the old detector ran the first rest 9 s into
 // the ride and biased every method by ~80 mgon.
 TEST(RestsMonteCarlo, TrolleyAllMethods) {
-  const MonteCarloResult r = RunRests("trolley", 2, 5,
+  const int runs = Runs(2);
+  const MonteCarloResult r = RunRests("trolley", runs, 5,
                                  {Method::kEuler1d, Method::kEuler3d, Method::kBatch});
-  for (const MethodStats& s : r.methods) ExpectUnbiasedAndHonest(s, 2 * 5);
+  for (const MethodStats& s : r.methods) ExpectUnbiasedAndHonest(s, runs * 5);
 }
 
 }  // namespace
