@@ -80,3 +80,6 @@ set_tests_properties(estimator.frame PROPERTIES
 add_test(NAME estimator.frame_long COMMAND estimator_frame_test
          --gtest_filter=FrameLong.*)
 set_tests_properties(estimator.frame_long PROPERTIES LABELS long)
+# The batch's knot chain: turning rest edges moved into the ride, readings
+# in them tied to their own epoch (docs/rests.md).
+azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
