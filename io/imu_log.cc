@@ -19,6 +19,7 @@ const char* ImuLogKindName(ImuLogKind kind) {
 }
 
 long ImuLogStatistics::ObserveSequence(int sequence, double expected_steps) {
+  if (count_ == 0) first_sequence_ = sequence;
   if (last_sequence_ < 0 || sequence < 0) {
     last_sequence_ = sequence;
     return 0;
@@ -63,6 +64,35 @@ void ImuLogStatistics::Add(const ImuSample& s) {
     } else {
       t_min_c_ = std::min(t_min_c_, t);
       t_max_c_ = std::max(t_max_c_, t);
+    }
+  }
+}
+
+void ImuLogStatistics::Append(const ImuLogStatistics& later) {
+  if (later.count_ == 0) return;
+  if (count_ == 0) {
+    *this = later;
+    return;
+  }
+  count_ += later.count_;
+  missing_ += later.missing_;
+  last_sequence_ = later.last_sequence_;
+  last_time_s_ = later.last_time_s_;
+  gaps_.insert(gaps_.end(), later.gaps_.begin(), later.gaps_.end());
+  bad_status_ += later.bad_status_;
+  for (const double t : later.bad_status_times_s_) {
+    if (bad_status_times_s_.size() < kMaxBadStatusTimes) {
+      bad_status_times_s_.push_back(t);
+    }
+  }
+  if (later.has_temperature_) {
+    if (!has_temperature_) {
+      t_min_c_ = later.t_min_c_;
+      t_max_c_ = later.t_max_c_;
+      has_temperature_ = true;
+    } else {
+      t_min_c_ = std::min(t_min_c_, later.t_min_c_);
+      t_max_c_ = std::max(t_max_c_, later.t_max_c_);
     }
   }
 }

@@ -96,6 +96,14 @@ class ImuLogStatistics {
   void RecordGap(long count);
   void Add(const ImuSample& s);
 
+  // Appends the statistics of `later`, gathered from the samples that
+  // follow this one's (a file read in parts). The step between the two
+  // (its sequence gap) must be observed on this object first, as for any
+  // sample.
+  void Append(const ImuLogStatistics& later);
+  // Sequence value of the first sample (-1 without one).
+  int first_sequence() const { return first_sequence_; }
+
   long samples() const { return count_; }
   long missing() const { return missing_; }
   double first_time_s() const { return first_time_s_; }
@@ -108,6 +116,7 @@ class ImuLogStatistics {
  private:
   int modulus_;
   int last_sequence_ = -1;
+  int first_sequence_ = -1;
   long count_ = 0;
   long missing_ = 0;
   double first_time_s_ = 0.0;

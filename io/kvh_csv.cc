@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -103,10 +105,12 @@ inline const char* SkipBlanks(const char* p, const char* e, char sep = ',') {
 }
 
 // Decimal number "[+-]digits[.digits]" with at most 19 significant digits
-// and at most 22 decimals: mantissa and 10^k are then exact doubles as long
-// as the mantissa is below 2^53, and one IEEE division gives the correctly
-// rounded value, the same as std::from_chars (Clinger's fast path). Anything
-// else (exponents, long mantissas, nan, inf) goes to std::from_chars.
+// and an optional exponent ("e-03"), the value being mantissa * 10^k with
+// |k| <= 22: mantissa and 10^k are then exact doubles as long as the
+// mantissa is below 2^53, and one IEEE multiplication or division gives the
+// correctly rounded value, the same as std::from_chars (Clinger's fast
+// path). Anything else (long mantissas, large exponents, subnormals, nan,
+// inf) goes to std::from_chars.
 constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
@@ -197,11 +201,40 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
     decimals = static_cast<int>(q - f);
     digits += decimals;
   }
-  const bool exponent = q < e && (*q == 'e' || *q == 'E');
-  if (digits > 0 && digits <= 19 && decimals <= 22 && !exponent &&
+  // Power of ten of the mantissa's last digit: -decimals, plus the
+  // exponent where there is one ("-1.320000000e-03": 1320000000 * 10^-12).
+  int power10 = -decimals;
+  if (q < e && (*q == 'e' || *q == 'E')) {
+    const char* x = q + 1;
+    bool negative_exponent = false;
+    if (x < e && (*x == '-' || *x == '+')) {
+      negative_exponent = *x == '-';
+      ++x;
+    }
+    const char* const exponent_digits = x;
+    int exponent = 0;
+    while (x < e && static_cast<unsigned>(*x - '0') < 10u &&
+           x - exponent_digits < 4) {
+      exponent = exponent * 10 + (*x - '0');
+      ++x;
+    }
+    const bool more_digits = x < e && static_cast<unsigned>(*x - '0') < 10u;
+    if (x == exponent_digits || more_digits) {
+      power10 = 1000;  // no exponent digits, or very many: general path
+    } else {
+      power10 += negative_exponent ? -exponent : exponent;
+      q = x;
+    }
+  }
+  // Clinger's fast path: mantissa below 2^53 and |power10| <= 22 make both
+  // factors exact doubles, and one IEEE multiplication or division rounds
+  // the exact value correctly, as strtod and std::from_chars do.
+  if (digits > 0 && digits <= 19 && power10 >= -22 && power10 <= 22 &&
       mantissa < (std::uint64_t{1} << 53)) {
     const double m = static_cast<double>(mantissa);
-    *v = negative ? -(m / kPow10[decimals]) : m / kPow10[decimals];
+    const double x =
+        power10 < 0 ? m / kPow10[-power10] : m * kPow10[power10];
+    *v = negative ? -x : x;
     return q;
   }
   // General case.
@@ -326,7 +359,7 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
       ++line_;
       last_line_unterminated_ = nl == nullptr;
       if (line_end > start && line_end[-1] == '\r') --line_end;
-      if (line_ == 1 && line_end - start >= 3 &&
+      if (line_ == 1 && !part_ && line_end - start >= 3 &&
           std::memcmp(start, "\xEF\xBB\xBF", 3) == 0) {
         start += 3;  // a UTF-8 byte order mark
       }
@@ -343,7 +376,9 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
       throw InputError(path_, static_cast<int>(line_ + 1),
                        "line longer than 4 MiB; a KVH CSV row expected");
     }
-    const size_t n = std::fread(data + end_, 1, buffer_.size() - end_, file_);
+    const size_t n = std::fread(
+        data + end_, 1, std::min(buffer_.size() - end_, bytes_left_), file_);
+    bytes_left_ -= n;
     if (n == 0) {
       if (std::ferror(file_)) {
         throw InputError(path_, 0,
@@ -731,17 +766,25 @@ bool KvhCsvReader::Next(ImuSample* sample) {
         break;
       }
     }
-    if (!(short_row && last)) throw;
-    truncation_warning_ =
-        path_ + ":" + std::to_string(row_line) +
-        ": the last row is truncated (" + std::to_string(fields) +
-        " of " + std::to_string(n_columns_) +
-        " fields; the log ends mid-row, as after a power cut) and is not "
-        "used; the " + std::to_string(stats_.samples()) +
-        " rows before it are (" + error.message() + ")";
+    if (!(short_row && last && at_file_end_)) throw;
+    truncated_line_ = row_line;
+    truncated_fields_ = fields;
+    truncated_reason_ = error.message();
+    truncation_warning_ = TruncationWarning(row_line, stats_.samples());
     return false;
   }
   return true;
+}
+
+std::string KvhCsvReader::TruncationWarning(long line,
+                                            long rows_before) const {
+  return path_ + ":" + std::to_string(line) + ": the last row is truncated (" +
+         std::to_string(truncated_fields_) + " of " +
+         std::to_string(n_columns_) +
+         " fields; the log ends mid-row, as after a power cut) and is not "
+         "used; the " +
+         std::to_string(rows_before) + " rows before it are (" +
+         truncated_reason_ + ")";
 }
 
 ImuLog KvhCsvReader::Summary() const {
@@ -753,25 +796,127 @@ ImuLog KvhCsvReader::Summary() const {
   return log;
 }
 
-ImuLog ReadKvhCsv(const std::string& path, const ImuReadOptions& options) {
-  KvhCsvReader reader(options);
-  reader.Open(path);
-  std::vector<ImuSample> samples;
-  samples.reserve(reader.EstimatedRows());
-  AdviseHugePages(&samples);
+long KvhCsvReader::DataOffset() const {
+  return std::ftell(file_) - static_cast<long>(end_ - pos_);
+}
+
+void KvhCsvReader::LimitTo(long end_offset) {
+  at_file_end_ = false;
+  const long buffered_end = std::ftell(file_);  // file offset of end_
+  if (end_offset >= buffered_end) {
+    bytes_left_ = static_cast<size_t>(end_offset - buffered_end);
+  } else {
+    // The limit lies inside the block read with the header.
+    end_ = static_cast<size_t>(static_cast<long>(end_) -
+                               (buffered_end - end_offset));
+    bytes_left_ = 0;
+  }
+}
+
+void KvhCsvReader::OpenPart(const KvhCsvReader& first, long begin_offset) {
+  options_ = first.options_;
+  identity_remap_ = first.identity_remap_;
+  path_ = first.path_;
+  sep_ = first.sep_;
+  n_columns_ = first.n_columns_;
+  col_time_ = first.col_time_;
+  col_sequence_ = first.col_sequence_;
+  col_temperature_ = first.col_temperature_;
+  col_status_ = first.col_status_;
+  for (int k = 0; k < 3; ++k) {
+    col_gyro_[k] = first.col_gyro_[k];
+    col_accel_[k] = first.col_accel_[k];
+  }
+  role_ = first.role_;
+  column_names_ = first.column_names_;
+  time_to_s_ = first.time_to_s_;
+  gyro_to_rad_ = first.gyro_to_rad_;
+  gyro_delta_ = first.gyro_delta_;
+  accel_to_m_s2_ = first.accel_to_m_s2_;
+  nominal_rate_hz_ = first.nominal_rate_hz_;
+  part_ = true;
+  file_ = std::fopen(path_.c_str(), "rb");
+  if (file_ == nullptr || std::fseek(file_, begin_offset, SEEK_SET) != 0) {
+    throw InputError(path_, 0,
+                     "cannot open: " + std::string(std::strerror(errno)));
+  }
+  buffer_.resize(kBlockBytes);
+}
+
+bool KvhCsvReader::AppendPart(const KvhCsvReader& later,
+                              const ImuSample& later_first) {
+  const long rows_before = stats_.samples();
+  if (later.stats_.samples() > 0 && rows_before > 0) {
+    // The first row of `later` as ParseRow sees it after this one's last
+    // (the parts exist only for logs with a Time column).
+    const double t_s = later_first.time_s;
+    if (!(t_s > last_time_s_)) return false;
+    if (col_sequence_ >= 0) {
+      const double steps =
+          nominal_rate_hz_ > 0.0 ? (t_s - last_time_s_) * nominal_rate_hz_
+                                 : 0.0;
+      stats_.ObserveSequence(later.stats_.first_sequence(), steps);
+    } else if (nominal_rate_hz_ > 0.0) {
+      const double steps = (t_s - last_time_s_) * nominal_rate_hz_;
+      if (steps >= 3.0) stats_.RecordGap(std::lround(steps) - 1);
+    }
+  }
+  stats_.Append(later.stats_);
+  if (later.stats_.samples() > 0) last_time_s_ = later.last_time_s_;
+  if (!later.truncation_warning_.empty()) {
+    truncated_line_ = line_ + later.truncated_line_;
+    truncated_fields_ = later.truncated_fields_;
+    truncated_reason_ = later.truncated_reason_;
+    truncation_warning_ =
+        TruncationWarning(truncated_line_, rows_before + later.stats_.samples());
+  }
+  line_ += later.line_;
+  return true;
+}
+
+namespace {
+
+// Reads all rows of `reader` into *samples (parsed in place, no copy).
+void ReadRows(KvhCsvReader* reader, std::vector<ImuSample>* samples) {
   for (;;) {
     // Grow by 1/8 rather than doubling when the estimate was short, so that
     // memory stays near the samples' own size.
-    if (samples.size() == samples.capacity()) {
-      samples.reserve(samples.capacity() + samples.capacity() / 8 + 1024);
-      AdviseHugePages(&samples);
+    if (samples->size() == samples->capacity()) {
+      samples->reserve(samples->capacity() + samples->capacity() / 8 + 1024);
+      AdviseHugePages(samples);
     }
-    samples.emplace_back();  // parsed in place, no copy
-    if (!reader.Next(&samples.back())) {
-      samples.pop_back();
+    samples->emplace_back();
+    if (!reader->Next(&samples->back())) {
+      samples->pop_back();
       break;
     }
   }
+}
+
+// File offset of the first line start at or after `target` (a line ends
+// just before it); -1 when there is none before the end of the file.
+long LineStartAtOrAfter(const std::string& path, long target) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return -1;
+  long found = -1;
+  if (std::fseek(f, target - 1, SEEK_SET) == 0) {
+    std::vector<char> block(1u << 16);
+    long offset = target - 1;
+    for (int k = 0; k < 64 && found < 0; ++k) {
+      const size_t n = std::fread(block.data(), 1, block.size(), f);
+      if (n == 0) break;
+      const void* nl = std::memchr(block.data(), '\n', n);
+      if (nl != nullptr) {
+        found = offset + (static_cast<const char*>(nl) - block.data()) + 1;
+      }
+      offset += static_cast<long>(n);
+    }
+  }
+  std::fclose(f);
+  return found;
+}
+
+ImuLog FinishLog(const KvhCsvReader& reader, std::vector<ImuSample> samples) {
   ImuLog log = reader.Summary();
   log.truncation_warning = reader.truncation_warning();
   if (reader.delta_angles() && reader.has_time_column() &&
@@ -782,6 +927,101 @@ ImuLog ReadKvhCsv(const std::string& path, const ImuReadOptions& options) {
   }
   log.samples = std::move(samples);
   return log;
+}
+
+}  // namespace
+
+ImuLog ReadKvhCsvInParts(const std::string& path,
+                         const ImuReadOptions& options, double split_fraction,
+                         size_t min_parallel_bytes) {
+  KvhCsvReader first(options);
+  first.Open(path);
+  std::vector<ImuSample> samples;
+  samples.reserve(first.EstimatedRows());
+  AdviseHugePages(&samples);
+
+  std::FILE* probe = std::fopen(path.c_str(), "rb");
+  long file_bytes = 0;
+  if (probe != nullptr) {
+    std::fseek(probe, 0, SEEK_END);
+    file_bytes = std::ftell(probe);
+    std::fclose(probe);
+  }
+  const long data_begin = first.DataOffset();
+  const long data_bytes = file_bytes - data_begin;
+  long split = -1;
+  if (first.has_time_column() && data_bytes > 0 &&
+      static_cast<size_t>(data_bytes) >= min_parallel_bytes) {
+    split = LineStartAtOrAfter(
+        path, data_begin + std::max(1L, static_cast<long>(
+                                            split_fraction * data_bytes)));
+    if (split >= file_bytes) split = -1;
+  }
+  if (split < 0) {
+    ReadRows(&first, &samples);
+    return FinishLog(first, std::move(samples));
+  }
+
+  // Two parts: the rows after `split` on a second thread into their own
+  // vector, the first part here, then joined in order.
+  first.LimitTo(split);
+  KvhCsvReader second(options);
+  std::vector<ImuSample> second_samples;
+  std::exception_ptr second_error;
+  std::thread worker([&]() {
+    try {
+      second.OpenPart(first, split);
+      const double share =
+          static_cast<double>(file_bytes - split) / data_bytes;
+      second_samples.reserve(
+          static_cast<size_t>(share * first.EstimatedRows()) + 1024);
+      AdviseHugePages(&second_samples);
+      ReadRows(&second, &second_samples);
+    } catch (...) {
+      second_error = std::current_exception();
+    }
+  });
+  try {
+    ReadRows(&first, &samples);
+  } catch (const InputError&) {
+    worker.join();
+    // The first part's error is the earlier one; only when nothing but
+    // blank lines follow the split could its last row be the log's
+    // truncated tail, which one pass decides.
+    if (second_error || !second_samples.empty()) throw;
+    return ReadKvhCsvInParts(path, options, split_fraction, ~size_t{0});
+  } catch (...) {
+    worker.join();
+    throw;
+  }
+  worker.join();
+  if (second_error) {
+    try {
+      std::rethrow_exception(second_error);
+    } catch (const InputError& e) {
+      if (e.line() <= 0) throw;
+      throw InputError(e.file(), static_cast<int>(first.line() + e.line()),
+                       e.message(), e.column());
+    }
+  }
+  if (!first.AppendPart(second, second_samples.empty()
+                                    ? ImuSample()
+                                    : second_samples.front())) {
+    // Time order broken at the split: one pass names the row exactly.
+    return ReadKvhCsvInParts(path, options, split_fraction, ~size_t{0});
+  }
+  if (samples.capacity() - samples.size() < second_samples.size()) {
+    samples.reserve(samples.size() + second_samples.size());
+  }
+  samples.insert(samples.end(), second_samples.begin(), second_samples.end());
+  second_samples = std::vector<ImuSample>();
+  return FinishLog(first, std::move(samples));
+}
+
+ImuLog ReadKvhCsv(const std::string& path, const ImuReadOptions& options) {
+  const bool two_cores = std::thread::hardware_concurrency() >= 2;
+  return ReadKvhCsvInParts(path, options, 0.5,
+                           two_cores ? kKvhCsvParallelBytes : ~size_t{0});
 }
 
 }  // namespace azt

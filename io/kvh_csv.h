@@ -88,6 +88,25 @@ class KvhCsvReader {
   // "" or "file:line: the last row is truncated ..." (see above).
   const std::string& truncation_warning() const { return truncation_warning_; }
 
+  // Parts of one file read on separate threads (ReadKvhCsv). A part is a
+  // byte range [begin, end) of the data rows, both at line boundaries.
+  // File offset of the next data byte after Open (the first data row).
+  long DataOffset() const;
+  // Stops this reader at file offset end_offset (a line start at or after
+  // DataOffset()); the rows up to it are then not the file's last ones, so
+  // a short row there is an error, not a truncated tail.
+  void LimitTo(long end_offset);
+  // Opens the rows from begin_offset (a line start) to the end of the file
+  // with the header of `first`, an opened reader of the same file. Its line
+  // numbers count from begin_offset (line 1 is the line starting there).
+  void OpenPart(const KvhCsvReader& first, long begin_offset);
+  // Takes over the statistics of `later`, the part that follows this one,
+  // as if its rows had been read by this reader; `later_first` is its
+  // first sample. False, with nothing changed, when the rows at the
+  // boundary break the time order (the caller reads the file in one part
+  // to report it as Next does).
+  bool AppendPart(const KvhCsvReader& later, const ImuSample& later_first);
+
  private:
   bool NextLine(const char** begin, const char** end);
   // Parses one non-blank data row into *sample; throws InputError.
@@ -109,11 +128,20 @@ class KvhCsvReader {
   size_t pos_ = 0;  // next unread byte in buffer_
   size_t end_ = 0;  // end of valid bytes in buffer_
   bool eof_ = false;
+  size_t bytes_left_ = static_cast<size_t>(-1);  // allowed reads (LimitTo)
+  bool at_file_end_ = true;  // this reader's rows end where the file does
+  bool part_ = false;        // opened by OpenPart (not at the file start)
   long line_ = 0;
   bool last_line_unterminated_ = false;  // the last line read had no '\n'
   size_t estimated_rows_ = 0;
   char sep_ = ',';
   std::string truncation_warning_;
+  // The parts of truncation_warning_, rebuilt by AppendPart with the lines
+  // and rows of the part before.
+  long truncated_line_ = 0;
+  long truncated_fields_ = 0;
+  std::string truncated_reason_;
+  std::string TruncationWarning(long line, long rows_before) const;
 
   // Columns (index in the row; -1 absent) and unit factors.
   int n_columns_ = 0;
@@ -137,9 +165,25 @@ class KvhCsvReader {
 // a no-op elsewhere); speeds up the first touch of fresh memory.
 void AdviseHugePages(std::vector<ImuSample>* samples);
 
-// Reads a whole log; throws InputError.
+// Reads a whole log; throws InputError. A log with a Time column and at
+// least kKvhCsvParallelBytes of rows is parsed in two parts on two threads
+// (split at a line end near the middle, joined in order; see
+// ReadKvhCsvInParts), with the same samples, statistics and errors as one
+// pass.
 ImuLog ReadKvhCsv(const std::string& path,
                   const ImuReadOptions& options = ImuReadOptions());
+
+constexpr size_t kKvhCsvParallelBytes = 8u << 20;
+
+// ReadKvhCsv with the split chosen (tests, benchmarks): two parts when the
+// log has a Time column and its rows span at least min_parallel_bytes, the
+// second part starting at the first line after split_fraction of the rows'
+// bytes. A broken row in either part is reported with its line and column
+// in the file; a broken time order across the split is reported by reading
+// the file again in one pass.
+ImuLog ReadKvhCsvInParts(const std::string& path,
+                         const ImuReadOptions& options, double split_fraction,
+                         size_t min_parallel_bytes);
 
 }  // namespace azt
 

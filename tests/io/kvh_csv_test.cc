@@ -4,7 +4,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -567,6 +570,253 @@ TEST(KvhCsv, RealKvhRecord) {
   // About +1 g up (z up); the record's 9.75 m/s^2 holds tilt and accel bias.
   EXPECT_NEAR(az / kStandardGravityMPerS2, 1.0, 0.01);
   EXPECT_GT(log.samples.front().time_s, 1.6e9);  // absolute Unix time kept
+}
+
+// --- Exponent fast path and the two-part read (issue 17) ---
+
+bool SameBits(double a, double b) {
+  std::uint64_t x = 0, y = 0;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+// Every field of two logs equal, samples bit for bit.
+void ExpectSameLog(const ImuLog& want, const ImuLog& got) {
+  ASSERT_EQ(got.samples.size(), want.samples.size());
+  for (size_t i = 0; i < want.samples.size(); ++i) {
+    const ImuSample& a = want.samples[i];
+    const ImuSample& b = got.samples[i];
+    ASSERT_TRUE(SameBits(a.time_s, b.time_s)) << i;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_TRUE(SameBits(a.omega_ib_c_rad_s[k], b.omega_ib_c_rad_s[k])) << i;
+      ASSERT_TRUE(SameBits(a.f_ib_c_m_s2[k], b.f_ib_c_m_s2[k])) << i;
+    }
+    ASSERT_EQ(std::memcmp(&a.temperature_c, &b.temperature_c,
+                          sizeof a.temperature_c),
+              0)
+        << i;
+    ASSERT_EQ(a.status, b.status) << i;
+    ASSERT_EQ(a.sequence, b.sequence) << i;
+  }
+  EXPECT_EQ(got.nominal_rate_hz, want.nominal_rate_hz);
+  EXPECT_TRUE(SameBits(got.measured_rate_hz, want.measured_rate_hz));
+  EXPECT_EQ(got.rate_warning, want.rate_warning);
+  EXPECT_EQ(got.truncation_warning, want.truncation_warning);
+  EXPECT_EQ(got.sequence_gaps, want.sequence_gaps);
+  EXPECT_EQ(got.missing_samples, want.missing_samples);
+  ASSERT_EQ(got.gaps.size(), want.gaps.size());
+  for (size_t i = 0; i < want.gaps.size(); ++i) {
+    EXPECT_TRUE(SameBits(got.gaps[i].time_s, want.gaps[i].time_s)) << i;
+    EXPECT_EQ(got.gaps[i].count, want.gaps[i].count) << i;
+  }
+  EXPECT_EQ(got.bad_status_samples, want.bad_status_samples);
+  EXPECT_EQ(got.bad_status_times_s, want.bad_status_times_s);
+  EXPECT_EQ(got.has_temperature, want.has_temperature);
+  EXPECT_EQ(got.temperature_min_c, want.temperature_min_c);
+  EXPECT_EQ(got.temperature_max_c, want.temperature_max_c);
+}
+
+ImuLog OnePass(const std::string& path, const ImuReadOptions& o = {}) {
+  return ReadKvhCsvInParts(path, o, 0.5, ~size_t{0});
+}
+ImuLog TwoParts(const std::string& path, double fraction,
+                const ImuReadOptions& o = {}) {
+  return ReadKvhCsvInParts(path, o, fraction, 0);
+}
+
+// The error of a read, or a failure when there is none.
+template <typename Read>
+InputError ErrorOf(Read read, const std::string& path) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError for " << path;
+  return InputError(path, 0, "none");
+}
+
+// Fraction of a file's data rows (from the line after the header, line
+// `header_line`) that ends `into` bytes into line `line` (1-based).
+double FractionInto(const std::string& path, int header_line, int line,
+                    int into) {
+  const std::vector<std::string> lines = Lines(path);
+  long offset = 0, data_begin = 0, total = 0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (static_cast<int>(i) + 1 == header_line + 1) data_begin = offset;
+    if (static_cast<int>(i) + 1 == line) total = offset + into;
+    offset += static_cast<long>(lines[i].size()) + 1;
+  }
+  return (static_cast<double>(total - data_begin) + 0.5) /
+         static_cast<double>(offset - data_begin);
+}
+
+// Numbers as loggers and spreadsheets write them, read bit for bit as
+// strtod reads them, in one pass and in each of two parts.
+TEST(KvhCsv, TrickyNumbersBitIdenticalToStrtod) {
+  const std::string path = test::TempDir() + "/tricky.csv";
+  std::vector<std::string> texts = {
+      "-0", "+0", "-0.000000000", "-0.000000000e+00", "+1.5E+02", "1.5e2",
+      "-1.320000000e-03", "9.806650000e+00", "1e-320", "4.9e-324",
+      "2.2250738585072009e-308", "2.2250738585072014e-308",
+      "1.7976931348623157e308", "0.12345678901234567", "1.2345678901234567e+10",
+      "9007199254740993", "9007199254740993e-3", "123456789012345678e-5",
+      "3.14159265358979323846264338327950288419716939937510",
+      "0.000000000000000000000000000000000000001234567890123456789",
+      "1e22", "1e23", "1e-22", "1e-23", "8.5e-23", "4.35679e+22", "1.e5",
+      ".5e-1", "5e0", "7E-0", "1e0022", "2.5e-0300", "1234567890123456789e-10",
+      "-9.999999999e+99", "0.1", "0.2", "0.3", "2.675e-01"};
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const char* fmts[] = {"%.9e", "%.17e", "%.16e", "%.9E", "%+.3e", "%.17g"};
+  for (int i = 0; i < 6000; ++i) {
+    char buf[64];
+    const double v = u(rng) * std::pow(10.0, static_cast<int>(rng() % 41) - 20);
+    std::snprintf(buf, sizeof(buf), fmts[i % 6], v);
+    texts.push_back(buf);
+  }
+  std::vector<std::string> lines = {
+      "Time (s),Gyro X (rad/s),Gyro Y (rad/s),Gyro Z "
+      "(rad/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)"};
+  for (size_t i = 0; i < texts.size(); ++i) {
+    lines.push_back(std::to_string(i) + "," + texts[i] + ",0,0," +
+                    texts[(i + 7) % texts.size()] + ",0," + texts[i]);
+  }
+  WriteLines(path, lines);
+  for (const double fraction : {-1.0, 0.01, 0.5, 0.99}) {
+    const ImuLog log = fraction < 0 ? OnePass(path) : TwoParts(path, fraction);
+    ASSERT_EQ(log.samples.size(), texts.size());
+    for (size_t i = 0; i < texts.size(); ++i) {
+      const double want = std::strtod(texts[i].c_str(), nullptr);
+      const double want7 =
+          std::strtod(texts[(i + 7) % texts.size()].c_str(), nullptr);
+      ASSERT_TRUE(SameBits(log.samples[i].omega_ib_c_rad_s.x(), want))
+          << texts[i] << " fraction " << fraction;
+      ASSERT_TRUE(SameBits(log.samples[i].f_ib_c_m_s2.z(), want)) << texts[i];
+      ASSERT_TRUE(SameBits(log.samples[i].f_ib_c_m_s2.x(), want7));
+    }
+  }
+  // The signs of zero survive (a fast path that multiplied -0 by a power
+  // of ten would keep them too; one that parsed the digits alone would not).
+  const ImuLog log = OnePass(path);
+  EXPECT_TRUE(std::signbit(log.samples[0].omega_ib_c_rad_s.x()));
+  EXPECT_FALSE(std::signbit(log.samples[1].omega_ib_c_rad_s.x()));
+  EXPECT_TRUE(std::signbit(log.samples[3].omega_ib_c_rad_s.x()));
+}
+
+// A log with gaps, bad status, temperatures: two parts split at many
+// places (inside a row, at a row start, next to a gap) give the one-pass
+// log field for field.
+TEST(KvhCsv, TwoPartsGiveTheOnePassLog) {
+  const std::string path = test::TempDir() + "/parts.csv";
+  auto all = MakeSamples(3000, 250.0, 5);
+  std::vector<ImuSample> kept;
+  for (long i = 0; i < 3000; ++i) {
+    all[i].sequence = static_cast<std::int16_t>(i % 128);
+    if (i == 1500 || (i >= 2000 && i < 2300)) continue;  // 1 and 300 lost
+    if (i % 700 == 3) all[i].status = 0x33;
+    kept.push_back(all[i]);
+  }
+  WriteLog(path, kept, 250.0);
+  const ImuLog want = OnePass(path);
+  EXPECT_EQ(want.missing_samples, 301);
+  // Header on line 4; sample 1499 on line 1504, 1501 (after the gap) on
+  // line 1505.
+  std::vector<double> fractions = {0.0, 0.2, 0.5, 0.77, 1.0};
+  for (const int into : {0, 1, 9, 30}) {
+    fractions.push_back(FractionInto(path, 4, 1505, into));
+    fractions.push_back(FractionInto(path, 4, 1504, into));
+  }
+  for (const double f : fractions) {
+    SCOPED_TRACE(f);
+    ExpectSameLog(want, TwoParts(path, f));
+  }
+  // Without a Sequence column the gaps come from the time steps.
+  std::vector<std::string> lines = Lines(path);
+  for (size_t i = 3; i < lines.size(); ++i) {
+    const size_t c1 = lines[i].find(',');
+    const size_t c2 = lines[i].find(',', c1 + 1);
+    lines[i].erase(c1, c2 - c1);
+  }
+  lines[3] = "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),"
+             "Accel X (g),Accel Y (g),Accel Z (g),Temperature (C),Status";
+  WriteLines(path, lines);
+  const ImuLog want_time_only = OnePass(path);
+  EXPECT_EQ(want_time_only.missing_samples, 300);  // the single loss unseen
+  for (const int into : {0, 5}) {
+    ExpectSameLog(want_time_only,
+                  TwoParts(path, FractionInto(path, 4, 2004, into)));
+  }
+}
+
+// A bad row in either part, or on either side of the split, is named by
+// its line and column in the file, as in one pass.
+TEST(KvhCsv, TwoPartsNameBadRowsByLineAndColumn) {
+  const std::string path = test::TempDir() + "/parts_bad.csv";
+  const std::string head =
+      "Time (s),Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+      "(g),Accel Y (g),Accel Z (g)";
+  for (const int bad_line : {10, 150, 151, 152, 290}) {
+    std::vector<std::string> lines = {"Data rate (Hz): 100", head};
+    for (int i = 0; i < 300; ++i) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "%.2f,%d,1.5e-3,0,0,0,0,1", i / 100.0,
+                    i % 128);
+      lines.push_back(buf);
+    }
+    lines[bad_line - 1].replace(lines[bad_line - 1].find("1.5e-3"), 6, "1.5e-x");
+    WriteLines(path, lines);
+    const InputError one = ErrorOf([&] { OnePass(path); }, path);
+    EXPECT_EQ(one.line(), bad_line);
+    for (const int into : {0, 3, 40}) {
+      const double f = FractionInto(path, 2, 151, into);
+      const InputError two = ErrorOf([&] { TwoParts(path, f); }, path);
+      EXPECT_EQ(two.line(), one.line()) << bad_line << " " << into;
+      EXPECT_EQ(two.column(), one.column()) << bad_line;
+      EXPECT_EQ(std::string(two.what()), one.what());
+    }
+  }
+  // Time order broken exactly at the split, and a row that is short.
+  std::vector<std::string> lines = {"Data rate (Hz): 100", head};
+  for (int i = 0; i < 300; ++i) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "%.2f,%d,0,0,0,0,0,1",
+                  (i == 150 ? 148 : i) / 100.0, i % 128);
+    lines.push_back(buf);
+  }
+  WriteLines(path, lines);
+  const double at_152 = FractionInto(path, 2, 152, 0);
+  const InputError order = ErrorOf([&] { TwoParts(path, at_152); }, path);
+  EXPECT_EQ(std::string(order.what()),
+            ErrorOf([&] { OnePass(path); }, path).what());
+  EXPECT_EQ(order.line(), 153);
+  lines[150] = "1.49,21";
+  WriteLines(path, lines);
+  const InputError short_row = ErrorOf([&] { TwoParts(path, at_152); }, path);
+  EXPECT_EQ(short_row.line(), 151);
+  EXPECT_NE(short_row.message().find("row has 2 fields"), std::string::npos);
+}
+
+// A truncated last row in the second part: the warning counts the lines
+// and rows of the whole file.
+TEST(KvhCsv, TwoPartsTruncatedTail) {
+  const std::string path = test::TempDir() + "/parts_cut.csv";
+  {
+    std::ofstream out(path);
+    out << "Data rate (Hz): 100\nTime (s),Sequence,Gyro X (deg/s),Gyro Y "
+           "(deg/s),Gyro Z (deg/s),Accel X (g),Accel Y (g),Accel Z (g)\n";
+    for (int i = 0; i < 200; ++i) {
+      out << i / 100.0 << "," << i % 128 << ",0,0,0,0,0,1\n";
+    }
+    out << "2.00,72,0.0";
+  }
+  const ImuLog want = OnePass(path);
+  EXPECT_NE(want.truncation_warning.find(":203:"), std::string::npos);
+  EXPECT_NE(want.truncation_warning.find("the 200 rows before"),
+            std::string::npos);
+  ExpectSameLog(want, TwoParts(path, 0.5));
+  ExpectSameLog(want, TwoParts(path, 0.999));
 }
 
 }  // namespace
