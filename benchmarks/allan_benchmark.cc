@@ -63,6 +63,24 @@ void BM_AllanAccumulate(benchmark::State& state) {
 }
 BENCHMARK(BM_AllanAccumulate)->Unit(benchmark::kMillisecond);
 
+void BM_AllanAccumulateOneByOne(benchmark::State& state) {
+  // The accumulation before issue 17: each sample appended to the three
+  // sums one at a time (CumulativeSumSeries::Add), for comparison.
+  double w[3] = {1e-4, 2e-4, -3e-4};
+  for (auto _ : state) {
+    CumulativeSumSeries series[3];
+    for (int i = 0; i < 1000000; ++i) {
+      w[i % 3] += 1e-9;
+      for (int k = 0; k < 3; ++k) series[k].Add(w[k]);
+    }
+    benchmark::DoNotOptimize(series[0].samples());
+  }
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(1e6, benchmark::Counter::kIsIterationInvariantRate |
+                                  benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_AllanAccumulateOneByOne)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace azt
 

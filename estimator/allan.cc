@@ -190,22 +190,80 @@ void CumulativeSumSeries::Push(double s) {
   ++stored_;
 }
 
+namespace {
+
+// One step of Neumaier's compensated sum: *sum + v, the rounding error of
+// the addition collected in *compensation. Both branches are computed and
+// one is selected (no branch to mispredict); Add and AddBlock share it, so
+// that they give the same bits.
+inline void NeumaierStep(double v, double* sum, double* compensation) {
+  const double s = *sum;
+  const double t = s + v;
+  const double big_sum = (s - t) + v;
+  const double big_v = (v - t) + s;
+  *compensation += std::fabs(s) >= std::fabs(v) ? big_sum : big_v;
+  *sum = t;
+}
+
+}  // namespace
+
 void CumulativeSumSeries::Add(double omega_rad_s) {
   if (stored_ == 0) {
     reference_rad_s_ = omega_rad_s;
     Push(0.0);
   }
   // Neumaier compensated running sum of omega - reference.
-  const double v = omega_rad_s - reference_rad_s_;
-  const double t = sum_ + v;
-  if (std::fabs(sum_) >= std::fabs(v)) {
-    compensation_ += (sum_ - t) + v;
-  } else {
-    compensation_ += (v - t) + sum_;
-  }
-  sum_ = t;
+  NeumaierStep(omega_rad_s - reference_rad_s_, &sum_, &compensation_);
   Push(sum_ + compensation_);
   ++samples_;
+}
+
+void CumulativeSumSeries::AddBlock(const double* omega_rad_s,
+                                   std::int64_t n) {
+  if (n <= 0) return;
+  if (stored_ == 0) {
+    reference_rad_s_ = omega_rad_s[0];
+    Push(0.0);
+  }
+  constexpr std::int64_t kMask = kChunkSize - 1;
+  const double reference = reference_rad_s_;
+  double sum = sum_, compensation = compensation_;
+  for (std::int64_t i = 0; i < n;) {
+    if ((stored_ & kMask) == 0) chunks_.emplace_back(new double[kChunkSize]);
+    double* out = chunks_.back().get() + (stored_ & kMask);
+    const std::int64_t run = std::min(n - i, kChunkSize - (stored_ & kMask));
+    const double* in = omega_rad_s + i;
+    for (std::int64_t j = 0; j < run; ++j) {
+      NeumaierStep(in[j] - reference, &sum, &compensation);
+      out[j] = sum + compensation;
+    }
+    stored_ += run;
+    i += run;
+  }
+  sum_ = sum;
+  compensation_ = compensation;
+  samples_ += n;
+}
+
+void CumulativeSumSeries::StartWithReference(double omega_rad_s) {
+  CHECK_EQ(stored_, 0);
+  reference_rad_s_ = omega_rad_s;
+  Push(0.0);
+}
+
+void CumulativeSumSeries::Append(CumulativeSumSeries* later) {
+  CHECK(stored_ > 0 && later->reference_rad_s_ == reference_rad_s_);
+  const double base = sum_ + compensation_;  // S_n as stored
+  for (std::int64_t j = 1; j < later->stored_; ++j) {
+    Push(base + later->at(j));
+    if (((j + 1) & (kChunkSize - 1)) == 0) {
+      later->chunks_[j >> kChunkBits].reset();  // chunk done
+    }
+  }
+  NeumaierStep(later->sum_, &sum_, &compensation_);
+  compensation_ += later->compensation_;
+  samples_ += later->samples_;
+  *later = CumulativeSumSeries();
 }
 
 double CumulativeSumSeries::SumSquaredSecondDifferences(
@@ -544,24 +602,55 @@ void FitNoiseModel(const AllanOptions& o, AllanAxisResult* r) {
 
 // ---------------------------------------------------------------------------
 
-AllanAccumulator::AllanAccumulator(int axes) : series_(axes) {
+AllanAccumulator::AllanAccumulator(int axes)
+    : series_(axes), pending_(static_cast<std::size_t>(axes) * kPending) {
   CHECK(axes >= 1);
 }
 
 void AllanAccumulator::Add(const Eigen::Vector3d& omega_rad_s) {
   CHECK_EQ(series_.size(), 3u);
-  for (int a = 0; a < 3; ++a) series_[a].Add(omega_rad_s[a]);
+  Add(omega_rad_s.data());
 }
 
 void AllanAccumulator::Add(const double* omega_rad_s) {
-  for (std::size_t a = 0; a < series_.size(); ++a)
-    series_[a].Add(omega_rad_s[a]);
+  const std::size_t axes = series_.size();
+  for (std::size_t a = 0; a < axes; ++a) {
+    pending_[a * kPending + pending_count_] = omega_rad_s[a];
+  }
+  if (++pending_count_ == kPending) Flush();
 }
 
-std::int64_t AllanAccumulator::samples() const { return series_[0].samples(); }
+void AllanAccumulator::Flush() const {
+  for (std::size_t a = 0; a < series_.size(); ++a) {
+    series_[a].AddBlock(&pending_[a * kPending], pending_count_);
+  }
+  pending_count_ = 0;
+}
+
+void AllanAccumulator::StartAfter(const AllanAccumulator& earlier) {
+  CHECK(samples() == 0 && earlier.axes() == axes() && earlier.samples() > 0);
+  earlier.Flush();
+  for (std::size_t a = 0; a < series_.size(); ++a) {
+    series_[a].StartWithReference(earlier.series_[a].reference_rad_s());
+  }
+}
+
+void AllanAccumulator::Append(AllanAccumulator* later) {
+  CHECK_EQ(later->axes(), axes());
+  Flush();
+  later->Flush();
+  if (later->samples() == 0) return;
+  for (std::size_t a = 0; a < series_.size(); ++a) {
+    series_[a].Append(&later->series_[a]);
+  }
+}
+
+std::int64_t AllanAccumulator::samples() const {
+  return series_[0].samples() + pending_count_;
+}
 
 std::size_t AllanAccumulator::MemoryBytes() const {
-  std::size_t b = 0;
+  std::size_t b = pending_.capacity() * sizeof(double);
   for (const auto& s : series_) b += s.MemoryBytes();
   return b;
 }
@@ -570,6 +659,7 @@ AllanResult AllanAccumulator::Compute(double sample_interval_s,
                                       const AllanOptions& o) const {
   const std::string err = o.Validate();
   CHECK(err.empty()) << err;
+  Flush();
   CHECK(sample_interval_s > 0.0 && std::isfinite(sample_interval_s));
   AllanResult result;
   result.sample_interval_s = sample_interval_s;

@@ -19,7 +19,8 @@
 // (benchmarks/README.md).
 //
 // Memory: AllanAccumulator keeps only S_k, one double per sample and axis
-// (8 bytes/sample/axis, in chunks of 2^20 so that growing never copies), so
+// (8 bytes/sample/axis, in chunks of 2^20 so that growing never copies;
+// plus a block of 1024 samples per axis not yet summed), so
 // a log is read once and never held as samples. S is accumulated with
 // Neumaier-compensated summation after subtracting the first sample's rate,
 // which removes a constant rate exactly from every second difference and
@@ -202,6 +203,18 @@ class CumulativeSumSeries {
   static constexpr std::int64_t kChunkSize = std::int64_t{1} << kChunkBits;
 
   void Add(double omega_rad_s);
+  // n samples at once: the same sums as n calls of Add, bit for bit, in a
+  // loop without calls or branches (a few ns per sample).
+  void AddBlock(const double* omega_rad_s, std::int64_t n);
+  // Before the first Add: subtract `omega_rad_s` instead of the first
+  // sample (a part of a log that does not start at its first sample).
+  void StartWithReference(double omega_rad_s);
+  double reference_rad_s() const { return reference_rad_s_; }
+  // Appends the sums of `later`, the samples that follow this one's,
+  // started with StartWithReference(reference_rad_s()): S_{n+j} = S_n +
+  // S'_j, one rounding more than one pass (about an ulp of S). Frees
+  // later's memory chunk by chunk.
+  void Append(CumulativeSumSeries* later);
   std::int64_t samples() const { return samples_; }
   // S_k, k in [0, samples].
   double at(std::int64_t k) const {
@@ -232,7 +245,10 @@ class CumulativeSumSeries {
   double compensation_ = 0.0;
 };
 
-// Streams samples in, one at a time; computes all axes at the end.
+// Streams samples in, one at a time; computes all axes at the end. Samples
+// are gathered per axis in blocks of kPending and appended to the sums a
+// block at a time (CumulativeSumSeries::AddBlock), which keeps the running
+// sum of each axis in registers.
 class AllanAccumulator {
  public:
   explicit AllanAccumulator(int axes = 3);
@@ -248,8 +264,23 @@ class AllanAccumulator {
   AllanResult Compute(double sample_interval_s,
                       const AllanOptions& options) const;
 
+  // Parts of one log accumulated on separate threads: `later` holds the
+  // samples that follow this one's, begun with later.StartAfter(*this)
+  // before its first Add (this one must have a sample). The result equals
+  // one pass to about 1e-15 relative in the sums (tested against it to
+  // 1e-12 in the deviations).
+  void StartAfter(const AllanAccumulator& earlier);
+  void Append(AllanAccumulator* later);
+
  private:
-  std::vector<CumulativeSumSeries> series_;
+  static constexpr int kPending = 1024;
+  // Appends the pending samples to the sums. Const because the pending
+  // block is part of the accumulator's value: the sums with the block
+  // appended hold the same samples.
+  void Flush() const;
+  mutable std::vector<CumulativeSumSeries> series_;
+  mutable std::vector<double> pending_;  // kPending per axis
+  mutable int pending_count_ = 0;
 };
 
 // Convenience for one axis held in memory.

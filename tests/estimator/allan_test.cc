@@ -149,6 +149,120 @@ TEST(Allan, ChunkBoundariesDoNotMatter) {
   EXPECT_LT(s.MemoryBytes(), (n + CumulativeSumSeries::kChunkSize) * 8 + 4096);
 }
 
+// The accumulator appends blocks of samples (AddBlock): its sums and
+// deviations are those of the sample-by-sample CumulativeSumSeries::Add bit
+// for bit, across chunk and block boundaries and a Compute in the middle of
+// the stream; and both agree with long double sums to 1e-12 relative on a
+// log with a large constant rate (0.01 rad/s, 2000 deg/h: earth rate plus
+// a bias), which the compensated summation keeps from costing digits.
+TEST(Allan, BlockAccumulationEqualsOneByOneAndLongDouble) {
+  const std::int64_t n = CumulativeSumSeries::kChunkSize + 4321;
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> g(0.0, 8.4e-5);  // KVH 1750 at 1 kHz
+  std::vector<double> w(static_cast<std::size_t>(3 * n));
+  for (std::int64_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      w[static_cast<std::size_t>(3 * i + a)] =
+          (a == 2 ? 1e-2 : -3e-5 * a) + 1e-12 * static_cast<double>(i) +
+          g(rng);
+    }
+  }
+  AllanAccumulator blocks(3);
+  CumulativeSumSeries one_by_one[3];
+  AllanOptions o;
+  const std::int64_t half = n / 2 + 17;  // not a block boundary
+  for (std::int64_t i = 0; i < n; ++i) {
+    blocks.Add(&w[static_cast<std::size_t>(3 * i)]);
+    for (int a = 0; a < 3; ++a) {
+      one_by_one[a].Add(w[static_cast<std::size_t>(3 * i + a)]);
+    }
+    if (i + 1 == half) {
+      // Compute in mid-stream: flushes the pending block, changes nothing.
+      EXPECT_EQ(blocks.samples(), half);
+      EXPECT_EQ(blocks.Compute(1e-3, o).samples, half);
+    }
+  }
+  EXPECT_EQ(blocks.samples(), n);
+  const AllanResult r = blocks.Compute(1e-3, o);
+  const std::vector<std::int64_t> ms = AllanAveragingFactors(n, 1e-3, o);
+  ASSERT_EQ(r.axes[0].points.size(), ms.size());
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<double> sums =
+        one_by_one[a].SumSquaredSecondDifferencesAll(ms);
+    // Long double reference of the cumulative sums, no compensation; the
+    // first rate subtracted (it cancels in every second difference).
+    std::vector<long double> S(static_cast<std::size_t>(n + 1), 0.0L);
+    const long double w0 = w[static_cast<std::size_t>(a)];
+    for (std::int64_t i = 0; i < n; ++i) {
+      S[static_cast<std::size_t>(i + 1)] =
+          S[static_cast<std::size_t>(i)] +
+          (w[static_cast<std::size_t>(3 * i + a)] - w0);
+    }
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const std::int64_t m = ms[i];
+      const std::int64_t terms = n + 1 - 2 * m;
+      const double avar_rad2_s2 =
+          sums[i] / (2.0 * double(m) * double(m) * double(terms));
+      EXPECT_EQ(r.axes[a].points[i].adev_deg_per_h,
+                RadPerSToDegPerH(std::sqrt(avar_rad2_s2)))
+          << "axis " << a << " m " << m;
+      if (m > 4096) continue;  // the reference pass is O(n) per tau
+      long double ref = 0.0L;
+      for (std::int64_t k = 0; k < terms; ++k) {
+        const long double d = S[static_cast<std::size_t>(k + 2 * m)] -
+                              2.0L * S[static_cast<std::size_t>(k + m)] +
+                              S[static_cast<std::size_t>(k)];
+        ref += d * d;
+      }
+      const double ref_adev = RadPerSToDegPerH(std::sqrt(static_cast<double>(
+          ref / (2.0L * m * m * static_cast<long double>(terms)))));
+      EXPECT_NEAR(r.axes[a].points[i].adev_deg_per_h, ref_adev,
+                  1e-12 * ref_adev)
+          << "axis " << a << " m " << m;
+    }
+  }
+}
+
+// Two parts accumulated separately and joined (AllanAccumulator::StartAfter
+// / Append, as azt allan does on two threads) give the one-pass deviations
+// to 1e-12 relative, with the split inside a block and a chunk, or at the
+// first sample.
+TEST(Allan, PartsJoinedEqualOnePass) {
+  const std::int64_t n = CumulativeSumSeries::kChunkSize + 300001;
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> g(0.0, 8.4e-5);
+  std::vector<double> w(static_cast<std::size_t>(3 * n));
+  for (double& x : w) x = 7e-5 + g(rng);
+  AllanAccumulator one(3);
+  for (std::int64_t i = 0; i < n; ++i) one.Add(&w[static_cast<std::size_t>(3 * i)]);
+  const AllanOptions o;
+  const AllanResult want = one.Compute(1e-3, o);
+  for (const std::int64_t split :
+       {std::int64_t{1}, std::int64_t{777}, n / 2 + 5,
+        CumulativeSumSeries::kChunkSize + 3, n - 1}) {
+    AllanAccumulator first(3), second(3);
+    for (std::int64_t i = 0; i < split; ++i) {
+      first.Add(&w[static_cast<std::size_t>(3 * i)]);
+    }
+    second.StartAfter(first);
+    for (std::int64_t i = split; i < n; ++i) {
+      second.Add(&w[static_cast<std::size_t>(3 * i)]);
+    }
+    first.Append(&second);
+    EXPECT_EQ(first.samples(), n);
+    EXPECT_EQ(second.samples(), 0);  // its memory handed over
+    const AllanResult got = first.Compute(1e-3, o);
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_EQ(got.axes[a].points.size(), want.axes[a].points.size());
+      for (std::size_t i = 0; i < want.axes[a].points.size(); ++i) {
+        const double x = want.axes[a].points[i].adev_deg_per_h;
+        EXPECT_NEAR(got.axes[a].points[i].adev_deg_per_h, x, 1e-12 * x)
+            << "split " << split << " axis " << a << " point " << i;
+      }
+    }
+  }
+}
+
 TEST(Allan, ConstantRateGivesZero) {
   std::vector<double> w(1000, DegPerHToRadPerS(17.6));
   const AllanAxisResult r = ComputeAllan(w, 0.004, AllanOptions());
