@@ -916,6 +916,39 @@ long LineStartAtOrAfter(const std::string& path, long target) {
   return found;
 }
 
+}  // namespace
+
+long KvhCsvSplitOffset(const KvhCsvReader& opened, const std::string& path,
+                       double split_fraction, size_t min_parallel_bytes) {
+  std::FILE* probe = std::fopen(path.c_str(), "rb");
+  if (probe == nullptr) return -1;
+  std::fseek(probe, 0, SEEK_END);
+  const long file_bytes = std::ftell(probe);
+  std::fclose(probe);
+  const long data_begin = opened.DataOffset();
+  const long data_bytes = file_bytes - data_begin;
+  if (!opened.has_time_column() || data_bytes <= 0 ||
+      static_cast<size_t>(data_bytes) < min_parallel_bytes) {
+    return -1;
+  }
+  const long split = LineStartAtOrAfter(
+      path, data_begin + std::max(1L, static_cast<long>(split_fraction *
+                                                         data_bytes)));
+  return split < file_bytes ? split : -1;
+}
+
+void RethrowPartError(const std::exception_ptr& error, long lines_before) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    if (e.line() <= 0) throw;
+    throw InputError(e.file(), static_cast<int>(lines_before + e.line()),
+                     e.message(), e.column());
+  }
+}
+
+namespace {
+
 ImuLog FinishLog(const KvhCsvReader& reader, std::vector<ImuSample> samples) {
   ImuLog log = reader.Summary();
   log.truncation_warning = reader.truncation_warning();
@@ -940,23 +973,8 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   samples.reserve(first.EstimatedRows());
   AdviseHugePages(&samples);
 
-  std::FILE* probe = std::fopen(path.c_str(), "rb");
-  long file_bytes = 0;
-  if (probe != nullptr) {
-    std::fseek(probe, 0, SEEK_END);
-    file_bytes = std::ftell(probe);
-    std::fclose(probe);
-  }
-  const long data_begin = first.DataOffset();
-  const long data_bytes = file_bytes - data_begin;
-  long split = -1;
-  if (first.has_time_column() && data_bytes > 0 &&
-      static_cast<size_t>(data_bytes) >= min_parallel_bytes) {
-    split = LineStartAtOrAfter(
-        path, data_begin + std::max(1L, static_cast<long>(
-                                            split_fraction * data_bytes)));
-    if (split >= file_bytes) split = -1;
-  }
+  const long split =
+      KvhCsvSplitOffset(first, path, split_fraction, min_parallel_bytes);
   if (split < 0) {
     ReadRows(&first, &samples);
     return FinishLog(first, std::move(samples));
@@ -964,15 +982,22 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
 
   // Two parts: the rows after `split` on a second thread into their own
   // vector, the first part here, then joined in order.
+  const long data_begin = first.DataOffset();
+  long file_bytes = split;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::fseek(f, 0, SEEK_END);
+    file_bytes = std::ftell(f);
+    std::fclose(f);
+  }
   first.LimitTo(split);
   KvhCsvReader second(options);
+  second.OpenPart(first, split);
   std::vector<ImuSample> second_samples;
   std::exception_ptr second_error;
   std::thread worker([&]() {
     try {
-      second.OpenPart(first, split);
-      const double share =
-          static_cast<double>(file_bytes - split) / data_bytes;
+      const double share = static_cast<double>(file_bytes - split) /
+                           static_cast<double>(file_bytes - data_begin);
       second_samples.reserve(
           static_cast<size_t>(share * first.EstimatedRows()) + 1024);
       AdviseHugePages(&second_samples);
@@ -995,15 +1020,7 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
     throw;
   }
   worker.join();
-  if (second_error) {
-    try {
-      std::rethrow_exception(second_error);
-    } catch (const InputError& e) {
-      if (e.line() <= 0) throw;
-      throw InputError(e.file(), static_cast<int>(first.line() + e.line()),
-                       e.message(), e.column());
-    }
-  }
+  if (second_error) RethrowPartError(second_error, first.line());
   if (!first.AppendPart(second, second_samples.empty()
                                     ? ImuSample()
                                     : second_samples.front())) {

@@ -40,17 +40,23 @@
 // that row is dropped, the rows before it are used, and
 // truncation_warning() / ImuLog::truncation_warning says which line.
 //
-// Performance: the file is read in 4 MiB blocks in one pass, without a
-// copy of the rows. Plain decimals ("-0.001320000", up to 19 digits) are
-// converted eight digits at a time and divided once by a power of ten,
-// which is correctly rounded and so equal to std::from_chars (tested);
-// anything else (exponents, long mantissas) goes to std::from_chars.
-// ReadKvhCsv reserves the sample vector from the file size, so memory stays
-// near the samples' own size (72 B each). Figures: benchmarks/README.md.
+// Performance: the file is read in 4 MiB blocks, without a copy of the
+// rows; lines are found with memchr (vectorised in glibc), digits eight at
+// a time (SWAR). Decimals with up to 19 significant digits, with or without
+// an exponent ("-0.001320000", "-1.320000000e-03"), are converted by one
+// multiplication or division by an exact power of ten (Clinger's fast
+// path), which is correctly rounded and so equal to strtod and
+// std::from_chars (tested); anything else (long mantissas, subnormals,
+// large exponents) goes to std::from_chars. ReadKvhCsv parses a large log
+// in two parts on two threads (see there). It reserves the sample vector
+// from the file size, so memory stays near the samples' own size (72 B
+// each; 1.5 x while the second part's samples are appended). Figures:
+// benchmarks/README.md, docs/performance.md.
 #ifndef AZT_IO_KVH_CSV_H_
 #define AZT_IO_KVH_CSV_H_
 
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -173,7 +179,7 @@ void AdviseHugePages(std::vector<ImuSample>* samples);
 ImuLog ReadKvhCsv(const std::string& path,
                   const ImuReadOptions& options = ImuReadOptions());
 
-constexpr size_t kKvhCsvParallelBytes = 8u << 20;
+constexpr size_t kKvhCsvParallelBytes = 1u << 20;
 
 // ReadKvhCsv with the split chosen (tests, benchmarks): two parts when the
 // log has a Time column and its rows span at least min_parallel_bytes, the
@@ -184,6 +190,18 @@ constexpr size_t kKvhCsvParallelBytes = 8u << 20;
 ImuLog ReadKvhCsvInParts(const std::string& path,
                          const ImuReadOptions& options, double split_fraction,
                          size_t min_parallel_bytes);
+
+// For readers of a log in two parts (ReadKvhCsvInParts, azt allan): the
+// file offset where the second part begins (the first line start after
+// split_fraction of the rows' bytes), or -1 for one part (no Time column,
+// fewer than min_parallel_bytes of rows, no line end after the point).
+// `opened`: a reader of the file just after Open.
+long KvhCsvSplitOffset(const KvhCsvReader& opened, const std::string& path,
+                       double split_fraction, size_t min_parallel_bytes);
+// Rethrows the error of a second part; an InputError with its line moved
+// by the first part's lines (KvhCsvReader::line() at its end).
+[[noreturn]] void RethrowPartError(const std::exception_ptr& error,
+                                   long lines_before);
 
 }  // namespace azt
 

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/azt/command.h"
@@ -126,6 +127,13 @@ class Feeder {
 
   // missing: samples lost before s (from the sequence counter).
   void Add(const ImuSample& s, long missing) {
+    Bridge(s, missing);
+    Push(s.omega_ib_c_rad_s);
+    previous_ = s.omega_ib_c_rad_s;
+    have_previous_ = true;
+  }
+  // The `missing` samples before s, interpolated from the previous one.
+  void Bridge(const ImuSample& s, long missing) {
     if (have_previous_ && missing > 0) {
       for (long j = 1; j <= missing; ++j) {
         const double a = double(j) / double(missing + 1);
@@ -134,9 +142,6 @@ class Feeder {
       bridged_ += missing;
       ++bridged_gaps_;
     }
-    Push(s.omega_ib_c_rad_s);
-    previous_ = s.omega_ib_c_rad_s;
-    have_previous_ = true;
   }
   long bridged() const { return bridged_; }
   long bridged_gaps() const { return bridged_gaps_; }
@@ -173,6 +178,94 @@ long MissingBetween(int previous_sequence, int sequence, int modulus,
     }
   }
   return gap;
+}
+
+// The rows of one reader through a Feeder, gaps bridged from the sequence
+// counter and the time step.
+struct RowFeed {
+  explicit RowFeed(AllanAccumulator* allan) : feeder(allan, nullptr) {}
+  Feeder feeder;
+  int previous_sequence = -1;
+  double previous_time_s = 0.0;
+  long rows = 0;
+  ImuSample first_row;
+
+  void Row(const ImuSample& s, double nominal_rate_hz) {
+    const long missing =
+        rows == 0 ? 0
+                  : MissingBetween(previous_sequence, s.sequence, 128,
+                                   s.time_s - previous_time_s,
+                                   nominal_rate_hz);
+    if (rows == 0) first_row = s;
+    ++rows;
+    feeder.Add(s, missing);
+    previous_sequence = s.sequence;
+    previous_time_s = s.time_s;
+  }
+};
+
+// A large CSV log in two parts on two threads (as ReadKvhCsv reads it,
+// io/kvh_csv.h), each part streamed into its own accumulator, joined in
+// order: the second part's sums continue the first's
+// (AllanAccumulator::Append, equal to one pass to ~1e-15), the samples
+// missing at the split bridged as in one pass. False, with *allan
+// untouched, when the log is read in one pass instead (no Time column,
+// small, a single core, a broken time order at the split: one pass names
+// it). Without the Welch PSD only (its segments would cross the split).
+bool FeedCsvInTwoParts(const std::string& path, const ImuReadOptions& options,
+                       AllanAccumulator* allan, ImuLog* summary,
+                       long* bridged, long* bridged_gaps) {
+  if (std::thread::hardware_concurrency() < 2) return false;
+  KvhCsvReader first(options);
+  first.Open(path);
+  const long split = KvhCsvSplitOffset(first, path, 0.5, kKvhCsvParallelBytes);
+  if (split < 0) return false;
+  first.LimitTo(split);
+  const double rate_hz = first.nominal_rate_hz();
+  AllanAccumulator allan1(3), allan2(3);
+  RowFeed part1(&allan1), part2(&allan2);
+  ImuSample s;
+  if (!first.Next(&s)) return false;
+  part1.Row(s, rate_hz);
+  allan2.StartAfter(allan1);
+  KvhCsvReader second(options);
+  second.OpenPart(first, split);
+  std::exception_ptr second_error;
+  std::thread worker([&]() {
+    try {
+      ImuSample x;
+      while (second.Next(&x)) part2.Row(x, rate_hz);
+    } catch (...) {
+      second_error = std::current_exception();
+    }
+  });
+  try {
+    while (first.Next(&s)) part1.Row(s, rate_hz);
+  } catch (const InputError&) {
+    worker.join();
+    // Only when blank lines alone follow the split could this row be the
+    // truncated tail of the log: one pass decides.
+    if (second_error || part2.rows > 0) throw;
+    return false;
+  } catch (...) {
+    worker.join();
+    throw;
+  }
+  worker.join();
+  if (second_error) RethrowPartError(second_error, first.line());
+  if (part2.rows > 0) {
+    if (!first.AppendPart(second, part2.first_row)) return false;
+    const ImuSample& f2 = part2.first_row;
+    part1.feeder.Bridge(
+        f2, MissingBetween(part1.previous_sequence, f2.sequence, 128,
+                           f2.time_s - part1.previous_time_s, rate_hz));
+    allan1.Append(&allan2);
+  }
+  *allan = std::move(allan1);
+  *summary = first.Summary();
+  *bridged = part1.feeder.bridged() + part2.feeder.bridged();
+  *bridged_gaps = part1.feeder.bridged_gaps() + part2.feeder.bridged_gaps();
+  return true;
 }
 
 void WritePsdCsv(const std::string& path, const PsdResult& r) {
@@ -382,7 +475,13 @@ int RunAllan(const std::vector<std::string>& positional) {
   read_options.nominal_rate_hz = FLAGS_rate_hz;
   ImuLog summary;
   const FileKind kind = DetectFileKind(path);
-  if (kind == FileKind::kKvhCsv) {
+  long parts_bridged = -1, parts_bridged_gaps = -1;
+  if (kind == FileKind::kKvhCsv && welch == nullptr &&
+      FeedCsvInTwoParts(path, read_options, &allan, &summary, &parts_bridged,
+                        &parts_bridged_gaps)) {
+    // read in two parts
+  } else if (kind == FileKind::kKvhCsv) {
+    parts_bridged = parts_bridged_gaps = -1;
     KvhCsvReader reader(read_options);
     reader.Open(path);
     ImuSample s;
@@ -428,8 +527,11 @@ int RunAllan(const std::vector<std::string>& positional) {
                                  "found ") +
                          FileKindName(kind));
   }
-  if (feeder.bridged() != summary.missing_samples) {
-    std::cerr << "azt allan: warning: bridged " << feeder.bridged()
+  const long bridged = parts_bridged >= 0 ? parts_bridged : feeder.bridged();
+  const long bridged_gaps =
+      parts_bridged >= 0 ? parts_bridged_gaps : feeder.bridged_gaps();
+  if (bridged != summary.missing_samples) {
+    std::cerr << "azt allan: warning: bridged " << bridged
               << " samples, the reader counted " << summary.missing_samples
               << " missing\n";
   }
@@ -469,7 +571,7 @@ int RunAllan(const std::vector<std::string>& positional) {
   j["sample_interval_s"] = result.sample_interval_s;
   j["duration_s"] = result.samples * result.sample_interval_s;
   j["missing_samples"] = summary.missing_samples;
-  j["bridged_samples"] = feeder.bridged();
+  j["bridged_samples"] = bridged;
   j["confidence_level"] = options.confidence_level;
   j["edf_noise"] = "white_fm";
   j["memory_bytes_per_sample_per_axis"] =
@@ -501,8 +603,8 @@ int RunAllan(const std::vector<std::string>& positional) {
                             result, options.confidence_level, psd.get(),
                             kPsdArwBandLowHz, kPsdArwBandHighHz);
   }
-  PrintReport(path, summary, result, options, feeder.bridged(),
-              feeder.bridged_gaps(), psd.get(), std::cout);
+  PrintReport(path, summary, result, options, bridged, bridged_gaps,
+              psd.get(), std::cout);
   std::cout.flush();
   if (!FLAGS_out.empty()) ReportPlots("allan", FLAGS_out, plots);
   return kExitOk;

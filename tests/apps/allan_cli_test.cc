@@ -174,6 +174,54 @@ TEST(AllanCli, TimeOnlyGapIsBridged) {
   EXPECT_EQ(j["missing_samples"].get<long>(), 3);
 }
 
+// A log of more than a MiB is read in two parts on two threads (without
+// --psd); with --psd in one pass. Gaps around the middle, one of them at
+// the split: both give the same samples, the same bridging and the same
+// deviations to 1e-12 relative.
+TEST(AllanCli, TwoPartsEqualOnePass) {
+  const std::string dir = test::TempDir();
+  const std::string csv = dir + "/parts.csv";
+  {
+    KvhCsvWriter writer(csv, 100.0);
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const double sigma = WhiteRateSigmaPerSampleRadPerS(0.7, 100.0);
+    for (int i = 0; i < 40000; ++i) {
+      if (i % 7 == 0 && i > 19900 && i < 20100) continue;  // lost
+      ImuSample s;
+      s.time_s = i / 100.0;
+      s.sequence = static_cast<std::int16_t>(i % 128);
+      s.omega_ib_c_rad_s = Eigen::Vector3d(1e-4 + sigma * g(rng),
+                                           sigma * g(rng), sigma * g(rng));
+      s.f_ib_c_m_s2 = Eigen::Vector3d(0, 0, kStandardGravityMPerS2);
+      writer.Write(s);
+    }
+    writer.Commit();
+  }
+  ASSERT_EQ(RunAzt("allan " + csv + " --json " + dir + "/two.json > /dev/null"),
+            0);
+  ASSERT_EQ(RunAzt("allan " + csv + " --json " + dir + "/one.json --psd " +
+                   dir + "/psd.csv > /dev/null"),
+            0);
+  const nlohmann::json two = ReadJson(dir + "/two.json");
+  const nlohmann::json one = ReadJson(dir + "/one.json");
+  EXPECT_EQ(two["samples"].get<long>(), 40000);
+  EXPECT_EQ(one["samples"].get<long>(), 40000);
+  EXPECT_EQ(two["bridged_samples"].get<long>(), 29);
+  EXPECT_EQ(one["bridged_samples"].get<long>(), 29);
+  EXPECT_EQ(two["missing_samples"].get<long>(), 29);
+  EXPECT_EQ(two["rate_hz"].get<double>(), one["rate_hz"].get<double>());
+  for (const char* a : {"x", "y", "z"}) {
+    const auto t = two["axes"][a]["adev_deg_per_h"].get<std::vector<double>>();
+    const auto o = one["axes"][a]["adev_deg_per_h"].get<std::vector<double>>();
+    ASSERT_EQ(t.size(), o.size());
+    ASSERT_GT(t.size(), 10u);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      EXPECT_NEAR(t[i], o[i], 1e-12 * o[i]) << a << " " << i;
+    }
+  }
+}
+
 TEST(AllanCli, BadInputAndUsage) {
   const std::string dir = test::TempDir();
   const std::string json = dir + "/bad.json";
