@@ -2,7 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "models/angle.h"
@@ -13,11 +15,61 @@ namespace {
 
 constexpr size_t kFlushBytes = 1 << 20;
 
+// "00" "01" ... "99".
+constexpr char kDigitPairs[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536"
+    "37383940414243444546474849505152535455565758596061626364656667686970717273"
+    "7475767778798081828384858687888990919293949596979899";
+
+constexpr double kPow10[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
+                               1e5, 1e6, 1e7, 1e8, 1e9};
+
+// The fixed-point text of |value| * 10^decimals rounded to an integer, or
+// nullptr when the rounding cannot be decided from the double product (see
+// AppendFixedDecimal). Writes into buf (>= 32 bytes), returns the end.
+char* FormatFixedFast(char* buf, double value, int decimals) {
+  const double a = std::fabs(value);
+  const double p = a * kPow10[decimals];
+  // p < 2^52: p - floor(p) is exact and the integer fits.
+  if (!(p < 4.0e15)) return nullptr;  // also NaN
+  const double whole = std::floor(p);
+  const double fraction = p - whole;
+  // The product is off the exact a * 10^decimals by at most half an ulp of
+  // p (2^-53 p; 10^decimals is exact); a fraction that far from 1/2 rounds
+  // the same way for both. Closer to a tie: to_chars decides exactly.
+  const double margin = p * 0x1p-52 + 0x1p-1074;
+  if (std::fabs(fraction - 0.5) <= margin) return nullptr;
+  std::uint64_t q =
+      static_cast<std::uint64_t>(whole) + (fraction > 0.5 ? 1u : 0u);
+  char digits[24];
+  char* d = digits + sizeof(digits);
+  while (q >= 100) {
+    d -= 2;
+    std::memcpy(d, kDigitPairs + 2 * (q % 100), 2);
+    q /= 100;
+  }
+  if (q >= 10) {
+    d -= 2;
+    std::memcpy(d, kDigitPairs + 2 * q, 2);
+  } else {
+    *--d = static_cast<char>('0' + q);
+  }
+  while (digits + sizeof(digits) - d < decimals + 1) *--d = '0';
+  const long n = digits + sizeof(digits) - d;
+  char* out = buf;
+  if (std::signbit(value)) *out++ = '-';
+  std::memcpy(out, d, static_cast<std::size_t>(n - decimals));
+  out += n - decimals;
+  if (decimals > 0) {
+    *out++ = '.';
+    std::memcpy(out, d + n - decimals, static_cast<std::size_t>(decimals));
+    out += decimals;
+  }
+  return out;
+}
+
 void AppendFixed(std::string* out, double value, int decimals) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof(buf), value,
-                                    std::chars_format::fixed, decimals);
-  out->append(buf, result.ptr);
+  AppendFixedDecimal(out, value, decimals);
 }
 
 void AppendInt(std::string* out, long value) {
@@ -27,6 +79,19 @@ void AppendInt(std::string* out, long value) {
 }
 
 }  // namespace
+
+void AppendFixedDecimal(std::string* out, double value, int decimals) {
+  char buf[512];  // the largest double in fixed notation with 9 decimals
+  char* end = decimals >= 0 && decimals <= 9
+                  ? FormatFixedFast(buf, value, decimals)
+                  : nullptr;
+  if (end == nullptr) {
+    end = std::to_chars(buf, buf + sizeof(buf), value,
+                        std::chars_format::fixed, decimals)
+              .ptr;
+  }
+  out->append(buf, end);
+}
 
 KvhCsvWriter::KvhCsvWriter(const std::string& path, double nominal_rate_hz)
     : file_(path) {

@@ -34,6 +34,15 @@ class KvhCsvWriter {
   long count_ = 0;
 };
 
+// Appends value in fixed notation with `decimals` decimals: the same bytes
+// as std::to_chars(..., std::chars_format::fixed, decimals) (the exact
+// value correctly rounded, "-" for a negative value or -0). For 0 to 9
+// decimals and |value| 10^decimals < 4e15 the digits come from the double
+// product value * 10^decimals, which is within half an ulp of the exact
+// one; only where that leaves the rounding undecided (within an ulp of a
+// tie) does std::to_chars decide. Several times faster than to_chars.
+void AppendFixedDecimal(std::string* out, double value, int decimals);
+
 // Writes TPS readings (docs/formats.md). Readings hold face-I values; a reading
 // with face 2 is written as a face-II reading (Hz + 200 gon, 400 gon - V).
 void WriteTpsText(const std::string& path,

@@ -3,14 +3,18 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <iterator>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <system_error>
+#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/errors.h"
@@ -287,6 +291,154 @@ Trajectory SetTrajectory(const Scenario& s, std::uint64_t seed, int set) {
   return traj;
 }
 
+namespace {
+
+// What one set adds to the result.
+struct SetOutput {
+  SimulatedSet set;
+  std::vector<TrueTransfer> transfers;
+  std::vector<InjectedGrossError> gross_errors;
+};
+
+// The progress callback fed from the threads of the sets, one at a time.
+struct SetProgress {
+  SetProgress(const std::function<void(double)>& callback_in, long total_in)
+      : callback(callback_in), total(total_in) {}
+  const std::function<void(double)>& callback;
+  long total = 0;
+  std::mutex mutex;
+  long done = 0;
+  void Add(long samples) {
+    std::lock_guard<std::mutex> lock(mutex);
+    done += samples;
+    callback(static_cast<double>(done) / static_cast<double>(total));
+  }
+};
+
+// Simulates set i (0-based) of n samples and writes its files.
+SetOutput SimulateSet(const Scenario& s, const SimulationOptions& options,
+                      std::uint64_t seed, int i, std::size_t n,
+                      const std::vector<ScenarioGrossError>& gross,
+                      SetProgress* progress) {
+  namespace fs = std::filesystem;
+  auto out_path = [&](const std::string& name) {
+    return (fs::path(options.out_dir) / name).string();
+  };
+  SetOutput out;
+  SimulatedSet& set = out.set;
+  set.name = SetName(i);
+  set.imu_file = set.name + "_imu.csv";
+  set.tps_file = set.name + "_tps.txt";
+  set.time_origin_s = s.sets.time_origin_s + i * s.sets.time_step_s;
+  for (const ScenarioStaticPeriod& p : s.static_periods) {
+    set.static_intervals_s.emplace_back(p.t0_s + set.time_origin_s,
+                                        p.t1_s + set.time_origin_s);
+  }
+  const Trajectory traj = SetTrajectory(s, seed, i);
+  ImuErrorGenerator errors(s.imu, s.rate_hz, seed, i,
+                           s.sets.new_switch_on_per_set);
+  set.drawn = errors.drawn();
+
+  std::unique_ptr<KvhCsvWriter> writer;
+  if (options.write_files) {
+    writer =
+        std::make_unique<KvhCsvWriter>(out_path(set.imu_file), s.rate_hz);
+  }
+  if (options.keep_samples) set.samples.reserve(n);
+  ImuSample sample;
+  sample.temperature_c = kSimulatedTemperatureC;
+  sample.status = kKvhStatusValid;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t_s = traj.SampleTime(k);
+    const TrajectoryState x = traj.At(t_s);
+    const bool moving =
+        !x.v_n_m_s.isZero(0.0) || !x.euler_rate_rad_s.isZero(0.0);
+    errors.Apply(x.omega_ib_c_rad_s, x.f_ib_c_m_s2, moving,
+                 &sample.omega_ib_c_rad_s, &sample.f_ib_c_m_s2);
+    sample.time_s = t_s + set.time_origin_s;
+    sample.sequence = static_cast<std::int16_t>(k % 128);
+    if (writer) writer->Write(sample);
+    if (options.keep_samples) set.samples.push_back(sample);
+    if (options.progress && ((k + 1) % kProgressEverySamples) == 0) {
+      progress->Add(kProgressEverySamples);
+    }
+  }
+  set.num_samples = static_cast<long>(n);
+
+  // Autocollimation readings at the true attitude (docs/conventions.md).
+  NormalRng tps_rng(seed, kTpsStreamKind, static_cast<std::uint32_t>(i) + 1,
+                    0, 0);
+  std::vector<int> read_periods;
+  std::map<std::string, int> station_reading;  // readings so far
+  for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
+    const ScenarioStaticPeriod& period = s.static_periods[p];
+    if (period.readings.empty()) continue;
+    read_periods.push_back(static_cast<int>(p));
+    const ScenarioStation& st =
+        s.stations[static_cast<std::size_t>(s.StationIndex(period.station))];
+    for (const PlannedReading& pr : period.readings) {
+      const TrajectoryState x = traj.At(pr.time_s);
+      double azimuth_rad = 0.0;
+      if (!AutocollimationAzimuth(x.C_n_b, s.delta_rad, s.epsilon_rad,
+                                  s.zenith_rad, &azimuth_rad)) {
+        throw InputError(s.source_file, period.line,
+                         "no autocollimation possible at zenith angle " +
+                             Num(RadToGon(s.zenith_rad)) +
+                             " gon with the platform's tilt in this period");
+      }
+      TpsReading reading;
+      reading.station = st.name;
+      reading.time_s = pr.time_s + set.time_origin_s;
+      reading.hz_rad = WrapRad0To2Pi(azimuth_rad - st.orientation_rad +
+                                     s.ac_sigma_rad * tps_rng.Normal());
+      reading.v_rad = s.zenith_rad;
+      reading.face = pr.face;
+      const int kth = ++station_reading[st.name];
+      for (const ScenarioGrossError& g : gross) {
+        if (g.set != i + 1 || g.station != st.name || g.reading != kth) {
+          continue;
+        }
+        reading.hz_rad = WrapRad0To2Pi(reading.hz_rad + g.hz_rad);
+        InjectedGrossError inj;
+        inj.set = g.set;
+        inj.set_name = set.name;
+        inj.station = g.station;
+        inj.reading = g.reading;
+        inj.time_s = reading.time_s;
+        inj.hz_rad = g.hz_rad;
+        out.gross_errors.push_back(inj);
+      }
+      set.readings.push_back(reading);
+    }
+  }
+  for (std::size_t q = 1; q < read_periods.size(); ++q) {
+    const ScenarioStaticPeriod& a =
+        s.static_periods[static_cast<std::size_t>(read_periods[q - 1])];
+    const ScenarioStaticPeriod& b =
+        s.static_periods[static_cast<std::size_t>(read_periods[q])];
+    TrueTransfer t;
+    t.set = i + 1;
+    t.from = a.station;
+    t.to = b.station;
+    t.from_period = read_periods[q - 1] + 1;
+    t.to_period = read_periods[q] + 1;
+    const double o_from =
+        s.stations[static_cast<std::size_t>(s.StationIndex(a.station))]
+            .orientation_rad;
+    const double o_to =
+        s.stations[static_cast<std::size_t>(s.StationIndex(b.station))]
+            .orientation_rad;
+    t.orientation_offset_rad =
+        GonToRad(WrapGonSymmetric(RadToGon(o_to - o_from)));
+    out.transfers.push_back(t);
+  }
+  if (writer) writer->Commit();
+  if (options.write_files) WriteTpsText(out_path(set.tps_file), set.readings);
+  return out;
+}
+
+}  // namespace
+
 SimulationResult Simulate(const Scenario& scenario,
                           const SimulationOptions& options) {
   const Scenario& s = scenario;
@@ -353,123 +505,42 @@ SimulationResult Simulate(const Scenario& scenario,
       StationPositions(s, base_traj);
   const std::size_t n = base_traj.num_samples();
   const long total = static_cast<long>(n) * num_sets;
-  long done = 0;
   if (options.progress) options.progress(0.0);
 
-  for (int i = 0; i < num_sets; ++i) {
-    SimulatedSet set;
-    set.name = SetName(i);
-    set.imu_file = set.name + "_imu.csv";
-    set.tps_file = set.name + "_tps.txt";
-    set.time_origin_s = s.sets.time_origin_s + i * s.sets.time_step_s;
-    for (const ScenarioStaticPeriod& p : s.static_periods) {
-      set.static_intervals_s.emplace_back(p.t0_s + set.time_origin_s,
-                                          p.t1_s + set.time_origin_s);
-    }
-    const Trajectory traj = SetTrajectory(s, r.seed, i);
-    ImuErrorGenerator errors(s.imu, s.rate_hz, r.seed, i,
-                             s.sets.new_switch_on_per_set);
-    set.drawn = errors.drawn();
-
-    std::unique_ptr<KvhCsvWriter> writer;
-    if (options.write_files) {
-      writer =
-          std::make_unique<KvhCsvWriter>(out_path(set.imu_file), s.rate_hz);
-    }
-    if (options.keep_samples) set.samples.reserve(n);
-    ImuSample sample;
-    sample.temperature_c = kSimulatedTemperatureC;
-    sample.status = kKvhStatusValid;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double t_s = traj.SampleTime(k);
-      const TrajectoryState x = traj.At(t_s);
-      const bool moving =
-          !x.v_n_m_s.isZero(0.0) || !x.euler_rate_rad_s.isZero(0.0);
-      errors.Apply(x.omega_ib_c_rad_s, x.f_ib_c_m_s2, moving,
-                   &sample.omega_ib_c_rad_s, &sample.f_ib_c_m_s2);
-      sample.time_s = t_s + set.time_origin_s;
-      sample.sequence = static_cast<std::int16_t>(k % 128);
-      if (writer) writer->Write(sample);
-      if (options.keep_samples) set.samples.push_back(sample);
-      if (options.progress && (++done % kProgressEverySamples) == 0) {
-        options.progress(static_cast<double>(done) /
-                         static_cast<double>(total));
+  // The sets are independent (own random streams, own files): they run on
+  // up to two threads, each set whole on one, and are gathered in set
+  // order, so that results and bytes are those of one thread.
+  std::vector<SetOutput> outputs(static_cast<std::size_t>(num_sets));
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(num_sets));
+  std::atomic<int> next_set{0};
+  SetProgress progress(options.progress, total);
+  auto work = [&]() {
+    for (int i = next_set++; i < num_sets; i = next_set++) {
+      try {
+        outputs[static_cast<std::size_t>(i)] =
+            SimulateSet(s, options, r.seed, i, n, gross, &progress);
+      } catch (...) {
+        errors[static_cast<std::size_t>(i)] = std::current_exception();
       }
     }
-    if (!options.progress) done += static_cast<long>(n);
-    set.num_samples = static_cast<long>(n);
-
-    // Autocollimation readings at the true attitude (docs/conventions.md).
-    NormalRng tps_rng(r.seed, kTpsStreamKind, static_cast<std::uint32_t>(i) + 1,
-                      0, 0);
-    std::vector<int> read_periods;
-    std::map<std::string, int> station_reading;  // readings so far
-    for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
-      const ScenarioStaticPeriod& period = s.static_periods[p];
-      if (period.readings.empty()) continue;
-      read_periods.push_back(static_cast<int>(p));
-      const ScenarioStation& st =
-          s.stations[static_cast<std::size_t>(s.StationIndex(period.station))];
-      for (const PlannedReading& pr : period.readings) {
-        const TrajectoryState x = traj.At(pr.time_s);
-        double azimuth_rad = 0.0;
-        if (!AutocollimationAzimuth(x.C_n_b, s.delta_rad, s.epsilon_rad,
-                                    s.zenith_rad, &azimuth_rad)) {
-          throw InputError(s.source_file, period.line,
-                           "no autocollimation possible at zenith angle " +
-                               Num(RadToGon(s.zenith_rad)) +
-                               " gon with the platform's tilt in this period");
-        }
-        TpsReading reading;
-        reading.station = st.name;
-        reading.time_s = pr.time_s + set.time_origin_s;
-        reading.hz_rad = WrapRad0To2Pi(azimuth_rad - st.orientation_rad +
-                                       s.ac_sigma_rad * tps_rng.Normal());
-        reading.v_rad = s.zenith_rad;
-        reading.face = pr.face;
-        const int kth = ++station_reading[st.name];
-        for (const ScenarioGrossError& g : gross) {
-          if (g.set != i + 1 || g.station != st.name || g.reading != kth) {
-            continue;
-          }
-          reading.hz_rad = WrapRad0To2Pi(reading.hz_rad + g.hz_rad);
-          InjectedGrossError inj;
-          inj.set = g.set;
-          inj.set_name = set.name;
-          inj.station = g.station;
-          inj.reading = g.reading;
-          inj.time_s = reading.time_s;
-          inj.hz_rad = g.hz_rad;
-          r.gross_errors.push_back(inj);
-        }
-        set.readings.push_back(reading);
-      }
-    }
-    for (std::size_t q = 1; q < read_periods.size(); ++q) {
-      const ScenarioStaticPeriod& a =
-          s.static_periods[static_cast<std::size_t>(read_periods[q - 1])];
-      const ScenarioStaticPeriod& b =
-          s.static_periods[static_cast<std::size_t>(read_periods[q])];
-      TrueTransfer t;
-      t.set = i + 1;
-      t.from = a.station;
-      t.to = b.station;
-      t.from_period = read_periods[q - 1] + 1;
-      t.to_period = read_periods[q] + 1;
-      const double o_from =
-          s.stations[static_cast<std::size_t>(s.StationIndex(a.station))]
-              .orientation_rad;
-      const double o_to =
-          s.stations[static_cast<std::size_t>(s.StationIndex(b.station))]
-              .orientation_rad;
-      t.orientation_offset_rad =
-          GonToRad(WrapGonSymmetric(RadToGon(o_to - o_from)));
-      r.transfers.push_back(t);
-    }
-    if (writer) writer->Commit();
-    if (options.write_files) WriteTpsText(out_path(set.tps_file), set.readings);
-    r.total_samples += set.num_samples;
-    r.sets.push_back(std::move(set));
+  };
+  const int threads = std::min(
+      num_sets, std::max(1, std::min(2, static_cast<int>(
+                                            std::thread::hardware_concurrency()))));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // the first set's error, as in order
+  }
+  for (SetOutput& o : outputs) {
+    r.transfers.insert(r.transfers.end(), o.transfers.begin(),
+                       o.transfers.end());
+    r.gross_errors.insert(r.gross_errors.end(), o.gross_errors.begin(),
+                          o.gross_errors.end());
+    r.total_samples += o.set.num_samples;
+    r.sets.push_back(std::move(o.set));
   }
   r.station_enu_m = station_enu;
   r.campaign_yaml = CampaignYaml(s, r, station_enu);

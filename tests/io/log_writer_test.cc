@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <random>
+#include <vector>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -45,6 +49,45 @@ TEST(LogWriter, CanonicalCsvHeaderAndRow) {
                       "0.000000000,0.000000000,1.000000000,31.50,119\n"),
             std::string::npos)
       << text;
+}
+
+// The writer's fixed-point formatter gives std::to_chars's bytes for
+// random values of every magnitude the logs hold, exact ties (k / 2^j),
+// values next to ties, carries into the integer part, zeros of both signs
+// and what only to_chars handles (large, nan, inf).
+TEST(LogWriter, FixedDecimalsAsToChars) {
+  std::vector<double> values = {0.0, -0.0, 1e-12, -1e-12, 0.5, -0.5, 1.5,
+                                2.5, 0.0009765625, -0.0009765625,
+                                0.9999999995, 9.9999999995, -99.9999999996,
+                                0.1234567895, 1.6e9 + 0.0000005, 1.7e9 + 0.25,
+                                4.1e15, 1e300, std::nan(""), HUGE_VAL,
+                                -HUGE_VAL, 5e-324, 123456.7890123455};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200000; ++i) {
+    const double v = u(rng) * std::pow(10.0, static_cast<int>(rng() % 16) - 6);
+    values.push_back(v);
+    values.push_back(std::nextafter(v, 0.0));
+  }
+  for (int k = -5000; k <= 5000; ++k) {  // exact ties and their neighbours
+    const double tie = std::ldexp(static_cast<double>(2 * k + 1), -11);
+    values.insert(values.end(), {tie, std::nextafter(tie, 1e9),
+                                 std::nextafter(tie, -1e9),
+                                 std::ldexp(static_cast<double>(k), -20)});
+  }
+  long compared = 0;
+  for (const double v : values) {
+    for (const int decimals : {0, 1, 2, 6, 9}) {
+      char buf[400];
+      const auto r = std::to_chars(buf, buf + sizeof(buf), v,
+                                   std::chars_format::fixed, decimals);
+      std::string got;
+      AppendFixedDecimal(&got, v, decimals);
+      ASSERT_EQ(got, std::string(buf, r.ptr)) << v << " " << decimals;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2000000);
 }
 
 TEST(LogWriter, UncommittedLeavesNothing) {

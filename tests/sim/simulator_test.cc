@@ -13,6 +13,7 @@
 #include <string>
 
 #include "io/errors.h"
+#include "io/sha256.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
 #include "models/conventions.h"
@@ -319,6 +320,40 @@ TEST(Simulator, SameSeedSameBytesOtherSeedOtherNoise) {
   EXPECT_TRUE(a == b);
   EXPECT_FALSE(a == c);
   fs::remove_all(base);  // ~50 MB of logs
+}
+
+// The seeded files are byte for byte those of the simulator before issue 17
+// (sets on two threads, the writer's own fixed-point formatter): the
+// vertical shaft, seed 1234, 3 sets (CI size; the 10-set files were
+// compared with the same result), SHA-256 of the files as written then.
+TEST(Simulator, SeededFilesByteIdenticalToBeforeTheThreadedWriter) {
+  const Scenario s = LoadScenario(Example("vertical_shaft.yaml"));
+  SimulationOptions opt;
+  opt.out_dir = test::TempDir() + "/shaft1234";
+  opt.seed = 1234;
+  opt.sets = 3;
+  Simulate(s, opt);
+  const std::pair<const char*, const char*> want[] = {
+      {"campaign.yaml",
+       "d4c31c3dddbfcfe4681d72286c0eaa8988fbc62f2ec50080eb7d0e0c27257450"},
+      {"set01_imu.csv",
+       "86a7ee9ee5d3c5c33eff537bceac7c4962738e9fc6e0b1f024efa01df9267add"},
+      {"set01_tps.txt",
+       "a504cd287c3e5a88dd8b463614153a813f63da199c144610c93ce599c21db294"},
+      {"set02_imu.csv",
+       "c2bef6ee696283ee2518c1d056b8b5d8ae6b8beae5ea284f18eb73dc62a4ec26"},
+      {"set02_tps.txt",
+       "ee29b8ef99a5b4b1c8d48c23f6c59da2e07c0f9bd231cc1306be5a38bbe061fd"},
+      {"set03_imu.csv",
+       "1b38f15562ef4004f02cbdff61ba7f036120021a7e04142579c77cb5febc3949"},
+      {"set03_tps.txt",
+       "7c3d8b4fef95e5797096155234a017b53de6ee65eeacf512ec6de586b8093ff9"},
+      {"truth.json",
+       "58a25f57df951ef8df194c2bec3a8fba9952e71ca46735e520935679bba49bb9"}};
+  for (const auto& [name, sha256] : want) {
+    EXPECT_EQ(Sha256Hex(ReadAll(opt.out_dir + "/" + name)), sha256) << name;
+  }
+  fs::remove_all(opt.out_dir);
 }
 
 TEST(Simulator, TiltedTurningTableClosesTheLoopInTheReadings) {
