@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iterator>
 #include <iostream>
 #include <sstream>
@@ -316,8 +317,15 @@ int RunProcess(const std::vector<std::string>& positional) {
     throw UsageError{"--export writes into the --out folder; give --out DIR"};
   }
   options.process = ProcessOptionsFromFlags();
+  // The inputs' SHA-256 (every log: ~14 % of a batch run of the 10-set
+  // shaft, benchmarks/README.md) on a second thread while the campaign is
+  // processed; the run's time stamp is still taken after processing.
+  std::future<RunInfo> run_info = std::async(std::launch::async, [&]() {
+    return MakeRunInfo(LoadCampaign(positional[0]));
+  });
   const ProcessResult result = ProcessCampaignFile(positional[0], options);
-  const RunInfo run = MakeRunInfo(LoadCampaign(positional[0]));
+  RunInfo run = run_info.get();
+  run.utc_time = UtcNowIso8601();
   std::ostringstream report;
   WriteRunHeader(run, report);
   WriteProcessReport(result, report, units);
