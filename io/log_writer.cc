@@ -68,29 +68,29 @@ char* FormatFixedFast(char* buf, double value, int decimals) {
   return out;
 }
 
-void AppendFixed(std::string* out, double value, int decimals) {
-  AppendFixedDecimal(out, value, decimals);
+// Writes value with `decimals` decimals at p (room for 512 bytes); returns
+// the end. The bytes of std::to_chars (see AppendFixedDecimal).
+char* WriteFixed(char* p, double value, int decimals) {
+  char* end = decimals >= 0 && decimals <= 9
+                  ? FormatFixedFast(p, value, decimals)
+                  : nullptr;
+  if (end == nullptr) {
+    end = std::to_chars(p, p + 512, value, std::chars_format::fixed,
+                        decimals)
+              .ptr;
+  }
+  return end;
 }
 
-void AppendInt(std::string* out, long value) {
-  char buf[32];
-  const auto result = std::to_chars(buf, buf + sizeof(buf), value);
-  out->append(buf, result.ptr);
+char* WriteInt(char* p, long value) {
+  return std::to_chars(p, p + 24, value).ptr;
 }
 
 }  // namespace
 
 void AppendFixedDecimal(std::string* out, double value, int decimals) {
   char buf[512];  // the largest double in fixed notation with 9 decimals
-  char* end = decimals >= 0 && decimals <= 9
-                  ? FormatFixedFast(buf, value, decimals)
-                  : nullptr;
-  if (end == nullptr) {
-    end = std::to_chars(buf, buf + sizeof(buf), value,
-                        std::chars_format::fixed, decimals)
-              .ptr;
-  }
-  out->append(buf, end);
+  out->append(buf, WriteFixed(buf, value, decimals));
 }
 
 KvhCsvWriter::KvhCsvWriter(const std::string& path, double nominal_rate_hz)
@@ -106,23 +106,26 @@ KvhCsvWriter::KvhCsvWriter(const std::string& path, double nominal_rate_hz)
 }
 
 void KvhCsvWriter::Write(const ImuSample& s) {
-  AppendFixed(&buffer_, s.time_s, 6);
-  buffer_ += ',';
-  AppendInt(&buffer_, s.sequence >= 0 ? s.sequence : count_ % 128);
+  // The row is formatted into a local buffer and appended once (room for
+  // ten numbers of the largest size WriteFixed may write).
+  char row[10 * 520];
+  char* p = WriteFixed(row, s.time_s, 6);
+  *p++ = ',';
+  p = WriteInt(p, s.sequence >= 0 ? s.sequence : count_ % 128);
   for (int k = 0; k < 3; ++k) {
-    buffer_ += ',';
-    AppendFixed(&buffer_, RadToDeg(s.omega_ib_c_rad_s[k]), 9);
+    *p++ = ',';
+    p = WriteFixed(p, RadToDeg(s.omega_ib_c_rad_s[k]), 9);
   }
   for (int k = 0; k < 3; ++k) {
-    buffer_ += ',';
-    AppendFixed(&buffer_, s.f_ib_c_m_s2[k] / kStandardGravityMPerS2, 9);
+    *p++ = ',';
+    p = WriteFixed(p, s.f_ib_c_m_s2[k] / kStandardGravityMPerS2, 9);
   }
-  buffer_ += ',';
-  AppendFixed(&buffer_, std::isfinite(s.temperature_c) ? s.temperature_c : 0.0,
-              2);
-  buffer_ += ',';
-  AppendInt(&buffer_, s.status >= 0 ? s.status : kKvhStatusValid);
-  buffer_ += '\n';
+  *p++ = ',';
+  p = WriteFixed(p, std::isfinite(s.temperature_c) ? s.temperature_c : 0.0, 2);
+  *p++ = ',';
+  p = WriteInt(p, s.status >= 0 ? s.status : kKvhStatusValid);
+  *p++ = '\n';
+  buffer_.append(row, p);
   ++count_;
   if (buffer_.size() >= kFlushBytes) {
     file_.stream().write(buffer_.data(),
