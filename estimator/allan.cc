@@ -9,6 +9,10 @@
 #include <limits>
 #include <sstream>
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 #include "estimator/chi_square.h"
 #include "models/imu_noise.h"
 
@@ -182,9 +186,33 @@ double GaussMarkovAllanVarianceUnit(double tau_s, double correlation_time_s) {
 
 // ---------------------------------------------------------------------------
 
+namespace {
+
+// A chunk of sums, backed by huge pages where the kernel offers them (Linux
+// transparent huge pages in "madvise" mode): its first touch then costs a
+// page fault per 2 MiB instead of per 4 KiB, which was most of the
+// accumulation's time (benchmarks/README.md).
+std::unique_ptr<double[]> NewChunk() {
+  std::unique_ptr<double[]> chunk(new double[CumulativeSumSeries::kChunkSize]);
+#ifdef __linux__
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  const auto b = reinterpret_cast<std::uintptr_t>(chunk.get());
+  const std::uintptr_t e =
+      b + CumulativeSumSeries::kChunkSize * sizeof(double);
+  const std::uintptr_t ab = (b + kHugePage - 1) & ~(kHugePage - 1);
+  if (e > ab + kHugePage) {
+    ::madvise(reinterpret_cast<void*>(ab), (e - ab) & ~(kHugePage - 1),
+              MADV_HUGEPAGE);
+  }
+#endif
+  return chunk;
+}
+
+}  // namespace
+
 void CumulativeSumSeries::Push(double s) {
   if ((stored_ & (kChunkSize - 1)) == 0) {
-    chunks_.emplace_back(new double[kChunkSize]);
+    chunks_.push_back(NewChunk());
   }
   chunks_.back()[stored_ & (kChunkSize - 1)] = s;
   ++stored_;
@@ -229,14 +257,24 @@ void CumulativeSumSeries::AddBlock(const double* omega_rad_s,
   const double reference = reference_rad_s_;
   double sum = sum_, compensation = compensation_;
   for (std::int64_t i = 0; i < n;) {
-    if ((stored_ & kMask) == 0) chunks_.emplace_back(new double[kChunkSize]);
-    double* out = chunks_.back().get() + (stored_ & kMask);
+    if ((stored_ & kMask) == 0) chunks_.push_back(NewChunk());
+    double* __restrict out = chunks_.back().get() + (stored_ & kMask);
     const std::int64_t run = std::min(n - i, kChunkSize - (stored_ & kMask));
-    const double* in = omega_rad_s + i;
+    const double* __restrict in = omega_rad_s + i;
+    // NeumaierStep written out on locals, so that the sums stay in
+    // registers (the same operations, the same bits).
+    double s = sum, c = compensation;
     for (std::int64_t j = 0; j < run; ++j) {
-      NeumaierStep(in[j] - reference, &sum, &compensation);
-      out[j] = sum + compensation;
+      const double v = in[j] - reference;
+      const double t = s + v;
+      const double big_sum = (s - t) + v;
+      const double big_v = (v - t) + s;
+      c += std::fabs(s) >= std::fabs(v) ? big_sum : big_v;
+      s = t;
+      out[j] = s + c;
     }
+    sum = s;
+    compensation = c;
     stored_ += run;
     i += run;
   }
