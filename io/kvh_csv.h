@@ -40,17 +40,23 @@
 // that row is dropped, the rows before it are used, and
 // truncation_warning() / ImuLog::truncation_warning says which line.
 //
-// Performance: the file is read in 4 MiB blocks in one pass, without a
-// copy of the rows. Plain decimals ("-0.001320000", up to 19 digits) are
-// converted eight digits at a time and divided once by a power of ten,
-// which is correctly rounded and so equal to std::from_chars (tested);
-// anything else (exponents, long mantissas) goes to std::from_chars.
-// ReadKvhCsv reserves the sample vector from the file size, so memory stays
-// near the samples' own size (72 B each). Figures: benchmarks/README.md.
+// Performance: the file is read in 4 MiB blocks, without a copy of the
+// rows; lines are found with memchr (vectorised in glibc), digits eight at
+// a time (SWAR). Decimals with up to 19 significant digits, with or without
+// an exponent ("-0.001320000", "-1.320000000e-03"), are converted by one
+// multiplication or division by an exact power of ten (Clinger's fast
+// path), which is correctly rounded and so equal to strtod and
+// std::from_chars (tested); anything else (long mantissas, subnormals,
+// large exponents) goes to std::from_chars. ReadKvhCsv parses a large log
+// in two parts on two threads (see there). It reserves the sample vector
+// from the file size, so memory stays near the samples' own size (72 B
+// each; 1.5 x while the second part's samples are appended). Figures:
+// benchmarks/README.md, docs/performance.md.
 #ifndef AZT_IO_KVH_CSV_H_
 #define AZT_IO_KVH_CSV_H_
 
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -88,6 +94,25 @@ class KvhCsvReader {
   // "" or "file:line: the last row is truncated ..." (see above).
   const std::string& truncation_warning() const { return truncation_warning_; }
 
+  // Parts of one file read on separate threads (ReadKvhCsv). A part is a
+  // byte range [begin, end) of the data rows, both at line boundaries.
+  // File offset of the next data byte after Open (the first data row).
+  long DataOffset() const;
+  // Stops this reader at file offset end_offset (a line start at or after
+  // DataOffset()); the rows up to it are then not the file's last ones, so
+  // a short row there is an error, not a truncated tail.
+  void LimitTo(long end_offset);
+  // Opens the rows from begin_offset (a line start) to the end of the file
+  // with the header of `first`, an opened reader of the same file. Its line
+  // numbers count from begin_offset (line 1 is the line starting there).
+  void OpenPart(const KvhCsvReader& first, long begin_offset);
+  // Takes over the statistics of `later`, the part that follows this one,
+  // as if its rows had been read by this reader; `later_first` is its
+  // first sample. False, with nothing changed, when the rows at the
+  // boundary break the time order (the caller reads the file in one part
+  // to report it as Next does).
+  bool AppendPart(const KvhCsvReader& later, const ImuSample& later_first);
+
  private:
   bool NextLine(const char** begin, const char** end);
   // Parses one non-blank data row into *sample; throws InputError.
@@ -109,11 +134,20 @@ class KvhCsvReader {
   size_t pos_ = 0;  // next unread byte in buffer_
   size_t end_ = 0;  // end of valid bytes in buffer_
   bool eof_ = false;
+  size_t bytes_left_ = static_cast<size_t>(-1);  // allowed reads (LimitTo)
+  bool at_file_end_ = true;  // this reader's rows end where the file does
+  bool part_ = false;        // opened by OpenPart (not at the file start)
   long line_ = 0;
   bool last_line_unterminated_ = false;  // the last line read had no '\n'
   size_t estimated_rows_ = 0;
   char sep_ = ',';
   std::string truncation_warning_;
+  // The parts of truncation_warning_, rebuilt by AppendPart with the lines
+  // and rows of the part before.
+  long truncated_line_ = 0;
+  long truncated_fields_ = 0;
+  std::string truncated_reason_;
+  std::string TruncationWarning(long line, long rows_before) const;
 
   // Columns (index in the row; -1 absent) and unit factors.
   int n_columns_ = 0;
@@ -137,9 +171,37 @@ class KvhCsvReader {
 // a no-op elsewhere); speeds up the first touch of fresh memory.
 void AdviseHugePages(std::vector<ImuSample>* samples);
 
-// Reads a whole log; throws InputError.
+// Reads a whole log; throws InputError. A log with a Time column and at
+// least kKvhCsvParallelBytes of rows is parsed in two parts on two threads
+// (split at a line end near the middle, joined in order; see
+// ReadKvhCsvInParts), with the same samples, statistics and errors as one
+// pass.
 ImuLog ReadKvhCsv(const std::string& path,
                   const ImuReadOptions& options = ImuReadOptions());
+
+constexpr size_t kKvhCsvParallelBytes = 1u << 20;
+
+// ReadKvhCsv with the split chosen (tests, benchmarks): two parts when the
+// log has a Time column and its rows span at least min_parallel_bytes, the
+// second part starting at the first line after split_fraction of the rows'
+// bytes. A broken row in either part is reported with its line and column
+// in the file; a broken time order across the split is reported by reading
+// the file again in one pass.
+ImuLog ReadKvhCsvInParts(const std::string& path,
+                         const ImuReadOptions& options, double split_fraction,
+                         size_t min_parallel_bytes);
+
+// For readers of a log in two parts (ReadKvhCsvInParts, azt allan): the
+// file offset where the second part begins (the first line start after
+// split_fraction of the rows' bytes), or -1 for one part (no Time column,
+// fewer than min_parallel_bytes of rows, no line end after the point).
+// `opened`: a reader of the file just after Open.
+long KvhCsvSplitOffset(const KvhCsvReader& opened, const std::string& path,
+                       double split_fraction, size_t min_parallel_bytes);
+// Rethrows the error of a second part; an InputError with its line moved
+// by the first part's lines (KvhCsvReader::line() at its end).
+[[noreturn]] void RethrowPartError(const std::exception_ptr& error,
+                                   long lines_before);
 
 }  // namespace azt
 
