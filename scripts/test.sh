@@ -21,8 +21,12 @@ fi
 jobs="${AZT_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 export CTEST_OUTPUT_ON_FAILURE=1
 
+# Both builds keep line tables only (-g1): enough for file:line in stack
+# traces and sanitizer reports, and about a third less compile time than
+# full debug information (-g) on the Ceres/Eigen-heavy sources.
 echo "== normal build =="
-scripts/build.sh build -DAZT_WERROR=ON
+scripts/build.sh build -DAZT_WERROR=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
 (cd build && ctest -j "$jobs" --timeout 900)
 
 echo "== install, then build an example outside the tree against it =="
@@ -66,7 +70,7 @@ if [ "${AZT_SKIP_SANITIZERS:-0}" != "1" ]; then
   # the numeric tests several times faster than -O0.
   scripts/build.sh build-asan -DAZT_WERROR=ON -DAZT_SANITIZE=ON \
     -DAZT_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=Debug \
-    "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1"
+    "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1"
   # Tests labelled "long" (Monte Carlo over hundreds of runs) run in the
   # normal build only; under the sanitizers they would take hours.
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -27,6 +27,18 @@ constexpr double kExportValueTolGon = 1e-9;
 // GeographicLib normal gravity vs. published WGS84 values (7-8 digits given).
 constexpr double kGravityTolMPerS2 = 1e-7;
 
+// The number of runs of a Monte Carlo test: `ci_runs` by default, sized so
+// that CI on two cores stays short, or the count in the environment
+// variable AZT_MC_RUNS (e.g. AZT_MC_RUNS=500 for the figures measured once
+// and reported). Tolerances that depend on the count are derived from it.
+inline int MonteCarloRuns(int ci_runs) {
+  if (const char* env = std::getenv("AZT_MC_RUNS")) {
+    const int n = std::atoi(env);
+    if (n > 0) return n;
+  }
+  return ci_runs;
+}
+
 // Folder that holds docs/.md, data/ and paper/ (the ../shared beside the
 // checkout, or $AZT_SHARED_DIR).
 inline std::string SharedDir() {

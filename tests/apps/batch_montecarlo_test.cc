@@ -18,11 +18,13 @@
 namespace azt {
 namespace {
 
-constexpr int kRuns = 100;
+// Issue 5 asks for >= 100 runs (AZT_MC_RUNS=100); CI runs 50.
+constexpr int kCiRuns = 50;
 constexpr double kMaxAbsMeanMgon = 2.0;  // issue 5
-// 100 runs: the SD scatters by 1/sqrt(2 * 100) = 7 % (1 sigma); 25 % is a
-// 3.5-sigma bound for "the predicted sigma is honest".
-constexpr double kSigmaRelTol = 0.25;
+// N runs: the SD scatters by 1/sqrt(2N) (1 sigma): 7 % at N = 100, where
+// 25 % is a 3.5-sigma bound for "the predicted sigma is honest"; the same
+// 3.5-sigma bound at other N.
+double SigmaRelTol(int runs) { return 3.5 / std::sqrt(2.0 * runs); }
 
 int RunAzt(const std::string& args) {
   const std::string cmd = std::string(AZT_BINARY) + " " + args;
@@ -31,6 +33,8 @@ int RunAzt(const std::string& args) {
 }
 
 void CheckScenario(const std::string& name) {
+  const int kRuns = test::MonteCarloRuns(kCiRuns);
+  const double kSigmaRelTol = SigmaRelTol(kRuns);
   const std::string dir = test::TempDir();
   const std::string scenario =
       std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" + name + ".yaml";

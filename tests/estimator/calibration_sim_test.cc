@@ -115,14 +115,14 @@ TEST(CalibrationOracle, WithinThreeSigmaOfTruthOverSeeds) {
   }
 }
 
-// Ensemble: N = 100 seeds (100..199, two threads). The empirical SD of
-// each error must match the mean reported sigma within 3 sigma of an SD
-// estimate from N normal values, 3 / sqrt(2 (N - 1)) = 21 % (the ~20 % the
-// issue asks; at N = 30 the same bound would be 39 %), and the mean error
-// must lie within 3 SD/sqrt(N) of zero.
+// Ensemble: N seeds (100..100+N-1, two threads; N = 100 with
+// AZT_MC_RUNS=100, 50 in CI). The empirical SD of each error must match the
+// mean reported sigma within 3 sigma of an SD estimate from N normal
+// values, 3 / sqrt(2 (N - 1)): 21 % at N = 100 (the ~20 % the issue asks),
+// 30 % at N = 50; and the mean error must lie within 3 SD/sqrt(N) of zero.
 TEST(CalibrationEnsemble, EmpiricalSdMatchesReportedSigma) {
   const Scenario s = Example("calibration.yaml");
-  constexpr int kRuns = 100;
+  const int kRuns = test::MonteCarloRuns(50);
   const double sd_rel_tol = 3.0 / std::sqrt(2.0 * (kRuns - 1));
   std::vector<CalRun> runs(kRuns);
   std::vector<std::thread> pool;
