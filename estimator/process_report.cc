@@ -320,8 +320,9 @@ void WriteStations(const ProcessResult& r, const AngleFormat& u,
   }
   out << (r.batch ? "\nstations (joint adjustment of all sets"
                   : "\nstations (joint combination of all transfers");
-  out << "; orientation = azimuth of the Hz zero, in the frame of the datum "
+  out << "; orientation = azimuth of the Hz zero; datum "
       << (datum.empty() ? std::string("(none)") : Join(datum, ", ")) << "):\n";
+  if (!r.frame.empty()) out << "  frame: " << r.frame << "\n";
   for (const StationResult& st : r.stations) {
     out << "  " << st.name << ": ";
     if (!st.determined) {
