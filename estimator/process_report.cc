@@ -337,6 +337,10 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
         out << " a priori, +- "
             << Fmt("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
             << " rescaled (s0 = " << Fmt("%.3f", r.sigma_scale) << ")";
+      } else if (st.sigma_rescaled_rad > 0.0) {
+        out << " a priori, +- "
+            << Fmt("%.2f", u.Small(st.sigma_rescaled_rad)) << su
+            << " rescaled (per residual group)";
       }
       out << (st.known ? " (known, adjusted)" : "") << "\n";
     }
@@ -373,7 +377,8 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
     if (s.determined) {
       st["orientation_gon"] = RadToGon(s.orientation_rad);
       st["sigma_mgon"] = RadToMgon(s.sigma_rad);
-      st["sigma_rescaled_mgon"] = RadToMgon(s.sigma_rad * r.sigma_scale);
+      st["sigma_rescaled_mgon"] =
+          RadToMgon(RescaledSigmaRad(r, s.sigma_rad, s.sigma_rescaled_rad));
     } else {
       st["orientation_gon"] = nullptr;
       st["sigma_mgon"] = nullptr;
@@ -390,7 +395,8 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
                           RadToGon(t.orientation_offset_rad)},
                          {"sigma_mgon", RadToMgon(t.sigma_rad)},
                          {"sigma_rescaled_mgon",
-                          RadToMgon(t.sigma_rad * r.sigma_scale)},
+                          RadToMgon(RescaledSigmaRad(r, t.sigma_rad,
+                                                     t.sigma_rescaled_rad))},
                          {"w", t.w_tested ? json(t.w) : json()},
                          {"flagged", t.flagged},
                          {"heading_change_gon", RadToGon(t.heading_change_rad)},

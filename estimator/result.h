@@ -81,6 +81,10 @@ struct TransferResult {
   double w = 0.0;
   bool w_tested = false;
   bool flagged = false;
+  // > 0: the sigma rescaled per residual group (batch, the AC readings of
+  // one station off, estimator/batch/model_tests.h); 0: sigma_rad times
+  // ProcessResult::sigma_scale. RescaledSigmaRad gives the one to use.
+  double sigma_rescaled_rad = 0.0;
 };
 
 // Station orientation from the joint combination of all transfers.
@@ -90,6 +94,7 @@ struct StationResult {
   bool determined = true;        // false: not connected to any datum
   double orientation_rad = 0.0;  // [0, 2 pi)
   double sigma_rad = 0.0;        // 0 for a fixed datum
+  double sigma_rescaled_rad = 0.0;  // as TransferResult::sigma_rescaled_rad
 };
 
 // Sum of the orientation offsets of consecutive transfers of a set that
@@ -189,6 +194,9 @@ struct ProcessResult {
   // when the noise level was found off; docs/model-tests.md); 1 when not.
   // The sigmas above stay a priori; reports give both.
   double sigma_scale = 1.0;
+  // True when some sigmas were rescaled per residual group instead
+  // (sigma_rescaled_rad of stations and transfers).
+  bool sigma_rescaled_per_group = false;
 
   bool AllSetsOk() const { return failed_sets.empty(); }
   // All findings: those of the sets in set order, then the campaign's.
@@ -196,6 +204,14 @@ struct ProcessResult {
   // True when any finding is kModelRejected (exit status 3).
   bool ModelRejected() const;
 };
+
+// The rescaled sigma of a station or transfer: its own per-group value
+// when set, else sigma_rad * result.sigma_scale.
+inline double RescaledSigmaRad(const ProcessResult& result, double sigma_rad,
+                               double sigma_rescaled_rad) {
+  return sigma_rescaled_rad > 0.0 ? sigma_rescaled_rad
+                                  : sigma_rad * result.sigma_scale;
+}
 
 }  // namespace azt
 

@@ -205,6 +205,7 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
       }
       tr.orientation_offset_rad = t.orientation_offset_rad;
       tr.sigma_rad = t.sigma_rad;
+      tr.sigma_rescaled_rad = t.sigma_rescaled_rad;
       sr.transfers.push_back(tr);
       ++k;
     }
@@ -243,6 +244,7 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
     st.determined = e.known || e.estimated;
     st.orientation_rad = e.orientation_rad;
     st.sigma_rad = e.sigma_rad;
+    st.sigma_rescaled_rad = e.sigma_rescaled_rad;
     p.stations.push_back(st);
   }
   p.summary = SummarizeByDirection(p.transfers);
@@ -252,6 +254,13 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
   // the readings are its data snooping and group tests.
   FlagLoops(CombinationCritical(p), &p);
   AddBatchFindings(r, &p, &p.sigma_scale);
+  // Per-group sigmas only where the model tests applied that rule.
+  if (!p.sigma_rescaled_per_group) {
+    for (StationResult& st : p.stations) st.sigma_rescaled_rad = 0.0;
+    for (TransferResult& t : p.transfers) t.sigma_rescaled_rad = 0.0;
+    for (SetResult& sr : p.sets)
+      for (TransferResult& t : sr.transfers) t.sigma_rescaled_rad = 0.0;
+  }
   return p;
 }
 

@@ -8,6 +8,7 @@
 #include "estimator/batch/problem.h"
 #include "estimator/chi_square.h"
 #include "models/angle.h"
+#include "models/imu_noise.h"
 
 namespace azt {
 namespace batch {
@@ -100,6 +101,68 @@ GroupTestSummary RunGroupTests(const GroupTestInput& in, double alpha_family) {
   return out;
 }
 
+std::vector<InconsistentOccupation> FindInconsistentOccupations(
+    const CampaignData& c) {
+  std::vector<InconsistentOccupation> out;
+  const double arw =
+      ArwDegPerHPerSqrtHzToRadPerSqrtS(c.imu.arw_deg_per_h_per_sqrt_hz);
+  for (std::size_t si = 0; si < c.sets.size(); ++si) {
+    const SetData& s = c.sets[si];
+    std::map<std::pair<int, std::string>, std::vector<int>> occ;
+    for (std::size_t k = 0; k < s.ac.size(); ++k)
+      occ[{s.ac[k].period, s.ac[k].station}].push_back(static_cast<int>(k));
+    for (const auto& [key, idx] : occ) {
+      if (idx.size() < 2) continue;
+      double t_lo = s.ac[idx.front()].time_s, t_hi = t_lo;
+      for (int k : idx) {
+        t_lo = std::min(t_lo, s.ac[k].time_s);
+        t_hi = std::max(t_hi, s.ac[k].time_s);
+      }
+      const double sigma_d_rad =
+          std::sqrt(c.ac_sigma_rad * c.ac_sigma_rad + arw * arw * (t_hi - t_lo));
+      if (!(sigma_d_rad > 0.0)) continue;
+      auto dev = [&](int a, int b) {
+        return std::abs(WrapRadSymmetric(s.ac[a].hz_rad - s.ac[b].hz_rad));
+      };
+      // The medoid among the face-I readings when there are any: a face-II
+      // reading may be unreduced (200 gon off), a face-I reading never is,
+      // so every occupation keeps the same side of such a split.
+      bool any_face_one = false;
+      for (int k : idx) any_face_one |= s.ac[k].face == 1;
+      int medoid = idx.front();
+      double best = -1.0;
+      for (int a : idx) {
+        if (any_face_one && s.ac[a].face != 1) continue;
+        double sum = 0.0;
+        for (int b : idx) sum += dev(a, b);
+        if (best < 0.0 || sum < best) best = sum, medoid = a;
+      }
+      InconsistentOccupation io;
+      for (int k : idx) {
+        const double d = dev(k, medoid);
+        if (!(d > 10.0 * sigma_d_rad)) continue;
+        io.excluded.push_back(k);
+        if (d > io.worst_rad) {
+          io.worst_rad = d;
+          io.where = s.ac[k].source_file.empty()
+                         ? "reading " + std::to_string(k + 1)
+                         : s.ac[k].source_file + ":" +
+                               std::to_string(s.ac[k].source_line);
+        }
+      }
+      if (io.excluded.size() < 2) continue;  // one blunder: data snooping
+      io.set = s.name;
+      io.station = key.second;
+      io.set_index = static_cast<int>(si);
+      io.period = key.first;
+      io.readings = static_cast<int>(idx.size());
+      io.sigma_d_rad = sigma_d_rad;
+      out.push_back(io);
+    }
+  }
+  return out;
+}
+
 // The third rule applies within a set (model_tests.h gives the rules): a
 // second blunder of |w| > 10 in the same set is far less likely than a
 // systematic error of the set that the first removal did not explain;
@@ -151,6 +214,18 @@ SnoopingStop CheckSnoopingStop(
   return stop;
 }
 
+std::map<std::string, double> AcGroupsToRescale(const GroupTestSummary& gt) {
+  std::map<std::string, double> out;
+  for (const GroupTest& g : gt.groups) {
+    if (!g.tested || g.passed) continue;
+    if (g.kind != ResidualGroupKind::kAcStation ||
+        g.variance_factor > kModelErrorVarianceFactor)
+      return {};
+    out[g.station] = g.variance_factor;
+  }
+  return out;
+}
+
 std::string LikelyCausesText() {
   return "likely causes: units (Hz/V in degrees instead of gon, a gyro "
          "logged in rad/s under a deg/s header), face reduction (face-II "
@@ -178,6 +253,30 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
     f.station = r.snooping_stop.station;
     f.where = RestText(r.snooping_stop.period);
     f.message = r.snooping_stop.message + "; " + LikelyCausesText();
+    rejected.push_back(f);
+  }
+  // 1b. Occupations inconsistent before the adjustment.
+  for (const InconsistentOccupation& io : r.inconsistent_occupations) {
+    Finding f;
+    f.severity = FindingSeverity::kModelRejected;
+    f.check = "occupation_inconsistent";
+    f.set = io.set;
+    f.station = io.station;
+    f.where = RestText(io.period) + ", " + io.where;
+    const double worst_gon = RadToGon(io.worst_rad);
+    const std::string first =
+        std::abs(worst_gon - 200.0) < 1.0
+            ? "Hz about 200 gon apart: face reduction (face-II readings not "
+              "reduced); "
+            : "";
+    f.message = std::to_string(io.excluded.size()) + " of the " +
+                std::to_string(io.readings) + " readings of station " +
+                io.station + " in " + RestText(io.period) + " of set " +
+                io.set + " deviate by up to " + Fmt("%.4f", worst_gon) +
+                " gon from the others (expected <= 10 x " +
+                Fmt("%.2f", RadToMgon(io.sigma_d_rad)) +
+                " mgon): the occupation is inconsistent, those readings were "
+                "left out of the adjustment; " + first + LikelyCausesText();
     rejected.push_back(f);
   }
   // 2. w-tests still beyond the critical value (stop, or snooping off).
@@ -295,7 +394,23 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
       rejected.push_back(f);
     }
   }
-  if (noise_off && rejected.empty()) {
+  const std::map<std::string, double> per_group = AcGroupsToRescale(gt);
+  if (noise_off && rejected.empty() && !per_group.empty()) {
+    p->sigma_rescaled_per_group = true;
+    for (const auto& [station, s2] : per_group) {
+      Finding f;
+      f.severity = FindingSeverity::kWarning;
+      f.check = "group_rescaled";
+      f.station = station;
+      f.message = "sigma of the AC readings of station " + station +
+                  " rescaled by s_g = sqrt(" + Fmt("%.3g", s2) + ") = " +
+                  Fmt("%.3f", std::sqrt(s2)) +
+                  " (only this group is off, the IMU groups pass: the other "
+                  "sigmas stay, no global s0); the stations' and transfers' "
+                  "sigmas propagate it, report and result.json give both";
+      warnings.push_back(f);
+    }
+  } else if (noise_off && rejected.empty()) {
     *sigma_scale = std::sqrt(std::max(1.0, r.variance_factor));
     Finding f;
     f.severity = FindingSeverity::kWarning;
@@ -351,6 +466,7 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
   std::stable_sort(rejected.begin(), rejected.end(),
                    [](const Finding& a, const Finding& b) {
                      auto rank = [](const Finding& f) {
+                       if (f.check == "occupation_inconsistent") return 0;
                        if (f.check == "snooping_stop") return 0;
                        if (f.check == "station_lost") return 1;
                        if (f.check == "w_test") return 2;

@@ -50,13 +50,28 @@
 //    not explain; w = 10 is 5 mgon at sigma_AC 0.5; other sets: one by one).
 // A set that loses every reading of a station (snooping or not) is never
 // dropped silently: it is a model rejection naming set and station.
+//
+// PER-GROUP RESCALING. When every rejected group is the AC readings of a
+// station with a noise-level factor (s_g^2 beyond its critical value but
+// <= 4) and all IMU groups pass, the misfit is that station's pointing
+// noise, not the whole solution's: only those readings' sigma is rescaled,
+// by s_g (a warning per group, check "group_rescaled"), and the global
+// s0 is not applied. The estimates stay (the weights are unchanged); their
+// covariance is the one of the same estimator under the rescaled noise,
+//   Q' = Q (N + sum_g (s_g^2 - 1) N_g) Q = Q + sum_g (s_g^2 - 1) sum_{k in g} q_k q_k^T,
+// q_k = Q a_k with a_k the whitened design row of reading k (exact for the
+// linearised adjustment), for the stations and the per-ride transfers.
+// Where an IMU group fails too, the noise level is the IMU's and the
+// global s0 rescales everything, as above.
 #ifndef AZT_ESTIMATOR_BATCH_MODEL_TESTS_H_
 #define AZT_ESTIMATOR_BATCH_MODEL_TESTS_H_
 
+#include <map>
 #include <string>
 #include <vector>
 
 #include "estimator/result.h"
+#include "estimator/set_data.h"
 
 namespace azt {
 namespace batch {
@@ -130,6 +145,31 @@ struct LostOccupation {
   int readings = 0;
 };
 
+// OCCUPATION CONSISTENCY, before the adjustment. At rest the platform does
+// not turn, so the Hz readings of one station in one rest agree within
+// sigma_d^2 = sigma_AC^2 + ARW^2 (span of the readings), as for the Euler
+// methods' occupation spread (docs/model-tests.md). Deviations from the
+// medoid (the reading closest to all others) beyond 10 sigma_d: one such
+// reading is a blunder left to data snooping; two or more make the
+// occupation inconsistent (face-II readings not reduced: Hz 200 gon
+// apart; degrees; two stations under one name). Those readings are kept
+// out of the adjustment (with them the rest's heading has no unique least
+// squares fit: readings pi apart give a rank-deficient normal matrix) and
+// the model is rejected, naming set, station, rest and reading.
+struct InconsistentOccupation {
+  std::string set, station;
+  int set_index = -1;
+  int period = -1;
+  int readings = 0;               // of the occupation
+  std::vector<int> excluded;      // indices into SetData::ac
+  double worst_rad = 0.0;         // largest deviation from the medoid
+  double sigma_d_rad = 0.0;
+  std::string where;              // file:line of the worst reading
+};
+
+std::vector<InconsistentOccupation> FindInconsistentOccupations(
+    const CampaignData& campaign);
+
 // Removal already done: (set, station) of each reading removed so far.
 // candidate: the reading snooping wants to remove next, with its w; after
 // a removal `w_after_removal` is the largest |w| that remains (0 before
@@ -138,6 +178,10 @@ SnoopingStop CheckSnoopingStop(
     const std::vector<std::pair<std::string, std::string>>& removed,
     const std::string& set, const std::string& station, int period, double w,
     int total_readings, bool after_removal);
+
+// The AC-station groups whose sigma is rescaled on their own (the rule
+// above): station -> s_g^2; empty when the rule does not apply.
+std::map<std::string, double> AcGroupsToRescale(const GroupTestSummary& gt);
 
 // The likely causes of a systematic misfit of the AC readings, for the
 // messages ("units (Hz/V in degrees ...), face reduction, ...").

@@ -911,6 +911,25 @@ bool RemoveReadingLinear(const CampaignData& c, const BatchOptions& opt,
   return true;
 }
 
+// The covariance of the selected parameters with the AC readings of some
+// stations rescaled (model_tests.h, per-group rescaling):
+// Q + sum_k (s_g^2 - 1) q_k q_k^T, q_k = Q a_k, over the readings k of
+// the stations g in `variance_factor_by_station`.
+Eigen::MatrixXd CovarianceWithAcGroupsRescaled(
+    const Adjustment& adj,
+    const std::map<std::string, double>& variance_factor_by_station) {
+  const Eigen::MatrixXd& Q = adj.cov.selected_covariance();
+  Eigen::MatrixXd out = Q;
+  for (std::size_t k = 0; k < adj.diagnostics.size(); ++k) {
+    const auto it = variance_factor_by_station.find(adj.diagnostics[k].station);
+    if (it == variance_factor_by_station.end()) continue;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(Q.rows());
+    for (const auto& [i, ai] : adj.ac_rows[k]) q += Q.col(i) * ai;
+    out += (it->second - 1.0) * q * q.transpose();
+  }
+  return out;
+}
+
 // An internal parameter block named in the user's terms: which set, which
 // rest (time span, IMU file, the readings in it) or ride, which station,
 // with the likely cause of its being undetermined (estimator errors must
@@ -944,6 +963,15 @@ std::string DescribeBlock(const CampaignData& c, const Adjustment& adj,
     for (const auto& sbp : adj.sets) {
       const SetData& s = *sbp->data;
       if (s.name != set) continue;
+      if (s.ac.empty()) {
+        // Nothing ties the set's heading to a station: every attitude of
+        // the set floats with it.
+        return "the heading of set " + set + " (" + s.imu_file +
+               "): the set has no TPS readings left. Likely cause: all its "
+               "readings excluded (campaign exclude: by station or reading) "
+               "or its TPS file empty; exclude the whole set ({set: " + set +
+               ", reason: ...}) or give its readings";
+      }
       const int P = static_cast<int>(sbp->period_state.size());
       for (int p = 0; p < P; ++p) {
         if (sbp->period_state[p] == state) {
@@ -1037,8 +1065,15 @@ void SolveWithPolicy(const CampaignData& c, const BatchOptions& opt, Spec spec,
             "against known directions); fixed at their prior values");
         continue;
       }
+      // The user's terms first; the numbers behind it without the
+      // internal parameter name.
+      std::string detail = e.what;
+      for (std::size_t at = detail.find(name);
+           !name.empty() && at != std::string::npos;
+           at = detail.find(name, at + 2))
+        detail.replace(at, name.size(), "it");
       Refuse(c, "the batch adjustment cannot determine " +
-                    DescribeBlock(c, *adj, name) + " (" + e.what + ")");
+                    DescribeBlock(c, *adj, name) + " (" + detail + ")");
     }
   }
   Refuse(c, "the batch adjustment could not settle its observability");
@@ -1208,6 +1243,11 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
            "station");
   }
 
+  // Occupations whose readings contradict each other (model_tests.h).
+  res.inconsistent_occupations = FindInconsistentOccupations(c);
+  for (const InconsistentOccupation& io : res.inconsistent_occupations)
+    for (int k : io.excluded) joint.excluded.insert({io.set_index, k});
+
   // Joint adjustment with iterative data snooping.
   for (const auto& s : c.sets) res.ac_readings += static_cast<int>(s.ac.size());
   std::unique_ptr<Adjustment> adj;
@@ -1374,6 +1414,7 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
 
   // Model tests (model_tests.h): groups, lost occupations.
   res.w_critical = k_crit;
+  std::map<std::string, double> per_group;  // AC groups rescaled alone
   {
     GroupTestInput in;
     in.rows = adj->imu_rows;
@@ -1391,6 +1432,19 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
     in.num_residuals = adj->num_residuals;
     in.num_parameters = adj->num_parameters;
     res.group_tests = RunGroupTests(in, opt.alpha_global);
+    per_group = AcGroupsToRescale(res.group_tests);
+    if (!per_group.empty()) {
+      const Eigen::MatrixXd Qr =
+          CovarianceWithAcGroupsRescaled(*adj, per_group);
+      for (StationEstimate& e : res.stations) {
+        auto it = adj->station_values.find(e.name);
+        if (it == adj->station_values.end()) continue;
+        auto bi = adj->block_index.find(&it->second);
+        if (bi == adj->block_index.end()) continue;
+        const int off = adj->cov.SelectedOffset(bi->second);
+        if (off >= 0) e.sigma_rescaled_rad = std::sqrt(std::max(0.0, Qr(off, off)));
+      }
+    }
     for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
       const SetData& s = c.sets[si];
       std::map<std::pair<int, std::string>, std::pair<int, int>> occ;
@@ -1478,6 +1532,13 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
         res.transfer_covariance.units.push_back("rad");
       }
       tblocks.push_back(G * Q1 * G.transpose());
+      if (!per_group.empty()) {
+        const Eigen::MatrixXd Vr =
+            G * CovarianceWithAcGroupsRescaled(*a1, per_group) * G.transpose();
+        for (std::size_t t = 0; t < nt; ++t)
+          res.transfers[res.transfers.size() - nt + t].sigma_rescaled_rad =
+              std::sqrt(std::max(0.0, Vr(t, t)));
+      }
     }
     const int nt = static_cast<int>(res.transfers.size());
     res.transfer_covariance.matrix = Eigen::MatrixXd::Zero(nt, nt);

@@ -197,6 +197,9 @@ struct StationEstimate {
   int readings = 0;
   double orientation_rad = 0.0;
   double sigma_rad = 0.0;  // 0 for a fixed datum
+  // With the AC readings of some stations rescaled on their own
+  // (model_tests.h, per-group rescaling); 0 otherwise.
+  double sigma_rescaled_rad = 0.0;
 };
 
 struct TransferEstimate {
@@ -205,6 +208,7 @@ struct TransferEstimate {
   int from_period = -1, to_period = -1;
   double orientation_offset_rad = 0.0;  // o_to - o_from wrapped to (-pi, pi]
   double sigma_rad = 0.0;
+  double sigma_rescaled_rad = 0.0;  // as StationEstimate
 };
 
 // Diagnostics of one AC reading in the joint adjustment.
@@ -287,6 +291,8 @@ struct BatchResult {
   GroupTestSummary group_tests;
   SnoopingStop snooping_stop;
   std::vector<LostOccupation> lost_occupations;
+  // Left out before the adjustment (model_tests.h): model rejected.
+  std::vector<InconsistentOccupation> inconsistent_occupations;
   double w_critical = 0.0;
   int ac_readings = 0;
 };

@@ -5,11 +5,16 @@
 // header, face-II readings not reduced) and the ARW mismatch.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimator/batch/batch_report.h"
@@ -19,6 +24,7 @@
 #include "estimator/combination_tests.h"
 #include "estimator/pipeline.h"
 #include "estimator/transfer.h"
+#include "io/errors.h"
 #include "models/angle.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
@@ -285,10 +291,11 @@ TEST(TransferNoise, CompletedSigmaAddsDriftAndScale) {
 
 // -------------------------------------------- the simulator as oracle
 
-CampaignData SimulateShaft(int sets, std::uint64_t seed, double arw_true) {
-  Scenario sc = test::ExampleScenario("vertical_shaft.yaml");
+CampaignData SimulateScenario(const std::string& name, int sets,
+                              std::uint64_t seed, double arw_true) {
+  Scenario sc = test::ExampleScenario(name);
   const double arw_campaign = sc.imu.model.arw_deg_per_h_per_sqrt_hz;
-  sc.imu.model.arw_deg_per_h_per_sqrt_hz = arw_true;
+  if (arw_true > 0.0) sc.imu.model.arw_deg_per_h_per_sqrt_hz = arw_true;
   SimulationOptions opt;
   opt.write_files = false;
   opt.keep_samples = true;
@@ -298,6 +305,10 @@ CampaignData SimulateShaft(int sets, std::uint64_t seed, double arw_true) {
   CampaignData c = test::SimulationToCampaign(sc, &r);
   c.imu.arw_deg_per_h_per_sqrt_hz = arw_campaign;
   return c;
+}
+
+CampaignData SimulateShaft(int sets, std::uint64_t seed, double arw_true) {
+  return SimulateScenario("vertical_shaft.yaml", sets, seed, arw_true);
 }
 
 ProcessResult Batch(const CampaignData& c) {
@@ -327,6 +338,9 @@ TEST(ModelTestsOracle, CleanShaftPassesEulerAndBatch) {
   const ProcessResult b = Batch(c);
   EXPECT_FALSE(b.ModelRejected());
   EXPECT_EQ(b.sigma_scale, 1.0);
+  EXPECT_FALSE(b.sigma_rescaled_per_group);
+  EXPECT_FALSE(HasFinding(b, FindingSeverity::kWarning, "group_rescaled"));
+  for (const StationResult& st : b.stations) EXPECT_EQ(st.sigma_rescaled_rad, 0.0);
 }
 
 TEST(ModelTestsOracle, HzVInDegreesRejected) {
@@ -387,6 +401,68 @@ TEST(ModelTestsOracle, FaceTwoNotReducedRejectedByEuler) {
   }
 }
 
+// The batch on the same mistake (3 sets in memory, no plausibility check
+// before it): results with exit 3 naming the set, the station and the
+// likely cause (face reduction), never an exception (exit 1).
+TEST(ModelTestsOracle, FaceTwoNotReducedRejectedByBatch) {
+  CampaignData c = SimulateShaft(3, 8, 0.55);
+  for (auto& s : c.sets)
+    for (auto& a : s.ac)
+      if (a.face == 2) a.hz_rad = WrapRad0To2Pi(a.hz_rad + M_PI);
+  ProcessResult b;
+  ASSERT_NO_THROW(b = Batch(c));
+  std::string text;
+  EXPECT_TRUE(b.ModelRejected());
+  ASSERT_TRUE(HasFinding(b, FindingSeverity::kModelRejected, "", &text));
+  EXPECT_NE(text.find("face reduction"), std::string::npos) << text;
+  EXPECT_NE(text.find("[set0"), std::string::npos) << text;
+  EXPECT_NE(text.find(" TOP]"), std::string::npos) << text;
+  // The face-I readings that remain give the right answer.
+  const double truth_rad = GonToRad(112.87654);
+  for (const StationResult& st : b.stations) {
+    if (st.name != "BOTTOM") continue;
+    EXPECT_LT(std::abs(WrapRadSymmetric(st.orientation_rad - truth_rad)),
+              4.0 * st.sigma_rad);
+  }
+}
+
+// Batch errors in user terms (problem.cc DescribeBlock): an occupation of
+// two readings, one of them 200 gon off (a face-II reading not reduced; one
+// deviating reading is left to data snooping). Either the adjustment cannot
+// determine the rest's attitude, and the error names the set, the rest
+// with its time span and the likely cause, never the internal parameter
+// ('attitude_set02#2'); or it ends in a model rejection naming the set.
+TEST(BatchErrors, ContradictingRestNamedInUserTerms) {
+  CampaignData c = SimulateShaft(2, 12, 0.55);
+  std::vector<AcObservation>& ac = c.sets[1].ac;
+  int kept = 0;
+  for (std::size_t k = 0; k < ac.size();) {
+    if (ac[k].station == "BOTTOM" && ++kept > 2) {
+      ac.erase(ac.begin() + static_cast<std::ptrdiff_t>(k));
+      continue;
+    }
+    if (ac[k].station == "BOTTOM" && kept == 2)
+      ac[k].hz_rad = WrapRad0To2Pi(ac[k].hz_rad + M_PI);
+    ++k;
+  }
+  try {
+    const ProcessResult b = Batch(c);
+    std::string text;
+    EXPECT_TRUE(b.ModelRejected());
+    ASSERT_TRUE(HasFinding(b, FindingSeverity::kModelRejected, "", &text));
+    EXPECT_NE(text.find("set02"), std::string::npos) << text;
+    std::printf("model rejected: %s\n", text.c_str());
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    std::printf("error: %s\n", m.c_str());
+    EXPECT_NE(m.find("of set set02 in rest 2, t = "), std::string::npos) << m;
+    EXPECT_NE(m.find("reading(s) of BOTTOM"), std::string::npos) << m;
+    EXPECT_NE(m.find("Likely cause: "), std::string::npos) << m;
+    EXPECT_NE(m.find("face-II readings not reduced"), std::string::npos) << m;
+    EXPECT_EQ(m.find("attitude_set"), std::string::npos) << m;
+  }
+}
+
 TEST(ModelTestsOracle, ArwMismatchWarnsAndRescales) {
   // Simulated ARW 0.65, the campaign says 0.55: a warning, sigmas rescaled
   // by s0 > 1, not rejected.
@@ -396,6 +472,69 @@ TEST(ModelTestsOracle, ArwMismatchWarnsAndRescales) {
   EXPECT_TRUE(HasFinding(b, FindingSeverity::kWarning, "group_imu_set"));
   EXPECT_GT(b.sigma_scale, 1.05);
   EXPECT_LT(b.sigma_scale, 1.3);
+}
+
+// The AC readings of one station noisier than sigma_AC (variance factor
+// about 2.7), everything else clean: that group's sigma is rescaled on its
+// own (a warning naming the station, model_tests.h), the global s0 is not
+// applied, and the stations' and transfers' sigmas grow where the station's
+// readings feed them.
+TEST(ModelTestsOracle, OneNoisyStationRescaledAlone) {
+  CampaignData c = SimulateShaft(4, 31, 0.55);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> extra(0.0, std::sqrt(1.7) * c.ac_sigma_rad);
+  for (auto& s : c.sets)
+    for (auto& a : s.ac)
+      if (a.station == "TOP") a.hz_rad = WrapRad0To2Pi(a.hz_rad + extra(rng));
+  const batch::BatchResult br = batch::RunBatch(c, batch::BatchOptions());
+  const ProcessResult b = batch::BatchToProcessResult(c, br);
+  std::string text;
+  EXPECT_FALSE(b.ModelRejected());
+  ASSERT_TRUE(HasFinding(b, FindingSeverity::kWarning, "group_rescaled", &text));
+  EXPECT_NE(text.find("TOP"), std::string::npos) << text;
+  EXPECT_FALSE(HasFinding(b, FindingSeverity::kWarning, "sigma_rescaled"));
+  EXPECT_EQ(b.sigma_scale, 1.0);
+  EXPECT_TRUE(b.sigma_rescaled_per_group);
+  const auto& g = br.group_tests.groups;
+  double s2_top = 0.0;
+  for (const auto& x : g)
+    if (x.kind == ResidualGroupKind::kAcStation && x.station == "TOP")
+      s2_top = x.variance_factor;
+  ASSERT_GT(s2_top, 1.0);
+  // BOTTOM's orientation rests on TOP's readings too: its sigma grows, but
+  // by less than s_TOP (its own readings and the gyro keep their sigma).
+  for (const StationResult& st : b.stations) {
+    if (st.name != "BOTTOM") continue;
+    EXPECT_GT(st.sigma_rescaled_rad, st.sigma_rad * 1.001);
+    EXPECT_LT(st.sigma_rescaled_rad, st.sigma_rad * std::sqrt(s2_top));
+  }
+  ASSERT_FALSE(b.transfers.empty());
+  for (const TransferResult& t : b.transfers) {
+    EXPECT_GT(t.sigma_rescaled_rad, t.sigma_rad * 1.001) << t.from << t.to;
+    EXPECT_LT(t.sigma_rescaled_rad, t.sigma_rad * std::sqrt(s2_top));
+  }
+}
+
+// Q' = Q + (s^2 - 1) sum q_k q_k^T is the sandwich Q (N + (s^2 - 1) N_g) Q:
+// checked on a small dense problem against the explicit product.
+TEST(GroupTests, PerGroupCovarianceIsTheSandwich) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  Eigen::MatrixXd A(9, 3);
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 3; ++j) A(i, j) = n01(rng);
+  const Eigen::MatrixXd Q = (A.transpose() * A).inverse();
+  const double s2 = 2.5;  // rows 0..3 are the group
+  Eigen::MatrixXd sum = Q;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::VectorXd q = Q * A.row(k).transpose();
+    sum += (s2 - 1.0) * q * q.transpose();
+  }
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(9);
+  w.head(4).setConstant(s2);
+  const Eigen::MatrixXd sandwich =
+      Q * A.transpose() * w.asDiagonal() * A * Q;
+  EXPECT_LT((sum - sandwich).norm(), 1e-12 * sandwich.norm());
 }
 
 // ------------------------------------------------ ensembles (label long)
@@ -438,6 +577,78 @@ TEST(ModelTestsLong, CleanShaftRatesMatchFamilyAlpha) {
   EXPECT_EQ(rejected_euler, 0);
   EXPECT_LE(static_cast<double>(warned_batch) / runs, p + half + 1.0 / runs);
   EXPECT_LE(static_cast<double>(warned_euler) / runs, p + half + 1.0 / runs);
+}
+
+// Wilson score interval of a binomial share k / n at z (2.576: 99 %).
+std::pair<double, double> Wilson(int k, int n, double z = 2.576) {
+  const double p = static_cast<double>(k) / n, z2 = z * z;
+  const double mid = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+  const double half =
+      z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / (1.0 + z2 / n);
+  return {mid - half, mid + half};
+}
+
+// Clean campaigns (3 sets) of the shaft and of both turning tables with
+// euler1d, euler3d and batch: the share of runs that exit 0 (not rejected)
+// and of runs with status "ok" (no warning), against the family-wise alpha
+// of the method's tests (5 %: status ok in 95 % of the runs; exit 3 needs
+// a systematic error, far rarer). AZT_MODEL_TEST_RUNS = N runs the shaft
+// N times and each table N / 2 times (the figures of docs/model-tests.md);
+// CI runs 4 and 2. euler1d on the tilted table is the paper's known model
+// error (1D loss, section 3.3.2): it must not exit 0 unflagged either way,
+// so its counts are printed and not held to alpha.
+TEST(ModelTestsLong, CleanRatesAllMethodsAndTables) {
+  const int shaft_runs = EnsembleRuns(4);
+  struct Case {
+    const char* scenario;
+    int runs;
+  };
+  const Case cases[] = {{"vertical_shaft.yaml", shaft_runs},
+                        {"turning_table_level.yaml", std::max(2, shaft_runs / 2)},
+                        {"turning_table_tilted.yaml", std::max(2, shaft_runs / 2)}};
+  for (const Case& cs : cases) {
+    for (Method m : {Method::kEuler1d, Method::kEuler3d, Method::kBatch}) {
+      int rejected = 0, warned = 0;
+      std::string first_reason;
+      for (int i = 0; i < cs.runs; ++i) {
+        const CampaignData c =
+            SimulateScenario(cs.scenario, 3, 5000 + i, -1.0);
+        ProcessResult r;
+        if (m == Method::kBatch) {
+          r = Batch(c);
+        } else {
+          ProcessOptions po;
+          po.method = m;
+          r = ProcessCampaignData(c, po);
+        }
+        std::string text;
+        if (r.ModelRejected()) {
+          ++rejected;
+          if (first_reason.empty() &&
+              HasFinding(r, FindingSeverity::kModelRejected, "", &text))
+            first_reason = text;
+        } else if (HasFinding(r, FindingSeverity::kWarning, "")) {
+          ++warned;
+        }
+      }
+      const int ok = cs.runs - rejected - warned;
+      const auto exit0 = Wilson(cs.runs - rejected, cs.runs);
+      const auto okw = Wilson(ok, cs.runs);
+      std::printf("%s %s: %d runs, exit 0 in %d (99 %% %.3f-%.3f), status ok "
+                  "in %d (99 %% %.3f-%.3f; 1 - alpha_fw = 0.95), warnings %d, "
+                  "rejected %d %s\n",
+                  cs.scenario, MethodName(m), cs.runs, cs.runs - rejected,
+                  exit0.first, exit0.second, ok, okw.first, okw.second, warned,
+                  rejected, first_reason.c_str());
+      if (m == Method::kEuler1d &&
+          std::string(cs.scenario) == "turning_table_tilted.yaml")
+        continue;
+      EXPECT_EQ(rejected, 0) << cs.scenario << " " << MethodName(m) << ": "
+                             << first_reason;
+      // Warnings at most alpha_fw: 0.95 not below the interval of "ok".
+      EXPECT_GE(okw.second, 0.95) << cs.scenario << " " << MethodName(m);
+    }
+  }
 }
 
 // ARW 0.65 simulated, 0.55 in the campaign: every run warns, rescales by
