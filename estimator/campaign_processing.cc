@@ -563,6 +563,13 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
       }
     }
     d.stations.push_back(p);
+    if (s.reference && s.reference->azimuth_gon) {
+      const StationReference& ref = *s.reference;
+      out.reference_azimuths.push_back(
+          {s.name, ref.target, GonToRad(ref.hz_gon), MgonToRad(ref.sigma_mgon),
+           GonToRad(*ref.azimuth_gon), MgonToRad(ref.azimuth_sigma_mgon),
+           c.path + ":" + std::to_string(ref.yaml_line)});
+    }
   }
   if (c.calibration_path) {
     out.calibration = LoadCalibrationFile(*c.calibration_path);
@@ -683,6 +690,8 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   r.findings.insert(r.findings.begin(), loaded.findings.begin(),
                     loaded.findings.end());
   for (Finding& f : CheckKnownStationTransfers(data, r))
+    r.findings.push_back(std::move(f));
+  for (Finding& f : CheckReferenceTargets(loaded.reference_azimuths, r))
     r.findings.push_back(std::move(f));
   r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
                     {"method source", method_note});

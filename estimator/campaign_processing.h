@@ -40,6 +40,7 @@
 
 #include "estimator/batch/problem.h"
 #include "estimator/pipeline.h"
+#include "estimator/plausibility.h"
 #include "estimator/result.h"
 #include "estimator/set_data.h"
 #include "io/calibration_file.h"
@@ -88,6 +89,8 @@ struct LoadedCampaign {
   std::vector<Finding> findings;
   // YAML line of the first station, for messages about the datum.
   int stations_line = 0;
+  // Reference targets with a network azimuth (CheckReferenceTargets).
+  std::vector<ReferenceAzimuth> reference_azimuths;
 };
 
 // Reads the campaign and all its sets. Throws InputError for a bad

@@ -507,4 +507,58 @@ std::vector<Finding> CheckKnownStationTransfers(const CampaignData& campaign,
   return findings;
 }
 
+std::vector<Finding> CheckReferenceTargets(
+    const std::vector<ReferenceAzimuth>& references,
+    const ProcessResult& result) {
+  constexpr double kZCritical = 3.29;  // alpha = 0.001, two-sided
+  std::vector<Finding> findings;
+  for (const ReferenceAzimuth& ref : references) {
+    const StationResult* st = nullptr;
+    for (const StationResult& s : result.stations)
+      if (s.name == ref.station) st = &s;
+    if (st == nullptr || !st->determined) continue;
+    const double sigma_o_rad = std::max(
+        st->sigma_rad,
+        RescaledSigmaRad(result, st->sigma_rad, st->sigma_rescaled_rad));
+    const double sigma_rad =
+        std::sqrt(sigma_o_rad * sigma_o_rad + ref.hz_sigma_rad * ref.hz_sigma_rad +
+                  ref.azimuth_sigma_rad * ref.azimuth_sigma_rad);
+    const double azimuth_measured_rad =
+        WrapRad0To2Pi(st->orientation_rad + ref.hz_rad);
+    const double misfit_rad =
+        WrapRadSymmetric(azimuth_measured_rad - ref.azimuth_rad);
+    // Floor 0.01 mgon: the rounding of 5-decimal gon values, so that a
+    // fixed datum with exact reading and azimuth still gives a finite z.
+    const double z = misfit_rad / std::max(sigma_rad, MgonToRad(0.01));
+    if (std::fabs(z) <= kZCritical) continue;
+    const double misfit_gon = RadToGon(misfit_rad);
+    std::string cause;
+    if (std::fabs(std::fabs(misfit_gon) - 200.0) < 1.0) {
+      cause = "a misfit of about 200 gon: the reference Hz is a face-II "
+              "reading not reduced to face I (subtract 200 gon)";
+    } else if (std::fabs(misfit_gon) > 1.0) {
+      cause = "a misfit of more than 1 gon: another target was pointed at, "
+              "the reference names the wrong point, or the station's "
+              "orientation is wrong (check the datum)";
+    } else {
+      cause = "a misfit of a few mgon: a grid bearing given for the azimuth "
+              "(correct it for the meridian convergence), the target's "
+              "coordinates, a sigma too small, or the datum";
+    }
+    findings.push_back(
+        {FindingSeverity::kWarning, "reference_target", "", ref.station,
+         ref.where,
+         "station " + ref.station + ": orientation " +
+             Num(RadToGon(st->orientation_rad), "%.5f") + " gon + reference "
+             "Hz " + Num(RadToGon(ref.hz_rad), "%.5f") + " gon to " +
+             ref.target + " gives the azimuth " +
+             Num(RadToGon(azimuth_measured_rad), "%.5f") +
+             " gon, the network gives " + Num(RadToGon(ref.azimuth_rad), "%.5f") +
+             " gon: misfit " + Num(RadToMgon(misfit_rad), "%.2f") + " mgon = " +
+             Num(z, "%.1f") + " sigma (> 3.29, alpha 0.001); likely cause: " +
+             cause});
+  }
+  return findings;
+}
+
 }  // namespace azt

@@ -66,6 +66,29 @@ void CheckDatum(const CampaignData& campaign, const std::string& campaign_path,
 std::vector<Finding> CheckKnownStationTransfers(const CampaignData& campaign,
                                                 const ProcessResult& result);
 
+// A station's reference target with the azimuth to it from the network's
+// coordinates (campaign key stations.NAME.reference.azimuth_gon,
+// docs/campaign.md): the network's own value for o + hz.
+struct ReferenceAzimuth {
+  std::string station, target;
+  double hz_rad = 0.0, hz_sigma_rad = 0.0;
+  double azimuth_rad = 0.0, azimuth_sigma_rad = 0.0;
+  std::string where;  // campaign file:line of the reference
+};
+
+// After processing: every reference target with a network azimuth tests the
+// station's orientation o against the network,
+// z = (o + hz - azimuth) / sigma, sigma^2 = sigma_o^2 + sigma_hz^2 +
+// sigma_azimuth^2 (sigma_o rescaled by the result's sigma_scale, sigma at
+// least 0.01 mgon: the rounding of 5-decimal gon values); |z| > 3.29
+// (alpha = 0.001, two-sided) is a warning (check "reference_target")
+// naming the likely cause: a wrong target pointed at or its Hz not reduced
+// to face I (misfit near 200 gon), a grid bearing given for an azimuth
+// (meridian convergence), or the datum. A station not determined is skipped.
+std::vector<Finding> CheckReferenceTargets(
+    const std::vector<ReferenceAzimuth>& references,
+    const ProcessResult& result);
+
 }  // namespace azt
 
 #endif  // AZT_ESTIMATOR_PLAUSIBILITY_H_

@@ -614,7 +614,8 @@ Campaign LoadCampaign(const std::string& path) {
                             "Hz reading from " +
                             s.name + " to a network point)");
         }
-        check.CheckKeys(r, where, {"target", "hz_gon", "sigma_mgon"});
+        check.CheckKeys(r, where, {"target", "hz_gon", "sigma_mgon",
+                                   "azimuth_gon", "azimuth_sigma_mgon"});
         StationReference ref;
         ref.yaml_line = r.Mark().line + 1;
         ref.target =
@@ -638,6 +639,20 @@ Campaign LoadCampaign(const std::string& path) {
           ref.sigma_mgon =
               check.NumberIn(r["sigma_mgon"], where + ".sigma_mgon", 0, inf,
                              false, true, "[0, inf) mgon");
+        }
+        if (r["azimuth_gon"]) {
+          ref.azimuth_gon =
+              check.NumberIn(r["azimuth_gon"], where + ".azimuth_gon", 0, 400,
+                             false, true, "[0, 400) gon");
+        }
+        if (r["azimuth_sigma_mgon"]) {
+          if (!ref.azimuth_gon) {
+            check.Fail(r["azimuth_sigma_mgon"],
+                       where + ".azimuth_sigma_mgon: given without azimuth_gon");
+          }
+          ref.azimuth_sigma_mgon = check.NumberIn(
+              r["azimuth_sigma_mgon"], where + ".azimuth_sigma_mgon", 0, inf,
+              false, true, "[0, inf) mgon");
         }
         s.reference = ref;
       }

@@ -74,11 +74,18 @@ struct SetSpec {
 // One per station: further targets would give azimuths with the same o,
 // perfectly correlated (a singular covariance matrix).
 //   stations:
-//     BOTTOM: {reference: {target: P12, hz_gon: 123.45670, sigma_mgon: 0.15}}
+//     BOTTOM: {reference: {target: P12, hz_gon: 123.45670, sigma_mgon: 0.15,
+//                          azimuth_gon: 187.65432, azimuth_sigma_mgon: 0.3}}
 struct StationReference {
   std::string target;
   double hz_gon = 0.0;      // face I (reduced), [0, 400)
   double sigma_mgon = 0.0;  // pointing/reading sigma of hz; 0: exact
+  // The azimuth station -> target from the network's coordinates (true
+  // north at the station, gon), when the user gives it: the processed
+  // orientation must then satisfy o + hz = azimuth within the sigmas
+  // (estimator/plausibility.h, CheckReferenceTargets).
+  std::optional<double> azimuth_gon;
+  double azimuth_sigma_mgon = 0.0;
   int yaml_line = 0;
 };
 

@@ -352,5 +352,43 @@ TEST(Plausibility, KnownStationsThatDisagreeAreReported) {
   EXPECT_EQ(f[0].severity, FindingSeverity::kWarning);
 }
 
+// o + hz against the network azimuth: quiet within the sigmas, a warning
+// beyond 3.29 sigma naming the likely cause (200 gon: face II not reduced).
+TEST(Plausibility, ReferenceTargetAgainstNetworkAzimuth) {
+  ProcessResult r;
+  StationResult st;
+  st.name = "BOTTOM";
+  st.orientation_rad = GonToRad(120.0);
+  st.sigma_rad = MgonToRad(0.6);
+  r.stations.push_back(st);
+  ReferenceAzimuth ref{"BOTTOM", "P12", GonToRad(50.0), MgonToRad(0.15),
+                       GonToRad(170.0) + MgonToRad(1.5), MgonToRad(0.3),
+                       "campaign.yaml:14"};
+  // 1.5 mgon against sigma sqrt(0.36 + 0.0225 + 0.09) = 0.69: z = 2.2.
+  EXPECT_TRUE(CheckReferenceTargets({ref}, r).empty());
+  // 5 mgon: z = 7.3, a warning at the reference's line.
+  ref.azimuth_rad = GonToRad(170.0) + MgonToRad(5.0);
+  std::vector<Finding> f = CheckReferenceTargets({ref}, r);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].check, "reference_target");
+  EXPECT_EQ(f[0].severity, FindingSeverity::kWarning);
+  EXPECT_EQ(f[0].station, "BOTTOM");
+  EXPECT_EQ(f[0].where, "campaign.yaml:14");
+  EXPECT_NE(f[0].message.find("meridian convergence"), std::string::npos);
+  // The rescaled sigma counts: s0 = 8 makes 5 mgon agree (z = 1.0).
+  r.sigma_scale = 8.0;
+  EXPECT_TRUE(CheckReferenceTargets({ref}, r).empty());
+  r.sigma_scale = 1.0;
+  // Hz of face II not reduced: 200 gon off.
+  ref.azimuth_rad = GonToRad(370.0);
+  f = CheckReferenceTargets({ref}, r);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_NE(f[0].message.find("face-II reading not reduced"), std::string::npos)
+      << f[0].message;
+  // A station that is not determined gives no test.
+  r.stations[0].determined = false;
+  EXPECT_TRUE(CheckReferenceTargets({ref}, r).empty());
+}
+
 }  // namespace
 }  // namespace azt

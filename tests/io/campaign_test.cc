@@ -202,6 +202,15 @@ TEST_F(CampaignTest, StationReferenceForTheNetworkExport) {
   const Campaign d = LoadCampaign(Write(Edit(
       "  BOTTOM: {}\n", "  BOTTOM: {reference: {target: P12, hz_gon: 0}}\n")));
   EXPECT_DOUBLE_EQ(d.FindStation("BOTTOM")->reference->sigma_mgon, 0.0);
+  EXPECT_FALSE(d.FindStation("BOTTOM")->reference->azimuth_gon.has_value());
+  // The network azimuth to the target, for the reference_target check.
+  const Campaign a = LoadCampaign(Write(
+      Edit("  BOTTOM: {}\n",
+           "  BOTTOM: {reference: {target: P12, hz_gon: 1, azimuth_gon: "
+           "236.5, azimuth_sigma_mgon: 0.3}}\n")));
+  ASSERT_TRUE(a.FindStation("BOTTOM")->reference->azimuth_gon.has_value());
+  EXPECT_DOUBLE_EQ(*a.FindStation("BOTTOM")->reference->azimuth_gon, 236.5);
+  EXPECT_DOUBLE_EQ(a.FindStation("BOTTOM")->reference->azimuth_sigma_mgon, 0.3);
 }
 
 TEST_F(CampaignTest, StationReferenceErrorsNameTheLine) {
@@ -222,6 +231,12 @@ TEST_F(CampaignTest, StationReferenceErrorsNameTheLine) {
       {"{target: P12, hz_gon: 1, hz_mgon: 1}",
        "unknown key 'hz_mgon' in BOTTOM.reference; valid keys: target, hz_gon, "
        "sigma_mgon"},
+      {"{target: P12, hz_gon: 1, azimuth_gon: 400}",
+       "BOTTOM.reference.azimuth_gon: a value in [0, 400) gon"},
+      {"{target: P12, hz_gon: 1, azimuth_sigma_mgon: 0.3}",
+       "azimuth_sigma_mgon: given without azimuth_gon"},
+      {"{target: P12, hz_gon: 1, azimuth_gon: 1, azimuth_sigma_mgon: -1}",
+       "BOTTOM.reference.azimuth_sigma_mgon: a value in [0, inf) mgon"},
       {"{target: BOTTOM, hz_gon: 1}", "a point other than the station itself"},
       {"{target: 'P 12', hz_gon: 1}", "without blanks"},
       {"P12", "{target: POINT, hz_gon: READING} expected"},
