@@ -563,11 +563,12 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
       }
     }
     d.stations.push_back(p);
-    if (s.reference && s.reference->azimuth_gon) {
+    if (s.reference && s.reference_azimuth_gon) {
       const StationReference& ref = *s.reference;
       out.reference_azimuths.push_back(
           {s.name, ref.target, GonToRad(ref.hz_gon), MgonToRad(ref.sigma_mgon),
-           GonToRad(*ref.azimuth_gon), MgonToRad(ref.azimuth_sigma_mgon),
+           GonToRad(*s.reference_azimuth_gon),
+           MgonToRad(s.reference_azimuth_sigma_mgon),
            c.path + ":" + std::to_string(ref.yaml_line)});
     }
   }

@@ -641,16 +641,16 @@ Campaign LoadCampaign(const std::string& path) {
                              false, true, "[0, inf) mgon");
         }
         if (r["azimuth_gon"]) {
-          ref.azimuth_gon =
+          s.reference_azimuth_gon =
               check.NumberIn(r["azimuth_gon"], where + ".azimuth_gon", 0, 400,
                              false, true, "[0, 400) gon");
         }
         if (r["azimuth_sigma_mgon"]) {
-          if (!ref.azimuth_gon) {
+          if (!s.reference_azimuth_gon) {
             check.Fail(r["azimuth_sigma_mgon"],
                        where + ".azimuth_sigma_mgon: given without azimuth_gon");
           }
-          ref.azimuth_sigma_mgon = check.NumberIn(
+          s.reference_azimuth_sigma_mgon = check.NumberIn(
               r["azimuth_sigma_mgon"], where + ".azimuth_sigma_mgon", 0, inf,
               false, true, "[0, inf) mgon");
         }

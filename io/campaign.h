@@ -80,12 +80,6 @@ struct StationReference {
   std::string target;
   double hz_gon = 0.0;      // face I (reduced), [0, 400)
   double sigma_mgon = 0.0;  // pointing/reading sigma of hz; 0: exact
-  // The azimuth station -> target from the network's coordinates (true
-  // north at the station, gon), when the user gives it: the processed
-  // orientation must then satisfy o + hz = azimuth within the sigmas
-  // (estimator/plausibility.h, CheckReferenceTargets).
-  std::optional<double> azimuth_gon;
-  double azimuth_sigma_mgon = 0.0;
   int yaml_line = 0;
 };
 
@@ -105,6 +99,13 @@ struct StationSpec {
   std::optional<double> orientation_gon;  // nullopt: unknown, estimated
   double sigma_mgon = 0.0;                // 0: fixed datum (when known)
   std::optional<StationReference> reference;  // for the network export
+  // reference.azimuth_gon / azimuth_sigma_mgon: the azimuth station ->
+  // target from the network's coordinates (true north at the station,
+  // gon), when the user gives it: the processed orientation must then
+  // satisfy o + hz = azimuth within the sigmas (estimator/plausibility.h,
+  // CheckReferenceTargets). Kept beside StationReference, not in it.
+  std::optional<double> reference_azimuth_gon;
+  double reference_azimuth_sigma_mgon = 0.0;
   std::optional<StationPositionSpec> position;  // nullopt: at the site
   int yaml_line = 0;
 };

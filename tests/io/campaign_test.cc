@@ -202,15 +202,15 @@ TEST_F(CampaignTest, StationReferenceForTheNetworkExport) {
   const Campaign d = LoadCampaign(Write(Edit(
       "  BOTTOM: {}\n", "  BOTTOM: {reference: {target: P12, hz_gon: 0}}\n")));
   EXPECT_DOUBLE_EQ(d.FindStation("BOTTOM")->reference->sigma_mgon, 0.0);
-  EXPECT_FALSE(d.FindStation("BOTTOM")->reference->azimuth_gon.has_value());
+  EXPECT_FALSE(d.FindStation("BOTTOM")->reference_azimuth_gon.has_value());
   // The network azimuth to the target, for the reference_target check.
   const Campaign a = LoadCampaign(Write(
       Edit("  BOTTOM: {}\n",
            "  BOTTOM: {reference: {target: P12, hz_gon: 1, azimuth_gon: "
            "236.5, azimuth_sigma_mgon: 0.3}}\n")));
-  ASSERT_TRUE(a.FindStation("BOTTOM")->reference->azimuth_gon.has_value());
-  EXPECT_DOUBLE_EQ(*a.FindStation("BOTTOM")->reference->azimuth_gon, 236.5);
-  EXPECT_DOUBLE_EQ(a.FindStation("BOTTOM")->reference->azimuth_sigma_mgon, 0.3);
+  ASSERT_TRUE(a.FindStation("BOTTOM")->reference_azimuth_gon.has_value());
+  EXPECT_DOUBLE_EQ(*a.FindStation("BOTTOM")->reference_azimuth_gon, 236.5);
+  EXPECT_DOUBLE_EQ(a.FindStation("BOTTOM")->reference_azimuth_sigma_mgon, 0.3);
 }
 
 TEST_F(CampaignTest, StationReferenceErrorsNameTheLine) {
