@@ -41,6 +41,13 @@ azt_test(sim mistakes DEPS azt::sim azt::estimator)
 set(sim_mistake_out ${CMAKE_CURRENT_BINARY_DIR}/cli_mistake_face2)
 add_test(NAME sim.cli_mistake_face_two_exit1
   COMMAND sh -c "rm -rf '${sim_mistake_out}' && mkdir -p '${sim_mistake_out}' && { cat '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml'; printf 'mistakes: {face_two_unreduced: true}\\n'; } > '${sim_mistake_out}/scenario.yaml' && $<TARGET_FILE:azt> simulate '${sim_mistake_out}/scenario.yaml' --out '${sim_mistake_out}' --sets 1 --seed 5 > /dev/null && $<TARGET_FILE:azt> process '${sim_mistake_out}/campaign.yaml' --method euler3d > '${sim_mistake_out}/out.txt' 2>&1; test $? -eq 1 && grep -q 'set01_tps.txt:[0-9]*:.*face-II reading not reduced' '${sim_mistake_out}/out.txt'")
+# Reference target vs network (estimator/plausibility.h CheckReferenceTargets)
+# through the files, both ways: BOTTOM (true 112.87654 gon) with Hz 50 to P12
+# and the network azimuth 162.87654 gon is quiet; 10 mgon off warns at the
+# reference's line.
+set(sim_reference_out ${CMAKE_CURRENT_BINARY_DIR}/cli_reference_target)
+add_test(NAME sim.cli_reference_target_vs_network
+  COMMAND sh -c "rm -rf '${sim_reference_out}' && $<TARGET_FILE:azt> simulate '${PROJECT_SOURCE_DIR}/examples/scenarios/vertical_shaft.yaml' --out '${sim_reference_out}' --sets 2 --seed 3 > /dev/null && cd '${sim_reference_out}' && sed 's/  BOTTOM: {}/  BOTTOM: {reference: {target: P12, hz_gon: 50.0, azimuth_gon: 162.87654, azimuth_sigma_mgon: 0.3}}/' campaign.yaml > good.yaml && sed 's/  BOTTOM: {}/  BOTTOM: {reference: {target: P12, hz_gon: 50.0, azimuth_gon: 162.88654, azimuth_sigma_mgon: 0.3}}/' campaign.yaml > bad.yaml && $<TARGET_FILE:azt> process good.yaml --method euler3d > good.txt 2>&1 && ! grep -q 'network gives' good.txt && $<TARGET_FILE:azt> process bad.yaml --method euler3d > bad.txt 2>&1 && grep -q 'bad.yaml:17] station BOTTOM: .*network gives 162.88654 gon' bad.txt")
 # Issue 10 (rests): the settling shaft (batch) and the trolley (all methods).
 azt_test(sim rests_montecarlo DEPS azt::sim)
 set_tests_properties(sim.rests_montecarlo PROPERTIES LABELS long)
