@@ -601,6 +601,14 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
       }
     }
     d.stations.push_back(p);
+    if (s.reference && s.reference_azimuth_gon) {
+      const StationReference& ref = *s.reference;
+      out.reference_azimuths.push_back(
+          {s.name, ref.target, GonToRad(ref.hz_gon), MgonToRad(ref.sigma_mgon),
+           GonToRad(*s.reference_azimuth_gon),
+           MgonToRad(s.reference_azimuth_sigma_mgon),
+           c.path + ":" + std::to_string(ref.yaml_line)});
+    }
   }
   // Declared frame: the datum into geodetic, the adjustment's frame.
   out.frame = BuildFrame(c, d.station_positions, d.site);
@@ -732,6 +740,8 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   r.findings.insert(r.findings.begin(), loaded.findings.begin(),
                     loaded.findings.end());
   for (Finding& f : CheckKnownStationTransfers(data, r))
+    r.findings.push_back(std::move(f));
+  for (Finding& f : CheckReferenceTargets(loaded.reference_azimuths, r))
     r.findings.push_back(std::move(f));
   r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
                     {"method source", method_note});

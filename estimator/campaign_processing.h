@@ -41,6 +41,7 @@
 #include "estimator/batch/problem.h"
 #include "estimator/frame.h"
 #include "estimator/pipeline.h"
+#include "estimator/plausibility.h"
 #include "estimator/result.h"
 #include "estimator/set_data.h"
 #include "io/calibration_file.h"
@@ -93,6 +94,8 @@ struct LoadedCampaign {
   // orientations in `data` are converted from it into geodetic, and
   // ProcessCampaignFile converts the results back.
   FrameInfo frame;
+  // Reference targets with a network azimuth (CheckReferenceTargets).
+  std::vector<ReferenceAzimuth> reference_azimuths;
 };
 
 // Reads the campaign and all its sets. Throws InputError for a bad

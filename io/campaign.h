@@ -74,7 +74,8 @@ struct SetSpec {
 // One per station: further targets would give azimuths with the same o,
 // perfectly correlated (a singular covariance matrix).
 //   stations:
-//     BOTTOM: {reference: {target: P12, hz_gon: 123.45670, sigma_mgon: 0.15}}
+//     BOTTOM: {reference: {target: P12, hz_gon: 123.45670, sigma_mgon: 0.15,
+//                          azimuth_gon: 187.65432, azimuth_sigma_mgon: 0.3}}
 struct StationReference {
   std::string target;
   double hz_gon = 0.0;      // face I (reduced), [0, 400)
@@ -124,6 +125,13 @@ struct StationSpec {
   std::optional<double> orientation_gon;  // nullopt: unknown, estimated
   double sigma_mgon = 0.0;                // 0: fixed datum (when known)
   std::optional<StationReference> reference;  // for the network export
+  // reference.azimuth_gon / azimuth_sigma_mgon: the azimuth station ->
+  // target from the network's coordinates (true north at the station,
+  // gon), when the user gives it: the processed orientation must then
+  // satisfy o + hz = azimuth within the sigmas (estimator/plausibility.h,
+  // CheckReferenceTargets). Kept beside StationReference, not in it.
+  std::optional<double> reference_azimuth_gon;
+  double reference_azimuth_sigma_mgon = 0.0;
   std::optional<StationPositionSpec> position;  // nullopt: at the site
   // frame grid without a projection: grid azimuth = geodetic azimuth -
   // grid_convergence (the bearing of grid north from true north).
