@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -19,6 +20,64 @@ std::string Num(double v, const char* fmt = "%g") {
   char buf[64];
   std::snprintf(buf, sizeof(buf), fmt, v);
   return buf;
+}
+
+// The largest tilt of the platform over the set's static periods, from the
+// mean specific force (level: f along +z of the case).
+double MaxTiltRad(const SetResult& r) {
+  double tilt_rad = 0.0;
+  for (const StaticPeriodReport& p : r.static_periods) {
+    const Eigen::Vector3d& f = p.mean_f_ib_c_m_s2;
+    tilt_rad = std::max(tilt_rad, std::atan2(f.head<2>().norm(), f.z()));
+  }
+  return tilt_rad;
+}
+
+// The model test of the 1-D integration (z gyro only, level platform): it
+// holds where the 3-D integration of the same samples gives the same
+// transfers. Both use the same gyro data, so their difference is the model
+// error of the 1-D integration (tilts, tilt changes and horizontal earth
+// rate on a tilted platform: the paper's 1-D loss on the tilted turning
+// table), not noise. Beyond 3 sigma of the transfer the 1-D result is
+// rejected; beyond 1 sigma it is a warning.
+void TestEuler1dAgainst3d(const CampaignData& data, const SetData& set,
+                          const TransferOptions& options_1d, SetResult* r) {
+  TransferOptions options_3d = options_1d;
+  options_3d.method = Method::kEuler3d;
+  SetResult r3;
+  try {
+    r3 = ProcessSet(data, set, options_3d);
+  } catch (const InputError&) {
+    return;  // the 3-D alignment needs what 1-D does not; nothing to compare
+  }
+  if (!r3.ok || r3.transfers.size() != r->transfers.size()) return;
+  const double tilt_deg = RadToDeg(MaxTiltRad(*r));
+  for (std::size_t k = 0; k < r->transfers.size(); ++k) {
+    const TransferResult& t1 = r->transfers[k];
+    const TransferResult& t3 = r3.transfers[k];
+    if (t1.from != t3.from || t1.to != t3.to || !(t1.sigma_rad > 0.0)) continue;
+    const double d_rad =
+        WrapRadSymmetric(t1.orientation_offset_rad - t3.orientation_offset_rad);
+    const double ratio = std::abs(d_rad) / t1.sigma_rad;
+    if (ratio <= 1.0) continue;
+    Finding f;
+    f.severity = ratio > 3.0 ? FindingSeverity::kModelRejected
+                             : FindingSeverity::kWarning;
+    f.check = "euler1d_model";
+    f.set = r->name;
+    f.where = "transfer " + t1.from + " -> " + t1.to + " [" +
+              Num(t1.t_from_s, "%.2f") + " -> " + Num(t1.t_to_s, "%.2f") +
+              " s]";
+    f.message = "the 1-D integration (z gyro only, platform assumed level) "
+                "differs from the 3-D integration of the same samples by " +
+                Num(RadToMgon(d_rad), "%+.2f") + " mgon, " +
+                Num(ratio, "%.1f") + " times the transfer's sigma; the "
+                "platform is tilted up to " + Num(tilt_deg, "%.3f") +
+                " deg in this set's rests. The 1-D model does not hold "
+                "here (tilt or tilt changes between the rests): use --method "
+                "euler3d or batch";
+    r->findings.push_back(f);
+  }
 }
 
 }  // namespace
@@ -210,6 +269,9 @@ ProcessResult ProcessCampaignData(const CampaignData& data,
     SetResult r;
     try {
       r = ProcessSet(data, set, topt);
+      if (r.ok && options.method == Method::kEuler1d) {
+        TestEuler1dAgainst3d(data, set, topt, &r);
+      }
     } catch (const InputError& e) {
       r = SetResult();
       r.name = set.name;

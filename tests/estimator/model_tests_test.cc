@@ -343,6 +343,33 @@ TEST(ModelTestsOracle, CleanShaftPassesEulerAndBatch) {
   for (const StationResult& st : b.stations) EXPECT_EQ(st.sigma_rescaled_rad, 0.0);
 }
 
+// The 1-D Euler model (z gyro only, level platform) tested against the 3-D
+// integration of the same samples: rejected on the tilted turning table
+// (the paper's 1-D loss: several gon there), quiet on the level shaft and
+// the level table.
+TEST(ModelTestsOracle, Euler1dRejectedOnTheTiltedTableOnly) {
+  ProcessOptions po;
+  po.method = Method::kEuler1d;
+  std::string text;
+  const ProcessResult tilted = ProcessCampaignData(
+      SimulateScenario("turning_table_tilted.yaml", 1, 7, 0.0), po);
+  EXPECT_TRUE(tilted.ModelRejected());
+  EXPECT_TRUE(HasFinding(tilted, FindingSeverity::kModelRejected,
+                         "euler1d_model", &text));
+  EXPECT_NE(text.find("use --method euler3d or batch"), std::string::npos)
+      << text;
+  for (const char* level : {"turning_table_level.yaml", "vertical_shaft.yaml"}) {
+    const ProcessResult p =
+        ProcessCampaignData(SimulateScenario(level, 2, 7, 0.0), po);
+    EXPECT_FALSE(HasFinding(p, FindingSeverity::kModelRejected,
+                            "euler1d_model", &text))
+        << level << ": " << text;
+    EXPECT_FALSE(HasFinding(p, FindingSeverity::kWarning, "euler1d_model",
+                            &text))
+        << level << ": " << text;
+  }
+}
+
 TEST(ModelTestsOracle, HzVInDegreesRejected) {
   CampaignData c = SimulateShaft(3, 6, 0.55);
   // The TPS file written in degrees, read as gon: face I Hz 0.9 hz,
