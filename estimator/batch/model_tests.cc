@@ -234,16 +234,13 @@ std::string LikelyCausesText() {
          "(tps_time_offset_s)";
 }
 
-void AddBatchFindings(const BatchResult& r, ProcessResult* p,
-                      double* sigma_scale) {
-  *sigma_scale = 1.0;
-  std::vector<Finding> rejected, warnings, notes;
-  const GroupTestSummary& gt = r.group_tests;
-  const std::string family =
-      "family-wise alpha " + Fmt("%g", gt.alpha_family * 100.0) + " % over " +
-      std::to_string(gt.tests) + " tests (global + groups), each at " +
-      Fmt("%.3g", gt.alpha_test * 100.0) + " %";
+namespace {
 
+// The direct causes, model rejections each: the snooping stop rule,
+// occupations inconsistent before the adjustment, w-tests still beyond the
+// critical value, occupations that lost every reading.
+void AddDirectRejections(const BatchResult& r, std::vector<Finding>* out) {
+  std::vector<Finding>& rejected = *out;
   // 1. The snooping stop rule.
   if (r.snooping_stop.stopped) {
     Finding f;
@@ -317,7 +314,21 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
                 "set gives no transfer to or from it; " + LikelyCausesText();
     rejected.push_back(f);
   }
-  // 4. Group tests: noise level (warning) or model (rejected).
+}
+
+// The state the group tests leave for the global test and the rescaling.
+struct GroupOutcome {
+  bool noise_off = false;
+  const GroupTest* worst_group = nullptr;
+};
+
+// The group tests: a noise level off (warning) or a model error (rejected).
+GroupOutcome AddGroupFindings(const GroupTestSummary& gt,
+                              const std::string& family,
+                              std::vector<Finding>* rejected_out,
+                              std::vector<Finding>* warnings_out) {
+  std::vector<Finding>& rejected = *rejected_out;
+  std::vector<Finding>& warnings = *warnings_out;
   bool noise_off = false;
   const GroupTest* worst_group = nullptr;
   for (const GroupTest& g : gt.groups) {
@@ -365,7 +376,23 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
       warnings.push_back(f);
     }
   }
-  // The global test in the same family.
+  GroupOutcome outcome;
+  outcome.noise_off = noise_off;
+  outcome.worst_group = worst_group;
+  return outcome;
+}
+
+// The global test in the same family as the groups: with no rejection and
+// s0^2 within a noise level, a warning (noise level off).
+void AddGlobalTestFinding(const BatchResult& r, const std::string& family,
+                          GroupOutcome* outcome,
+                          std::vector<Finding>* rejected_out,
+                          std::vector<Finding>* warnings_out) {
+  const GroupTestSummary& gt = r.group_tests;
+  std::vector<Finding>& rejected = *rejected_out;
+  std::vector<Finding>& warnings = *warnings_out;
+  bool& noise_off = outcome->noise_off;
+  const GroupTest* worst_group = outcome->worst_group;
   const double dof = r.global_test.dof;
   bool global_rejected = false;
   if (dof > 0.0) {
@@ -395,6 +422,16 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
       rejected.push_back(f);
     }
   }
+}
+
+// Where only the noise level is off: the sigmas rescaled, per AC-station
+// group where only those groups are off, else by the global s0.
+void AddRescaling(const BatchResult& r, const GroupOutcome& outcome,
+                  const std::vector<Finding>& rejected, ProcessResult* p,
+                  double* sigma_scale, std::vector<Finding>* warnings_out) {
+  const GroupTestSummary& gt = r.group_tests;
+  const bool noise_off = outcome.noise_off;
+  std::vector<Finding>& warnings = *warnings_out;
   const std::map<std::string, double> per_group = AcGroupsToRescale(gt);
   if (noise_off && rejected.empty() && !per_group.empty()) {
     p->sigma_rescaled_per_group = true;
@@ -422,6 +459,15 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
                 "rescaled sigma";
     warnings.push_back(f);
   }
+}
+
+// Notes: the worst group where the model was rejected, and every reading
+// data snooping removed.
+void AddNotes(const BatchResult& r, const GroupOutcome& outcome,
+              const std::vector<Finding>& rejected,
+              std::vector<Finding>* notes_out) {
+  const GroupTest* worst_group = outcome.worst_group;
+  std::vector<Finding>& notes = *notes_out;
   // Where rejected: point at the worst group as well.
   if (!rejected.empty() && worst_group != nullptr) {
     bool already = false;
@@ -439,7 +485,7 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
       notes.push_back(f);
     }
   }
-  // 5. Removed readings (notes).
+  // Removed readings.
   for (const Outlier& o : r.outliers) {
     Finding f;
     f.severity = FindingSeverity::kNote;
@@ -454,7 +500,13 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
     notes.push_back(f);
   }
 
-  // Attach: to the set named, else to the campaign; worst first.
+}
+
+// Attach each finding to the set it names, else to the campaign; the
+// rejections worst first, then the warnings, then the notes.
+void AttachFindings(std::vector<Finding> rejected,
+                    const std::vector<Finding>& warnings,
+                    const std::vector<Finding>& notes, ProcessResult* p) {
   auto attach = [&](const Finding& f) {
     for (SetResult& s : p->sets) {
       if (!f.set.empty() && s.name == f.set) {
@@ -478,6 +530,25 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
   for (const Finding& f : rejected) attach(f);
   for (const Finding& f : warnings) attach(f);
   for (const Finding& f : notes) attach(f);
+}
+
+}  // namespace
+
+void AddBatchFindings(const BatchResult& r, ProcessResult* p,
+                      double* sigma_scale) {
+  *sigma_scale = 1.0;
+  std::vector<Finding> rejected, warnings, notes;
+  const GroupTestSummary& gt = r.group_tests;
+  const std::string family =
+      "family-wise alpha " + Fmt("%g", gt.alpha_family * 100.0) + " % over " +
+      std::to_string(gt.tests) + " tests (global + groups), each at " +
+      Fmt("%.3g", gt.alpha_test * 100.0) + " %";
+  AddDirectRejections(r, &rejected);
+  GroupOutcome outcome = AddGroupFindings(gt, family, &rejected, &warnings);
+  AddGlobalTestFinding(r, family, &outcome, &rejected, &warnings);
+  AddRescaling(r, outcome, rejected, p, sigma_scale, &warnings);
+  AddNotes(r, outcome, rejected, &notes);
+  AttachFindings(std::move(rejected), warnings, notes, p);
 }
 
 }  // namespace batch
