@@ -85,6 +85,49 @@ std::string GyroCause(double ratio, double rate_hz) {
          "imu.rotation_format) or a broken gyro";
 }
 
+// 1b. Rate along the measured up direction against omega_ie sin(phi): a
+// flipped gyro or accelerometer axis, or a wrong site latitude. True when
+// it fired.
+bool CheckUpComponent(const SetData& s, const StaticPeriod& sp,
+                      const Eigen::Vector3d& omega_c,
+                      const Eigen::Vector3d& f_c, double f_norm,
+                      double latitude, double rate_tol_rad_s,
+                      std::vector<Finding>* findings) {
+  const double omega_ie = kEarthRateRadPerS;
+  const Eigen::Vector3d up_c = f_c / f_norm;
+  const double omega_up = omega_c.dot(up_c);
+  const double expected_up = omega_ie * std::sin(latitude);
+  if (!(std::fabs(omega_up - expected_up) > rate_tol_rad_s)) return false;
+  // A reversed sign (a flipped axis: every heading is wrong) rejects
+  // the model; any other misfit (a large bias on the up axis, a
+  // latitude off by some degrees) is a warning. The sign can be told
+  // only where the up component exceeds twice the allowance.
+  const bool flipped =
+      std::fabs(omega_up + expected_up) <= rate_tol_rad_s &&
+      std::fabs(expected_up) > 2.0 * rate_tol_rad_s;
+  findings->push_back(
+      {flipped ? FindingSeverity::kModelRejected
+               : FindingSeverity::kWarning,
+       "gyro_up_component", s.name, "",
+       Span(s, sp),
+       "the rate about the measured up direction (from the "
+       "accelerometers) is " +
+           Num(RadPerSToDegPerH(omega_up), "%.4g") +
+           " deg/h, the earth rate gives omega_ie sin(latitude) = " +
+           Num(RadPerSToDegPerH(expected_up), "%.4g") +
+           " deg/h at latitude " +
+           Num(RadToDeg(latitude), "%.4f") + " deg (allowed +- " +
+           Num(RadPerSToDegPerH(rate_tol_rad_s), "%.3g") + " deg/h): " +
+           (flipped ? "the sign is reversed: likely a flipped gyro or "
+                      "accelerometer axis (check imu.axes and the "
+                      "log's axis signs)"
+                    : "likely a wrong site latitude, a flipped or "
+                      "swapped axis (imu.axes), or a bias beyond the "
+                      "campaign's bound") +
+           "; fix the campaign's site or imu.axes"});
+  return true;
+}
+
 void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
                     std::vector<Finding>* findings) {
   const double omega_ie = kEarthRateRadPerS;
@@ -199,42 +242,9 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
                  "mistake, or the platform turned during the rest"});
     }
 
-    // 1b. Rate along the measured up direction against omega_ie sin(phi):
-    // a flipped gyro or accelerometer axis, or a wrong site latitude.
     if (!up_done && f_norm > 0.5 * gamma_m_s2 && !rate_done) {
-      const Eigen::Vector3d up_c = f_c / f_norm;
-      const double omega_up = omega_c.dot(up_c);
-      const double expected_up = omega_ie * std::sin(latitude);
-      if (std::fabs(omega_up - expected_up) > rate_tol_rad_s) {
-        up_done = true;
-        // A reversed sign (a flipped axis: every heading is wrong) rejects
-        // the model; any other misfit (a large bias on the up axis, a
-        // latitude off by some degrees) is a warning. The sign can be told
-        // only where the up component exceeds twice the allowance.
-        const bool flipped =
-            std::fabs(omega_up + expected_up) <= rate_tol_rad_s &&
-            std::fabs(expected_up) > 2.0 * rate_tol_rad_s;
-        findings->push_back(
-            {flipped ? FindingSeverity::kModelRejected
-                     : FindingSeverity::kWarning,
-             "gyro_up_component", s.name, "",
-             Span(s, sp),
-             "the rate about the measured up direction (from the "
-             "accelerometers) is " +
-                 Num(RadPerSToDegPerH(omega_up), "%.4g") +
-                 " deg/h, the earth rate gives omega_ie sin(latitude) = " +
-                 Num(RadPerSToDegPerH(expected_up), "%.4g") +
-                 " deg/h at latitude " +
-                 Num(RadToDeg(latitude), "%.4f") + " deg (allowed +- " +
-                 Num(RadPerSToDegPerH(rate_tol_rad_s), "%.3g") + " deg/h): " +
-                 (flipped ? "the sign is reversed: likely a flipped gyro or "
-                            "accelerometer axis (check imu.axes and the "
-                            "log's axis signs)"
-                          : "likely a wrong site latitude, a flipped or "
-                            "swapped axis (imu.axes), or a bias beyond the "
-                            "campaign's bound") +
-                 "; fix the campaign's site or imu.axes"});
-      }
+      up_done = CheckUpComponent(s, sp, omega_c, f_c, f_norm, latitude,
+                                 rate_tol_rad_s, findings);
     }
   }
 }
