@@ -251,3 +251,8 @@ add_test(NAME apps.inspect_tps_decimal_comma COMMAND sh -c
   "printf 'TOP 30.00 62.56120 100.0012 1\\nTOP 35.20 62,56123 100.0012 1\\n' > ${FIELD_DIR}/dc.txt; $<TARGET_FILE:azt> inspect ${FIELD_DIR}/dc.txt 2> ${FIELD_DIR}/dc.err; test $? -eq 1 && grep -q 'dc.txt:2:11: hz_gon: a number expected.*a decimal comma' ${FIELD_DIR}/dc.err")
 add_test(NAME apps.inspect_kvh_tab_separated COMMAND sh -c
   "printf 'Data rate (Hz): 100\\nTime (s)\\tGyro X (deg/s)\\tGyro Y (deg/s)\\tGyro Z (deg/s)\\tAccel X (g)\\tAccel Y (g)\\tAccel Z (g)\\n0.00\\t0\\t0\\t0\\t0\\t0\\t1\\n0.01\\t0\\t0\\t0\\t0\\t0\\t1\\n0.02\\t0\\t0' > ${FIELD_DIR}/tab.csv; $<TARGET_FILE:azt> inspect ${FIELD_DIR}/tab.csv > ${FIELD_DIR}/tab.out 2>&1 && grep -q 'samples: *2' ${FIELD_DIR}/tab.out && grep -q 'tab.csv:5' ${FIELD_DIR}/tab.out")
+
+# The longest tests first (ctest starts them in descending COST, seconds
+# measured on 2 cores).
+set_tests_properties(apps.plan PROPERTIES COST 80)
+set_tests_properties(apps.batch_montecarlo PROPERTIES COST 70)

@@ -83,3 +83,11 @@ set_tests_properties(estimator.frame_long PROPERTIES LABELS long)
 # The batch's knot chain: turning rest edges moved into the ride, readings
 # in them tied to their own epoch (docs/rests.md).
 azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
+
+# The longest tests first (ctest starts them in descending COST, seconds
+# measured on 2 cores): the gama-local build as early as possible.
+if(NOT AZT_SANITIZE)
+  set_tests_properties(third_party.gama_local_build PROPERTIES COST 250)
+endif()
+set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES COST 90)
+set_tests_properties(estimator.calibration_ensemble PROPERTIES COST 60)

@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -306,21 +305,27 @@ TEST(FrameTunnel, GridDatumThroughCampaignFiles) {
     if (st.name == "INSIDE") o_inside = st.orientation_rad;
   }
   std::string yaml = r.campaign_yaml;
-  const std::regex portal_line("  PORTAL: \\{[^\n]*\\}\n");
-  const std::regex inside_line("  INSIDE: \\{[^\n]*\\}\n");
+  // Replaces the whole line "  NAME: {...}" of a station in the campaign.
+  auto replace_station_line = [&yaml](const std::string& name,
+                                      const std::string& line) {
+    const std::size_t at = yaml.find("  " + name + ": {");
+    if (at == std::string::npos) return false;
+    const std::size_t end = yaml.find('\n', at);
+    if (end == std::string::npos) return false;
+    yaml.replace(at, end + 1 - at, line);
+    return true;
+  };
   char buf[400];
   std::snprintf(buf, sizeof(buf),
                 "  PORTAL: {orientation_gon: %.9f, position: {east_m: 0}}\n",
                 RadToGon(WrapRad0To2Pi(o_portal + frame.OffsetRad("PORTAL"))));
-  ASSERT_TRUE(std::regex_search(yaml, portal_line)) << yaml;
-  yaml = std::regex_replace(yaml, portal_line, buf);
+  ASSERT_TRUE(replace_station_line("PORTAL", buf)) << yaml;
   std::snprintf(buf, sizeof(buf),
                 "  INSIDE: {position: {easting_m: %.4f, northing_m: %.4f, "
                 "height_m: %.4f}}\nframe: {type: grid, projection: "
                 "{utm_zone: 32}}\n",
                 e, n, inside.height_m);
-  ASSERT_TRUE(std::regex_search(yaml, inside_line)) << yaml;
-  yaml = std::regex_replace(yaml, inside_line, buf);
+  ASSERT_TRUE(replace_station_line("INSIDE", buf)) << yaml;
   // The rests as the scenario defines them (see batch_drift_oracle_test).
   const std::string auto_line = "  static_intervals: auto\n";
   ASSERT_NE(yaml.find(auto_line), std::string::npos);

@@ -51,3 +51,10 @@ add_test(NAME sim.cli_reference_target_vs_network
 # Issue 10 (rests): the settling shaft (batch) and the trolley (all methods).
 azt_test(sim rests_montecarlo DEPS azt::sim)
 set_tests_properties(sim.rests_montecarlo PROPERTIES LABELS long)
+
+# The longest tests first (ctest starts them in descending COST, seconds
+# measured on 2 cores), so that they run beside the short ones instead of
+# alone at the end.
+set_tests_properties(sim.gross_error_montecarlo PROPERTIES COST 150)
+set_tests_properties(sim.monte_carlo_long PROPERTIES COST 50)
+set_tests_properties(sim.mistakes PROPERTIES COST 40)

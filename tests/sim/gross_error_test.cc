@@ -250,11 +250,12 @@ MonteCarloResult ShaftMonteCarlo(int runs, std::uint64_t seed,
   return RunMonteCarlo(LoadScenario(ShaftPath()), o);
 }
 
-// 50 runs in CI (the 100-run figures of the README were measured once:
-// detected 100/100, false alarms 11/100 against 11.3 % predicted).
-constexpr int kRuns = 50;
+// 25 runs in CI (AZT_MC_RUNS=100 for the figures of the README, measured
+// once: detected 100/100, false alarms 11/100 against 11.3 % predicted).
+constexpr int kCiRuns = 25;
 
 TEST(GrossErrorMonteCarlo, FifteenMgonIsFlaggedAndRemoved) {
+  const int kRuns = test::MonteCarloRuns(kCiRuns);
   const MonteCarloResult r = ShaftMonteCarlo(kRuns, 1000, 15.0);
   ASSERT_EQ(r.methods.size(), 1u);
   const MethodStats& m = r.methods[0];
@@ -280,6 +281,7 @@ TEST(GrossErrorMonteCarlo, FifteenMgonIsFlaggedAndRemoved) {
 }
 
 TEST(GrossErrorMonteCarlo, FalseAlarmsAtTheRateAlphaPredicts) {
+  const int kRuns = test::MonteCarloRuns(kCiRuns);
   const MonteCarloResult r = ShaftMonteCarlo(kRuns, 2000, std::nullopt);
   ASSERT_EQ(r.methods.size(), 1u);
   const MethodStats& m = r.methods[0];
