@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "estimator/allan.h"
+#include "estimator/noise/allan.h"
 
 namespace azt {
 namespace {

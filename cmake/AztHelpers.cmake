@@ -1,9 +1,12 @@
 # Helpers that keep each module's CMakeLists.txt to a few lines.
 
-# azt_library(NAME SOURCES a.cc b.cc DEPS other_lib ...)
-# Builds library azt_<NAME>; its headers are included as "<module>/<file>.h".
+# azt_library(NAME SOURCES a.cc b.cc [INTERNAL_HEADERS dir ...] DEPS lib ...)
+# Builds library azt_<NAME>; its headers are included as "<module>/<file>.h"
+# and installed under include/<module>/, except the folders named in
+# INTERNAL_HEADERS (implementation details such as cost functors, which no
+# installed header includes).
 function(azt_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS;DEPS" ${ARGN})
   add_library(azt_${name} ${ARG_SOURCES})
   target_include_directories(azt_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -13,9 +16,13 @@ function(azt_library name)
   add_library(azt::${name} ALIAS azt_${name})
   install(TARGETS azt_${name} EXPORT aztTargets
           ARCHIVE DESTINATION lib LIBRARY DESTINATION lib)
+  set(excludes "")
+  foreach(dir ${ARG_INTERNAL_HEADERS})
+    list(APPEND excludes PATTERN "${dir}" EXCLUDE)
+  endforeach()
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/
           DESTINATION include/${name}
-          FILES_MATCHING PATTERN "*.h")
+          FILES_MATCHING PATTERN "*.h" ${excludes})
 endfunction()
 
 # azt_test(MODULE NAME [DEPS ...]): tests/<MODULE>/<NAME>_test.cc -> ctest

@@ -1,32 +1,40 @@
-# The estimator: Euler baseline, Ceres batch adjustment, statistics, Allan
-# deviation. Depends on io and models, never on sim.
+# The estimator: the front end shared by every method (campaign processing,
+# preprocessing, rest detection and checks, plausibility), the combination
+# of transfers into station orientations, and per topic: euler/ (the
+# paper's baseline), batch/ (the Ceres adjustment; batch/factors/ holds its
+# cost functors, internal), noise/ (Allan deviation, PSD), stats/
+# (distributions and adjustment tests), report/ (reports and exports).
+# Depends on io and models, never on sim. docs/architecture.md describes the
+# layout and the data flow.
 azt_library(estimator
   SOURCES
-    alignment.cc
     campaign_processing.cc
-    allan.cc
-    chi_square.cc
-    euler_integration.cc
-    fft.cc
+    combination_tests.cc
     frame.cc
     motion_detection.cc
-    rest_check.cc
     pipeline.cc
     plausibility.cc
-    combination_tests.cc
     preprocess.cc
-    network_export.cc
-    process_report.cc
-    report_html.cc
-    psd.cc
+    rest_check.cc
     result.cc
-    transfer.cc
-    batch/batch_report.cc
-    batch/model_tests.cc
+    euler/alignment.cc
+    euler/euler_integration.cc
+    euler/transfer.cc
     batch/calibration.cc
     batch/covariance.cc
+    batch/model_tests.cc
     batch/platform_track.cc
     batch/preintegration.cc
     batch/problem.cc
-    batch/statistics.cc
+    noise/allan.cc
+    noise/fft.cc
+    noise/psd.cc
+    stats/baarda.cc
+    stats/chi_square.cc
+    report/batch_report.cc
+    report/network_export.cc
+    report/process_report.cc
+    report/report_html.cc
+  INTERNAL_HEADERS
+    batch/factors
   DEPS azt::io azt::models Ceres::ceres glog::glog)

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "estimator/batch/batch_report.h"
+#include "estimator/report/batch_report.h"
 #include "estimator/batch/problem.h"
 #include "estimator/plausibility.h"
 #include "estimator/rest_check.h"

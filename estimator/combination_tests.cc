@@ -7,7 +7,7 @@
 #include <map>
 
 #include "estimator/batch/model_tests.h"
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "estimator/pipeline.h"
 #include "models/angle.h"
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "models/earth.h"
 #include "models/imu_noise.h"
 #include "models/rotation.h"

@@ -1,5 +1,5 @@
 // The processing pipeline of a campaign (paper 2.3) with the Euler
-// baseline: every set on its own (estimator/transfer.h), then the station
+// baseline: every set on its own (estimator/euler/transfer.h), then the station
 // orientations from a joint least-squares combination of all transfers
 // with the known stations as datum, the closed-loop misclosures and the
 // per-direction summary (paper Figs. 5 and 7).
@@ -25,7 +25,7 @@
 #include "estimator/preprocess.h"
 #include "estimator/result.h"
 #include "estimator/set_data.h"
-#include "estimator/transfer.h"
+#include "estimator/euler/transfer.h"
 
 namespace azt {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <utility>
 
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 
 namespace azt {
 namespace {

@@ -70,7 +70,7 @@ struct SetSpec {
 // The Hz circle reading, at a station's set-up, to a network point (a
 // reference target): it turns the station orientation o into an azimuth,
 // azimuth(station -> target) = o + hz (docs/campaign.md), which network adjustment
-// software can use (`azt process --out`, estimator/network_export.h).
+// software can use (`azt process --out`, estimator/report/network_export.h).
 // One per station: further targets would give azimuths with the same o,
 // perfectly correlated (a singular covariance matrix).
 //   stations:

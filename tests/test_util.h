@@ -20,7 +20,7 @@ constexpr double kRotationTolRad = 1e-12;
 constexpr double kAzimuthTolMgon = 0.01;
 // Angle conversions are exact up to a few ulps.
 constexpr double kAngleTolRad = 1e-14;
-// Exported files (estimator/network_export.h) print 12 significant digits
+// Exported files (estimator/report/network_export.h) print 12 significant digits
 // for matrices and 1e-9 gon for values: what a file read back reproduces.
 constexpr double kExportMatrixRelTol = 1e-11;
 constexpr double kExportValueTolGon = 1e-9;

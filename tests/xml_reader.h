@@ -1,5 +1,5 @@
 // Test helpers for the network export files: a minimal XML reader (enough
-// for what estimator/network_export.h writes; xmllint is not needed) and
+// for what estimator/report/network_export.h writes; xmllint is not needed) and
 // the GNU Gama local file read back into azimuths and a full matrix.
 #ifndef AZT_TESTS_XML_READER_H_
 #define AZT_TESTS_XML_READER_H_

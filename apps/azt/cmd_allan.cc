@@ -2,8 +2,8 @@
 //                [--out DIR]:
 // overlapping Allan deviation per gyro axis with confidence intervals, the
 // ARW read at tau = 1 s beside a -1/2-slope fit, bias instability from the
-// minimum / 0.664 and from a noise-model fit (estimator/allan.h), and
-// optionally the Welch PSD (estimator/psd.h) as CSV. JSON keys: docs/results.md.
+// minimum / 0.664 and from a noise-model fit (estimator/noise/allan.h), and
+// optionally the Welch PSD (estimator/noise/psd.h) as CSV. JSON keys: docs/results.md.
 //
 // A CSV log is streamed: each row goes straight into the Allan accumulator
 // (8 bytes per sample and axis) and the Welch accumulator (one segment), the
@@ -28,8 +28,8 @@
 #include "apps/azt/command.h"
 #include "apps/azt/common_flags.h"
 #include "apps/azt/plots.h"
-#include "estimator/allan.h"
-#include "estimator/psd.h"
+#include "estimator/noise/allan.h"
+#include "estimator/noise/psd.h"
 #include "io/atomic_file.h"
 #include "io/errors.h"
 #include "io/file_kind.h"

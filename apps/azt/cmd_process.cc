@@ -3,7 +3,7 @@
 // A thin layer over estimator/campaign_processing.h: the readable report
 // on stdout, the docs/results.md JSON with --json; in --out the report (report.txt),
 // the JSON (result.json), the covariance export for network adjustment
-// (estimator/network_export.h) and the plots. All content is computed
+// (estimator/report/network_export.h) and the plots. All content is computed
 // before the first file is written, each file is written atomically;
 // nothing is written on exit status 1 or 2, and everything (marked as
 // rejected in its status) on exit status 3, when a model test rejected the
@@ -26,9 +26,9 @@
 #include "apps/azt/process_flags.h"
 #include "estimator/batch/problem.h"
 #include "estimator/campaign_processing.h"
-#include "estimator/network_export.h"
-#include "estimator/process_report.h"
-#include "estimator/report_html.h"
+#include "estimator/report/network_export.h"
+#include "estimator/report/process_report.h"
+#include "estimator/report/report_html.h"
 #include "io/atomic_file.h"
 #include "io/campaign.h"
 #include "io/errors.h"

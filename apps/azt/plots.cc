@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "estimator/batch/problem.h"
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "estimator/combination_tests.h"
 #include "io/errors.h"
 #include "models/angle.h"
@@ -527,7 +527,7 @@ std::vector<PlotResult> WriteAllanPlots(
     p << " asd_" << a << "_deg_per_h_per_sqrt_hz";
   p << "\n";
   // Bins 0 (DC, the segment mean removed) and L/2 (Nyquist, not doubled in
-  // the one-sided convention of estimator/psd.h, so half the white level)
+  // the one-sided convention of estimator/noise/psd.h, so half the white level)
   // are left out of the plot; the CSV of --psd has them.
   std::size_t k_end = psd->frequency_hz.size();
   if (psd->segment_length % 2 == 0 && k_end > 2) --k_end;

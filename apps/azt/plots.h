@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "estimator/allan.h"
-#include "estimator/process_report.h"
-#include "estimator/psd.h"
+#include "estimator/noise/allan.h"
+#include "estimator/report/process_report.h"
+#include "estimator/noise/psd.h"
 #include "estimator/result.h"
 #include "io/gnuplot.h"
 #include "sim/monte_carlo.h"

@@ -6,7 +6,7 @@
 #include <map>
 
 #include "estimator/batch/problem.h"
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 

@@ -23,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "estimator/result.h"
 #include "models/angle.h"
 #include "sim/monte_carlo.h"

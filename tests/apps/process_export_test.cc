@@ -17,7 +17,7 @@
 #include <sstream>
 #include <string>
 
-#include "estimator/network_export.h"
+#include "estimator/report/network_export.h"
 #include "io/sha256.h"
 #include "models/angle.h"
 #include "tests/test_util.h"

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "estimator/batch/batch_report.h"
+#include "estimator/report/batch_report.h"
 #include "estimator/batch/problem.h"
 #include "estimator/campaign_processing.h"
-#include "estimator/network_export.h"
+#include "estimator/report/network_export.h"
 #include "io/atomic_file.h"
 #include "models/angle.h"
 #include "models/earth.h"

@@ -1,0 +1,44 @@
+azt_test(estimator batch_factors DEPS azt::estimator)
+azt_test(estimator batch_problem DEPS azt::estimator)
+azt_test(estimator batch_montecarlo DEPS azt::estimator)
+# 60 Monte Carlo runs of the synthetic set: seconds here, minutes under ASan.
+set_tests_properties(estimator.batch_montecarlo PROPERTIES LABELS long)
+azt_test(estimator batch_heading_change DEPS azt::estimator azt::sim)
+# The simulator as oracle (tests may link sim; the estimator library may not).
+azt_test(estimator batch_sim_oracle DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.batch_sim_oracle PROPERTIES LABELS long)
+# azt calibrate against the simulator (calibration.yaml): 3 seeds within
+# 3 sigma, observability messages, the prior factor, a shaft with a prior.
+azt_test(estimator calibration_sim DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.calibration_sim PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-CalibrationEnsemble.*")
+# 30-run ensemble: empirical SD vs reported sigma.
+add_test(NAME estimator.calibration_ensemble COMMAND estimator_calibration_sim_test
+         --gtest_filter=CalibrationEnsemble.*)
+set_tests_properties(estimator.calibration_ensemble PROPERTIES LABELS long)
+# Gauss-Markov bias drift and transport rate (issue 5, "The model").
+azt_test(estimator batch_drift DEPS azt::estimator)
+azt_test(estimator batch_drift_oracle DEPS azt::estimator azt::sim)
+# The noise-free checks run everywhere; the Monte Carlo runs (minutes) in
+# the normal build only, labelled long.
+set_tests_properties(estimator.batch_drift_oracle PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-*Long.*")
+add_test(NAME estimator.batch_drift_oracle_long
+         COMMAND estimator_batch_drift_oracle_test --gtest_filter=*Long.*)
+set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES LABELS long)
+# Model tests that act (issue 11): group tests, snooping stop rule, the
+# Euler transfer w-tests, and the issue's three cases on the simulator.
+azt_test(estimator model_tests DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.model_tests PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-ModelTestsLong.*")
+add_test(NAME estimator.model_tests_long COMMAND estimator_model_tests_test
+         --gtest_filter=ModelTestsLong.*)
+set_tests_properties(estimator.model_tests_long PROPERTIES LABELS long)
+# The batch's knot chain: turning rest edges moved into the ride, readings
+# in them tied to their own epoch (docs/rests.md).
+azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
+
+# The longest tests first (ctest starts them in descending COST, seconds
+# measured on 2 cores).
+set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES COST 90)
+set_tests_properties(estimator.calibration_ensemble PROPERTIES COST 60)
