@@ -32,7 +32,12 @@ src="$(find "$work" -mindepth 1 -maxdepth 1 -type d | head -n 1)"
 start=$(date +%s)
 # The compiler launcher of the azt build (ccache) is not passed on: this is
 # a separate project with its own cache-free build.
-cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Without optimisation: the tests adjust networks of a few points, where
+# gama-local's speed does not matter, and -O0 compiles in about a third of
+# the CPU time of its default -O3 (CI builds it once per run).
+cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release \
+  "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -DNDEBUG" "-DCMAKE_C_FLAGS_RELEASE=-O0 -DNDEBUG" \
+  >/dev/null
 nice cmake --build "$work/build" --target gama-local -j "$jobs" >/dev/null
 mv "$work/build/gama-local" "$out_dir/gama-local.tmp"
 mv "$out_dir/gama-local.tmp" "$out_dir/gama-local"

@@ -39,6 +39,22 @@ inline int MonteCarloRuns(int ci_runs) {
   return ci_runs;
 }
 
+// Statistical ensembles (tens of seeds through code that other tests run
+// once) are skipped under AddressSanitizer: the sanitizers check memory and
+// undefined behaviour along code paths, an ensemble adds no path, only ten
+// to fifty times the run time under the sanitizers. The normal build runs
+// them in full.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kUnderSanitizers = true;
+#else
+inline constexpr bool kUnderSanitizers = false;
+#endif
+#define AZT_SKIP_ENSEMBLE_UNDER_SANITIZERS()                              \
+  if (::azt::test::kUnderSanitizers)                                      \
+  GTEST_SKIP() << "statistical ensemble: runs in the normal build, its "  \
+                  "code paths are covered under the sanitizers by the "   \
+                  "single-run tests"
+
 // Folder that holds docs/.md, data/ and paper/ (the ../shared beside the
 // checkout, or $AZT_SHARED_DIR).
 inline std::string SharedDir() {

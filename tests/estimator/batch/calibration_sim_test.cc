@@ -93,7 +93,10 @@ void Print(const CalRun& r, std::uint64_t seed) {
 
 TEST(CalibrationOracle, WithinThreeSigmaOfTruthOverSeeds) {
   const Scenario s = Example("calibration.yaml");
-  for (std::uint64_t seed : {1, 2, 3}) {
+  // One seed under the sanitizers (the same code paths), three otherwise.
+  const int seeds = test::kUnderSanitizers ? 1 : 3;
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds);
+       ++seed) {
     const CalRun r = Calibrate(s, seed);
     Print(r, seed);
     const auto& c = r.cal;
