@@ -58,3 +58,6 @@ set_tests_properties(sim.rests_montecarlo PROPERTIES LABELS long)
 set_tests_properties(sim.gross_error_montecarlo PROPERTIES COST 150)
 set_tests_properties(sim.monte_carlo_long PROPERTIES COST 50)
 set_tests_properties(sim.mistakes PROPERTIES COST 40)
+# sim/planner.h: closed-form cases and a small Monte Carlo of the batch
+# method (AZT_MC_RUNS for more runs).
+azt_test(sim planner DEPS azt::sim azt::estimator)
