@@ -285,6 +285,71 @@ inline const char* FieldEnd(const char* p, const char* e, char sep) {
   return c ? static_cast<const char*>(c) : e;
 }
 
+// Units of the header's columns (in parentheses): the factor to SI, and
+// for the gyros whether the columns hold angles per sample (delta).
+// False for a unit not accepted.
+bool TimeUnitToS(const std::string& unit, double* to_s) {
+  if (unit.empty() || unit == "s" || unit == "sec") {
+    *to_s = 1.0;
+  } else if (unit == "ms") {
+    *to_s = 1e-3;
+  } else if (unit == "us" || unit == "\xc2\xb5s" || unit == "\xce\xbcs") {
+    *to_s = 1e-6;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool GyroUnitToRad(const std::string& unit, double* to_rad, bool* delta) {
+  *delta = false;
+  *to_rad = 1.0;
+  if (unit == "deg/s" || unit == "\xc2\xb0/s" || unit == "dps") {
+    *to_rad = kRadPerDeg;
+  } else if (unit == "rad/s") {
+    *to_rad = 1.0;
+  } else if (unit == "deg" || unit == "\xc2\xb0") {
+    *to_rad = kRadPerDeg;
+    *delta = true;
+  } else if (unit == "rad") {
+    *delta = true;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool AccelUnitToMS2(const std::string& unit, double* to_m_s2) {
+  if (unit == "g") {
+    *to_m_s2 = kStandardGravityMPerS2;
+  } else if (unit == "m/s^2" || unit == "m/s2" || unit == "m/s\xc2\xb2" ||
+             unit == "m/s/s") {
+    *to_m_s2 = 1.0;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// The required columns the header lacks ("" when none): the gyros, the
+// accelerometers, and a Time or Sequence column.
+std::string MissingColumns(const int col_gyro[3], const int col_accel[3],
+                           int col_time, int col_sequence) {
+  std::string missing;
+  for (int k = 0; k < 3; ++k) {
+    if (col_gyro[k] < 0)
+      missing +=
+          std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
+    if (col_accel[k] < 0)
+      missing +=
+          std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
+  }
+  if (col_time < 0 && col_sequence < 0) {
+    missing += std::string(missing.empty() ? "" : ", ") + "Time or Sequence";
+  }
+  return missing;
+}
+
 }  // namespace
 
 void AdviseHugePages(std::vector<ImuSample>* samples) {
@@ -547,15 +612,7 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     switch (role) {
       case kTime:
         set(&col_time_);
-        if (unit.empty() || unit == "s" || unit == "sec") {
-          time_to_s_ = 1.0;
-        } else if (unit == "ms") {
-          time_to_s_ = 1e-3;
-        } else if (unit == "us" || unit == "\xc2\xb5s" || unit == "\xce\xbcs") {
-          time_to_s_ = 1e-6;
-        } else {
-          fail_unit("s, ms or us");
-        }
+        if (!TimeUnitToS(unit, &time_to_s_)) fail_unit("s, ms or us");
         break;
       case kSequence:
         set(&col_sequence_);
@@ -566,16 +623,7 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
         set(&col_gyro_[role - kGyroX]);
         bool delta = false;
         double to_rad = 1.0;
-        if (unit == "deg/s" || unit == "\xc2\xb0/s" || unit == "dps") {
-          to_rad = kRadPerDeg;
-        } else if (unit == "rad/s") {
-          to_rad = 1.0;
-        } else if (unit == "deg" || unit == "\xc2\xb0") {
-          to_rad = kRadPerDeg;
-          delta = true;
-        } else if (unit == "rad") {
-          delta = true;
-        } else {
+        if (!GyroUnitToRad(unit, &to_rad, &delta)) {
           fail_unit("deg/s, rad/s, deg or rad");
         }
         if (role != kGyroX &&
@@ -594,14 +642,7 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
       case kAccelZ: {
         set(&col_accel_[role - kAccelX]);
         double to_m_s2 = 1.0;
-        if (unit == "g") {
-          to_m_s2 = kStandardGravityMPerS2;
-        } else if (unit == "m/s^2" || unit == "m/s2" || unit == "m/s\xc2\xb2" ||
-                   unit == "m/s/s") {
-          to_m_s2 = 1.0;
-        } else {
-          fail_unit("g or m/s^2");
-        }
+        if (!AccelUnitToMS2(unit, &to_m_s2)) fail_unit("g or m/s^2");
         if (role != kAccelX && to_m_s2 != accel_to_m_s2_ &&
             col_accel_[0] >= 0) {
           Fail(b, p,
@@ -625,18 +666,8 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     p = fe + 1;
   }
   n_columns_ = index;
-  std::string missing;
-  for (int k = 0; k < 3; ++k) {
-    if (col_gyro_[k] < 0)
-      missing +=
-          std::string(missing.empty() ? "" : ", ") + kRoleNames[kGyroX + k];
-    if (col_accel_[k] < 0)
-      missing +=
-          std::string(missing.empty() ? "" : ", ") + kRoleNames[kAccelX + k];
-  }
-  if (col_time_ < 0 && col_sequence_ < 0) {
-    missing += std::string(missing.empty() ? "" : ", ") + "Time or Sequence";
-  }
+  const std::string missing =
+      MissingColumns(col_gyro_, col_accel_, col_time_, col_sequence_);
   if (!missing.empty()) {
     throw InputError(path_, static_cast<int>(line_),
                      "header row lacks the column(s) " + missing +
