@@ -166,18 +166,13 @@ ErrorStats ComputeErrorStats(const std::vector<double>& v) {
   return s;
 }
 
-MonteCarloResult RunMonteCarlo(const Scenario& scenario,
-                               const MonteCarloOptions& options) {
-  if (options.runs < 1) {
-    throw InputError(scenario.source_file, 0, "Monte Carlo needs >= 1 run");
-  }
-  const auto t_start = std::chrono::steady_clock::now();
-  MonteCarloResult result;
-  result.runs = options.runs;
-  result.base_seed = options.seed.value_or(scenario.seed);
+namespace {
 
-  fs::path work = options.work_dir;
-  bool own_work = false;
+// The scratch folder of the runs: the given one (created if needed), else
+// a fresh one under $TMPDIR (*own: remove it after).
+fs::path MakeWorkFolder(const std::string& work_dir, bool* own) {
+  fs::path work = work_dir;
+  *own = false;
   if (work.empty()) {
     const char* tmp = std::getenv("TMPDIR");
     std::string templ = std::string(tmp ? tmp : "/tmp") + "/azt_mc_XXXXXX";
@@ -185,13 +180,21 @@ MonteCarloResult RunMonteCarlo(const Scenario& scenario,
       throw InputError(templ, 0, "cannot create a scratch folder");
     }
     work = templ;
-    own_work = true;
+    *own = true;
   } else {
     std::error_code ec;
     fs::create_directories(work, ec);
     if (ec) throw InputError(work.string(), 0, "cannot create: " + ec.message());
   }
+  return work;
+}
 
+// Every run on a pool of threads, run i with seed base + i in work/run<i>
+// (removed after unless keep_files). Throws for the first run that failed
+// to simulate: a simulation that fails fails for every seed.
+std::vector<RunOutcome> RunAll(const Scenario& scenario,
+                               const MonteCarloOptions& options,
+                               std::uint64_t base_seed, const fs::path& work) {
   std::vector<RunOutcome> outcomes(options.runs);
   std::vector<std::string> run_errors(options.runs);
   std::atomic<int> next{0};
@@ -203,7 +206,7 @@ MonteCarloResult RunMonteCarlo(const Scenario& scenario,
       if (i >= options.runs) return;
       const fs::path dir = work / ("run" + std::to_string(i));
       try {
-        outcomes[i] = RunOne(scenario, options, result.base_seed + i, dir);
+        outcomes[i] = RunOne(scenario, options, base_seed + i, dir);
       } catch (const std::exception& e) {
         run_errors[i] = e.what();
       }
@@ -222,77 +225,115 @@ MonteCarloResult RunMonteCarlo(const Scenario& scenario,
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  if (own_work && !options.keep_files) {
-    std::error_code ec;
-    fs::remove_all(work, ec);
-  }
   for (int i = 0; i < options.runs; ++i) {
     if (!run_errors[i].empty()) {
-      // A simulation that fails fails for every seed: a bad scenario.
       throw InputError(scenario.source_file, 0,
                        "Monte Carlo run " + std::to_string(i) + ": " +
                            run_errors[i]);
     }
   }
+  return outcomes;
+}
 
+// Data snooping of method m over the runs (batch only).
+void AddSnoopingStats(const std::vector<RunOutcome>& outcomes, std::size_t m,
+                      MethodStats* ms) {
+  for (const RunOutcome& o : outcomes) {
+    const auto& sn = o.methods[m].snooping;
+    if (!sn) continue;
+    ms->snooping.push_back(*sn);
+    if (sn->injected > 0) {
+      ++ms->runs_with_gross_error;
+      if (sn->detected == sn->injected) ++ms->runs_gross_error_removed;
+    }
+    if (sn->false_alarms > 0) ++ms->runs_with_false_alarm;
+    ms->mean_w_tests += sn->w_tests;
+    ms->mean_mdb_mgon += sn->mdb_mean_mgon;
+  }
+  if (!ms->snooping.empty()) {
+    ms->mean_w_tests /= static_cast<double>(ms->snooping.size());
+    ms->mean_mdb_mgon /= static_cast<double>(ms->snooping.size());
+  }
+}
+
+// The statistics of method m: errors pooled and per direction (in the
+// order first met), failures, model tests, data snooping.
+MethodStats SummariseMethod(const std::vector<RunOutcome>& outcomes,
+                            std::size_t m, Method method) {
+  MethodStats ms;
+  ms.method = method;
+  std::vector<std::pair<std::string, std::string>> order;
+  std::map<std::pair<std::string, std::string>, std::vector<double>> by_dir;
+  double sigma_sum = 0.0;
+  for (const RunOutcome& o : outcomes) {
+    const RunOutcome::PerMethod& pm = o.methods[m];
+    for (std::size_t k = 0; k < pm.errors_mgon.size(); ++k) {
+      ms.errors_mgon.push_back(pm.errors_mgon[k]);
+      sigma_sum += pm.sigma_mgon[k];
+      auto& v = by_dir[pm.directions[k]];
+      if (v.empty()) order.push_back(pm.directions[k]);
+      v.push_back(pm.errors_mgon[k]);
+    }
+    ms.failed_sets += static_cast<int>(pm.failures.size());
+    if (pm.processed) {
+      ++ms.runs_processed;
+      if (pm.model_rejected) {
+        ++ms.runs_model_rejected;
+        if (ms.rejections.size() < 5) ms.rejections.push_back(pm.first_rejection);
+      } else if (pm.warnings) {
+        ++ms.runs_with_warnings;
+      }
+    }
+    for (const std::string& f : pm.failures) {
+      if (ms.failures.size() < 5) ms.failures.push_back(f);
+    }
+  }
+  AddSnoopingStats(outcomes, m, &ms);
+  ms.error = ComputeErrorStats(ms.errors_mgon);
+  if (!ms.errors_mgon.empty()) {
+    ms.mean_predicted_sigma_mgon =
+        sigma_sum / static_cast<double>(ms.errors_mgon.size());
+  }
+  for (const auto& d : order) {
+    DirectionErrorStats ds;
+    ds.from = d.first;
+    ds.to = d.second;
+    ds.error = ComputeErrorStats(by_dir[d]);
+    ms.by_transfer.push_back(ds);
+  }
+  return ms;
+}
+
+}  // namespace
+
+MonteCarloResult RunMonteCarlo(const Scenario& scenario,
+                               const MonteCarloOptions& options) {
+  if (options.runs < 1) {
+    throw InputError(scenario.source_file, 0, "Monte Carlo needs >= 1 run");
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  MonteCarloResult result;
+  result.runs = options.runs;
+  result.base_seed = options.seed.value_or(scenario.seed);
+  bool own_work = false;
+  const fs::path work = MakeWorkFolder(options.work_dir, &own_work);
+  std::vector<RunOutcome> outcomes;
+  try {
+    outcomes = RunAll(scenario, options, result.base_seed, work);
+  } catch (...) {
+    if (own_work && !options.keep_files) {
+      std::error_code ec;
+      fs::remove_all(work, ec);
+    }
+    throw;
+  }
+  if (own_work && !options.keep_files) {
+    std::error_code ec;
+    fs::remove_all(work, ec);
+  }
   for (std::size_t m = 0; m < options.methods.size(); ++m) {
-    MethodStats ms;
-    ms.method = options.methods[m];
-    std::vector<std::pair<std::string, std::string>> order;
-    std::map<std::pair<std::string, std::string>, std::vector<double>> by_dir;
-    double sigma_sum = 0.0;
-    for (const RunOutcome& o : outcomes) {
-      const RunOutcome::PerMethod& pm = o.methods[m];
-      for (std::size_t k = 0; k < pm.errors_mgon.size(); ++k) {
-        ms.errors_mgon.push_back(pm.errors_mgon[k]);
-        sigma_sum += pm.sigma_mgon[k];
-        auto& v = by_dir[pm.directions[k]];
-        if (v.empty()) order.push_back(pm.directions[k]);
-        v.push_back(pm.errors_mgon[k]);
-      }
-      ms.failed_sets += static_cast<int>(pm.failures.size());
-      if (pm.processed) {
-        ++ms.runs_processed;
-        if (pm.model_rejected) {
-          ++ms.runs_model_rejected;
-          if (ms.rejections.size() < 5) ms.rejections.push_back(pm.first_rejection);
-        } else if (pm.warnings) {
-          ++ms.runs_with_warnings;
-        }
-      }
-      for (const std::string& f : pm.failures) {
-        if (ms.failures.size() < 5) ms.failures.push_back(f);
-      }
-    }
-    for (const RunOutcome& o : outcomes) {
-      const auto& sn = o.methods[m].snooping;
-      if (!sn) continue;
-      ms.snooping.push_back(*sn);
-      if (sn->injected > 0) {
-        ++ms.runs_with_gross_error;
-        if (sn->detected == sn->injected) ++ms.runs_gross_error_removed;
-      }
-      if (sn->false_alarms > 0) ++ms.runs_with_false_alarm;
-      ms.mean_w_tests += sn->w_tests;
-      ms.mean_mdb_mgon += sn->mdb_mean_mgon;
-    }
-    if (!ms.snooping.empty()) {
-      ms.mean_w_tests /= static_cast<double>(ms.snooping.size());
-      ms.mean_mdb_mgon /= static_cast<double>(ms.snooping.size());
-    }
-    ms.error = ComputeErrorStats(ms.errors_mgon);
-    if (!ms.errors_mgon.empty()) {
-      ms.mean_predicted_sigma_mgon =
-          sigma_sum / static_cast<double>(ms.errors_mgon.size());
-    }
-    for (const auto& d : order) {
-      DirectionErrorStats ds;
-      ds.from = d.first;
-      ds.to = d.second;
-      ds.error = ComputeErrorStats(by_dir[d]);
-      ms.by_transfer.push_back(ds);
-    }
-    result.methods.push_back(std::move(ms));
+    result.methods.push_back(
+        SummariseMethod(outcomes, m, options.methods[m]));
   }
   result.wall_s = std::chrono::duration<double>(
                       std::chrono::steady_clock::now() - t_start)

@@ -315,36 +315,22 @@ struct SetProgress {
   }
 };
 
-// Simulates set i (0-based) of n samples and writes its files.
-SetOutput SimulateSet(const Scenario& s, const SimulationOptions& options,
-                      std::uint64_t seed, int i, std::size_t n,
-                      const std::vector<ScenarioGrossError>& gross,
-                      SetProgress* progress) {
-  namespace fs = std::filesystem;
-  auto out_path = [&](const std::string& name) {
-    return (fs::path(options.out_dir) / name).string();
-  };
-  SetOutput out;
-  SimulatedSet& set = out.set;
-  set.name = SetName(i);
-  set.imu_file = set.name + "_imu.csv";
-  set.tps_file = set.name + "_tps.txt";
-  set.time_origin_s = s.sets.time_origin_s + i * s.sets.time_step_s;
-  for (const ScenarioStaticPeriod& p : s.static_periods) {
-    set.static_intervals_s.emplace_back(p.t0_s + set.time_origin_s,
-                                        p.t1_s + set.time_origin_s);
-  }
-  const Trajectory traj = SetTrajectory(s, seed, i);
+// The IMU samples of set i along its trajectory, with the IMU errors
+// drawn for the set: kept in set->samples when asked, and written to the
+// CSV log when writing files (returned uncommitted: the caller commits it
+// when the whole set succeeded; null without files).
+std::unique_ptr<KvhCsvWriter> SimulateImuSamples(const Scenario& s, const SimulationOptions& options,
+                        std::uint64_t seed, int i, std::size_t n,
+                        const Trajectory& traj, const std::string& imu_path,
+                        SetProgress* progress, SimulatedSet* set) {
   ImuErrorGenerator errors(s.imu, s.rate_hz, seed, i,
                            s.sets.new_switch_on_per_set);
-  set.drawn = errors.drawn();
-
+  set->drawn = errors.drawn();
   std::unique_ptr<KvhCsvWriter> writer;
   if (options.write_files) {
-    writer =
-        std::make_unique<KvhCsvWriter>(out_path(set.imu_file), s.rate_hz);
+    writer = std::make_unique<KvhCsvWriter>(imu_path, s.rate_hz);
   }
-  if (options.keep_samples) set.samples.reserve(n);
+  if (options.keep_samples) set->samples.reserve(n);
   ImuSample sample;
   sample.temperature_c = kSimulatedTemperatureC;
   sample.status = kKvhStatusValid;
@@ -355,17 +341,26 @@ SetOutput SimulateSet(const Scenario& s, const SimulationOptions& options,
         !x.v_n_m_s.isZero(0.0) || !x.euler_rate_rad_s.isZero(0.0);
     errors.Apply(x.omega_ib_c_rad_s, x.f_ib_c_m_s2, moving,
                  &sample.omega_ib_c_rad_s, &sample.f_ib_c_m_s2);
-    sample.time_s = t_s + set.time_origin_s;
+    sample.time_s = t_s + set->time_origin_s;
     sample.sequence = static_cast<std::int16_t>(k % 128);
     if (writer) writer->Write(sample);
-    if (options.keep_samples) set.samples.push_back(sample);
+    if (options.keep_samples) set->samples.push_back(sample);
     if (options.progress && ((k + 1) % kProgressEverySamples) == 0) {
       progress->Add(kProgressEverySamples);
     }
   }
-  set.num_samples = static_cast<long>(n);
+  set->num_samples = static_cast<long>(n);
+  return writer;
+}
 
-  // Autocollimation readings at the true attitude (docs/conventions.md).
+// Autocollimation readings at the true attitude (docs/conventions.md)
+// plus N(0, sigma_AC) noise and the scenario's gross errors of this set
+// (recorded in out->gross_errors); returns the periods read, in order.
+std::vector<int> SimulateReadings(const Scenario& s, std::uint64_t seed, int i,
+                                  const Trajectory& traj,
+                                  const std::vector<ScenarioGrossError>& gross,
+                                  SetOutput* out) {
+  SimulatedSet& set = out->set;
   NormalRng tps_rng(seed, kTpsStreamKind, static_cast<std::uint32_t>(i) + 1,
                     0, 0);
   std::vector<int> read_periods;
@@ -406,11 +401,17 @@ SetOutput SimulateSet(const Scenario& s, const SimulationOptions& options,
         inj.reading = g.reading;
         inj.time_s = reading.time_s;
         inj.hz_rad = g.hz_rad;
-        out.gross_errors.push_back(inj);
+        out->gross_errors.push_back(inj);
       }
       set.readings.push_back(reading);
     }
   }
+  return read_periods;
+}
+
+// The true transfer between each two consecutive periods read.
+void AddTrueTransfers(const Scenario& s, int i,
+                      const std::vector<int>& read_periods, SetOutput* out) {
   for (std::size_t q = 1; q < read_periods.size(); ++q) {
     const ScenarioStaticPeriod& a =
         s.static_periods[static_cast<std::size_t>(read_periods[q - 1])];
@@ -430,8 +431,35 @@ SetOutput SimulateSet(const Scenario& s, const SimulationOptions& options,
             .orientation_rad;
     t.orientation_offset_rad =
         GonToRad(WrapGonSymmetric(RadToGon(o_to - o_from)));
-    out.transfers.push_back(t);
+    out->transfers.push_back(t);
   }
+}
+
+// Simulates set i (0-based) of n samples and writes its files.
+SetOutput SimulateSet(const Scenario& s, const SimulationOptions& options,
+                      std::uint64_t seed, int i, std::size_t n,
+                      const std::vector<ScenarioGrossError>& gross,
+                      SetProgress* progress) {
+  namespace fs = std::filesystem;
+  auto out_path = [&](const std::string& name) {
+    return (fs::path(options.out_dir) / name).string();
+  };
+  SetOutput out;
+  SimulatedSet& set = out.set;
+  set.name = SetName(i);
+  set.imu_file = set.name + "_imu.csv";
+  set.tps_file = set.name + "_tps.txt";
+  set.time_origin_s = s.sets.time_origin_s + i * s.sets.time_step_s;
+  for (const ScenarioStaticPeriod& p : s.static_periods) {
+    set.static_intervals_s.emplace_back(p.t0_s + set.time_origin_s,
+                                        p.t1_s + set.time_origin_s);
+  }
+  const Trajectory traj = SetTrajectory(s, seed, i);
+  std::unique_ptr<KvhCsvWriter> writer = SimulateImuSamples(
+      s, options, seed, i, n, traj, out_path(set.imu_file), progress, &set);
+  const std::vector<int> read_periods =
+      SimulateReadings(s, seed, i, traj, gross, &out);
+  AddTrueTransfers(s, i, read_periods, &out);
   if (writer) writer->Commit();
   if (options.write_files) WriteTpsText(out_path(set.tps_file), set.readings);
   return out;
