@@ -19,6 +19,7 @@ azt_library(estimator
     process_report.cc
     report_html.cc
     psd.cc
+    noise/gap_bridge.cc
     result.cc
     transfer.cc
     batch/batch_report.cc

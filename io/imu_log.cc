@@ -41,6 +41,13 @@ long ImuLogStatistics::ObserveSequence(int sequence, double expected_steps) {
   return missing;
 }
 
+long ImuLogStatistics::ObserveTimeStep(double expected_steps) {
+  if (!(expected_steps >= 3.0)) return 0;
+  const long missing = std::lround(expected_steps) - 1;
+  RecordGap(missing);
+  return missing;
+}
+
 void ImuLogStatistics::RecordGap(long count) {
   missing_ += count;
   gaps_.push_back({last_time_s_, count});

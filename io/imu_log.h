@@ -94,6 +94,10 @@ class ImuLogStatistics {
   long ObserveSequence(int sequence, double expected_steps);
   // Records a gap found without a sequence counter.
   void RecordGap(long count);
+  // A log without a sequence counter: a time step of expected_steps (time
+  // step x nominal rate) of 3 or more nominal intervals is a gap of
+  // round(expected_steps) - 1 samples, recorded; returns it (0 for none).
+  long ObserveTimeStep(double expected_steps);
   void Add(const ImuSample& s);
 
   // Appends the statistics of `later`, gathered from the samples that

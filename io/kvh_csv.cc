@@ -740,8 +740,7 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
                              : 0.0;
     stats_.ObserveSequence(static_cast<int>(sequence), steps);
   } else if (!first && nominal_rate_hz_ > 0.0) {
-    const double steps = (t_s - last_time_s_) * nominal_rate_hz_;
-    if (steps >= 3.0) stats_.RecordGap(std::lround(steps) - 1);
+    stats_.ObserveTimeStep((t_s - last_time_s_) * nominal_rate_hz_);
   }
   if (col_time_ < 0) {
     t_s = static_cast<double>(stats_.samples() + stats_.missing()) /
@@ -888,8 +887,7 @@ bool KvhCsvReader::AppendPart(const KvhCsvReader& later,
                                  : 0.0;
       stats_.ObserveSequence(later.stats_.first_sequence(), steps);
     } else if (nominal_rate_hz_ > 0.0) {
-      const double steps = (t_s - last_time_s_) * nominal_rate_hz_;
-      if (steps >= 3.0) stats_.RecordGap(std::lround(steps) - 1);
+      stats_.ObserveTimeStep((t_s - last_time_s_) * nominal_rate_hz_);
     }
   }
   stats_.Append(later.stats_);

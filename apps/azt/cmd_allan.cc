@@ -29,6 +29,7 @@
 #include "apps/azt/common_flags.h"
 #include "apps/azt/plots.h"
 #include "estimator/allan.h"
+#include "estimator/noise/gap_bridge.h"
 #include "estimator/psd.h"
 #include "io/atomic_file.h"
 #include "io/errors.h"
@@ -135,10 +136,8 @@ class Feeder {
   // The `missing` samples before s, interpolated from the previous one.
   void Bridge(const ImuSample& s, long missing) {
     if (have_previous_ && missing > 0) {
-      for (long j = 1; j <= missing; ++j) {
-        const double a = double(j) / double(missing + 1);
-        Push(((1.0 - a) * previous_ + a * s.omega_ib_c_rad_s).eval());
-      }
+      BridgeGap(previous_, s.omega_ib_c_rad_s, missing,
+                [this](const Eigen::Vector3d& w) { Push(w); });
       bridged_ += missing;
       ++bridged_gaps_;
     }
@@ -159,48 +158,21 @@ class Feeder {
   long bridged_gaps_ = 0;
 };
 
-// Missing samples between two rows from the sequence counter (modulus),
-// resolved with the time step when that spans more than a counter period.
-// Without a counter, a time step of 3 or more nominal intervals is a gap,
-// as the readers count it (io/kvh_csv.h).
-long MissingBetween(int previous_sequence, int sequence, int modulus,
-                    double dt_s, double rate_hz) {
-  if (previous_sequence < 0 || sequence < 0) {
-    if (!(rate_hz > 0.0 && std::isfinite(dt_s))) return 0;
-    const long steps = std::lround(dt_s * rate_hz);
-    return dt_s * rate_hz >= 3.0 - 1e-6 ? steps - 1 : 0;
-  }
-  long gap = ((sequence - previous_sequence - 1) % modulus + modulus) % modulus;
-  if (rate_hz > 0.0 && std::isfinite(dt_s)) {
-    const long expected = std::lround(dt_s * rate_hz) - 1;
-    if (expected >= modulus) {
-      gap += modulus * std::lround(double(expected - gap) / modulus);
-    }
-  }
-  return gap;
-}
-
-// The rows of one reader through a Feeder, gaps bridged from the sequence
-// counter and the time step.
+// The rows of one reader through a Feeder, gaps counted as the reader
+// counts them (estimator/noise/gap_bridge.h).
 struct RowFeed {
-  explicit RowFeed(AllanAccumulator* allan) : feeder(allan, nullptr) {}
+  RowFeed(AllanAccumulator* allan, double nominal_rate_hz)
+      : feeder(allan, nullptr), gaps(128, nominal_rate_hz) {}
   Feeder feeder;
-  int previous_sequence = -1;
-  double previous_time_s = 0.0;
+  SequenceGapCounter gaps;
   long rows = 0;
   ImuSample first_row;
 
-  void Row(const ImuSample& s, double nominal_rate_hz) {
-    const long missing =
-        rows == 0 ? 0
-                  : MissingBetween(previous_sequence, s.sequence, 128,
-                                   s.time_s - previous_time_s,
-                                   nominal_rate_hz);
+  void Row(const ImuSample& s) {
+    const long missing = gaps.MissingBefore(s);
     if (rows == 0) first_row = s;
     ++rows;
     feeder.Add(s, missing);
-    previous_sequence = s.sequence;
-    previous_time_s = s.time_s;
   }
 };
 
@@ -223,10 +195,10 @@ bool FeedCsvInTwoParts(const std::string& path, const ImuReadOptions& options,
   first.LimitTo(split);
   const double rate_hz = first.nominal_rate_hz();
   AllanAccumulator allan1(3), allan2(3);
-  RowFeed part1(&allan1), part2(&allan2);
+  RowFeed part1(&allan1, rate_hz), part2(&allan2, rate_hz);
   ImuSample s;
   if (!first.Next(&s)) return false;
-  part1.Row(s, rate_hz);
+  part1.Row(s);
   allan2.StartAfter(allan1);
   KvhCsvReader second(options);
   second.OpenPart(first, split);
@@ -234,13 +206,13 @@ bool FeedCsvInTwoParts(const std::string& path, const ImuReadOptions& options,
   std::thread worker([&]() {
     try {
       ImuSample x;
-      while (second.Next(&x)) part2.Row(x, rate_hz);
+      while (second.Next(&x)) part2.Row(x);
     } catch (...) {
       second_error = std::current_exception();
     }
   });
   try {
-    while (first.Next(&s)) part1.Row(s, rate_hz);
+    while (first.Next(&s)) part1.Row(s);
   } catch (const InputError&) {
     worker.join();
     // Only when blank lines alone follow the split could this row be the
@@ -256,9 +228,7 @@ bool FeedCsvInTwoParts(const std::string& path, const ImuReadOptions& options,
   if (part2.rows > 0) {
     if (!first.AppendPart(second, part2.first_row)) return false;
     const ImuSample& f2 = part2.first_row;
-    part1.feeder.Bridge(
-        f2, MissingBetween(part1.previous_sequence, f2.sequence, 128,
-                           f2.time_s - part1.previous_time_s, rate_hz));
+    part1.feeder.Bridge(f2, part1.gaps.MissingBefore(f2));
     allan1.Append(&allan2);
   }
   *allan = std::move(allan1);
@@ -485,20 +455,8 @@ int RunAllan(const std::vector<std::string>& positional) {
     KvhCsvReader reader(read_options);
     reader.Open(path);
     ImuSample s;
-    int previous_sequence = -1;
-    double previous_time_s = 0.0;
-    bool first = true;
-    while (reader.Next(&s)) {
-      const long missing = first
-                               ? 0
-                               : MissingBetween(previous_sequence, s.sequence,
-                                                128, s.time_s - previous_time_s,
-                                                reader.nominal_rate_hz());
-      first = false;
-      feeder.Add(s, missing);
-      previous_sequence = s.sequence;
-      previous_time_s = s.time_s;
-    }
+    SequenceGapCounter gaps(128, reader.nominal_rate_hz());
+    while (reader.Next(&s)) feeder.Add(s, gaps.MissingBefore(s));
     summary = reader.Summary();
   } else if (kind == FileKind::kKvhBinaryA || kind == FileKind::kKvhBinaryB) {
     if (FLAGS_rotation_format == "delta") {
@@ -507,18 +465,10 @@ int RunAllan(const std::vector<std::string>& positional) {
       throw UsageError{"--rotation_format must be 'rate' or 'delta'"};
     }
     summary = ReadKvhBinary(path, read_options);
-    int previous_sequence = -1;
-    double previous_time_s = 0.0;
-    bool first = true;
-    for (const ImuSample& s : summary.samples) {
-      feeder.Add(s, first ? 0
-                          : MissingBetween(previous_sequence, s.sequence, 256,
-                                           s.time_s - previous_time_s,
-                                           summary.measured_rate_hz));
-      first = false;
-      previous_sequence = s.sequence;
-      previous_time_s = s.time_s;
-    }
+    // As ReadKvhBinary counted them: with the nominal rate.
+    SequenceGapCounter gaps(256, read_options.nominal_rate_hz);
+    for (const ImuSample& s : summary.samples)
+      feeder.Add(s, gaps.MissingBefore(s));
     summary.samples.clear();
     summary.samples.shrink_to_fit();
   } else {
