@@ -94,3 +94,4 @@ set_tests_properties(estimator.calibration_ensemble PROPERTIES COST 60)
 # estimator/campaign_processing.h on a small simulated campaign (files,
 # rests, exclusions, errors with file:line, the Euler result).
 azt_test(estimator campaign_processing DEPS azt::estimator azt::sim)
+add_subdirectory(noise)
