@@ -80,6 +80,105 @@ void TestEuler1dAgainst3d(const CampaignData& data, const SetData& set,
   }
 }
 
+// The stations as a graph of transfers: each transfer's end points
+// (-1: a station not in the list) and approximate orientations, by
+// breadth-first search from the known stations (the datum).
+struct StationGraph {
+  std::vector<int> from, to;  // per transfer
+  std::vector<double> approx_rad;
+  std::vector<char> reached;
+};
+
+StationGraph ApproximateOrientations(
+    const std::vector<StationPrior>& stations,
+    const std::vector<TransferResult>& transfers) {
+  const std::size_t ns = stations.size();
+  std::map<std::string, std::size_t> idx;
+  for (std::size_t i = 0; i < ns; ++i) idx[stations[i].name] = i;
+  StationGraph g;
+  g.approx_rad.assign(ns, 0.0);
+  g.reached.assign(ns, 0);
+  std::queue<std::size_t> q;
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (stations[i].known) {
+      g.approx_rad[i] = stations[i].orientation_rad;
+      g.reached[i] = 1;
+      q.push(i);
+    }
+  }
+  g.from.resize(transfers.size());
+  g.to.resize(transfers.size());
+  for (std::size_t k = 0; k < transfers.size(); ++k) {
+    const auto f = idx.find(transfers[k].from), t = idx.find(transfers[k].to);
+    g.from[k] = f == idx.end() ? -1 : static_cast<int>(f->second);
+    g.to[k] = t == idx.end() ? -1 : static_cast<int>(t->second);
+  }
+  while (!q.empty()) {
+    const std::size_t i = q.front();
+    q.pop();
+    for (std::size_t k = 0; k < transfers.size(); ++k) {
+      const int a = g.from[k], c = g.to[k];
+      if (a < 0 || c < 0) continue;
+      if (a == static_cast<int>(i) && !g.reached[c]) {
+        g.approx_rad[c] = g.approx_rad[i] + transfers[k].orientation_offset_rad;
+        g.reached[c] = 1;
+        q.push(c);
+      } else if (c == static_cast<int>(i) && !g.reached[a]) {
+        g.approx_rad[a] = g.approx_rad[i] - transfers[k].orientation_offset_rad;
+        g.reached[a] = 1;
+        q.push(a);
+      }
+    }
+  }
+  return g;
+}
+
+// The transfers that connect two reached stations (`used`): design matrix
+// A (do_k = o_to - o_from) over the parameters `param`, reduced
+// observations l, and their covariance C (the given joint one, else the
+// transfers' own sigmas).
+struct TransferSystem {
+  std::vector<std::size_t> used;
+  Eigen::MatrixXd A, C;
+  Eigen::VectorXd l;
+};
+
+TransferSystem TransferObservations(const std::vector<TransferResult>& transfers,
+                                    const Eigen::MatrixXd& covariance_rad2,
+                                    const StationGraph& g,
+                                    const std::vector<int>& param, int np) {
+  TransferSystem sys;
+  for (std::size_t k = 0; k < transfers.size(); ++k) {
+    const int a = g.from[k], c = g.to[k];
+    if (a < 0 || c < 0 || !g.reached[a] || !g.reached[c] || a == c) continue;
+    sys.used.push_back(k);
+  }
+  const Eigen::Index nu = static_cast<Eigen::Index>(sys.used.size());
+  const bool full_cov =
+      covariance_rad2.rows() == static_cast<Eigen::Index>(transfers.size()) &&
+      covariance_rad2.cols() == static_cast<Eigen::Index>(transfers.size());
+  sys.A = Eigen::MatrixXd::Zero(nu, np);
+  sys.l.resize(nu);
+  sys.C = Eigen::MatrixXd::Zero(nu, nu);
+  for (Eigen::Index u = 0; u < nu; ++u) {
+    const std::size_t k = sys.used[u];
+    if (param[g.to[k]] >= 0) sys.A(u, param[g.to[k]]) += 1.0;
+    if (param[g.from[k]] >= 0) sys.A(u, param[g.from[k]]) -= 1.0;
+    sys.l(u) = AngleDifferenceRad(transfers[k].orientation_offset_rad,
+                                  g.approx_rad[g.to[k]] -
+                                      g.approx_rad[g.from[k]]);
+    for (Eigen::Index v = 0; v < nu; ++v) {
+      if (full_cov) {
+        sys.C(u, v) = covariance_rad2(k, sys.used[v]);
+      } else if (u == v) {
+        const double s = transfers[k].sigma_rad;
+        sys.C(u, u) = s > 0.0 ? s * s : 1.0;
+      }
+    }
+  }
+  return sys;
+}
+
 }  // namespace
 
 std::vector<StationResult> CombineStations(
@@ -87,8 +186,6 @@ std::vector<StationResult> CombineStations(
     const std::vector<TransferResult>& transfers,
     const Eigen::MatrixXd& covariance_rad2, CombinationDetail* detail) {
   const std::size_t ns = stations.size();
-  std::map<std::string, std::size_t> idx;
-  for (std::size_t i = 0; i < ns; ++i) idx[stations[i].name] = i;
   std::vector<StationResult> out(ns);
   for (std::size_t i = 0; i < ns; ++i) {
     out[i].name = stations[i].name;
@@ -97,44 +194,13 @@ std::vector<StationResult> CombineStations(
     out[i].orientation_rad = std::numeric_limits<double>::quiet_NaN();
     out[i].sigma_rad = std::numeric_limits<double>::quiet_NaN();
   }
-  // Approximate orientations by breadth-first search from the datum.
-  std::vector<double> approx(ns, 0.0);
-  std::vector<char> reached(ns, 0);
-  std::queue<std::size_t> q;
-  for (std::size_t i = 0; i < ns; ++i) {
-    if (stations[i].known) {
-      approx[i] = stations[i].orientation_rad;
-      reached[i] = 1;
-      q.push(i);
-    }
-  }
-  std::vector<int> from(transfers.size()), to(transfers.size());
-  for (std::size_t k = 0; k < transfers.size(); ++k) {
-    const auto f = idx.find(transfers[k].from), t = idx.find(transfers[k].to);
-    from[k] = f == idx.end() ? -1 : static_cast<int>(f->second);
-    to[k] = t == idx.end() ? -1 : static_cast<int>(t->second);
-  }
-  while (!q.empty()) {
-    const std::size_t i = q.front();
-    q.pop();
-    for (std::size_t k = 0; k < transfers.size(); ++k) {
-      if (from[k] < 0 || to[k] < 0) continue;
-      if (from[k] == static_cast<int>(i) && !reached[to[k]]) {
-        approx[to[k]] = approx[i] + transfers[k].orientation_offset_rad;
-        reached[to[k]] = 1;
-        q.push(to[k]);
-      } else if (to[k] == static_cast<int>(i) && !reached[from[k]]) {
-        approx[from[k]] = approx[i] - transfers[k].orientation_offset_rad;
-        reached[from[k]] = 1;
-        q.push(from[k]);
-      }
-    }
-  }
-  // Parameters: reached stations that are not fixed.
+  const StationGraph g = ApproximateOrientations(stations, transfers);
+  // Parameters: reached stations that are not fixed; known stations with
+  // a sigma are weighted priors.
   std::vector<int> param(ns, -1);
   int np = 0;
   for (std::size_t i = 0; i < ns; ++i) {
-    if (!reached[i]) continue;
+    if (!g.reached[i]) continue;
     const bool fixed = stations[i].known && !(stations[i].sigma_rad > 0.0);
     if (!fixed) param[i] = np++;
   }
@@ -145,50 +211,22 @@ std::vector<StationResult> CombineStations(
       const double w = 1.0 / (stations[i].sigma_rad * stations[i].sigma_rad);
       N(param[i], param[i]) += w;
       b(param[i]) +=
-          w * AngleDifferenceRad(stations[i].orientation_rad, approx[i]);
+          w * AngleDifferenceRad(stations[i].orientation_rad, g.approx_rad[i]);
     }
   }
-  // The transfers that connect two reached stations: design matrix A
-  // (do_k = o_to - o_from), reduced observations l, and their covariance.
-  std::vector<std::size_t> used;
-  for (std::size_t k = 0; k < transfers.size(); ++k) {
-    const int a = from[k], c = to[k];
-    if (a < 0 || c < 0 || !reached[a] || !reached[c] || a == c) continue;
-    used.push_back(k);
-  }
-  const Eigen::Index nu = static_cast<Eigen::Index>(used.size());
-  const bool full_cov =
-      covariance_rad2.rows() == static_cast<Eigen::Index>(transfers.size()) &&
-      covariance_rad2.cols() == static_cast<Eigen::Index>(transfers.size());
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nu, np);
-  Eigen::VectorXd l(nu);
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(nu, nu);
-  for (Eigen::Index u = 0; u < nu; ++u) {
-    const std::size_t k = used[u];
-    if (param[to[k]] >= 0) A(u, param[to[k]]) += 1.0;
-    if (param[from[k]] >= 0) A(u, param[from[k]]) -= 1.0;
-    l(u) = AngleDifferenceRad(transfers[k].orientation_offset_rad,
-                              approx[to[k]] - approx[from[k]]);
-    for (Eigen::Index v = 0; v < nu; ++v) {
-      if (full_cov) {
-        C(u, v) = covariance_rad2(k, used[v]);
-      } else if (u == v) {
-        const double s = transfers[k].sigma_rad;
-        C(u, u) = s > 0.0 ? s * s : 1.0;
-      }
-    }
-  }
-  if (nu > 0) {
+  const TransferSystem sys =
+      TransferObservations(transfers, covariance_rad2, g, param, np);
+  if (!sys.used.empty()) {
     // The covariance is block diagonal (one block per set) and positive
     // definite; its Cholesky factor whitens A and l.
-    Eigen::LLT<Eigen::MatrixXd> llt(C);
+    Eigen::LLT<Eigen::MatrixXd> llt(sys.C);
     if (llt.info() != Eigen::Success) {
       throw std::invalid_argument(
           "CombineStations: the transfer covariance is not positive definite");
     }
-    const Eigen::MatrixXd WA = llt.solve(A);
-    N += A.transpose() * WA;
-    b += WA.transpose() * l;
+    const Eigen::MatrixXd WA = llt.solve(sys.A);
+    N += sys.A.transpose() * WA;
+    b += WA.transpose() * sys.l;
   }
   Eigen::VectorXd dx = Eigen::VectorXd::Zero(np);
   Eigen::MatrixXd Qxx = Eigen::MatrixXd::Zero(np, np);
@@ -198,19 +236,19 @@ std::vector<StationResult> CombineStations(
     Qxx = ldlt.solve(Eigen::MatrixXd::Identity(np, np));
   }
   if (detail != nullptr) {
-    detail->used = used;
-    detail->v_rad = A * dx - l;
-    detail->C_rad2 = C;
-    detail->Qvv_rad2 = C - A * Qxx * A.transpose();
+    detail->used = sys.used;
+    detail->v_rad = sys.A * dx - sys.l;
+    detail->C_rad2 = sys.C;
+    detail->Qvv_rad2 = sys.C - sys.A * Qxx * sys.A.transpose();
   }
   for (std::size_t i = 0; i < ns; ++i) {
-    if (!reached[i]) continue;
+    if (!g.reached[i]) continue;
     out[i].determined = true;
     if (param[i] < 0) {
       out[i].orientation_rad = WrapRad0To2Pi(stations[i].orientation_rad);
       out[i].sigma_rad = 0.0;
     } else {
-      out[i].orientation_rad = WrapRad0To2Pi(approx[i] + dx(param[i]));
+      out[i].orientation_rad = WrapRad0To2Pi(g.approx_rad[i] + dx(param[i]));
       out[i].sigma_rad = std::sqrt(std::max(0.0, Qxx(param[i], param[i])));
     }
   }
