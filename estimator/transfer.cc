@@ -245,35 +245,13 @@ Eigen::MatrixXd TransferCovarianceRad2(
   return c;
 }
 
-SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
-                     const TransferOptions& options) {
-  if (options.method == Method::kBatch) {
-    throw std::invalid_argument("ProcessSet: the Euler baseline has no batch");
-  }
-  const std::string& file = set.imu_file.empty() ? set.name : set.imu_file;
-  SetResult r;
-  r.name = set.name;
-  r.rate_hz = set.rate_hz;
-  r.samples = set.samples.size();
-  if (set.static_periods.empty()) {
-    throw InputError(file, 0,
-                     "set " + set.name +
-                         ": no static period found in the IMU log "
-                         "(give static_intervals or check the "
-                         "motion-detection thresholds)");
-  }
-  // Every station must be in the campaign.
-  for (const AcObservation& o : set.ac) {
-    if (FindStation(campaign, o.station) == nullptr) {
-      throw InputError(o.source_file, o.source_line,
-                       "station '" + o.station +
-                           "' is not listed under 'stations' of campaign " +
-                           campaign.name);
-    }
-  }
-  const std::vector<Occupation> occ = FindOccupations(set);
+namespace {
 
-  // Static period reports.
+// The set's rests as the report lists them: span, means, the readings
+// and stations of each.
+std::vector<StaticPeriodReport> StaticPeriodReports(
+    const SetData& set, const std::vector<Occupation>& occ) {
+  std::vector<StaticPeriodReport> reports;
   for (std::size_t p = 0; p < set.static_periods.size(); ++p) {
     const PeriodMeans m =
         ComputePeriodMeans(set.samples, set.static_periods[p]);
@@ -289,8 +267,189 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
         rep.stations.push_back(o.station);
       }
     }
-    r.static_periods.push_back(rep);
+    reports.push_back(rep);
   }
+  return reports;
+}
+
+// Alignment on the first static period (its means `al`), then the
+// integration of the whole set: 1-D from the z-gyro bias, 3-D from the
+// alignment (heading by the external azimuth of the first occupation when
+// it is there at a known station with delta known, else gyrocompassing).
+HeadingTrack AlignAndIntegrate(const CampaignData& campaign,
+                               const SetData& set,
+                               const std::vector<Occupation>& occ,
+                               Method method, const PeriodMeans& al,
+                               AlignmentReport* alignment) {
+  const StaticPeriod& first = set.static_periods.front();
+  const double lat = campaign.site.latitude_rad;
+  alignment->period = 0;
+  alignment->duration_s = al.duration_s;
+  if (method == Method::kEuler1d) {
+    const double bz = AlignZBias(al);
+    alignment->gyro_bias_c_rad_s = Eigen::Vector3d(0.0, 0.0, bz);
+    // 1D has no absolute heading; it starts at 0 and only differences count.
+    return IntegrateHeading1d(set.samples, first.begin, bz, 0.0);
+  }
+  std::optional<double> heading;
+  const Occupation& o0 = occ.front();
+  const StationPrior* s0 = FindStation(campaign, o0.station);
+  if (o0.period == 0 && s0->known && campaign.delta_rad) {
+    double roll, pitch;
+    LevelFromSpecificForce(al.f_ib_c_m_s2, &roll, &pitch);
+    std::vector<double> h;
+    for (int i : o0.readings) {
+      const AcObservation& a = set.ac[i];
+      h.push_back(HeadingFromAzimuth(a.hz_rad + s0->orientation_rad, roll,
+                                     pitch, campaign.delta_rad.value_or(0.0),
+                                     campaign.epsilon_rad.value_or(0.0),
+                                     a.v_rad));
+    }
+    heading = CircularMean(h);
+    alignment->heading_source =
+        "external azimuth (station " + o0.station + ")";
+  } else {
+    alignment->heading_source = "gyrocompassing";
+  }
+  const Alignment3d a3 = Align3d(al, lat, heading);
+  alignment->roll_rad = a3.attitude.roll_rad;
+  alignment->pitch_rad = a3.attitude.pitch_rad;
+  alignment->heading_rad = WrapRad0To2Pi(a3.attitude.yaw_rad);
+  alignment->gyro_bias_c_rad_s = CaseToBody() * a3.gyro_bias_b_rad_s;
+  return IntegrateAttitude3d(set.samples, first.begin, a3.gyro_bias_b_rad_s,
+                             a3.attitude, lat);
+}
+
+// Readings of one occupation must agree (model test, issue 11): each o_i
+// deviates from their mean by the AC noise and the heading's random walk
+// between the readings, sigma_d^2 <= sigma_AC^2 + q span. A deviation
+// beyond 10 sigma_d (the stop rule's |w| > 10, docs/model-tests.md) is no
+// noise: readings in degrees, face II not reduced, two stations under one
+// name. Deviations are taken from the medoid (the reading closest to all
+// others), so that one blunder does not drag the centre: one reading
+// beyond is a blunder (warning: the Euler methods keep it, its transfers
+// are tested in the combination; the batch removes it), two or more are a
+// systematic error of the occupation (model rejected).
+void CheckOccupationSpread(const CampaignData& campaign, const SetData& set,
+                           const Occupation& occ, const std::vector<double>& oi,
+                           std::vector<Finding>* findings) {
+  if (oi.size() < 2) return;
+  const double arw =
+      ArwDegPerHPerSqrtHzToRadPerSqrtS(campaign.imu.arw_deg_per_h_per_sqrt_hz);
+  double t_lo = set.ac[occ.readings.front()].time_s, t_hi = t_lo;
+  for (int i : occ.readings) {
+    t_lo = std::min(t_lo, set.ac[i].time_s);
+    t_hi = std::max(t_hi, set.ac[i].time_s);
+  }
+  const double sigma_d =
+      std::sqrt(campaign.ac_sigma_rad * campaign.ac_sigma_rad +
+                arw * arw * (t_hi - t_lo));
+  std::size_t medoid = 0;
+  double best = -1.0;
+  for (std::size_t a = 0; a < oi.size(); ++a) {
+    double sum = 0.0;
+    for (std::size_t b = 0; b < oi.size(); ++b)
+      sum += std::abs(AngleDifferenceRad(oi[a], oi[b]));
+    if (best < 0.0 || sum < best) best = sum, medoid = a;
+  }
+  double worst = 0.0;
+  std::size_t worst_i = 0;
+  int beyond = 0;
+  for (std::size_t i = 0; i < oi.size(); ++i) {
+    const double d = std::abs(AngleDifferenceRad(oi[i], oi[medoid]));
+    if (d > 10.0 * sigma_d) ++beyond;
+    if (d > worst) worst = d, worst_i = i;
+  }
+  if (!(sigma_d > 0.0 && beyond > 0)) return;
+  const AcObservation& a = set.ac[occ.readings[worst_i]];
+  Finding f;
+  f.severity = beyond >= 2 ? FindingSeverity::kModelRejected
+                           : FindingSeverity::kWarning;
+  f.check = "occupation_spread";
+  f.set = set.name;
+  f.station = occ.station;
+  f.where = a.source_file.empty()
+                ? "rest " + std::to_string(occ.period + 1)
+                : a.source_file + ":" + std::to_string(a.source_line);
+  f.message =
+      std::to_string(beyond) + " of the " + std::to_string(oi.size()) +
+      " readings of station " + occ.station + " in rest " +
+      std::to_string(occ.period + 1) + " deviate by up to " +
+      MgonText(worst) + " mgon from the others (expected <= 10 x " +
+      MgonText(sigma_d) + " mgon)" +
+      (beyond >= 2
+           ? ": the occupation is inconsistent; likely causes: units "
+             "(Hz/V in degrees instead of gon), face reduction (face-II "
+             "readings not reduced, Hz off by 200 gon), two stations "
+             "under one name"
+           : ": a blunder in this reading; the Euler methods keep it "
+             "(its transfers are tested below), the batch method "
+             "removes it by data snooping");
+  findings->push_back(f);
+}
+
+// The transfer between each two consecutive occupations, from their
+// orientations o_rad on the set's integration.
+std::vector<TransferResult> TransfersBetween(const SetData& set,
+                                             const std::vector<Occupation>& occ,
+                                             const std::vector<double>& o_rad,
+                                             const HeadingTrack& track) {
+  std::vector<TransferResult> transfers;
+  for (std::size_t j = 0; j + 1 < occ.size(); ++j) {
+    TransferResult t;
+    t.set = set.name;
+    t.from = occ[j].station;
+    t.to = occ[j + 1].station;
+    t.from_period = occ[j].period;
+    t.to_period = occ[j + 1].period;
+    t.t_from_s = occ[j].mean_time_s;
+    t.t_to_s = occ[j + 1].mean_time_s;
+    t.readings_from = static_cast<int>(occ[j].readings.size());
+    t.readings_to = static_cast<int>(occ[j + 1].readings.size());
+    t.heading_change_rad =
+        track.HeadingAt(t.t_to_s) - track.HeadingAt(t.t_from_s);
+    t.orientation_offset_rad = WrapRadSymmetric(o_rad[j + 1] - o_rad[j]);
+    transfers.push_back(t);
+  }
+  return transfers;
+}
+
+// What ProcessSet refuses before any integration: a set without a rest,
+// a reading of a station not in the campaign.
+void CheckSetInputs(const CampaignData& campaign, const SetData& set,
+                    const std::string& file) {
+  if (set.static_periods.empty()) {
+    throw InputError(file, 0,
+                     "set " + set.name +
+                         ": no static period found in the IMU log "
+                         "(give static_intervals or check the "
+                         "motion-detection thresholds)");
+  }
+  for (const AcObservation& o : set.ac) {
+    if (FindStation(campaign, o.station) == nullptr) {
+      throw InputError(o.source_file, o.source_line,
+                       "station '" + o.station +
+                           "' is not listed under 'stations' of campaign " +
+                           campaign.name);
+    }
+  }
+}
+
+}  // namespace
+
+SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
+                     const TransferOptions& options) {
+  if (options.method == Method::kBatch) {
+    throw std::invalid_argument("ProcessSet: the Euler baseline has no batch");
+  }
+  const std::string& file = set.imu_file.empty() ? set.name : set.imu_file;
+  SetResult r;
+  r.name = set.name;
+  r.rate_hz = set.rate_hz;
+  r.samples = set.samples.size();
+  CheckSetInputs(campaign, set, file);
+  const std::vector<Occupation> occ = FindOccupations(set);
+  r.static_periods = StaticPeriodReports(set, occ);
 
   // Alignment, once, on the first static period.
   const StaticPeriod& first = set.static_periods.front();
@@ -312,45 +471,9 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
   }
   const double delta_rad = campaign.delta_rad.value_or(0.0);
   const double epsilon_rad = campaign.epsilon_rad.value_or(0.0);
-  const double lat = campaign.site.latitude_rad;
-
-  r.alignment.period = 0;
-  r.alignment.duration_s = al.duration_s;
-  HeadingTrack track;
-  if (options.method == Method::kEuler1d) {
-    const double bz = AlignZBias(al);
-    r.alignment.gyro_bias_c_rad_s = Eigen::Vector3d(0.0, 0.0, bz);
-    // 1D has no absolute heading; it starts at 0 and only differences count.
-    track = IntegrateHeading1d(set.samples, first.begin, bz, 0.0);
-  } else {
-    // External azimuth: the first occupation, if it is in the alignment
-    // period at a known station and delta is known.
-    std::optional<double> heading;
-    const Occupation& o0 = occ.front();
-    const StationPrior* s0 = FindStation(campaign, o0.station);
-    if (o0.period == 0 && s0->known && campaign.delta_rad) {
-      double roll, pitch;
-      LevelFromSpecificForce(al.f_ib_c_m_s2, &roll, &pitch);
-      std::vector<double> h;
-      for (int i : o0.readings) {
-        const AcObservation& a = set.ac[i];
-        h.push_back(HeadingFromAzimuth(a.hz_rad + s0->orientation_rad, roll,
-                                       pitch, delta_rad, epsilon_rad, a.v_rad));
-      }
-      heading = CircularMean(h);
-      r.alignment.heading_source =
-          "external azimuth (station " + o0.station + ")";
-    } else {
-      r.alignment.heading_source = "gyrocompassing";
-    }
-    const Alignment3d a3 = Align3d(al, lat, heading);
-    r.alignment.roll_rad = a3.attitude.roll_rad;
-    r.alignment.pitch_rad = a3.attitude.pitch_rad;
-    r.alignment.heading_rad = WrapRad0To2Pi(a3.attitude.yaw_rad);
-    r.alignment.gyro_bias_c_rad_s = CaseToBody() * a3.gyro_bias_b_rad_s;
-    track = IntegrateAttitude3d(set.samples, first.begin, a3.gyro_bias_b_rad_s,
-                                a3.attitude, lat);
-  }
+  const HeadingTrack track = AlignAndIntegrate(campaign, set, occ,
+                                               options.method, al,
+                                               &r.alignment);
 
   // Orientation of each occupation on the set's own integration.
   std::vector<double> o_rad(occ.size());
@@ -364,89 +487,9 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
                    a.hz_rad);
     }
     o_rad[j] = CircularMean(oi);
-    // Readings of one occupation must agree (model test, issue 11): each
-    // o_i deviates from their mean by the AC noise and the heading's
-    // random walk between the readings, sigma_d^2 <= sigma_AC^2 + q span.
-    // A deviation beyond 10 sigma_d (the stop rule's |w| > 10,
-    // docs/model-tests.md) is no noise: readings in degrees, face II not
-    // reduced, two stations under one name.
-    if (oi.size() >= 2) {
-      const double arw =
-          ArwDegPerHPerSqrtHzToRadPerSqrtS(campaign.imu.arw_deg_per_h_per_sqrt_hz);
-      double t_lo = set.ac[occ[j].readings.front()].time_s, t_hi = t_lo;
-      for (int i : occ[j].readings) {
-        t_lo = std::min(t_lo, set.ac[i].time_s);
-        t_hi = std::max(t_hi, set.ac[i].time_s);
-      }
-      const double sigma_d =
-          std::sqrt(campaign.ac_sigma_rad * campaign.ac_sigma_rad +
-                    arw * arw * (t_hi - t_lo));
-      // Deviations from the medoid (the reading closest to all others), so
-      // that one blunder does not drag the centre: one reading beyond is a
-      // blunder (warning: the Euler methods keep it, its transfers are
-      // tested in the combination; the batch removes it), two or more are
-      // a systematic error of the occupation (model rejected).
-      std::size_t medoid = 0;
-      double best = -1.0;
-      for (std::size_t a = 0; a < oi.size(); ++a) {
-        double sum = 0.0;
-        for (std::size_t b = 0; b < oi.size(); ++b)
-          sum += std::abs(AngleDifferenceRad(oi[a], oi[b]));
-        if (best < 0.0 || sum < best) best = sum, medoid = a;
-      }
-      double worst = 0.0;
-      std::size_t worst_i = 0;
-      int beyond = 0;
-      for (std::size_t i = 0; i < oi.size(); ++i) {
-        const double d = std::abs(AngleDifferenceRad(oi[i], oi[medoid]));
-        if (d > 10.0 * sigma_d) ++beyond;
-        if (d > worst) worst = d, worst_i = i;
-      }
-      if (sigma_d > 0.0 && beyond > 0) {
-        const AcObservation& a = set.ac[occ[j].readings[worst_i]];
-        Finding f;
-        f.severity = beyond >= 2 ? FindingSeverity::kModelRejected
-                                 : FindingSeverity::kWarning;
-        f.check = "occupation_spread";
-        f.set = set.name;
-        f.station = occ[j].station;
-        f.where = a.source_file.empty()
-                      ? "rest " + std::to_string(occ[j].period + 1)
-                      : a.source_file + ":" + std::to_string(a.source_line);
-        f.message =
-            std::to_string(beyond) + " of the " + std::to_string(oi.size()) +
-            " readings of station " + occ[j].station + " in rest " +
-            std::to_string(occ[j].period + 1) + " deviate by up to " +
-            MgonText(worst) + " mgon from the others (expected <= 10 x " +
-            MgonText(sigma_d) + " mgon)" +
-            (beyond >= 2
-                 ? ": the occupation is inconsistent; likely causes: units "
-                   "(Hz/V in degrees instead of gon), face reduction (face-II "
-                   "readings not reduced, Hz off by 200 gon), two stations "
-                   "under one name"
-                 : ": a blunder in this reading; the Euler methods keep it "
-                   "(its transfers are tested below), the batch method "
-                   "removes it by data snooping");
-        r.findings.push_back(f);
-      }
-    }
+    CheckOccupationSpread(campaign, set, occ[j], oi, &r.findings);
   }
-  for (std::size_t j = 0; j + 1 < occ.size(); ++j) {
-    TransferResult t;
-    t.set = set.name;
-    t.from = occ[j].station;
-    t.to = occ[j + 1].station;
-    t.from_period = occ[j].period;
-    t.to_period = occ[j + 1].period;
-    t.t_from_s = occ[j].mean_time_s;
-    t.t_to_s = occ[j + 1].mean_time_s;
-    t.readings_from = static_cast<int>(occ[j].readings.size());
-    t.readings_to = static_cast<int>(occ[j + 1].readings.size());
-    t.heading_change_rad =
-        track.HeadingAt(t.t_to_s) - track.HeadingAt(t.t_from_s);
-    t.orientation_offset_rad = WrapRadSymmetric(o_rad[j + 1] - o_rad[j]);
-    r.transfers.push_back(t);
-  }
+  r.transfers = TransfersBetween(set, occ, o_rad, track);
   // The complete a priori covariance (header): ARW, AC, bias instability,
   // scale factor; each transfer's sigma is its diagonal.
   r.transfer_covariance_rad2 = TransferCovarianceRad2(
