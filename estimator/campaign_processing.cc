@@ -249,12 +249,11 @@ void TieToSettlingRest(const SetData& d,
   }
 }
 
-// Reads one set; throws InputError.
-void LoadSet(const Campaign& c, const SetSpec& spec,
-             const ProcessOptions& options, LoadedSet* out) {
+// The set's IMU log read, checked (samples, rate) and preprocessed into
+// out->data; the reader's warnings become notes and findings.
+void ReadSetLog(const Campaign& c, const SetSpec& spec,
+                const ProcessOptions& options, LoadedSet* out) {
   SetData& d = out->data;
-  d.name = spec.name;
-  d.imu_file = spec.imu_path;
   ImuLog log = ReadLog(spec.imu_path, c.ImuOptions());
   if (log.samples.size() < 2) {
     throw InputError(spec.imu_path, 0, "the IMU log holds fewer than 2 samples");
@@ -288,9 +287,16 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
   }
   d.samples = std::move(log.samples);
   out->preprocess = Preprocess(options.preprocess, d.rate_hz, &d.samples);
+}
 
-  // Static periods: the set's intervals, else the campaign's default
-  // (intervals or auto), tested against the campaign imu's noise.
+// Static periods: the set's intervals, else the campaign's default
+// (intervals or auto), tested against the campaign imu's noise. Detected
+// rests also give the steady runs they were cut from (*steady: a reading
+// in the settle before a rest is tied to it, at its own epoch: knot chain).
+void FindSetRests(const Campaign& c, const SetSpec& spec,
+                  const ProcessOptions& options, LoadedSet* out,
+                  std::vector<StaticPeriod>* steady) {
+  SetData& d = out->data;
   const MotionDetectionOptions motion =
       MotionOptionsForImu(options.motion, c.imu);
   const std::vector<StaticInterval>* manual = nullptr;
@@ -300,9 +306,6 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
              !c.processing.static_intervals_auto) {
     manual = &c.processing.static_intervals;
   }
-  // Detected rests: the steady runs they were cut from (a reading in the
-  // settle before a rest is tied to it, at its own epoch: knot chain).
-  std::vector<StaticPeriod> steady;
   if (manual != nullptr) {
     std::vector<std::array<double, 2>> iv;
     for (const StaticInterval& s : *manual) iv.push_back({s.t0_s, s.t1_s});
@@ -313,139 +316,142 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
     out->notes.push_back("static periods from the campaign's intervals");
     AddManualRestFindings(d, motion, out);
   } else {
-    d.static_periods =
-        DetectStaticPeriods(d.samples, d.rate_hz, motion, &steady);
+    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, motion, steady);
   }
+}
 
-  // The campaign's exclusions for this set.
+// The campaign's exclusions of one set, by kind; dropped_by counts the
+// readings each exclusion (index into Campaign::exclusions) removed.
+struct SetExclusions {
   std::vector<const Exclusion*> spans, stations, readings;
-  for (const Exclusion& x : c.exclusions) {
-    if (x.set != spec.name) continue;
-    if (x.kind == ExclusionKind::kImuSpan) spans.push_back(&x);
-    if (x.kind == ExclusionKind::kStation) stations.push_back(&x);
-    if (x.kind == ExclusionKind::kReading) readings.push_back(&x);
-  }
-  if (!spans.empty()) {
-    d.static_periods = CutSpans(d.static_periods, d.samples, spans,
-                                options.motion.min_static_s);
-    steady.clear();
-  }
-  std::vector<int> dropped_by(c.exclusions.size(), 0);
-  auto exclusion_index = [&](const Exclusion* x) {
-    return static_cast<std::size_t>(x - c.exclusions.data());
-  };
+  std::vector<int> dropped_by;
 
-  if (d.static_periods.empty()) {
-    const std::string cause = NoRestCause(
-        PlausibilityContext{c.site(), c.imu, MgonToRad(c.ac_sigma_mgon)}, d);
-    if (!cause.empty()) {
-      throw InputError(spec.imu_path, 0,
-                       "set " + spec.name + ": no static period found: " +
-                           cause);
+  SetExclusions(const Campaign& c, const std::string& set)
+      : dropped_by(c.exclusions.size(), 0) {
+    for (const Exclusion& x : c.exclusions) {
+      if (x.set != set) continue;
+      if (x.kind == ExclusionKind::kImuSpan) spans.push_back(&x);
+      if (x.kind == ExclusionKind::kStation) stations.push_back(&x);
+      if (x.kind == ExclusionKind::kReading) readings.push_back(&x);
     }
+  }
+  // The exclusion that drops a reading (the last that applies), or null.
+  const Exclusion* Excluding(const std::string& station, const TpsReading& r,
+                             double t_imu_s) const {
+    const Exclusion* excluded_by = nullptr;
+    for (const Exclusion* x : stations)
+      if (x->station == station) excluded_by = x;
+    for (const Exclusion* x : readings)
+      if (x->file == r.source_file && x->line == r.source_line)
+        excluded_by = x;
+    for (const Exclusion* x : spans)
+      if (t_imu_s >= x->t0_s && t_imu_s <= x->t1_s) excluded_by = x;
+    return excluded_by;
+  }
+};
+
+[[noreturn]] void ThrowNoRest(const Campaign& c, const SetSpec& spec,
+                              const SetData& d) {
+  const std::string cause = NoRestCause(
+      PlausibilityContext{c.site(), c.imu, MgonToRad(c.ac_sigma_mgon)}, d);
+  if (!cause.empty()) {
     throw InputError(spec.imu_path, 0,
-                     "set " + spec.name +
-                         ": no static period found in the IMU log (give "
-                         "static_intervals or check the motion-detection "
-                         "thresholds)");
+                     "set " + spec.name + ": no static period found: " + cause);
   }
-  // Readings, tied to their static periods. Those outside every period are
-  // collected first, so that the message can say whether all of them miss
-  // by one offset.
-  std::vector<AcObservation> outside;
-  for (const TpsFileSpec& f : spec.tps) {
-    for (const TpsReading& r : f.readings) {
-      const std::string station = r.station.empty() ? f.station : r.station;
-      const double t_imu_s = r.time_s + spec.tps_time_offset_s;
-      const Exclusion* excluded_by = nullptr;
-      for (const Exclusion* x : stations)
-        if (x->station == station) excluded_by = x;
-      for (const Exclusion* x : readings)
-        if (x->file == r.source_file && x->line == r.source_line)
-          excluded_by = x;
-      for (const Exclusion* x : spans)
-        if (t_imu_s >= x->t0_s && t_imu_s <= x->t1_s) excluded_by = x;
-      if (excluded_by != nullptr) {
-        ++dropped_by[exclusion_index(excluded_by)];
-        continue;
-      }
-      AcObservation a;
-      a.station = r.station.empty() ? f.station : r.station;
-      a.time_s = r.time_s + spec.tps_time_offset_s;
-      a.hz_rad = r.hz_rad;
-      a.v_rad = r.v_rad;
-      a.face = r.face;
-      a.source_file = r.source_file.empty() ? f.path : r.source_file;
-      a.source_line = r.source_line;
-      if (r.period > 0) {
-        if (r.period > static_cast<int>(d.static_periods.size())) {
-          throw InputError(a.source_file, a.source_line,
-                           "reading assigned to static period " +
-                               std::to_string(r.period) + ", but set " +
-                               spec.name + " has " +
-                               std::to_string(d.static_periods.size()) +
-                               " static period(s): " +
-                               ListPeriods(d.static_periods));
-        }
-        a.period = r.period - 1;
-        if (!std::isfinite(a.time_s)) {
-          const StaticPeriod& p = d.static_periods[a.period];
-          a.time_s = 0.5 * (p.t0_s + p.t1_s);
-        }
-      } else {
-        if (!std::isfinite(a.time_s)) {
-          throw InputError(a.source_file, a.source_line,
-                           "reading without a time and without a period "
-                           "(give 'periods' for this GSI file)");
-        }
-        for (std::size_t q = 0; q < d.static_periods.size(); ++q) {
-          if (a.time_s >= d.static_periods[q].t0_s &&
-              a.time_s <= d.static_periods[q].t1_s) {
-            a.period = static_cast<int>(q);
-            break;
-          }
-        }
-        if (a.period < 0) TieToSettlingRest(d, steady, &a, out);
-        if (a.period < 0) {
-          outside.push_back(a);
-          continue;
-        }
-      }
-      d.ac.push_back(a);
+  throw InputError(spec.imu_path, 0,
+                   "set " + spec.name +
+                       ": no static period found in the IMU log (give "
+                       "static_intervals or check the motion-detection "
+                       "thresholds)");
+}
+
+// One TPS reading as an observation of the set, tied to the static period
+// the file assigns (GSI `periods`) or that holds its epoch, else to the
+// steady run of a detected rest. False: it lies outside every rest.
+bool TieReading(const SetSpec& spec, const TpsFileSpec& f, const TpsReading& r,
+                const std::vector<StaticPeriod>& steady, LoadedSet* out,
+                AcObservation* a) {
+  const SetData& d = out->data;
+  a->station = r.station.empty() ? f.station : r.station;
+  a->time_s = r.time_s + spec.tps_time_offset_s;
+  a->hz_rad = r.hz_rad;
+  a->v_rad = r.v_rad;
+  a->face = r.face;
+  a->source_file = r.source_file.empty() ? f.path : r.source_file;
+  a->source_line = r.source_line;
+  if (r.period > 0) {
+    if (r.period > static_cast<int>(d.static_periods.size())) {
+      throw InputError(a->source_file, a->source_line,
+                       "reading assigned to static period " +
+                           std::to_string(r.period) + ", but set " +
+                           spec.name + " has " +
+                           std::to_string(d.static_periods.size()) +
+                           " static period(s): " +
+                           ListPeriods(d.static_periods));
+    }
+    a->period = r.period - 1;
+    if (!std::isfinite(a->time_s)) {
+      const StaticPeriod& p = d.static_periods[a->period];
+      a->time_s = 0.5 * (p.t0_s + p.t1_s);
+    }
+    return true;
+  }
+  if (!std::isfinite(a->time_s)) {
+    throw InputError(a->source_file, a->source_line,
+                     "reading without a time and without a period "
+                     "(give 'periods' for this GSI file)");
+  }
+  for (std::size_t q = 0; q < d.static_periods.size(); ++q) {
+    if (a->time_s >= d.static_periods[q].t0_s &&
+        a->time_s <= d.static_periods[q].t1_s) {
+      a->period = static_cast<int>(q);
+      break;
     }
   }
-  if (!outside.empty()) {
-    const AcObservation& a = outside.front();
-    const std::string offset_text =
-        spec.tps_time_offset_s != 0.0
-            ? "tps_time_offset_s " + Num(spec.tps_time_offset_s, "%.3f") +
-                  " s applied"
-            : std::string("no tps_time_offset_s set");
-    std::string message =
-        "reading of station " + a.station + " at t = " +
-        Num(a.time_s, "%.3f") + " s" + Utc(a.time_s) + " (" + offset_text +
-        ") lies outside every static period of set " + spec.name + " (" +
-        ListPeriods(d.static_periods) + " s); expected a time at rest";
-    std::vector<double> times_s;
-    for (const AcObservation& o : d.ac) times_s.push_back(o.time_s);
-    for (const AcObservation& o : outside) times_s.push_back(o.time_s);
-    double shift_s = 0.0;
-    int placed = 0;
-    if (ProposeTimeOffset(times_s, d.static_periods, d.samples.front().time_s,
-                          &shift_s, &placed)) {
-      message += "; " + std::to_string(outside.size()) + " of the set's " +
-                 std::to_string(times_s.size()) +
-                 " readings miss the rests, and all of them fall at rest "
-                 "with tps_time_offset_s: " +
-                 Num(spec.tps_time_offset_s + shift_s, "%.1f") +
-                 " (IMU time = TPS time + tps_time_offset_s; were the "
-                 "clocks synchronised, is a time zone forgotten?)";
-    } else if (outside.size() > 1) {
-      message += " (" + std::to_string(outside.size()) + " readings of set " +
-                 spec.name + " are outside)";
-    }
-    throw InputError(a.source_file, a.source_line, message);
+  if (a->period < 0) TieToSettlingRest(d, steady, a, out);
+  return a->period >= 0;
+}
+
+// Readings outside every rest: the first one's file:line, and whether all
+// readings would fall at rest with another tps_time_offset_s.
+[[noreturn]] void ThrowOutsideReadings(const SetSpec& spec, const SetData& d,
+                                       const std::vector<AcObservation>& outside) {
+  const AcObservation& a = outside.front();
+  const std::string offset_text =
+      spec.tps_time_offset_s != 0.0
+          ? "tps_time_offset_s " + Num(spec.tps_time_offset_s, "%.3f") +
+                " s applied"
+          : std::string("no tps_time_offset_s set");
+  std::string message =
+      "reading of station " + a.station + " at t = " + Num(a.time_s, "%.3f") +
+      " s" + Utc(a.time_s) + " (" + offset_text +
+      ") lies outside every static period of set " + spec.name + " (" +
+      ListPeriods(d.static_periods) + " s); expected a time at rest";
+  std::vector<double> times_s;
+  for (const AcObservation& o : d.ac) times_s.push_back(o.time_s);
+  for (const AcObservation& o : outside) times_s.push_back(o.time_s);
+  double shift_s = 0.0;
+  int placed = 0;
+  if (ProposeTimeOffset(times_s, d.static_periods, d.samples.front().time_s,
+                        &shift_s, &placed)) {
+    message += "; " + std::to_string(outside.size()) + " of the set's " +
+               std::to_string(times_s.size()) +
+               " readings miss the rests, and all of them fall at rest "
+               "with tps_time_offset_s: " +
+               Num(spec.tps_time_offset_s + shift_s, "%.1f") +
+               " (IMU time = TPS time + tps_time_offset_s; were the "
+               "clocks synchronised, is a time zone forgotten?)";
+  } else if (outside.size() > 1) {
+    message += " (" + std::to_string(outside.size()) + " readings of set " +
+               spec.name + " are outside)";
   }
+  throw InputError(a.source_file, a.source_line, message);
+}
+
+// One kNote a campaign exclusion of this set, with the user's reason and
+// the readings it dropped.
+void AddExclusionNotes(const Campaign& c, const SetSpec& spec,
+                       const std::vector<int>& dropped_by, LoadedSet* out) {
   for (std::size_t k = 0; k < c.exclusions.size(); ++k) {
     const Exclusion& x = c.exclusions[k];
     if (x.set != spec.name) continue;
@@ -464,6 +470,46 @@ void LoadSet(const Campaign& c, const SetSpec& spec,
     }
     out->findings.push_back(f);
   }
+}
+
+// Reads one set; throws InputError.
+void LoadSet(const Campaign& c, const SetSpec& spec,
+             const ProcessOptions& options, LoadedSet* out) {
+  SetData& d = out->data;
+  d.name = spec.name;
+  d.imu_file = spec.imu_path;
+  ReadSetLog(c, spec, options, out);
+  std::vector<StaticPeriod> steady;
+  FindSetRests(c, spec, options, out, &steady);
+  SetExclusions excl(c, spec.name);
+  if (!excl.spans.empty()) {
+    d.static_periods = CutSpans(d.static_periods, d.samples, excl.spans,
+                                options.motion.min_static_s);
+    steady.clear();
+  }
+  if (d.static_periods.empty()) ThrowNoRest(c, spec, d);
+  // Readings, tied to their static periods. Those outside every period are
+  // collected first, so that the message can say whether all of them miss
+  // by one offset.
+  std::vector<AcObservation> outside;
+  for (const TpsFileSpec& f : spec.tps) {
+    for (const TpsReading& r : f.readings) {
+      const std::string station = r.station.empty() ? f.station : r.station;
+      const double t_imu_s = r.time_s + spec.tps_time_offset_s;
+      if (const Exclusion* x = excl.Excluding(station, r, t_imu_s)) {
+        ++excl.dropped_by[static_cast<std::size_t>(x - c.exclusions.data())];
+        continue;
+      }
+      AcObservation a;
+      if (TieReading(spec, f, r, steady, out, &a)) {
+        d.ac.push_back(a);
+      } else {
+        outside.push_back(a);
+      }
+    }
+  }
+  if (!outside.empty()) ThrowOutsideReadings(spec, d, outside);
+  AddExclusionNotes(c, spec, excl.dropped_by, out);
   std::stable_sort(d.ac.begin(), d.ac.end(),
                    [](const AcObservation& x, const AcObservation& y) {
                      return x.time_s < y.time_s;
