@@ -703,24 +703,15 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
   return out;
 }
 
-ProcessResult ProcessCampaignFile(const std::string& campaign_path,
-                                  const CampaignProcessOptions& options) {
-  LoadedCampaign loaded = LoadCampaignData(campaign_path, options.process);
-  CheckDatum(loaded.data, campaign_path, loaded.stations_line);
-  ProcessOptions po = options.process;
-  std::string method_note;
-  if (options.method) {
-    po.method = *options.method;
-    method_note = "command line";
-  } else {
-    po.method = loaded.campaign_method.value_or(Method::kBatch);
-    method_note = loaded.campaign_method ? "campaign (processing.method)"
-                                         : "default (batch)";
-  }
-  CampaignData data = loaded.data;
-  for (LoadedSet& s : loaded.sets) {
-    if (s.ok) data.sets.push_back(std::move(s.data));
-  }
+namespace {
+
+// The chosen method on the sets that loaded: the joint Ceres adjustment
+// (it needs at least one set; its rests as it used them, knot chain,
+// docs/rests.md), or the Euler pipeline with the calibration's scale
+// factors corrected in the samples. *data is what was processed.
+ProcessResult RunMethod(const LoadedCampaign& loaded,
+                        const CampaignProcessOptions& options,
+                        const ProcessOptions& po, CampaignData* data) {
   batch::BatchOptions batch_options = options.batch;
   if (loaded.calibration_prior) {
     batch_options.calibration_prior = loaded.calibration_prior;
@@ -731,36 +722,34 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
     // samples, omega_c / (1 + s) per case axis (bias estimated after).
     const Eigen::Vector3d one_plus_s =
         Eigen::Vector3d::Ones() + loaded.calibration_scale;
-    for (SetData& s : data.sets)
+    for (SetData& s : data->sets)
       for (ImuSample& x : s.samples)
         x.omega_ib_c_rad_s = x.omega_ib_c_rad_s.cwiseQuotient(one_plus_s);
   }
+  if (po.method != Method::kBatch) return ProcessCampaignData(*data, po);
   ProcessResult processed;
-  if (po.method == Method::kBatch) {
-    // The joint Ceres adjustment of all sets that loaded; it needs at least
-    // one of them (a campaign whose every set failed has nothing to adjust).
-    if (data.sets.empty()) {
-      processed.method = Method::kBatch;
-      processed.settings.emplace_back("method", MethodName(Method::kBatch));
-    } else {
-      batch::BatchOptions bo = batch_options;
-      if (bo.bias_drift == batch::BiasDrift::kAuto &&
-          loaded.campaign_bias_drift) {
-        bo.bias_drift = *loaded.campaign_bias_drift;
-      }
-      auto batch_result =
-          std::make_shared<batch::BatchResult>(batch::RunBatch(data, bo));
-      // The rests as the batch used them (knot chain, docs/rests.md).
-      ApplyKnotMoves(batch_result->knots, &data);
-      processed = batch::BatchToProcessResult(data, *batch_result);
-      AddKnotFindings(data, batch_result->knots, &processed.findings);
-      processed.batch = batch_result;
-    }
-  } else {
-    processed = ProcessCampaignData(data, po);
+  if (data->sets.empty()) {
+    processed.method = Method::kBatch;
+    processed.settings.emplace_back("method", MethodName(Method::kBatch));
+    return processed;
   }
+  batch::BatchOptions bo = batch_options;
+  if (bo.bias_drift == batch::BiasDrift::kAuto && loaded.campaign_bias_drift) {
+    bo.bias_drift = *loaded.campaign_bias_drift;
+  }
+  auto batch_result =
+      std::make_shared<batch::BatchResult>(batch::RunBatch(*data, bo));
+  ApplyKnotMoves(batch_result->knots, data);
+  processed = batch::BatchToProcessResult(*data, *batch_result);
+  AddKnotFindings(*data, batch_result->knots, &processed.findings);
+  processed.batch = batch_result;
+  return processed;
+}
 
-  // Put the load failures back in campaign order.
+// The processed sets with the load failures put back in campaign order,
+// each with its loading findings and notes.
+ProcessResult WithLoadFailures(const LoadedCampaign& loaded,
+                               const ProcessResult& processed) {
   ProcessResult r = processed;
   r.sets.clear();
   r.failed_sets.clear();
@@ -785,16 +774,13 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
   }
   r.findings.insert(r.findings.begin(), loaded.findings.begin(),
                     loaded.findings.end());
-  for (Finding& f : CheckKnownStationTransfers(data, r))
-    r.findings.push_back(std::move(f));
-  for (Finding& f : CheckReferenceTargets(loaded.reference_azimuths, r))
-    r.findings.push_back(std::move(f));
-  r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
-                    {"method source", method_note});
-  for (const auto& kv : loaded.calibration_settings) r.settings.push_back(kv);
-  const MotionDetectionOptions m =
-      MotionOptionsForImu(po.motion, loaded.data.imu);
-  r.settings.emplace_back(
+  return r;
+}
+
+// The report's settings of the front end: the motion detection; the
+// outlier threshold and low-pass of the preprocessing.
+void AddMotionSettings(const MotionDetectionOptions& m, ProcessResult* r) {
+  r->settings.emplace_back(
       "motion detection",
       "noise model (docs/rests.md): window " + Num(m.window_s) +
           " s, step " + Num(m.step_s) + " s, alpha change " +
@@ -804,21 +790,60 @@ ProcessResult ProcessCampaignFile(const std::string& campaign_path,
           (m.gyro_noise_rad_per_sqrt_s > 0.0
                ? "from the campaign imu"
                : std::string("estimated from each log")));
-  // Every method models a rest as one attitude: test it (rest_check.h;
-  // the batch's rests after its knot chain).
-  AddRestCheckFindings(data, m, RestCheckOptions(), &r.findings);
-  r.settings.emplace_back(
+}
+
+void AddPreprocessSettings(const ProcessOptions& po, ProcessResult* r) {
+  r->settings.emplace_back(
       "outlier threshold",
       po.preprocess.max_rate_step_rad_s > 0.0
           ? Num(RadToDeg(po.preprocess.max_rate_step_rad_s)) +
                 " deg/s between epochs"
           : std::string("off"));
-  r.settings.emplace_back(
+  r->settings.emplace_back(
       "low-pass",
       po.preprocess.lowpass_corner_hz > 0.0
           ? "zero-phase Butterworth 2nd order, corner " +
                 Num(po.preprocess.lowpass_corner_hz) + " Hz"
           : std::string("off"));
+}
+
+}  // namespace
+
+ProcessResult ProcessCampaignFile(const std::string& campaign_path,
+                                  const CampaignProcessOptions& options) {
+  LoadedCampaign loaded = LoadCampaignData(campaign_path, options.process);
+  CheckDatum(loaded.data, campaign_path, loaded.stations_line);
+  ProcessOptions po = options.process;
+  std::string method_note;
+  if (options.method) {
+    po.method = *options.method;
+    method_note = "command line";
+  } else {
+    po.method = loaded.campaign_method.value_or(Method::kBatch);
+    method_note = loaded.campaign_method ? "campaign (processing.method)"
+                                         : "default (batch)";
+  }
+  CampaignData data = loaded.data;
+  for (LoadedSet& s : loaded.sets) {
+    if (s.ok) data.sets.push_back(std::move(s.data));
+  }
+  const ProcessResult processed = RunMethod(loaded, options, po, &data);
+  ProcessResult r = WithLoadFailures(loaded, processed);
+  // Campaign-wide checks of the results.
+  for (Finding& f : CheckKnownStationTransfers(data, r))
+    r.findings.push_back(std::move(f));
+  for (Finding& f : CheckReferenceTargets(loaded.reference_azimuths, r))
+    r.findings.push_back(std::move(f));
+  r.settings.insert(r.settings.begin() + (r.settings.empty() ? 0 : 1),
+                    {"method source", method_note});
+  for (const auto& kv : loaded.calibration_settings) r.settings.push_back(kv);
+  const MotionDetectionOptions m =
+      MotionOptionsForImu(po.motion, loaded.data.imu);
+  AddMotionSettings(m, &r);
+  // Every method models a rest as one attitude: test it (rest_check.h;
+  // the batch's rests after its knot chain).
+  AddRestCheckFindings(data, m, RestCheckOptions(), &r.findings);
+  AddPreprocessSettings(po, &r);
   // Every orientation, transfer and azimuth in the declared frame.
   ResultToFrame(loaded.frame, &r);
   r.frame = loaded.frame.Description();
