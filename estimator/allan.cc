@@ -512,27 +512,29 @@ double FitSubset(const std::vector<double>& tau,
   return cost;
 }
 
-void FitNoiseModel(const AllanOptions& o, AllanAxisResult* r) {
-  AllanNoiseFit& f = r->fit;
-  std::vector<double> tau, avar, edf;
-  for (int pass = 0; pass < 2 && tau.size() < 2; ++pass) {
-    tau.clear();
-    avar.clear();
-    edf.clear();
-    for (const AllanPoint& q : r->points) {
+// The points of the fit: tau >= noise_fit_tau_min_s with a positive
+// deviation, or every positive one when fewer than two remain.
+void SelectFitPoints(const AllanOptions& o, const AllanAxisResult& r,
+                     std::vector<double>* tau, std::vector<double>* avar,
+                     std::vector<double>* edf) {
+  for (int pass = 0; pass < 2 && tau->size() < 2; ++pass) {
+    tau->clear();
+    avar->clear();
+    edf->clear();
+    for (const AllanPoint& q : r.points) {
       if (pass == 0 && q.tau_s < o.noise_fit_tau_min_s * (1 - 1e-9)) continue;
       if (!(q.adev_deg_per_h > 0.0)) continue;
-      tau.push_back(q.tau_s);
-      avar.push_back(q.adev_deg_per_h * q.adev_deg_per_h);
-      edf.push_back(q.edf);
+      tau->push_back(q.tau_s);
+      avar->push_back(q.adev_deg_per_h * q.adev_deg_per_h);
+      edf->push_back(q.edf);
     }
   }
-  if (tau.size() < 2) return;
-  f.tau_min_s = tau.front();
-  f.tau_max_s = tau.back();
-  f.points = int(tau.size());
+}
 
-  // Candidate term sets: white always; flicker, rrw, gm optional.
+// Candidate term sets (columns: 0 white, 1 flicker, 2 rate random walk,
+// 3 Gauss-Markov): white always; the others as the options allow, flicker
+// or Gauss-Markov, not both.
+std::vector<std::vector<int>> CandidateTermSets(const AllanOptions& o) {
   std::vector<std::vector<int>> subsets;
   for (int mask = 0; mask < 8; ++mask) {
     if ((mask & 2) && !o.fit_rate_random_walk) continue;
@@ -544,20 +546,84 @@ void FitNoiseModel(const AllanOptions& o, AllanAxisResult* r) {
     if (mask & 4) cols.push_back(3);
     subsets.push_back(cols);
   }
+  return subsets;
+}
+
+// The Gauss-Markov correlation times tried: the given one, else a grid
+// of 20 a decade over the fitted span ({0} without Gauss-Markov).
+std::vector<double> CandidateCorrelationTimes(const AllanOptions& o,
+                                              const std::vector<double>& tau) {
   std::vector<double> corr_times = {0.0};
-  if (o.fit_gauss_markov) {
-    corr_times.clear();
-    if (o.gauss_markov_correlation_time_s > 0.0) {
-      corr_times.push_back(o.gauss_markov_correlation_time_s);
-    } else {
-      // A Gauss-Markov process with T below ten times the shortest tau is
-      // white noise inside the fitted span, so not identifiable.
-      for (double t = 10.0 * tau.front(); t <= tau.back() * 1.0001;
-           t *= std::pow(10.0, 0.05)) {
-        corr_times.push_back(t);
-      }
+  if (!o.fit_gauss_markov) return corr_times;
+  corr_times.clear();
+  if (o.gauss_markov_correlation_time_s > 0.0) {
+    corr_times.push_back(o.gauss_markov_correlation_time_s);
+  } else {
+    // A Gauss-Markov process with T below ten times the shortest tau is
+    // white noise inside the fitted span, so not identifiable.
+    for (double t = 10.0 * tau.front(); t <= tau.back() * 1.0001;
+         t *= std::pow(10.0, 0.05)) {
+      corr_times.push_back(t);
     }
   }
+  return corr_times;
+}
+
+// The bias-instability peak of the fitted curve and the minimum of the
+// whole curve over the data span, into f.
+void AddCurveShape(const std::vector<double>& tau, const Eigen::Vector4d& coef,
+                   double corr_time_s, AllanNoiseFit* f) {
+  auto model = [&](double t, bool bias_only) {
+    double v = 0.0;
+    for (int j = bias_only ? 1 : 0; j < 4; ++j) {
+      if (bias_only && j == 2) continue;
+      if (coef(j) > 0.0) v += coef(j) * BasisValue(j, t, corr_time_s);
+    }
+    return v;
+  };
+  const double step = std::pow(10.0, 1.0 / 200.0);
+  double lo = tau.front(), hi = tau.back();
+  if (corr_time_s > 0.0) {
+    lo = std::min(lo, 0.01 * corr_time_s);
+    hi = std::max(hi, 100.0 * corr_time_s);
+  }
+  double peak = 0.0, peak_tau = 0.0;
+  for (double t = lo; t <= hi * 1.0001; t *= step) {
+    const double v = model(t, true);
+    if (v > peak * (1 + 1e-12)) {
+      peak = v;
+      peak_tau = t;
+    }
+  }
+  f->bias_instability_deg_per_h = std::sqrt(peak) / kFlickerAllanFloorFactor;
+  if (corr_time_s == 0.0 && coef(1) > 0.0) {
+    // Flicker plateau: tau where white and flicker terms are equal.
+    peak_tau = coef(0) / BasisValue(1, 1.0, 0.0) / coef(1);
+  }
+  f->bias_instability_tau_s = peak_tau;
+  double mn = std::numeric_limits<double>::infinity(), mn_tau = 0.0;
+  for (double t = tau.front(); t <= tau.back() * 1.0001; t *= step) {
+    const double v = model(t, false);
+    if (v < mn) {
+      mn = v;
+      mn_tau = t;
+    }
+  }
+  f->model_min_adev_deg_per_h = std::sqrt(mn);
+  f->model_min_tau_s = mn_tau;
+}
+
+void FitNoiseModel(const AllanOptions& o, AllanAxisResult* r) {
+  AllanNoiseFit& f = r->fit;
+  std::vector<double> tau, avar, edf;
+  SelectFitPoints(o, *r, &tau, &avar, &edf);
+  if (tau.size() < 2) return;
+  f.tau_min_s = tau.front();
+  f.tau_max_s = tau.back();
+  f.points = int(tau.size());
+
+  const std::vector<std::vector<int>> subsets = CandidateTermSets(o);
+  const std::vector<double> corr_times = CandidateCorrelationTimes(o, tau);
   double best_cost = std::numeric_limits<double>::infinity();
   Eigen::Vector4d best_coef = Eigen::Vector4d::Zero();
   double best_t = 0.0;
@@ -594,46 +660,8 @@ void FitNoiseModel(const AllanOptions& o, AllanAxisResult* r) {
   f.weighted_rms_log = std::sqrt(
       2.0 * (best_cost - 2.0 * (best_cols.size() + (best_t > 0.0 ? 1 : 0))) /
       tau.size());
-
-  auto model = [&](double t, bool bias_only) {
-    double v = 0.0;
-    for (int j = bias_only ? 1 : 0; j < 4; ++j) {
-      if (bias_only && j == 2) continue;
-      if (best_coef(j) > 0.0) v += best_coef(j) * BasisValue(j, t, best_t);
-    }
-    return v;
-  };
   // Peak of the bias part; minimum of the whole curve over the data span.
-  const double step = std::pow(10.0, 1.0 / 200.0);
-  double lo = tau.front(), hi = tau.back();
-  if (best_t > 0.0) {
-    lo = std::min(lo, 0.01 * best_t);
-    hi = std::max(hi, 100.0 * best_t);
-  }
-  double peak = 0.0, peak_tau = 0.0;
-  for (double t = lo; t <= hi * 1.0001; t *= step) {
-    const double v = model(t, true);
-    if (v > peak * (1 + 1e-12)) {
-      peak = v;
-      peak_tau = t;
-    }
-  }
-  f.bias_instability_deg_per_h = std::sqrt(peak) / kFlickerAllanFloorFactor;
-  if (best_t == 0.0 && best_coef(1) > 0.0) {
-    // Flicker plateau: tau where white and flicker terms are equal.
-    peak_tau = best_coef(0) / BasisValue(1, 1.0, 0.0) / best_coef(1);
-  }
-  f.bias_instability_tau_s = peak_tau;
-  double mn = std::numeric_limits<double>::infinity(), mn_tau = 0.0;
-  for (double t = tau.front(); t <= tau.back() * 1.0001; t *= step) {
-    const double v = model(t, false);
-    if (v < mn) {
-      mn = v;
-      mn_tau = t;
-    }
-  }
-  f.model_min_adev_deg_per_h = std::sqrt(mn);
-  f.model_min_tau_s = mn_tau;
+  AddCurveShape(tau, best_coef, best_t, &f);
 }
 
 }  // namespace
