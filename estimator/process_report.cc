@@ -410,23 +410,12 @@ void WriteProcessReport(const ProcessResult& r, std::ostream& out,
   }
 }
 
-nlohmann::json ProcessResultToJson(const ProcessResult& r) {
-  using nlohmann::json;
-  json j;
-  j["method"] = MethodName(r.method);
-  {
-    const std::string code = ProcessStatusCode(r);
-    j["status"] = {{"code", code},
-                   {"model_rejected", code == "model_rejected"},
-                   {"exit_status", code == "failed"           ? 1
-                                   : code == "model_rejected" ? 3
-                                                              : 0},
-                   {"findings", FindingsToJson(r.AllFindings())},
-                   {"sigma_scale", r.sigma_scale}};
-  }
-  json stations = json::object();
+namespace {
+
+nlohmann::json StationsToJson(const ProcessResult& r) {
+  nlohmann::json stations = nlohmann::json::object();
   for (const StationResult& s : r.stations) {
-    json st;
+    nlohmann::json st;
     st["known"] = s.known;
     st["determined"] = s.determined;
     if (s.determined) {
@@ -440,7 +429,11 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
     }
     stations[s.name] = st;
   }
-  j["stations"] = stations;
+  return stations;
+}
+
+nlohmann::json TransfersToJson(const ProcessResult& r) {
+  using nlohmann::json;
   json transfers = json::array();
   for (const TransferResult& t : r.transfers) {
     transfers.push_back({{"set", t.set},
@@ -462,7 +455,67 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
                          {"from_period", t.from_period + 1},
                          {"to_period", t.to_period + 1}});
   }
-  j["transfers"] = transfers;
+  return transfers;
+}
+
+// One set: its samples, rests and (when processed) alignment.
+nlohmann::json SetToJson(const ProcessResult& r, const SetResult& s) {
+  using nlohmann::json;
+  const double deg_h = DegPerHToRadPerS(1.0);
+  json js;
+  js["name"] = s.name;
+  js["ok"] = s.ok;
+  if (!s.ok) js["error"] = s.error;
+  js["samples"] = s.samples;
+  js["rate_hz"] = s.rate_hz;
+  js["outliers"] = s.preprocess.outliers;
+  if (!s.preprocess.filter.empty()) js["filter"] = s.preprocess.filter;
+  json periods = json::array();
+  for (const StaticPeriodReport& p : s.static_periods) {
+    periods.push_back(
+        {{"t0_s", p.t0_s},
+         {"t1_s", p.t1_s},
+         {"samples", p.samples},
+         {"mean_rate_c_deg_per_h", Vec(p.mean_omega_ib_c_rad_s, 1.0 / deg_h)},
+         {"mean_specific_force_c_m_s2", Vec(p.mean_f_ib_c_m_s2, 1.0)},
+         {"readings", p.readings},
+         {"stations", p.stations}});
+  }
+  js["static_periods"] = periods;
+  if (s.ok) {
+    json a;
+    a["period"] = s.alignment.period + 1;
+    a["duration_s"] = s.alignment.duration_s;
+    a["gyro_bias_c_deg_per_h"] = Vec(s.alignment.gyro_bias_c_rad_s, 1.0 / deg_h);
+    if (r.method != Method::kEuler1d) {
+      a["roll_deg"] = RadToDeg(s.alignment.roll_rad);
+      a["pitch_deg"] = RadToDeg(s.alignment.pitch_rad);
+      a["heading_gon"] = RadToGon(s.alignment.heading_rad);
+      a["heading_source"] = s.alignment.heading_source;
+    }
+    js["alignment"] = a;
+  }
+  return js;
+}
+
+}  // namespace
+
+nlohmann::json ProcessResultToJson(const ProcessResult& r) {
+  using nlohmann::json;
+  json j;
+  j["method"] = MethodName(r.method);
+  {
+    const std::string code = ProcessStatusCode(r);
+    j["status"] = {{"code", code},
+                   {"model_rejected", code == "model_rejected"},
+                   {"exit_status", code == "failed"           ? 1
+                                   : code == "model_rejected" ? 3
+                                                              : 0},
+                   {"findings", FindingsToJson(r.AllFindings())},
+                   {"sigma_scale", r.sigma_scale}};
+  }
+  j["stations"] = StationsToJson(r);
+  j["transfers"] = TransfersToJson(r);
   json loops = json::array();
   for (const LoopMisclosure& l : r.loops) {
     loops.push_back({{"set", l.set},
@@ -483,43 +536,7 @@ nlohmann::json ProcessResultToJson(const ProcessResult& r) {
   }
   j["summary"] = summary;
   json sets = json::array();
-  const double deg_h = DegPerHToRadPerS(1.0);
-  for (const SetResult& s : r.sets) {
-    json js;
-    js["name"] = s.name;
-    js["ok"] = s.ok;
-    if (!s.ok) js["error"] = s.error;
-    js["samples"] = s.samples;
-    js["rate_hz"] = s.rate_hz;
-    js["outliers"] = s.preprocess.outliers;
-    if (!s.preprocess.filter.empty()) js["filter"] = s.preprocess.filter;
-    json periods = json::array();
-    for (const StaticPeriodReport& p : s.static_periods) {
-      periods.push_back(
-          {{"t0_s", p.t0_s},
-           {"t1_s", p.t1_s},
-           {"samples", p.samples},
-           {"mean_rate_c_deg_per_h", Vec(p.mean_omega_ib_c_rad_s, 1.0 / deg_h)},
-           {"mean_specific_force_c_m_s2", Vec(p.mean_f_ib_c_m_s2, 1.0)},
-           {"readings", p.readings},
-           {"stations", p.stations}});
-    }
-    js["static_periods"] = periods;
-    if (s.ok) {
-      json a;
-      a["period"] = s.alignment.period + 1;
-      a["duration_s"] = s.alignment.duration_s;
-      a["gyro_bias_c_deg_per_h"] = Vec(s.alignment.gyro_bias_c_rad_s, 1.0 / deg_h);
-      if (r.method != Method::kEuler1d) {
-        a["roll_deg"] = RadToDeg(s.alignment.roll_rad);
-        a["pitch_deg"] = RadToDeg(s.alignment.pitch_rad);
-        a["heading_gon"] = RadToGon(s.alignment.heading_rad);
-        a["heading_source"] = s.alignment.heading_source;
-      }
-      js["alignment"] = a;
-    }
-    sets.push_back(js);
-  }
+  for (const SetResult& s : r.sets) sets.push_back(SetToJson(r, s));
   j["sets"] = sets;
   j["failed_sets"] = r.failed_sets;
   json settings = json::object();
