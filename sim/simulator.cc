@@ -394,14 +394,8 @@ std::vector<int> SimulateReadings(const Scenario& s, std::uint64_t seed, int i,
           continue;
         }
         reading.hz_rad = WrapRad0To2Pi(reading.hz_rad + g.hz_rad);
-        InjectedGrossError inj;
-        inj.set = g.set;
-        inj.set_name = set.name;
-        inj.station = g.station;
-        inj.reading = g.reading;
-        inj.time_s = reading.time_s;
-        inj.hz_rad = g.hz_rad;
-        out->gross_errors.push_back(inj);
+        out->gross_errors.push_back({g.set, set.name, g.station, g.reading,
+                                     reading.time_s, g.hz_rad});
       }
       set.readings.push_back(reading);
     }
