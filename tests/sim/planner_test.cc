@@ -9,7 +9,7 @@
 #include <cmath>
 #include <string>
 
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "models/angle.h"
 #include "sim/monte_carlo.h"
 #include "tests/sim_campaign.h"
