@@ -42,6 +42,21 @@ double ChunkChi2(const std::vector<ImuSample>& s, std::size_t b,
   return d.squaredNorm() / (var_w * (1.0 / n_c + 1.0 / n_r) + var_bias);
 }
 
+// A finding of the rest checks about the log span [t0, t1] of a set,
+// located by that span and the set's IMU file.
+Finding SpanFinding(FindingSeverity severity, const char* check,
+                    const SetData& set, double t0_s, double t1_s) {
+  Finding f;
+  f.severity = severity;
+  f.check = check;
+  f.set = set.name;
+  char buf[640];
+  std::snprintf(buf, sizeof(buf), "t = %.2f .. %.2f s (%s)", t0_s, t1_s,
+                set.imu_file.c_str());
+  f.where = buf;
+  return f;
+}
+
 }  // namespace
 
 std::vector<RestCheckResult> CheckRests(const SetData& set,
@@ -101,13 +116,8 @@ void AddRestCheckFindings(const CampaignData& data,
   for (const SetData& set : data.sets) {
     for (const RestCheckResult& r : CheckRests(set, motion, per_rest)) {
       const StaticPeriod& p = set.static_periods[static_cast<std::size_t>(r.period)];
-      Finding f;
-      f.severity = FindingSeverity::kModelRejected;
-      f.check = "rest_motion";
-      f.set = set.name;
-      std::snprintf(buf, sizeof(buf), "t = %.2f .. %.2f s (%s)", r.t0_s,
-                    r.t1_s, set.imu_file.c_str());
-      f.where = buf;
+      Finding f = SpanFinding(FindingSeverity::kModelRejected, "rest_motion",
+                              set, r.t0_s, r.t1_s);
       std::snprintf(
           buf, sizeof(buf),
           "rest %d [%.2f, %.2f] s still turns between %.2f and %.2f s: a 1 s "
@@ -235,14 +245,9 @@ void AddKnotFindings(const CampaignData& data,
       readings += a.period == k.period && a.time_s >= k.t0_s &&
                   a.time_s <= k.t1_s;
     }
-    Finding f;
-    f.severity =
-        readings > 0 ? FindingSeverity::kWarning : FindingSeverity::kNote;
-    f.check = "rest_knots";
-    f.set = set.name;
-    std::snprintf(buf, sizeof(buf), "t = %.2f .. %.2f s (%s)", k.t0_s,
-                  k.t1_s, set.imu_file.c_str());
-    f.where = buf;
+    Finding f = SpanFinding(
+        readings > 0 ? FindingSeverity::kWarning : FindingSeverity::kNote,
+        "rest_knots", set, k.t0_s, k.t1_s);
     std::snprintf(
         buf, sizeof(buf),
         "rest %d still turns at its %s: %.2f s (t = %.2f .. %.2f s) moved "
