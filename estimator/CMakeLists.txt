@@ -28,6 +28,7 @@ azt_library(estimator
     batch/problem.cc
     noise/allan.cc
     noise/fft.cc
+    noise/gap_bridge.cc
     noise/psd.cc
     stats/baarda.cc
     stats/chi_square.cc

@@ -21,3 +21,6 @@ add_subdirectory(batch)
 add_subdirectory(noise)
 add_subdirectory(stats)
 add_subdirectory(report)
+# estimator/campaign_processing.h on a small simulated campaign (files,
+# rests, exclusions, errors with file:line, the Euler result).
+azt_test(estimator campaign_processing DEPS azt::estimator azt::sim)
