@@ -1,5 +1,7 @@
-add_executable(azt
-  azt/main.cc
+# The command line as a library (not installed, not exported): the verbs,
+# their options, the help texts and the exit status, tested in tests/apps/.
+add_library(azt_cli STATIC
+  azt/cli.cc
   azt/commands.cc
   azt/common_flags.cc
   azt/cmd_allan.cc
@@ -12,8 +14,13 @@ add_executable(azt
   azt/cmd_version.cc
   azt/plots.cc
   azt/process_flags.cc)
-target_link_libraries(azt PRIVATE azt::sim azt::estimator azt::io azt::models
-                      gflags glog::glog)
-target_compile_definitions(azt PRIVATE
+target_include_directories(azt_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(azt_cli PUBLIC azt::sim azt::estimator azt::io
+                      azt::models gflags glog::glog)
+target_compile_definitions(azt_cli PRIVATE
                            AZT_VERSION_STRING="${PROJECT_VERSION}")
+
+# main.cc alone: logging set up, argv handed to azt::cli::Run.
+add_executable(azt azt/main.cc)
+target_link_libraries(azt PRIVATE azt_cli)
 install(TARGETS azt RUNTIME DESTINATION bin)

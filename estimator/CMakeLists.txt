@@ -16,6 +16,7 @@ azt_library(estimator
     combination_tests.cc
     preprocess.cc
     network_export.cc
+    plot_data.cc
     process_report.cc
     report_html.cc
     psd.cc
@@ -24,6 +25,7 @@ azt_library(estimator
     batch/batch_report.cc
     batch/model_tests.cc
     batch/calibration.cc
+    calibration_report.cc
     batch/covariance.cc
     batch/platform_track.cc
     batch/preintegration.cc

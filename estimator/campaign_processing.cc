@@ -571,7 +571,11 @@ void ApplyCalibration(const Campaign& c, LoadedCampaign* out) {
 
 LoadedCampaign LoadCampaignData(const std::string& campaign_path,
                                 const ProcessOptions& options) {
-  const Campaign c = LoadCampaign(campaign_path);
+  return LoadCampaignData(LoadCampaign(campaign_path), options);
+}
+
+LoadedCampaign LoadCampaignData(const Campaign& c,
+                                const ProcessOptions& options) {
   LoadedCampaign out;
   CampaignData& d = out.data;
   d.name = c.name;
@@ -659,8 +663,13 @@ LoadedCampaign LoadCampaignData(const std::string& campaign_path,
 
 ProcessResult ProcessCampaignFile(const std::string& campaign_path,
                                   const CampaignProcessOptions& options) {
-  LoadedCampaign loaded = LoadCampaignData(campaign_path, options.process);
-  CheckDatum(loaded.data, campaign_path, loaded.stations_line);
+  return ProcessCampaign(LoadCampaign(campaign_path), options);
+}
+
+ProcessResult ProcessCampaign(const Campaign& campaign,
+                              const CampaignProcessOptions& options) {
+  LoadedCampaign loaded = LoadCampaignData(campaign, options.process);
+  CheckDatum(loaded.data, campaign.path, loaded.stations_line);
   ProcessOptions po = options.process;
   std::string method_note;
   if (options.method) {

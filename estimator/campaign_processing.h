@@ -45,6 +45,7 @@
 #include "estimator/result.h"
 #include "estimator/set_data.h"
 #include "io/calibration_file.h"
+#include "io/campaign.h"
 
 namespace azt {
 
@@ -102,11 +103,17 @@ struct LoadedCampaign {
 // campaign file; per-set failures go into LoadedSet::error.
 LoadedCampaign LoadCampaignData(const std::string& campaign_path,
                                 const ProcessOptions& options);
+// The same for a campaign already read (LoadCampaign).
+LoadedCampaign LoadCampaignData(const Campaign& campaign,
+                                const ProcessOptions& options);
 
 // Load + process; failures of loading and of processing alike appear in
 // ProcessResult::sets / failed_sets in campaign order.
 ProcessResult ProcessCampaignFile(const std::string& campaign_path,
                                   const CampaignProcessOptions& options);
+// The same for a campaign already read (azt process reads it once).
+ProcessResult ProcessCampaign(const Campaign& campaign,
+                              const CampaignProcessOptions& options);
 
 }  // namespace azt
 

@@ -27,18 +27,6 @@ std::string Quote(const std::string& s) {
   return q + "'";
 }
 
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
-
 std::string ReplaceAll(std::string s, const std::string& from,
                        const std::string& to) {
   for (size_t pos = s.find(from); pos != std::string::npos;
@@ -73,6 +61,18 @@ std::string TempImageName(const std::string& name, const char* ext) {
 }  // namespace
 
 std::string GnuplotQuote(const std::string& s) { return Quote(s); }
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
 
 bool GnuplotAvailable() {
   return std::system("command -v gnuplot >/dev/null 2>&1") == 0;

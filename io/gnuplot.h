@@ -24,6 +24,10 @@ bool GnuplotAvailable();
 // s as a gnuplot single-quoted string ('it''s').
 std::string GnuplotQuote(const std::string& s);
 
+// s as a POSIX shell single-quoted string ('it'\''s'): the gnuplot call
+// here and the command line azt echoes in its reports.
+std::string ShellQuote(const std::string& s);
+
 struct PlotSpec {
   // File stem in the output folder: <name>.dat/.gp/.png/.svg. Letters,
   // digits, '_', '-' and '.' only (it is also used in shell commands).

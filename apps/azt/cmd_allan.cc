@@ -455,7 +455,7 @@ void PrintReport(const std::string& path, const ImuLog& summary,
   }
 }
 
-int RunAllan(const std::vector<std::string>& positional) {
+int RunAllan(const std::vector<std::string>& positional, const Context& ctx) {
   if (positional.size() != 1) throw UsageError{"'allan' takes one IMU log"};
   const std::string& path = positional[0];
   const AllanOptions options = OptionsFromFlags();
@@ -531,7 +531,7 @@ int RunAllan(const std::vector<std::string>& positional) {
   const long bridged_gaps =
       parts_bridged >= 0 ? parts_bridged_gaps : feeder.bridged_gaps();
   if (bridged != summary.missing_samples) {
-    std::cerr << "azt allan: warning: bridged " << bridged
+    ctx.err << "azt allan: warning: bridged " << bridged
               << " samples, the reader counted " << summary.missing_samples
               << " missing\n";
   }
@@ -604,9 +604,9 @@ int RunAllan(const std::vector<std::string>& positional) {
                             kPsdArwBandLowHz, kPsdArwBandHighHz);
   }
   PrintReport(path, summary, result, options, bridged, bridged_gaps,
-              psd.get(), std::cout);
-  std::cout.flush();
-  if (!FLAGS_out.empty()) ReportPlots("allan", FLAGS_out, plots);
+              psd.get(), ctx.out);
+  ctx.out.flush();
+  if (!FLAGS_out.empty()) ReportPlots("allan", FLAGS_out, plots, ctx.err);
   return kExitOk;
 }
 

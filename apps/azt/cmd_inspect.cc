@@ -296,7 +296,8 @@ void InspectCampaign(const std::string& path, std::ostream& out,
   j["sets"] = sets;
 }
 
-int RunInspect(const std::vector<std::string>& positional) {
+int RunInspect(const std::vector<std::string>& positional,
+               const Context& ctx) {
   if (positional.size() != 1) {
     throw UsageError{"'inspect' takes exactly one FILE"};
   }
@@ -328,7 +329,7 @@ int RunInspect(const std::vector<std::string>& positional) {
   json["file"] = path;
   // Everything is read and checked before anything is written.
   if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, json.dump(2) + "\n");
-  std::cout << out.str();
+  ctx.out << out.str();
   return kExitOk;
 }
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <iostream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -26,9 +26,6 @@ DEFINE_int32(runs, 20, "Number of Monte Carlo runs (simulate + process)");
 DEFINE_string(methods, "euler1d,euler3d",
               "Comma-separated methods to process each run with");
 DEFINE_int32(threads, 0, "Worker threads; 0: the hardware's concurrency");
-DECLARE_int64(seed);  // shared with 'simulate' (cmd_simulate.cc)
-DECLARE_int32(sets);
-DECLARE_double(gross_error_mgon);  // cmd_simulate.cc
 
 namespace azt {
 namespace cli {
@@ -61,16 +58,108 @@ std::vector<Method> ParseMethods(const std::string& list) {
   return methods;
 }
 
-int RunMonteCarloCommand(const std::vector<std::string>& positional) {
+// printf into a string (one line of the report).
+template <typename... Args>
+std::string Line(const char* format, Args... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), format, args...);
+  return buf;
+}
+
+// Data snooping of the batch runs: detection of the injected gross errors
+// and false alarms against 1 - (1 - alpha0)^n for n w-tests per run.
+nlohmann::json SnoopingSummary(const MethodStats& m, std::ostream& out) {
+  const double alpha0 = batch::BatchOptions().alpha0_snooping;
+  double predicted = 0.0;
+  for (const SnoopingRun& sr : m.snooping) {
+    const int clean = sr.w_tests - sr.injected;
+    predicted += 1.0 - std::pow(1.0 - alpha0, std::max(0, clean));
+  }
+  predicted /= static_cast<double>(m.snooping.size());
+  const int n = static_cast<int>(m.snooping.size());
+  out << Line("           data snooping (alpha0 %.3g): ", alpha0);
+  if (m.runs_with_gross_error > 0) {
+    out << Line("gross error removed in %d of %d runs; ",
+                m.runs_gross_error_removed, m.runs_with_gross_error);
+  }
+  out << Line("false alarm in %d of %d runs (%.1f %%, predicted %.1f %% "
+              "for %.0f w-tests); mean MDB %.2f mgon\n",
+              m.runs_with_false_alarm, n, 100.0 * m.runs_with_false_alarm / n,
+              100.0 * predicted, m.mean_w_tests, m.mean_mdb_mgon);
+  return {{"runs", n},
+          {"alpha0", alpha0},
+          {"runs_with_gross_error", m.runs_with_gross_error},
+          {"runs_gross_error_removed", m.runs_gross_error_removed},
+          {"runs_with_false_alarm", m.runs_with_false_alarm},
+          {"predicted_false_alarm_rate", predicted},
+          {"mean_w_tests", m.mean_w_tests},
+          {"mean_mdb_mgon", m.mean_mdb_mgon}};
+}
+
+// One method's lines of the report and its object under "methods" of the
+// JSON (docs/results.md).
+nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
+  out << Line("  %-8s pooled: n %d, mean %9.3f, SD %7.3f  (mean a priori "
+              "sigma %.3f)\n",
+              MethodName(m.method), m.error.count, m.error.mean_mgon,
+              m.error.sd_mgon, m.mean_predicted_sigma_mgon);
+  nlohmann::json jm;
+  jm["error_mgon"] = {{"mean", m.error.mean_mgon},
+                      {"sd", m.error.sd_mgon},
+                      {"count", m.error.count}};
+  nlohmann::json bt = nlohmann::json::array();
+  for (const DirectionErrorStats& d : m.by_transfer) {
+    out << Line("           %s -> %s: n %d, mean %9.3f, SD %7.3f\n",
+                d.from.c_str(), d.to.c_str(), d.error.count, d.error.mean_mgon,
+                d.error.sd_mgon);
+    bt.push_back({{"from", d.from},
+                  {"to", d.to},
+                  {"mean", d.error.mean_mgon},
+                  {"sd", d.error.sd_mgon},
+                  {"count", d.error.count}});
+  }
+  jm["by_transfer"] = bt;
+  jm["apriori_sigma_mgon"] = m.mean_predicted_sigma_mgon;
+  // docs/results.md: for batch the sigma its covariance predicts per transfer.
+  if (m.method == Method::kBatch) {
+    jm["predicted_sigma_mgon"] = m.mean_predicted_sigma_mgon;
+  }
+  if (m.method == Method::kBatch && !m.snooping.empty()) {
+    jm["snooping"] = SnoopingSummary(m, out);
+  }
+  // Model tests (docs/model-tests.md): runs rejected (exit status 3 of
+  // azt process) and runs with warnings only; on clean data the status
+  // is "ok" in about 1 - alpha_fw (5 %) of the runs.
+  if (m.runs_processed > 0) {
+    out << Line("           model tests: ok in %d, warnings in %d, "
+                "rejected (exit 3) in %d of %d runs\n",
+                m.runs_processed - m.runs_with_warnings - m.runs_model_rejected,
+                m.runs_with_warnings, m.runs_model_rejected, m.runs_processed);
+    if (!m.rejections.empty()) {
+      out << Line("           e.g. %s\n", m.rejections[0].c_str());
+    }
+  }
+  jm["model_tests"] = {{"runs", m.runs_processed},
+                       {"runs_model_rejected", m.runs_model_rejected},
+                       {"runs_with_warnings", m.runs_with_warnings},
+                       {"rejections", m.rejections}};
+  jm["failed_sets"] = m.failed_sets;
+  jm["failures"] = m.failures;
+  if (m.failed_sets > 0) {
+    out << Line("           %d set(s) failed, e.g. %s\n", m.failed_sets,
+                m.failures.empty() ? "" : m.failures[0].c_str());
+  }
+  return jm;
+}
+
+int RunMonteCarloCommand(const std::vector<std::string>& positional,
+                         const Context& ctx) {
   if (positional.size() != 1) {
     throw UsageError{"'montecarlo' takes one SCENARIO.yaml"};
   }
   if (FLAGS_runs < 1) throw UsageError{"--runs must be >= 1"};
   if (FLAGS_threads < 0) throw UsageError{"--threads must be >= 0"};
-  if (FLAGS_seed < -1) throw UsageError{"--seed must be >= 0"};
-  if (FLAGS_sets < 0 || FLAGS_sets > 99) {
-    throw UsageError{"--sets must be from 1 to 99"};
-  }
+  const ScenarioFlags flags = ScenarioFlagsFromFlags();
   MonteCarloOptions options;
   options.methods = ParseMethods(FLAGS_methods);
   const Scenario scenario = LoadScenario(positional[0]);
@@ -79,26 +168,20 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
                         ? FLAGS_threads
                         : static_cast<int>(std::max(
                               1u, std::thread::hardware_concurrency()));
-  if (FLAGS_seed >= 0) options.seed = static_cast<std::uint64_t>(FLAGS_seed);
-  if (FLAGS_sets > 0) options.sets = FLAGS_sets;
-  if (!std::isfinite(FLAGS_gross_error_mgon) ||
-      std::fabs(FLAGS_gross_error_mgon) >= 1e6) {
-    throw UsageError{"--gross_error_mgon must be finite, |x| < 1e6"};
-  }
-  if (FLAGS_gross_error_mgon != 0.0) {
-    options.gross_error_rad = MgonToRad(FLAGS_gross_error_mgon);
-  }
+  if (flags.seed >= 0) options.seed = static_cast<std::uint64_t>(flags.seed);
+  if (flags.sets > 0) options.sets = flags.sets;
+  if (flags.gross_error_rad != 0.0) options.gross_error_rad = flags.gross_error_rad;
   options.process = ProcessOptionsFromFlags();
   if (StderrIsTerminal()) options.progress = &DrawProgress;
   const MonteCarloResult r = RunMonteCarlo(scenario, options);
 
-  std::printf("Monte Carlo of '%s': %d runs, seeds %llu..%llu, %d thread(s), "
-              "%.1f s (%.2f runs/s)\n",
-              scenario.name.c_str(), r.runs,
-              static_cast<unsigned long long>(r.base_seed),
-              static_cast<unsigned long long>(r.base_seed + r.runs - 1),
-              options.threads, r.wall_s, r.runs / r.wall_s);
-  std::printf("orientation offset error (estimated - true), mgon:\n");
+  ctx.out << Line("Monte Carlo of '%s': %d runs, seeds %llu..%llu, %d "
+                  "thread(s), %.1f s (%.2f runs/s)\n",
+                  scenario.name.c_str(), r.runs,
+                  static_cast<unsigned long long>(r.base_seed),
+                  static_cast<unsigned long long>(r.base_seed + r.runs - 1),
+                  options.threads, r.wall_s, r.runs / r.wall_s)
+          << "orientation offset error (estimated - true), mgon:\n";
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["runs"] = r.runs;
@@ -106,92 +189,14 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional) {
   j["wall_s"] = r.wall_s;
   nlohmann::json methods = nlohmann::json::object();
   for (const MethodStats& m : r.methods) {
-    std::printf("  %-8s pooled: n %d, mean %9.3f, SD %7.3f  (mean a priori "
-                "sigma %.3f)\n",
-                MethodName(m.method), m.error.count, m.error.mean_mgon,
-                m.error.sd_mgon, m.mean_predicted_sigma_mgon);
-    nlohmann::json jm;
-    jm["error_mgon"] = {{"mean", m.error.mean_mgon},
-                        {"sd", m.error.sd_mgon},
-                        {"count", m.error.count}};
-    nlohmann::json bt = nlohmann::json::array();
-    for (const DirectionErrorStats& d : m.by_transfer) {
-      std::printf("           %s -> %s: n %d, mean %9.3f, SD %7.3f\n",
-                  d.from.c_str(), d.to.c_str(), d.error.count,
-                  d.error.mean_mgon, d.error.sd_mgon);
-      bt.push_back({{"from", d.from},
-                    {"to", d.to},
-                    {"mean", d.error.mean_mgon},
-                    {"sd", d.error.sd_mgon},
-                    {"count", d.error.count}});
-    }
-    jm["by_transfer"] = bt;
-    jm["apriori_sigma_mgon"] = m.mean_predicted_sigma_mgon;
-    // docs/results.md: for batch the sigma its covariance predicts per transfer.
-    if (m.method == Method::kBatch) {
-      jm["predicted_sigma_mgon"] = m.mean_predicted_sigma_mgon;
-    }
-    if (m.method == Method::kBatch && !m.snooping.empty()) {
-      // Data snooping: detection of the injected gross errors and false
-      // alarms against 1 - (1 - alpha0)^n for n w-tests per run.
-      const double alpha0 = batch::BatchOptions().alpha0_snooping;
-      double predicted = 0.0;
-      for (const SnoopingRun& sr : m.snooping) {
-        const int clean = sr.w_tests - sr.injected;
-        predicted += 1.0 - std::pow(1.0 - alpha0, std::max(0, clean));
-      }
-      predicted /= static_cast<double>(m.snooping.size());
-      const int n = static_cast<int>(m.snooping.size());
-      std::printf("           data snooping (alpha0 %.3g): ", alpha0);
-      if (m.runs_with_gross_error > 0) {
-        std::printf("gross error removed in %d of %d runs; ",
-                    m.runs_gross_error_removed, m.runs_with_gross_error);
-      }
-      std::printf("false alarm in %d of %d runs (%.1f %%, predicted %.1f %% "
-                  "for %.0f w-tests); mean MDB %.2f mgon\n",
-                  m.runs_with_false_alarm, n,
-                  100.0 * m.runs_with_false_alarm / n, 100.0 * predicted,
-                  m.mean_w_tests, m.mean_mdb_mgon);
-      jm["snooping"] = {{"runs", n},
-                        {"alpha0", alpha0},
-                        {"runs_with_gross_error", m.runs_with_gross_error},
-                        {"runs_gross_error_removed", m.runs_gross_error_removed},
-                        {"runs_with_false_alarm", m.runs_with_false_alarm},
-                        {"predicted_false_alarm_rate", predicted},
-                        {"mean_w_tests", m.mean_w_tests},
-                        {"mean_mdb_mgon", m.mean_mdb_mgon}};
-    }
-    // Model tests (docs/model-tests.md): runs rejected (exit status 3 of
-    // azt process) and runs with warnings only; on clean data the status
-    // is "ok" in about 1 - alpha_fw (5 %) of the runs.
-    if (m.runs_processed > 0) {
-      std::printf("           model tests: ok in %d, warnings in %d, "
-                  "rejected (exit 3) in %d of %d runs\n",
-                  m.runs_processed - m.runs_with_warnings -
-                      m.runs_model_rejected,
-                  m.runs_with_warnings, m.runs_model_rejected,
-                  m.runs_processed);
-      if (!m.rejections.empty())
-        std::printf("           e.g. %s\n", m.rejections[0].c_str());
-    }
-    jm["model_tests"] = {{"runs", m.runs_processed},
-                         {"runs_model_rejected", m.runs_model_rejected},
-                         {"runs_with_warnings", m.runs_with_warnings},
-                         {"rejections", m.rejections}};
-    jm["failed_sets"] = m.failed_sets;
-    jm["failures"] = m.failures;
-    if (m.failed_sets > 0) {
-      std::printf("           %d set(s) failed, e.g. %s\n", m.failed_sets,
-                  m.failures.empty() ? "" : m.failures[0].c_str());
-    }
-    methods[MethodName(m.method)] = jm;
+    methods[MethodName(m.method)] = MethodSummary(m, ctx.out);
   }
   j["methods"] = methods;
   if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, j.dump(2) + "\n");
   if (!FLAGS_out.empty()) {
     MakeOutputFolder(FLAGS_out);
     ReportPlots("montecarlo", FLAGS_out,
-                WriteMonteCarloPlots(FLAGS_out, scenario.name, r));
+                WriteMonteCarloPlots(FLAGS_out, scenario.name, r), ctx.err);
   }
   return kExitOk;
 }

@@ -18,22 +18,19 @@
 #include "sim/planner.h"
 #include "sim/scenario.h"
 
-DECLARE_int32(sets);  // shared with 'simulate' (cmd_simulate.cc)
 
 namespace azt {
 namespace cli {
 namespace {
 
-int RunPlan(const std::vector<std::string>& positional) {
+int RunPlan(const std::vector<std::string>& positional, const Context& ctx) {
   if (positional.size() != 1) {
     throw UsageError{"'plan' takes one SCENARIO.yaml"};
   }
-  if (FLAGS_sets < 0 || FLAGS_sets > 99) {
-    throw UsageError{"--sets must be from 1 to 99"};
-  }
+  const int sets = SetsFromFlags();
   const Scenario scenario = LoadScenario(positional[0]);
   PlanOptions options;
-  if (FLAGS_sets > 0) options.sets = FLAGS_sets;
+  if (sets > 0) options.sets = sets;
   const PlanResult plan = PlanCampaign(scenario, options);
 
   std::ostringstream out;
@@ -84,7 +81,7 @@ int RunPlan(const std::vector<std::string>& positional) {
   }
   j["messages"] = plan.messages;
   if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, j.dump(2) + "\n");
-  std::cout << out.str();
+  ctx.out << out.str();
   return kExitOk;
 }
 

@@ -102,7 +102,7 @@ struct OutFile {
 // The network-adjustment exports of a batch result, in memory. Formats the
 // campaign cannot give (no station reference) are skipped with a note
 // unless they were named explicitly, which is an InputError.
-std::vector<OutFile> BuildExports(const std::string& campaign_path,
+std::vector<OutFile> BuildExports(const Campaign& campaign,
                                   const ProcessResult& r,
                                   const ExportChoice& choice,
                                   std::string* section) {
@@ -117,7 +117,6 @@ std::vector<OutFile> BuildExports(const std::string& campaign_path,
     *section = s.str();
     return files;
   }
-  const Campaign campaign = LoadCampaign(campaign_path);
   ExportOptions options;
   options.include_datum_sigma = FLAGS_export_datum_sigma;
   options.stations = &campaign.stations;
@@ -257,15 +256,6 @@ std::string FileName(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
 
-void MakeDir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError(dir, 0,
-                     "cannot create the output folder: " + ec.message());
-  }
-}
-
 // The figures of apps/azt/plots.h: heading (Fig. 5 left), offsets (Fig. 5
 // right, flagged transfers marked), loops (Fig. 7).
 // Writes the plots and report.html (with the plots' SVGs inline); returns
@@ -274,10 +264,11 @@ std::vector<std::string> WritePlotsAndHtml(const std::string& dir,
                                            const ProcessResult& r,
                                            const ReportUnits units,
                                            const RunInfo& run,
-                                           const std::string& report_text) {
+                                           const std::string& report_text,
+                                           std::ostream& err) {
   const std::vector<PlotResult> plots =
       WriteProcessPlots(dir, r, AngleFormat(units));
-  ReportPlots("process", dir, plots);
+  ReportPlots("process", dir, plots, err);
   std::vector<std::string> names;
   std::vector<HtmlFigure> figures;
   std::string note;
@@ -315,7 +306,8 @@ std::vector<std::string> WritePlotsAndHtml(const std::string& dir,
   return names;
 }
 
-int RunProcess(const std::vector<std::string>& positional) {
+int RunProcess(const std::vector<std::string>& positional,
+               const Context& ctx) {
   if (positional.size() != 1) {
     throw UsageError{"'process' takes one campaign file"};
   }
@@ -337,13 +329,13 @@ int RunProcess(const std::vector<std::string>& positional) {
     throw UsageError{"--export writes into the --out folder; give --out DIR"};
   }
   options.process = ProcessOptionsFromFlags();
-  // The inputs' SHA-256 (every log: ~14 % of a batch run of the 10-set
-  // shaft, benchmarks/README.md) on a second thread while the campaign is
-  // processed; the run's time stamp is still taken after processing.
-  std::future<RunInfo> run_info = std::async(std::launch::async, [&]() {
-    return MakeRunInfo(LoadCampaign(positional[0]));
-  });
-  const ProcessResult result = ProcessCampaignFile(positional[0], options);
+  // The campaign is read once. The inputs' SHA-256 (every log: ~14 % of a
+  // batch run of the 10-set shaft, benchmarks/README.md) on a second thread
+  // while it is processed; the run's time stamp is taken after processing.
+  const Campaign campaign = LoadCampaign(positional[0]);
+  std::future<RunInfo> run_info = std::async(
+      std::launch::async, [&campaign]() { return MakeRunInfo(campaign); });
+  const ProcessResult result = ProcessCampaign(campaign, options);
   RunInfo run = run_info.get();
   run.utc_time = UtcNowIso8601();
   std::ostringstream report;
@@ -351,8 +343,8 @@ int RunProcess(const std::vector<std::string>& positional) {
   WriteProcessReport(result, report, units);
   if (!result.AllSetsOk()) {
     // Bad input: the report says why, and no file is written.
-    std::cout << report.str();
-    std::cerr << "azt process: " << result.failed_sets.size()
+    ctx.out << report.str();
+    ctx.err << "azt process: " << result.failed_sets.size()
               << " set(s) failed; see the report (no output files written)\n";
     return kExitBadInput;
   }
@@ -363,25 +355,25 @@ int RunProcess(const std::vector<std::string>& positional) {
   std::vector<OutFile> files;
   if (!FLAGS_out.empty()) {
     std::string section;
-    files = BuildExports(positional[0], result, export_choice, &section);
+    files = BuildExports(campaign, result, export_choice, &section);
     report << section;
     files.insert(files.begin(),
                  {{"report.txt", report.str()}, {"result.json", json}});
   }
-  std::cout << report.str();
-  if (!FLAGS_out.empty()) MakeDir(FLAGS_out);
+  ctx.out << report.str();
+  if (!FLAGS_out.empty()) MakeOutputFolder(FLAGS_out);
   if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, json);
   for (const OutFile& f : files) {
     WriteFileAtomically(FLAGS_out + "/" + f.name, f.content);
   }
   if (!FLAGS_out.empty()) {
     std::vector<std::string> written =
-        WritePlotsAndHtml(FLAGS_out, result, units, run, report.str());
+        WritePlotsAndHtml(FLAGS_out, result, units, run, report.str(), ctx.err);
     for (const OutFile& f : files) written.push_back(f.name);
     RemoveStaleOutputs(FLAGS_out, written);
   }
   if (result.ModelRejected()) {
-    std::cerr << "azt process: results written, model rejected (exit status "
+    ctx.err << "azt process: results written, model rejected (exit status "
                  "3); the status at the top of the report says why\n";
     return kExitModelRejected;
   }

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 
 #include "apps/azt/command.h"
 #include "apps/azt/common_flags.h"
@@ -13,12 +12,8 @@
 #include "sim/scenario.h"
 #include "sim/simulator.h"
 
-// --out and --seed are shared with other verbs (common_flags.h).
-DEFINE_int32(sets, 0, "Number of sets; 0: the scenario's count");
-DEFINE_double(gross_error_mgon, 0.0,
-              "Adds this gross error (mgon) to the Hz of one reading drawn at "
-              "random from all sets (recorded in truth.json gross_errors); "
-              "0: none");
+// --out, --seed, --sets and --gross_error_mgon are shared with other verbs
+// (common_flags.h).
 
 namespace azt {
 namespace cli {
@@ -36,41 +31,38 @@ void DrawProgress(double fraction) {
   std::fflush(stderr);
 }
 
-int RunSimulate(const std::vector<std::string>& positional) {
+int RunSimulate(const std::vector<std::string>& positional,
+                const Context& ctx) {
   if (positional.size() != 1) {
     throw UsageError{"'simulate' takes exactly one SCENARIO.yaml"};
   }
   if (FLAGS_out.empty()) throw UsageError{"--out DIR is required"};
-  if (FLAGS_seed < -1) throw UsageError{"--seed must be >= 0"};
-  if (FLAGS_sets < 0 || FLAGS_sets > 99) {
-    throw UsageError{"--sets must be from 1 to 99"};
-  }
+  const ScenarioFlags flags = ScenarioFlagsFromFlags();
   const Scenario scenario = LoadScenario(positional[0]);
   SimulationOptions options;
   options.out_dir = FLAGS_out;
-  if (FLAGS_seed >= 0) options.seed = static_cast<std::uint64_t>(FLAGS_seed);
-  if (FLAGS_sets > 0) options.sets = FLAGS_sets;
-  if (!std::isfinite(FLAGS_gross_error_mgon) ||
-      std::fabs(FLAGS_gross_error_mgon) >= 1e6) {
-    throw UsageError{"--gross_error_mgon must be finite, |x| < 1e6"};
-  }
-  if (FLAGS_gross_error_mgon != 0.0) {
-    options.random_gross_error_rad = MgonToRad(FLAGS_gross_error_mgon);
+  if (flags.seed >= 0) options.seed = static_cast<std::uint64_t>(flags.seed);
+  if (flags.sets > 0) options.sets = flags.sets;
+  if (flags.gross_error_rad != 0.0) {
+    options.random_gross_error_rad = flags.gross_error_rad;
   }
   if (StderrIsTerminal()) options.progress = &DrawProgress;
   const SimulationResult result = Simulate(scenario, options);
-  std::cout << "simulated " << result.sets.size() << " set(s), "
-            << result.total_samples << " samples, seed " << result.seed
-            << " -> " << FLAGS_out << "/campaign.yaml, truth.json\n";
+  ctx.out << "simulated " << result.sets.size() << " set(s), "
+          << result.total_samples << " samples, seed " << result.seed << " -> "
+          << FLAGS_out << "/campaign.yaml, truth.json\n";
   // The scenario's field mistakes, written into the files just made.
   for (const std::string& m : ApplyMistakes(scenario, FLAGS_out, result)) {
-    std::cout << "mistake: " << m << "\n";
+    ctx.out << "mistake: " << m << "\n";
   }
   for (const InjectedGrossError& g : result.gross_errors) {
-    std::printf("gross error %+.3f mgon in %s, station %s, reading %d "
-                "(t = %.3f s)\n",
-                RadToMgon(g.hz_rad), g.set_name.c_str(), g.station.c_str(),
-                g.reading, g.time_s);
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "gross error %+.3f mgon in %s, station %s, reading %d "
+                  "(t = %.3f s)\n",
+                  RadToMgon(g.hz_rad), g.set_name.c_str(), g.station.c_str(),
+                  g.reading, g.time_s);
+    ctx.out << line;
   }
   return kExitOk;
 }

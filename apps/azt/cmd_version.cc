@@ -1,14 +1,13 @@
-#include <iostream>
-
 #include "apps/azt/command.h"
 
 namespace azt {
 namespace cli {
 namespace {
 
-int RunVersion(const std::vector<std::string>& positional) {
+int RunVersion(const std::vector<std::string>& positional,
+               const Context& ctx) {
   if (!positional.empty()) throw UsageError{"'version' takes no arguments"};
-  std::cout << "azt 0.1.0\n";
+  ctx.out << "azt 0.1.0\n";
   return kExitOk;
 }
 

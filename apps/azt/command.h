@@ -1,10 +1,11 @@
 // The azt command line: one Command per verb (cmd_<verb>.cc), registered in
-// main.cc. A command gets its positional arguments; its options are gflags
-// defined in its own file and listed in Command::flags, so that main.cc can
+// commands.cc and run by cli.cc. A command gets its positional arguments; its options are gflags
+// defined in its own file and listed in Command::flags, so that cli.cc can
 // refuse options that do not belong to the verb (usage error, exit 2).
 #ifndef AZT_APPS_AZT_COMMAND_H_
 #define AZT_APPS_AZT_COMMAND_H_
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,9 +22,16 @@ constexpr int kExitUsage = 2;
 constexpr int kExitModelRejected = 3;
 
 // Thrown by a command for a usage error (wrong number of arguments, an
-// option value out of range); main.cc prints it with the usage line, exit 2.
+// option value out of range); cli.cc prints it with the usage line, exit 2.
 struct UsageError {
   std::string message;
+};
+
+// Where a command prints: its report to `out`, warnings and notes to `err`
+// (std::cout and std::cerr in the binary, string streams in the tests).
+struct Context {
+  std::ostream& out;
+  std::ostream& err;
 };
 
 struct Command {
@@ -32,14 +40,15 @@ struct Command {
   const char* summary;   // one line
   const char* help;      // a paragraph: what it does, what it writes
   std::vector<std::string> flags;  // gflags names the verb accepts
-  int (*run)(const std::vector<std::string>& positional);
+  int (*run)(const std::vector<std::string>& positional, const Context& ctx);
 };
 
 // True when stderr is a terminal (progress bars only then).
 bool StderrIsTerminal();
 
 // The command line as typed ("azt process c.yaml --out r"), arguments with
-// spaces or quotes shell-quoted; set by main() before the verb runs.
+// spaces or quotes shell-quoted; set by main() before the verb runs (empty
+// in the tests).
 const std::string& InvocationLine();
 void SetInvocation(int argc, char** argv);
 

@@ -14,6 +14,7 @@
 #include "estimator/batch/problem.h"
 #include "estimator/chi_square.h"
 #include "estimator/combination_tests.h"
+#include "estimator/plot_data.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -118,54 +119,6 @@ PlotResult HeadingPlot(const std::string& dir, const ProcessResult& r,
   return WritePlot(dir, spec);
 }
 
-// The transfers of one direction with the flags of the library's model
-// tests (estimator/combination_tests.h: the correlated w-test of each
-// transfer in the station combination, flagged transfers removed one at a
-// time): the residual shown is the offset minus the mean of the unflagged
-// transfers of the direction, w the library's (NaN where untestable), so
-// the plot shows exactly the flags of the report.
-struct DirectionTest {
-  double mean_rad = 0.0;  // of the accepted transfers
-  double sd_mgon = 0.0;   // empirical, n - 1, of the accepted transfers
-  int accepted = 0;
-  std::vector<double> v_mgon, w;
-  std::vector<bool> flagged;
-};
-
-DirectionTest TestDirection(const std::vector<const TransferResult*>& t,
-                            double reference_rad) {
-  const std::size_t n_all = t.size();
-  DirectionTest d;
-  d.flagged.assign(n_all, false);
-  d.v_mgon.assign(n_all, 0.0);
-  d.w.assign(n_all, std::nan(""));
-  // Offsets as differences to a reference (the reported mean), so that the
-  // arithmetic mean is free of the 0/400 gon wrap.
-  std::vector<double> x_mgon(n_all);
-  double sum = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < n_all; ++i) {
-    x_mgon[i] = RadToMgon(
-        AngleDifferenceRad(t[i]->orientation_offset_rad, reference_rad));
-    d.flagged[i] = t[i]->flagged;
-    if (t[i]->w_tested) d.w[i] = t[i]->w;
-    if (!d.flagged[i]) {
-      sum += x_mgon[i];
-      ++n;
-    }
-  }
-  const double mean = n > 0 ? sum / n : 0.0;
-  double ss = 0.0;
-  for (std::size_t i = 0; i < n_all; ++i) {
-    d.v_mgon[i] = x_mgon[i] - mean;
-    if (!d.flagged[i]) ss += d.v_mgon[i] * d.v_mgon[i];
-  }
-  d.mean_rad = reference_rad + MgonToRad(mean);
-  d.accepted = n;
-  d.sd_mgon = n >= 2 ? std::sqrt(ss / (n - 1)) : 0.0;
-  return d;
-}
-
 // Orientation offsets minus the mean of their direction, per set, with the
 // per-ride sigma as bars and the flagged transfers marked (Fig. 5 right):
 // bit 1 the residual test above (all methods), bit 2 a transfer whose
@@ -207,11 +160,11 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
   for (int di = 0; di < ndir; ++di) {
     const DirectionSummary& d = r.summary[di];
     const std::string dir_name = d.from + "->" + d.to;
-    std::vector<const TransferResult*> ts;
-    for (const TransferResult& t : r.transfers) {
-      if (t.from == d.from && t.to == d.to) ts.push_back(&t);
-    }
-    const DirectionTest test = TestDirection(ts, d.mean_rad);
+    // The library's flags; residuals to the mean of the unflagged transfers
+    // (estimator/plot_data.h).
+    const std::vector<const TransferResult*> ts =
+        TransfersOfDirection(r, d.from, d.to);
+    const DirectionResiduals test = ComputeDirectionResiduals(ts, d.mean_rad);
     const int nflagged = static_cast<int>(ts.size()) - test.accepted;
     const std::string mean_gon =
         F(u.large_fmt, u.Large(WrapRadSymmetric(test.mean_rad))) + " " +
@@ -231,7 +184,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
       any_residual_flag |= (flags & kFlagResidualTest) != 0;
       any_snooped |= (flags & kFlagDataSnooping) != 0;
       const int no = set_no.count(t.set) ? set_no[t.set] : 0;
-      o << no << " " << N(no + x_shift) << " " << N(test.v_mgon[i] * ks) << " "
+      o << no << " " << N(no + x_shift) << " " << N(test.residual_mgon[i] * ks) << " "
         << N(u.Small(t.sigma_rad)) << " " << N(test.w[i]) << " " << flags << " "
         << Column(t.set) << " " << Column(dir_name) << "\n";
       ++rows;
@@ -373,9 +326,6 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
                   plot.str();
   return WritePlot(dir, spec);
 }
-
-// Standard normal density.
-double Phi(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi); }
 
 }  // namespace
 
@@ -588,30 +538,12 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
     const int n = static_cast<int>(e.size());
     const double mean = m.error.mean_mgon, sd = m.error.sd_mgon;
     const double sigma_pred = m.mean_predicted_sigma_mgon;
-    // Range: every error, and +-3.5 sigma of both normal curves.
-    double lo = *std::min_element(e.begin(), e.end());
-    double hi = *std::max_element(e.begin(), e.end());
-    if (sd > 0.0) {
-      lo = std::min(lo, mean - 3.5 * sd);
-      hi = std::max(hi, mean + 3.5 * sd);
-    }
-    if (sigma_pred > 0.0) {
-      lo = std::min(lo, -3.5 * sigma_pred);
-      hi = std::max(hi, 3.5 * sigma_pred);
-    }
-    if (!(hi > lo)) {
-      lo -= 0.5;
-      hi += 0.5;
-    }
-    // sqrt(n) bins, 5 to 50.
-    const int bins = std::max(
-        5, std::min(50, static_cast<int>(std::lround(std::sqrt(double(n))))));
-    const double width = (hi - lo) / bins;
-    std::vector<int> counts(bins, 0);
-    for (double x : e) {
-      const int b = static_cast<int>(std::floor((x - lo) / width));
-      ++counts[std::max(0, std::min(bins - 1, b))];
-    }
+    // estimator/plot_data.h: every error and +-3.5 sigma of both normal
+    // curves, sqrt(n) bins.
+    const ErrorHistogram h = MakeErrorHistogram(e, mean, sd, sigma_pred);
+    const double lo = h.low_mgon, hi = h.high_mgon, width = h.bin_width_mgon;
+    const int bins = static_cast<int>(h.counts.size());
+    const std::vector<int>& counts = h.counts;
     const std::string sigma_kind = m.method == Method::kBatch
                                        ? "predicted σ (batch covariance)"
                                        : "a priori σ (ARW and AC model)";
@@ -634,11 +566,8 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
     constexpr int kCurvePoints = 241;
     for (int i = 0; i < kCurvePoints; ++i) {
       const double x = lo + (hi - lo) * i / (kCurvePoints - 1);
-      const double pred = sigma_pred > 0.0
-                              ? n * width * Phi(x / sigma_pred) / sigma_pred
-                              : std::nan("");
-      const double emp =
-          sd > 0.0 ? n * width * Phi((x - mean) / sd) / sd : std::nan("");
+      const double pred = ExpectedCountPerBin(h, n, x, 0.0, sigma_pred);
+      const double emp = ExpectedCountPerBin(h, n, x, mean, sd);
       d << N(x) << " " << N(pred) << " " << N(emp) << "\n";
     }
     d << "\n\n# block 2 (every error, run-major, in transfer order): "
@@ -677,26 +606,26 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
 }
 
 void ReportPlots(const std::string& verb, const std::string& dir,
-                 const std::vector<PlotResult>& plots) {
+                 const std::vector<PlotResult>& plots, std::ostream& err) {
   int images = 0, data = 0;
   for (const PlotResult& p : plots) {
     images += static_cast<int>(p.images.size());
     data += !p.script_path.empty();
   }
   if (images > 0) {
-    std::cerr << "azt " << verb << ": " << images / 2 << " plot(s) (PNG, SVG) "
-              << "with their data and gnuplot scripts in " << dir << "\n";
+    err << "azt " << verb << ": " << images / 2 << " plot(s) (PNG, SVG) "
+        << "with their data and gnuplot scripts in " << dir << "\n";
   }
   if (data > 0 && !GnuplotAvailable()) {
-    std::cerr << "azt " << verb << ": note: gnuplot not found: the data "
-              << "files (.dat) and scripts (.gp) are in " << dir
-              << ", no images; install gnuplot-nox and run 'gnuplot NAME.gp' "
-              << "there\n";
+    err << "azt " << verb << ": note: gnuplot not found: the data "
+        << "files (.dat) and scripts (.gp) are in " << dir
+        << ", no images; install gnuplot-nox and run 'gnuplot NAME.gp' "
+        << "there\n";
     return;
   }
   for (const PlotResult& p : plots) {
     if (!p.note.empty())
-      std::cerr << "azt " << verb << ": note: " << p.note << "\n";
+      err << "azt " << verb << ": note: " << p.note << "\n";
   }
 }
 

@@ -24,6 +24,7 @@
 #ifndef AZT_APPS_AZT_PLOTS_H_
 #define AZT_APPS_AZT_PLOTS_H_
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -63,10 +64,10 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
                                              const std::string& scenario_name,
                                              const MonteCarloResult& r);
 
-// Tells on stderr where the images went, or the note of the first plot
+// Tells on `err` where the images went, or the note of the first plot
 // without one (e.g. gnuplot not installed: the data files are still there).
 void ReportPlots(const std::string& verb, const std::string& dir,
-                 const std::vector<PlotResult>& plots);
+                 const std::vector<PlotResult>& plots, std::ostream& err);
 
 }  // namespace cli
 }  // namespace azt
