@@ -455,6 +455,67 @@ void PrintReport(const std::string& path, const ImuLog& summary,
   }
 }
 
+// The JSON of `azt allan --json` (docs/results.md).
+nlohmann::json AllanJson(const std::string& path, const AllanResult& result,
+                         const ImuLog& summary, const AllanOptions& options,
+                         long bridged, const PsdResult* psd) {
+  const double rate_hz = summary.measured_rate_hz;
+  nlohmann::json j;
+  j["file"] = path;
+  j["samples"] = result.samples;
+  j["rate_hz"] = rate_hz;
+  j["sample_interval_s"] = result.sample_interval_s;
+  j["duration_s"] = result.samples * result.sample_interval_s;
+  j["missing_samples"] = summary.missing_samples;
+  j["bridged_samples"] = bridged;
+  j["confidence_level"] = options.confidence_level;
+  j["edf_noise"] = "white_fm";
+  j["memory_bytes_per_sample_per_axis"] =
+      AllanAccumulator::kBytesPerSamplePerAxis;
+  j["dropped_taus_s"] = result.dropped_taus_s;
+  for (int a = 0; a < 3; ++a)
+    j["axes"][kAxisNames[a]] = AxisJson(result.axes[a]);
+  if (psd) {
+    j["psd"] = {{"file", FLAGS_psd},
+                {"segment_length", psd->segment_length},
+                {"segments", psd->segments},
+                {"window", "hann"},
+                {"overlap", 0.5},
+                {"arw_band_hz", {kPsdArwBandLowHz, kPsdArwBandHighHz}}};
+    for (int a = 0; a < 3; ++a) {
+      j["psd"]["arw_from_psd_deg_per_h_per_sqrt_hz"][kAxisNames[a]] =
+          NumberOrNull(
+              psd->ArwFromBand(a, kPsdArwBandLowHz, kPsdArwBandHighHz));
+    }
+  }
+  return j;
+}
+
+// The Welch PSD of the log; a usage error when the log is shorter than one
+// segment.
+std::unique_ptr<PsdResult> ComputePsd(const WelchAccumulator& welch,
+                                      std::int64_t samples, double rate_hz) {
+  if (welch.segments() == 0) {
+    throw UsageError{"the log has " + std::to_string(samples) +
+                     " samples, fewer than one PSD segment of " +
+                     std::to_string(FLAGS_psd_segment) +
+                     "; choose a smaller --psd_segment"};
+  }
+  return std::make_unique<PsdResult>(welch.Result(rate_hz));
+}
+
+// The plots of --out DIR (apps/azt/plots.h), the folder created first.
+std::vector<PlotResult> WritePlots(const std::string& path,
+                                   const AllanResult& result,
+                                   const AllanOptions& options,
+                                   const PsdResult* psd) {
+  MakeOutputFolder(FLAGS_out);
+  return WriteAllanPlots(FLAGS_out,
+                         std::filesystem::path(path).filename().string(),
+                         result, options.confidence_level, psd,
+                         kPsdArwBandLowHz, kPsdArwBandHighHz);
+}
+
 int RunAllan(const std::vector<std::string>& positional, const Context& ctx) {
   if (positional.size() != 1) throw UsageError{"'allan' takes one IMU log"};
   const std::string& path = positional[0];
@@ -554,55 +615,16 @@ int RunAllan(const std::vector<std::string>& positional, const Context& ctx) {
                      Sig(0.5 * allan.samples() / rate_hz) + "] s"};
   }
   std::unique_ptr<PsdResult> psd;
-  if (welch) {
-    if (welch->segments() == 0) {
-      throw UsageError{"the log has " + std::to_string(allan.samples()) +
-                       " samples, fewer than one PSD segment of " +
-                       std::to_string(FLAGS_psd_segment) +
-                       "; choose a smaller --psd_segment"};
-    }
-    psd.reset(new PsdResult(welch->Result(rate_hz)));
-  }
+  if (welch) psd = ComputePsd(*welch, allan.samples(), rate_hz);
 
-  nlohmann::json j;
-  j["file"] = path;
-  j["samples"] = result.samples;
-  j["rate_hz"] = rate_hz;
-  j["sample_interval_s"] = result.sample_interval_s;
-  j["duration_s"] = result.samples * result.sample_interval_s;
-  j["missing_samples"] = summary.missing_samples;
-  j["bridged_samples"] = bridged;
-  j["confidence_level"] = options.confidence_level;
-  j["edf_noise"] = "white_fm";
-  j["memory_bytes_per_sample_per_axis"] =
-      AllanAccumulator::kBytesPerSamplePerAxis;
-  j["dropped_taus_s"] = result.dropped_taus_s;
-  for (int a = 0; a < 3; ++a)
-    j["axes"][kAxisNames[a]] = AxisJson(result.axes[a]);
-  if (psd) {
-    j["psd"] = {{"file", FLAGS_psd},
-                {"segment_length", psd->segment_length},
-                {"segments", psd->segments},
-                {"window", "hann"},
-                {"overlap", 0.5},
-                {"arw_band_hz", {kPsdArwBandLowHz, kPsdArwBandHighHz}}};
-    for (int a = 0; a < 3; ++a) {
-      j["psd"]["arw_from_psd_deg_per_h_per_sqrt_hz"][kAxisNames[a]] =
-          NumberOrNull(
-              psd->ArwFromBand(a, kPsdArwBandLowHz, kPsdArwBandHighHz));
-    }
-  }
+  const nlohmann::json j = AllanJson(path, result, summary, options, bridged,
+                                     psd.get());
   // All computed: now write the outputs (each atomically).
   if (psd) WritePsdCsv(FLAGS_psd, *psd);
   if (!FLAGS_json.empty()) WriteFileAtomically(FLAGS_json, j.dump(2) + "\n");
-  std::vector<PlotResult> plots;
-  if (!FLAGS_out.empty()) {
-    MakeOutputFolder(FLAGS_out);
-    plots = WriteAllanPlots(FLAGS_out,
-                            std::filesystem::path(path).filename().string(),
-                            result, options.confidence_level, psd.get(),
-                            kPsdArwBandLowHz, kPsdArwBandHighHz);
-  }
+  const std::vector<PlotResult> plots =
+      FLAGS_out.empty() ? std::vector<PlotResult>()
+                        : WritePlots(path, result, options, psd.get());
   PrintReport(path, summary, result, options, bridged, bridged_gaps,
               psd.get(), ctx.out);
   ctx.out.flush();

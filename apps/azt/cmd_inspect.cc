@@ -55,22 +55,23 @@ std::string BaseName(const std::string& path) {
   return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
 }
 
-void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
-                nlohmann::json* json) {
-  ImuReadOptions options;
-  options.nominal_rate_hz = FLAGS_rate_hz;
-  options.require_time = false;
-  if (FLAGS_rotation_format == "delta") {
-    options.rotation_format = RotationFormat::kDelta;
-  } else if (FLAGS_rotation_format != "rate") {
-    throw UsageError{"--rotation_format must be 'rate' or 'delta', not '" +
-                     FLAGS_rotation_format + "'"};
-  }
-  const ImuLog log = kind == FileKind::kKvhCsv ? ReadKvhCsv(path, options)
-                                               : ReadKvhBinary(path, options);
+// The numbers `inspect` tells about an IMU log beyond the reader's own.
+struct ImuLogFigures {
+  size_t n = 0;
+  Eigen::Vector3d mean_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_f = Eigen::Vector3d::Zero();
+  bool timed = false;
+  double t0 = NAN, t1 = NAN, duration = NAN, rate = NAN;
+  bool detected = false;  // static periods detected (needs a time base)
+  std::vector<StaticPeriod> static_periods;
+};
+
+ImuLogFigures ComputeFigures(const ImuLog& log) {
+  ImuLogFigures fig;
   const size_t n = log.samples.size();
-  Eigen::Vector3d mean_w = Eigen::Vector3d::Zero(),
-                  mean_f = Eigen::Vector3d::Zero();
+  fig.n = n;
+  Eigen::Vector3d& mean_w = fig.mean_w;
+  Eigen::Vector3d& mean_f = fig.mean_f;
   for (const ImuSample& s : log.samples) {
     mean_w += s.omega_ib_c_rad_s;
     mean_f += s.f_ib_c_m_s2;
@@ -79,12 +80,31 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
     mean_w /= static_cast<double>(n);
     mean_f /= static_cast<double>(n);
   }
-  const bool timed = n > 0 && std::isfinite(log.samples.front().time_s);
-  const double t0 = timed ? log.samples.front().time_s : NAN;
-  const double t1 = timed ? log.samples.back().time_s : NAN;
-  const double duration = timed ? log.duration_s() : NAN;
-  const double rate = log.measured_rate_hz > 0.0 ? log.measured_rate_hz : NAN;
+  fig.timed = n > 0 && std::isfinite(log.samples.front().time_s);
+  fig.t0 = fig.timed ? log.samples.front().time_s : NAN;
+  fig.t1 = fig.timed ? log.samples.back().time_s : NAN;
+  fig.duration = fig.timed ? log.duration_s() : NAN;
+  fig.rate = log.measured_rate_hz > 0.0 ? log.measured_rate_hz : NAN;
+  // Static periods by the motion detection of 'azt process' (paper 2.3.1),
+  // with its default thresholds; a log without time base has none.
+  fig.detected = fig.timed && std::isfinite(fig.rate) && n > 0;
+  if (fig.detected) {
+    fig.static_periods =
+        DetectStaticPeriods(log.samples, fig.rate, MotionDetectionOptions());
+  }
+  return fig;
+}
 
+void PrintImuLog(const ImuLog& log, const ImuLogFigures& fig,
+                 std::ostream& out) {
+  const size_t n = fig.n;
+  const Eigen::Vector3d& mean_w = fig.mean_w;
+  const Eigen::Vector3d& mean_f = fig.mean_f;
+  const bool timed = fig.timed;
+  const double t0 = fig.t0, t1 = fig.t1, duration = fig.duration,
+               rate = fig.rate;
+  const bool detected = fig.detected;
+  const std::vector<StaticPeriod>& static_periods = fig.static_periods;
   out << "kind:             " << ImuLogKindName(log.kind) << "\n"
       << "samples:          " << n << "\n"
       << "rate:             " << Fixed(rate, 3) << " Hz measured, "
@@ -132,13 +152,6 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
     out << "temperature:      " << Fixed(log.temperature_min_c, 1) << " .. "
         << Fixed(log.temperature_max_c, 1) << " C\n";
   }
-  // Static periods by the motion detection of 'azt process' (paper 2.3.1),
-  // with its default thresholds; a log without time base has none.
-  std::vector<StaticPeriod> static_periods;
-  const bool detected = timed && std::isfinite(rate) && n > 0;
-  if (detected) {
-    static_periods = DetectStaticPeriods(log.samples, rate, MotionDetectionOptions());
-  }
   out << "static periods:   ";
   if (!detected) {
     out << "not detected (no time base)\n";
@@ -158,6 +171,15 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
            "time base\n";
   }
 
+}
+
+void ImuLogJson(const ImuLog& log, const ImuLogFigures& fig,
+                nlohmann::json* json) {
+  const size_t n = fig.n;
+  const Eigen::Vector3d& mean_w = fig.mean_w;
+  const Eigen::Vector3d& mean_f = fig.mean_f;
+  const double t0 = fig.t0, t1 = fig.t1, duration = fig.duration,
+               rate = fig.rate;
   nlohmann::json& j = *json;
   j["kind"] = "imu";
   j["format"] = log.kind == ImuLogKind::kKvhCsv       ? "kvh_csv"
@@ -195,9 +217,30 @@ void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
                           {"max", log.temperature_max_c}};
   }
   nlohmann::json periods = nlohmann::json::array();
-  for (const StaticPeriod& p : static_periods) periods.push_back({p.t0_s, p.t1_s});
+  for (const StaticPeriod& p : fig.static_periods) {
+    periods.push_back({p.t0_s, p.t1_s});
+  }
   j["static_periods"] = periods;
-  j["static_periods_detected"] = detected;
+  j["static_periods_detected"] = fig.detected;
+}
+
+
+void InspectImu(const std::string& path, FileKind kind, std::ostream& out,
+                nlohmann::json* json) {
+  ImuReadOptions options;
+  options.nominal_rate_hz = FLAGS_rate_hz;
+  options.require_time = false;
+  if (FLAGS_rotation_format == "delta") {
+    options.rotation_format = RotationFormat::kDelta;
+  } else if (FLAGS_rotation_format != "rate") {
+    throw UsageError{"--rotation_format must be 'rate' or 'delta', not '" +
+                     FLAGS_rotation_format + "'"};
+  }
+  const ImuLog log = kind == FileKind::kKvhCsv ? ReadKvhCsv(path, options)
+                                               : ReadKvhBinary(path, options);
+  const ImuLogFigures fig = ComputeFigures(log);
+  PrintImuLog(log, fig, out);
+  ImuLogJson(log, fig, json);
 }
 
 void InspectTps(const std::string& path, FileKind kind, std::ostream& out,

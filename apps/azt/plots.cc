@@ -327,31 +327,9 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
   return WritePlot(dir, spec);
 }
 
-}  // namespace
-
-void MakeOutputFolder(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError(dir, 0,
-                     "cannot create the output folder: " + ec.message());
-  }
-}
-
-std::vector<PlotResult> WriteProcessPlots(const std::string& dir,
-                                          const ProcessResult& r,
-                                          const AngleFormat& units) {
-  return {HeadingPlot(dir, r, units), OffsetsPlot(dir, r, units),
-          LoopsPlot(dir, r, units)};
-}
-
-std::vector<PlotResult> WriteAllanPlots(
-    const std::string& dir, const std::string& log_name, const AllanResult& r,
-    double confidence_level, const PsdResult* psd, double psd_band_low_hz,
-    double psd_band_high_hz) {
-  std::vector<PlotResult> plots;
-  const std::string ci = F("%.1f %%", 100.0 * confidence_level);
-  // allan.dat: the curves (block 0) and the read-outs (block 1).
+// allan.dat: the curves (block 0) and the read-outs (block 1).
+std::string AllanData(const std::string& log_name, const AllanResult& r,
+                      const std::string& ci) {
   std::ostringstream d;
   d << "# azt allan " << log_name
     << ": overlapping Allan deviation (deg/h) per gyro axis, paper Fig. 3\n"
@@ -384,86 +362,98 @@ std::vector<PlotResult> WriteAllanPlots(
       << " " << N(x.bi_min_tau_s) << " " << N(x.adev_min_deg_per_h) << " "
       << N(x.bi_min_deg_per_h) << " " << (x.bi_min_at_grid_end ? 1 : 0) << "\n";
   }
-  const std::string axes_setup =
-      "set logscale xy\nset format x '%g'\nset format y '%g'\n"
-      "set autoscale xfix\n"
-      "set xlabel 'averaging time τ (s)'\n"
-      "set ylabel 'Allan deviation σ(τ) (deg/h)'\n"
-      "set grid xtics ytics mxtics mytics\n";
-  // Overlay of the three axes.
-  {
-    std::ostringstream plot;
-    plot << "set key top right\nplot ";
-    for (int a = 0; a < 3; ++a) {
-      const int c = 2 + 4 * a;
-      const AllanAxisResult& x = r.axes[a];
-      plot << (a ? ", \\\n     " : "") << (a ? "''" : "$DATA")
-           << " index 0 using 1:" << c + 1 << ":" << c + 2
-           << " with filledcurves fs transparent solid 0.2 noborder lc rgb '"
-           << kAxisColours[a] << "' notitle, \\\n     '' index 0 using 1:" << c
-           << " with linespoints pt 7 ps 0.5 lw 1.5 lc rgb '" << kAxisColours[a]
-           << "' title "
-           << Q(std::string(kAxisNames[a]) + ": ARW " +
-                F("%.4f", x.arw_deg_per_h_per_sqrt_hz) + " deg/h/√Hz, BI " +
-                F("%.4f", x.bi_min_deg_per_h) + " deg/h" +
-                (x.bi_min_at_grid_end ? " (upper bound)" : ""));
-    }
-    plot << ", \\\n     keyentry with filledcurves fs transparent solid 0.3 "
-            "lc rgb 'gray50' title "
-         << Q("bands: " + ci + " confidence interval");
-    PlotSpec spec;
-    spec.name = "allan";
-    spec.title = "Allan deviation of the gyros: " + log_name;
-    spec.data = d.str();
-    spec.commands = axes_setup + plot.str();
-    plots.push_back(WritePlot(dir, spec));
-  }
-  // One axis each, with the read-outs drawn: the -1/2 line through the
-  // ARW at tau = 1 s (sigma = N / sqrt(tau), N in deg/h/sqrt(Hz) =
-  // deg/h sqrt(s)) and the flat line at the Allan minimum, which is
-  // 0.664 BI for flicker noise (IEEE 952).
+  return d.str();
+}
+
+// Log-log axes of the Allan plots.
+const char* const kAllanAxesSetup =
+    "set logscale xy\nset format x '%g'\nset format y '%g'\n"
+    "set autoscale xfix\n"
+    "set xlabel 'averaging time τ (s)'\n"
+    "set ylabel 'Allan deviation σ(τ) (deg/h)'\n"
+    "set grid xtics ytics mxtics mytics\n";
+
+// Overlay of the three axes.
+PlotResult AllanOverlayPlot(const std::string& dir, const std::string& log_name,
+                            const AllanResult& r, const std::string& ci,
+                            const std::string& data) {
+  std::ostringstream plot;
+  plot << "set key top right\nplot ";
   for (int a = 0; a < 3; ++a) {
-    const AllanAxisResult& x = r.axes[a];
     const int c = 2 + 4 * a;
-    const double arw = x.arw_deg_per_h_per_sqrt_hz;
-    std::ostringstream plot;
-    plot << "set key outside below left Left reverse vertical maxrows 6\n"
-         << "arw = " << N(arw) << "\nadev_min = " << N(x.adev_min_deg_per_h)
-         << "\n"
-         << "plot $DATA index 0 using 1:" << c + 1 << ":" << c + 2
-         << " with filledcurves fs transparent solid 0.25 noborder lc rgb '"
-         << kAxisColours[a] << "' title " << Q(ci + " confidence interval")
-         << ", \\\n     '' index 0 using 1:" << c
-         << " with linespoints pt 7 ps 0.6 lw 1.5 lc rgb '" << kAxisColours[a]
-         << "' title " << Q(std::string("σ(τ), gyro ") + kAxisNames[a])
-         << ", \\\n     arw / sqrt(x) with lines dt 2 lw 1.5 lc rgb 'black' "
-            "title "
-         << Q("ARW N = σ(1 s) = " + F("%.4f", arw) + " deg/h/√Hz (" +
-              F("%.5f", ArwDegPerHPerSqrtHzToDegPerSqrtH(arw)) +
-              " deg/√h): slope −1/2 line N/√τ")
-         << ", \\\n     adev_min with lines dt 4 lw 1.5 lc rgb '#ff7f0e' "
-            "title "
-         << Q("BI = σ_min / 0.664 = " + F("%.4f", x.bi_min_deg_per_h) +
-              " deg/h" + (x.bi_min_at_grid_end ? " (upper bound)" : "") +
-              ": flat line at σ_min = " + F("%.4f", x.adev_min_deg_per_h) +
-              " deg/h, τ = " + F("%g", x.bi_min_tau_s) + " s")
-         << ", \\\n     '' index 1 every ::" << a << "::" << a
-         << " using 2:3 with points pt 6 ps 2.5 lw 2 lc rgb 'black' title "
-            "'ARW read-out (τ = 1 s)'"
-         << ", \\\n     '' index 1 every ::" << a << "::" << a
-         << " using 4:5 with points pt 4 ps 2.5 lw 2 lc rgb '#ff7f0e' title "
-            "'Allan minimum'";
-    PlotSpec spec;
-    spec.name = std::string("allan_") + kAxisNames[a];
-    spec.title = std::string("Allan deviation of gyro ") + kAxisNames[a] +
-                 ": " + log_name;
-    spec.data_from = "allan";
-    spec.height_px = 800;  // room for the key with the read-outs below
-    spec.commands = axes_setup + plot.str();
-    plots.push_back(WritePlot(dir, spec));
+    const AllanAxisResult& x = r.axes[a];
+    plot << (a ? ", \\\n     " : "") << (a ? "''" : "$DATA")
+         << " index 0 using 1:" << c + 1 << ":" << c + 2
+         << " with filledcurves fs transparent solid 0.2 noborder lc rgb '"
+         << kAxisColours[a] << "' notitle, \\\n     '' index 0 using 1:" << c
+         << " with linespoints pt 7 ps 0.5 lw 1.5 lc rgb '" << kAxisColours[a]
+         << "' title "
+         << Q(std::string(kAxisNames[a]) + ": ARW " +
+              F("%.4f", x.arw_deg_per_h_per_sqrt_hz) + " deg/h/√Hz, BI " +
+              F("%.4f", x.bi_min_deg_per_h) + " deg/h" +
+              (x.bi_min_at_grid_end ? " (upper bound)" : ""));
   }
-  if (psd == nullptr) return plots;
-  // Welch PSD per axis (Fig. 4), the DC bin left out (log axis).
+  plot << ", \\\n     keyentry with filledcurves fs transparent solid 0.3 "
+          "lc rgb 'gray50' title "
+       << Q("bands: " + ci + " confidence interval");
+  PlotSpec spec;
+  spec.name = "allan";
+  spec.title = "Allan deviation of the gyros: " + log_name;
+  spec.data = data;
+  spec.commands = kAllanAxesSetup + plot.str();
+  return WritePlot(dir, spec);
+}
+
+// One axis, with the read-outs drawn: the -1/2 line through the ARW at
+// tau = 1 s (sigma = N / sqrt(tau), N in deg/h/sqrt(Hz) = deg/h sqrt(s))
+// and the flat line at the Allan minimum, which is 0.664 BI for flicker
+// noise (IEEE 952).
+PlotResult AllanAxisPlot(const std::string& dir, const std::string& log_name,
+                         const AllanResult& r, const std::string& ci, int a) {
+  const AllanAxisResult& x = r.axes[a];
+  const int c = 2 + 4 * a;
+  const double arw = x.arw_deg_per_h_per_sqrt_hz;
+  std::ostringstream plot;
+  plot << "set key outside below left Left reverse vertical maxrows 6\n"
+       << "arw = " << N(arw) << "\nadev_min = " << N(x.adev_min_deg_per_h)
+       << "\n"
+       << "plot $DATA index 0 using 1:" << c + 1 << ":" << c + 2
+       << " with filledcurves fs transparent solid 0.25 noborder lc rgb '"
+       << kAxisColours[a] << "' title " << Q(ci + " confidence interval")
+       << ", \\\n     '' index 0 using 1:" << c
+       << " with linespoints pt 7 ps 0.6 lw 1.5 lc rgb '" << kAxisColours[a]
+       << "' title " << Q(std::string("σ(τ), gyro ") + kAxisNames[a])
+       << ", \\\n     arw / sqrt(x) with lines dt 2 lw 1.5 lc rgb 'black' "
+          "title "
+       << Q("ARW N = σ(1 s) = " + F("%.4f", arw) + " deg/h/√Hz (" +
+            F("%.5f", ArwDegPerHPerSqrtHzToDegPerSqrtH(arw)) +
+            " deg/√h): slope −1/2 line N/√τ")
+       << ", \\\n     adev_min with lines dt 4 lw 1.5 lc rgb '#ff7f0e' "
+          "title "
+       << Q("BI = σ_min / 0.664 = " + F("%.4f", x.bi_min_deg_per_h) +
+            " deg/h" + (x.bi_min_at_grid_end ? " (upper bound)" : "") +
+            ": flat line at σ_min = " + F("%.4f", x.adev_min_deg_per_h) +
+            " deg/h, τ = " + F("%g", x.bi_min_tau_s) + " s")
+       << ", \\\n     '' index 1 every ::" << a << "::" << a
+       << " using 2:3 with points pt 6 ps 2.5 lw 2 lc rgb 'black' title "
+          "'ARW read-out (τ = 1 s)'"
+       << ", \\\n     '' index 1 every ::" << a << "::" << a
+       << " using 4:5 with points pt 4 ps 2.5 lw 2 lc rgb '#ff7f0e' title "
+          "'Allan minimum'";
+  PlotSpec spec;
+  spec.name = std::string("allan_") + kAxisNames[a];
+  spec.title = std::string("Allan deviation of gyro ") + kAxisNames[a] +
+               ": " + log_name;
+  spec.data_from = "allan";
+  spec.height_px = 800;  // room for the key with the read-outs below
+  spec.commands = kAllanAxesSetup + plot.str();
+  return WritePlot(dir, spec);
+}
+
+// Welch PSD per axis (Fig. 4), the DC bin left out (log axis).
+PlotResult PsdPlot(const std::string& dir, const std::string& log_name,
+                   const PsdResult* psd, double psd_band_low_hz,
+                   double psd_band_high_hz) {
   std::ostringstream p;
   p << "# azt allan " << log_name
     << ": Welch PSD of the gyros, paper Fig. 4 "
@@ -517,7 +507,41 @@ std::vector<PlotResult> WriteAllanPlots(
   spec.title = "power spectral density of the gyros: " + log_name;
   spec.data = p.str();
   spec.commands = plot.str();
-  plots.push_back(WritePlot(dir, spec));
+  return WritePlot(dir, spec);
+}
+
+}  // namespace
+
+void MakeOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError(dir, 0,
+                     "cannot create the output folder: " + ec.message());
+  }
+}
+
+std::vector<PlotResult> WriteProcessPlots(const std::string& dir,
+                                          const ProcessResult& r,
+                                          const AngleFormat& units) {
+  return {HeadingPlot(dir, r, units), OffsetsPlot(dir, r, units),
+          LoopsPlot(dir, r, units)};
+}
+
+std::vector<PlotResult> WriteAllanPlots(
+    const std::string& dir, const std::string& log_name, const AllanResult& r,
+    double confidence_level, const PsdResult* psd, double psd_band_low_hz,
+    double psd_band_high_hz) {
+  const std::string ci = F("%.1f %%", 100.0 * confidence_level);
+  std::vector<PlotResult> plots = {
+      AllanOverlayPlot(dir, log_name, r, ci, AllanData(log_name, r, ci))};
+  for (int a = 0; a < 3; ++a) {
+    plots.push_back(AllanAxisPlot(dir, log_name, r, ci, a));
+  }
+  if (psd != nullptr) {
+    plots.push_back(
+        PsdPlot(dir, log_name, psd, psd_band_low_hz, psd_band_high_hz));
+  }
   return plots;
 }
 
