@@ -49,6 +49,42 @@ DirectionResiduals ComputeDirectionResiduals(
   return d;
 }
 
+std::vector<LoopPath> LoopsByPath(const std::vector<LoopMisclosure>& loops) {
+  std::vector<LoopPath> paths;
+  for (const LoopMisclosure& l : loops) {
+    std::string p;
+    for (std::size_t i = 0; i < l.stations.size(); ++i) {
+      p += (i ? "-" : "") + l.stations[i];
+    }
+    auto it = std::find_if(paths.begin(), paths.end(),
+                           [&p](const LoopPath& x) { return x.path == p; });
+    if (it == paths.end()) {
+      paths.push_back({p, {}});
+      it = paths.end() - 1;
+    }
+    it->loops.push_back(&l);
+  }
+  return paths;
+}
+
+MisclosureStats ComputeMisclosureStats(
+    const std::vector<const LoopMisclosure*>& loops) {
+  MisclosureStats s;
+  s.count = static_cast<int>(loops.size());
+  if (loops.empty()) return s;
+  double sum = 0.0;
+  for (const LoopMisclosure* l : loops) sum += l->misclosure_rad;
+  s.mean_rad = sum / static_cast<double>(loops.size());
+  if (loops.size() > 1) {
+    double ss = 0.0;
+    for (const LoopMisclosure* l : loops) {
+      ss += (l->misclosure_rad - s.mean_rad) * (l->misclosure_rad - s.mean_rad);
+    }
+    s.sd_rad = std::sqrt(ss / static_cast<double>(loops.size() - 1));
+  }
+  return s;
+}
+
 double StandardNormalPdf(double z) {
   return std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi);
 }

@@ -39,6 +39,24 @@ std::vector<const TransferResult*> TransfersOfDirection(
 DirectionResiduals ComputeDirectionResiduals(
     const std::vector<const TransferResult*>& transfers, double reference_rad);
 
+// Closed loops of the same path ("A-B-A"), in order of first appearance
+// (Fig. 7: one series per path).
+struct LoopPath {
+  std::string path;
+  std::vector<const LoopMisclosure*> loops;
+};
+std::vector<LoopPath> LoopsByPath(const std::vector<LoopMisclosure>& loops);
+
+// Mean and empirical SD (n - 1; 0 for fewer than two) of misclosures: per
+// path in the loops plot, over all loops in the report's summary.
+struct MisclosureStats {
+  int count = 0;
+  double mean_rad = 0.0;
+  double sd_rad = 0.0;
+};
+MisclosureStats ComputeMisclosureStats(
+    const std::vector<const LoopMisclosure*>& loops);
+
 // Density of the standard normal distribution at z, and of N(mean, sd^2)
 // at x (sd > 0).
 double StandardNormalPdf(double z);

@@ -253,16 +253,7 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
     set_no[s.name] = static_cast<int>(set_names.size());
   }
   // One series per loop path (A-B-A, ...), in order of appearance.
-  std::vector<std::string> paths;
-  std::map<std::string, std::vector<const LoopMisclosure*>> by_path;
-  for (const LoopMisclosure& l : r.loops) {
-    std::string p;
-    for (std::size_t i = 0; i < l.stations.size(); ++i) {
-      p += (i ? "-" : "") + l.stations[i];
-    }
-    if (!by_path.count(p)) paths.push_back(p);
-    by_path[p].push_back(&l);
-  }
+  const std::vector<LoopPath> paths = LoopsByPath(r.loops);
   const double k = CombinationCritical(r);
   std::ostringstream o, plot;
   o << "# azt process: closed-loop misclosures (method " << MethodName(r.method)
@@ -276,17 +267,14 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
   bool any_flag = false;
   const int np = static_cast<int>(paths.size());
   for (int pi = 0; pi < np; ++pi) {
-    std::vector<double> m;
-    for (const LoopMisclosure* l : by_path[paths[pi]]) {
-      m.push_back(u.Small(l->misclosure_rad));
-    }
-    const ErrorStats st = ComputeErrorStats(m);
-    o << "# block " << pi << ": " << paths[pi] << ", n " << st.count
-      << ", mean " << F("%.3f", st.mean_mgon) << " " << u.small_unit << ", SD "
-      << F("%.3f", st.sd_mgon) << " " << u.small_unit << "\n";
+    const MisclosureStats st = ComputeMisclosureStats(paths[pi].loops);
+    const double mean = u.Small(st.mean_rad), sd = u.Small(st.sd_rad);
+    o << "# block " << pi << ": " << paths[pi].path << ", n " << st.count
+      << ", mean " << F("%.3f", mean) << " " << u.small_unit << ", SD "
+      << F("%.3f", sd) << " " << u.small_unit << "\n";
     const double x_shift =
         np > 1 ? 0.24 * (pi - 0.5 * (np - 1)) / (np - 1) : 0.0;
-    for (const LoopMisclosure* l : by_path[paths[pi]]) {
+    for (const LoopMisclosure* l : paths[pi].loops) {
       const double m_mgon = u.Small(l->misclosure_rad);  // or arcsec
       const double s_mgon = u.Small(l->sigma_rad);
       const double w = s_mgon > 0.0 ? l->w : std::nan("");
@@ -295,15 +283,15 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
       const int no = set_no.count(l->set) ? set_no[l->set] : 0;
       o << no << " " << N(no + x_shift) << " " << N(m_mgon) << " " << N(s_mgon)
         << " " << N(w) << " " << flagged << " " << Column(l->set) << " "
-        << Column(paths[pi]) << "\n";
+        << Column(paths[pi].path) << "\n";
     }
     o << "\n\n";
     plot << (pi ? ", \\\n     ''" : "plot $DATA") << " index " << pi
          << " using 2:3:4 with yerrorbars pt 7 ps 1.1 lw 1.2 lc rgb '"
          << Colour(pi) << "' title "
-         << Q(paths[pi] + ": n " + std::to_string(st.count) + ", mean " +
-              F("%.2f", st.mean_mgon) + " " + u.small_unit + ", SD " +
-              F("%.2f", st.sd_mgon) + " " + u.small_unit);
+         << Q(paths[pi].path + ": n " + std::to_string(st.count) + ", mean " +
+              F("%.2f", mean) + " " + u.small_unit + ", SD " + F("%.2f", sd) +
+              " " + u.small_unit);
   }
   plot << ", \\\n     0 with lines lc rgb 'black' lw 1 notitle";
   if (any_flag) {

@@ -518,16 +518,23 @@ TEST(Apps, calibrate_process_euler) {
       << r.out;
 }
 
+// The shaft campaign of calibrate_process_euler with the calibration file
+// `name` (written with `content`) instead, processed.
+CliRun ProcessWithCalibrationFile(const std::string& name,
+                                  const std::string& content) {
+  const std::string s = CalDir() + "/shaft";
+  WriteText(s + "/" + name + ".yaml", content);
+  WriteText(s + "/" + name + "_campaign.yaml",
+            ReplaceLines(ReadText(s + "/with_calib2.yaml"), "calibration:",
+                         "calibration: " + name + ".yaml"));
+  return RunCli({"process", s + "/" + name + "_campaign.yaml"});
+}
+
 // Bad calibration files: exit 1 naming file and line.
 TEST(Apps, calibrate_bad_file) {
-  const std::string s = CalDir() + "/shaft";
-  WriteText(s + "/bad1.yaml",
-            ReplaceLines(ReadText(CalDir() + "/cal/calib.yaml"), "format:",
-                         "format: azt-calibration/0"));
-  WriteText(s + "/bad1_campaign.yaml",
-            ReplaceLines(ReadText(s + "/with_calib2.yaml"), "calibration:",
-                         "calibration: bad1.yaml"));
-  const CliRun r = RunCli({"process", s + "/bad1_campaign.yaml"});
+  const CliRun r = ProcessWithCalibrationFile(
+      "bad1", ReplaceLines(ReadText(CalDir() + "/cal/calib.yaml"), "format:",
+                           "format: azt-calibration/0"));
   EXPECT_EQ(r.exit_status, kExitBadInput);
   EXPECT_TRUE(ContainsEre(
       r.out + r.err, "bad1\\.yaml:[0-9]+:[0-9]+: format: 'azt-calibration/1' "
@@ -536,13 +543,8 @@ TEST(Apps, calibrate_bad_file) {
 }
 
 TEST(Apps, calibrate_bad_key) {
-  const std::string s = CalDir() + "/shaft";
-  WriteText(s + "/bad2.yaml",
-            ReadText(CalDir() + "/cal/calib.yaml") + "delta_gon: 100\n");
-  WriteText(s + "/bad2_campaign.yaml",
-            ReplaceLines(ReadText(s + "/with_calib2.yaml"), "calibration:",
-                         "calibration: bad2.yaml"));
-  const CliRun r = RunCli({"process", s + "/bad2_campaign.yaml"});
+  const CliRun r = ProcessWithCalibrationFile(
+      "bad2", ReadText(CalDir() + "/cal/calib.yaml") + "delta_gon: 100\n");
   EXPECT_EQ(r.exit_status, kExitBadInput);
   EXPECT_TRUE(ContainsEre(r.out + r.err,
                           "bad2\\.yaml:[0-9]+:1: unknown key 'delta_gon' in "

@@ -70,6 +70,32 @@ TEST(PlotData, TransfersOfDirectionKeepsResultOrder) {
   EXPECT_TRUE(TransfersOfDirection(r, "A", "C").empty());
 }
 
+TEST(PlotData, LoopsGroupedByPathWithTheirStatistics) {
+  std::vector<LoopMisclosure> loops(4);
+  loops[0].stations = {"A", "B", "A"};
+  loops[0].misclosure_rad = MgonToRad(1.0);
+  loops[1].stations = {"A", "C", "A"};
+  loops[1].misclosure_rad = MgonToRad(-2.0);
+  loops[2].stations = {"A", "B", "A"};
+  loops[2].misclosure_rad = MgonToRad(3.0);
+  loops[3].stations = {"A", "B", "A"};
+  loops[3].misclosure_rad = MgonToRad(2.0);
+  const std::vector<LoopPath> paths = LoopsByPath(loops);
+  ASSERT_EQ(paths.size(), 2u);
+  EXPECT_EQ(paths[0].path, "A-B-A");
+  EXPECT_EQ(paths[1].path, "A-C-A");
+  ASSERT_EQ(paths[0].loops.size(), 3u);
+  EXPECT_EQ(paths[0].loops[1], &loops[2]);
+  const MisclosureStats aba = ComputeMisclosureStats(paths[0].loops);
+  EXPECT_EQ(aba.count, 3);
+  EXPECT_NEAR(RadToMgon(aba.mean_rad), 2.0, 1e-12);
+  EXPECT_NEAR(RadToMgon(aba.sd_rad), 1.0, 1e-12);
+  const MisclosureStats aca = ComputeMisclosureStats(paths[1].loops);
+  EXPECT_EQ(aca.count, 1);
+  EXPECT_EQ(aca.sd_rad, 0.0);  // one loop: no SD
+  EXPECT_EQ(ComputeMisclosureStats({}).count, 0);
+}
+
 TEST(PlotData, NormalPdf) {
   EXPECT_NEAR(StandardNormalPdf(0.0), 1.0 / std::sqrt(2.0 * kPi), 1e-15);
   EXPECT_NEAR(NormalPdf(3.0, 1.0, 2.0), StandardNormalPdf(1.0) / 2.0, 1e-15);
