@@ -8,6 +8,7 @@
 
 #include "estimator/batch/batch_report.h"
 #include "estimator/batch/problem.h"
+#include "estimator/plot_data.h"
 
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -360,19 +361,14 @@ void WriteTransferSummary(const ProcessResult& r, const AngleFormat& u,
         << Fmt("%.2f", u.Small(d.sd_rad)) << su << "\n";
   }
   if (!r.loops.empty()) {
-    double sum = 0.0, ss = 0.0;
-    for (const LoopMisclosure& l : r.loops) sum += l.misclosure_rad;
-    const double mean = sum / static_cast<double>(r.loops.size());
-    for (const LoopMisclosure& l : r.loops) {
-      ss += (l.misclosure_rad - mean) * (l.misclosure_rad - mean);
-    }
+    // The statistics of the loops plot (estimator/plot_data.h), over all.
+    std::vector<const LoopMisclosure*> loops;
+    for (const LoopMisclosure& l : r.loops) loops.push_back(&l);
+    const MisclosureStats st = ComputeMisclosureStats(loops);
     out << "  closed loops: n " << r.loops.size() << ", mean misclosure "
-        << Fmt("%.2f", u.Small(mean)) << su;
+        << Fmt("%.2f", u.Small(st.mean_rad)) << su;
     if (r.loops.size() > 1) {
-      out << ", SD "
-          << Fmt("%.2f", u.Small(std::sqrt(
-                             ss / static_cast<double>(r.loops.size() - 1))))
-          << su;
+      out << ", SD " << Fmt("%.2f", u.Small(st.sd_rad)) << su;
     }
     out << "\n";
   }
