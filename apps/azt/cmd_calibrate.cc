@@ -12,7 +12,7 @@
 #include "apps/azt/common_flags.h"
 #include "apps/azt/process_flags.h"
 #include "estimator/batch/calibration.h"
-#include "estimator/calibration_report.h"
+#include "estimator/report/calibration_report.h"
 #include "estimator/campaign_processing.h"
 #include "io/atomic_file.h"
 #include "io/calibration_file.h"

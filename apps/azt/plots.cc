@@ -12,9 +12,9 @@
 #include <utility>
 
 #include "estimator/batch/problem.h"
-#include "estimator/chi_square.h"
+#include "estimator/stats/chi_square.h"
 #include "estimator/combination_tests.h"
-#include "estimator/plot_data.h"
+#include "estimator/report/plot_data.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -161,7 +161,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
     const DirectionSummary& d = r.summary[di];
     const std::string dir_name = d.from + "->" + d.to;
     // The library's flags; residuals to the mean of the unflagged transfers
-    // (estimator/plot_data.h).
+    // (estimator/report/plot_data.h).
     const std::vector<const TransferResult*> ts =
         TransfersOfDirection(r, d.from, d.to);
     const DirectionResiduals test = ComputeDirectionResiduals(ts, d.mean_rad);
@@ -455,7 +455,7 @@ PlotResult PsdPlot(const std::string& dir, const std::string& log_name,
     p << " asd_" << a << "_deg_per_h_per_sqrt_hz";
   p << "\n";
   // Bins 0 (DC, the segment mean removed) and L/2 (Nyquist, not doubled in
-  // the one-sided convention of estimator/psd.h, so half the white level)
+  // the one-sided convention of estimator/noise/psd.h, so half the white level)
   // are left out of the plot; the CSV of --psd has them.
   std::size_t k_end = psd->frequency_hz.size();
   if (psd->segment_length % 2 == 0 && k_end > 2) --k_end;
@@ -550,7 +550,7 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
     const int n = static_cast<int>(e.size());
     const double mean = m.error.mean_mgon, sd = m.error.sd_mgon;
     const double sigma_pred = m.mean_predicted_sigma_mgon;
-    // estimator/plot_data.h: every error and +-3.5 sigma of both normal
+    // estimator/report/plot_data.h: every error and +-3.5 sigma of both normal
     // curves, sqrt(n) bins.
     const ErrorHistogram h = MakeErrorHistogram(e, mean, sd, sigma_pred);
     const double lo = h.low_mgon, hi = h.high_mgon, width = h.bin_width_mgon;
