@@ -67,14 +67,14 @@ int RunCalibrate(const std::vector<std::string>& positional,
   }
   batch::CalibrationOptions options;
   const batch::CalibrationResult r = batch::RunCalibration(data, options);
-  CalibrationSource source;
-  source.azt_version = AZT_VERSION_STRING;
-  source.date_utc = UtcNowIso8601();
-  source.campaign_name = data.name;
-  source.campaign_file =
+  CalibrationFile header;
+  header.azt_version = AZT_VERSION_STRING;
+  header.date_utc = UtcNowIso8601();
+  header.source_campaign_name = data.name;
+  header.source_campaign_file =
       std::filesystem::absolute(positional[0]).lexically_normal().string();
-  source.imu_id = FLAGS_imu_id;
-  const CalibrationFile file = MakeCalibrationFile(r, source);
+  header.imu_id = FLAGS_imu_id;
+  const CalibrationFile file = MakeCalibrationFile(r, header);
   // Everything is computed before the first file is written.
   const std::string report = CalibrationReportText(
       r, file, data.name, data.sets.size(), FLAGS_out);

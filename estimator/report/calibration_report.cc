@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 #include "models/angle.h"
 
@@ -106,13 +107,8 @@ void WriteAdjustment(const batch::CalibrationResult& r, std::ostream& out) {
 }  // namespace
 
 CalibrationFile MakeCalibrationFile(const batch::CalibrationResult& r,
-                                    const CalibrationSource& source) {
-  CalibrationFile f;
-  f.azt_version = source.azt_version;
-  f.date_utc = source.date_utc;
-  f.source_campaign_name = source.campaign_name;
-  f.source_campaign_file = source.campaign_file;
-  f.imu_id = source.imu_id;
+                                    CalibrationFile header) {
+  CalibrationFile f = std::move(header);
   if (r.delta_estimated) {
     f.delta_gon = WrapGon0To400(RadToGon(r.delta_rad));
     f.delta_sigma_mgon = RadToMgon(r.delta_sigma_rad);

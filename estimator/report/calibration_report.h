@@ -14,20 +14,13 @@
 
 namespace azt {
 
-// Where a calibration comes from, for the file's header.
-struct CalibrationSource {
-  std::string azt_version;    // "0.1.0"
-  std::string date_utc;       // ISO 8601
-  std::string campaign_name;
-  std::string campaign_file;  // absolute path
-  std::string imu_id;         // may be empty
-};
-
-// The calibration file of a result: delta (gon) and epsilon (mgon), scale
-// (ppm) with sigmas where estimated, the covariance in the file's units
-// (mgon, mgon, ppm), the variance factor when the adjustment has redundancy.
+// The calibration file of a result: `header` with where it comes from
+// (azt_version, date_utc, source_campaign_name and _file, imu_id) and
+// from r delta (gon) and epsilon (mgon), scale (ppm) with sigmas where
+// estimated, the covariance in the file's units (mgon, mgon, ppm), the
+// variance factor when the adjustment has redundancy.
 CalibrationFile MakeCalibrationFile(const batch::CalibrationResult& r,
-                                    const CalibrationSource& source);
+                                    CalibrationFile header);
 
 // The report: the parameters with sigma (or why one is not determined), the
 // correlation matrix, the global test, the rotations and poses, the notes

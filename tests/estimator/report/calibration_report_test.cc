@@ -35,8 +35,14 @@ batch::CalibrationResult Result() {
   return r;
 }
 
-CalibrationSource Source() {
-  return {"0.1.0", "2026-12-17T12:00:00Z", "cal", "/data/cal.yaml", "KVH-1"};
+CalibrationFile Source() {
+  CalibrationFile header;
+  header.azt_version = "0.1.0";
+  header.date_utc = "2026-12-17T12:00:00Z";
+  header.source_campaign_name = "cal";
+  header.source_campaign_file = "/data/cal.yaml";
+  header.imu_id = "KVH-1";
+  return header;
 }
 
 TEST(CalibrationReport, FileInTheFilesUnits) {
