@@ -33,7 +33,9 @@ azt_library(estimator
     stats/baarda.cc
     stats/chi_square.cc
     report/batch_report.cc
+    report/calibration_report.cc
     report/network_export.cc
+    report/plot_data.cc
     report/process_report.cc
     report/report_html.cc
   INTERNAL_HEADERS

@@ -14,6 +14,7 @@
 #include "estimator/batch/problem.h"
 #include "estimator/stats/chi_square.h"
 #include "estimator/combination_tests.h"
+#include "estimator/report/plot_data.h"
 #include "io/errors.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -118,54 +119,6 @@ PlotResult HeadingPlot(const std::string& dir, const ProcessResult& r,
   return WritePlot(dir, spec);
 }
 
-// The transfers of one direction with the flags of the library's model
-// tests (estimator/combination_tests.h: the correlated w-test of each
-// transfer in the station combination, flagged transfers removed one at a
-// time): the residual shown is the offset minus the mean of the unflagged
-// transfers of the direction, w the library's (NaN where untestable), so
-// the plot shows exactly the flags of the report.
-struct DirectionTest {
-  double mean_rad = 0.0;  // of the accepted transfers
-  double sd_mgon = 0.0;   // empirical, n - 1, of the accepted transfers
-  int accepted = 0;
-  std::vector<double> v_mgon, w;
-  std::vector<bool> flagged;
-};
-
-DirectionTest TestDirection(const std::vector<const TransferResult*>& t,
-                            double reference_rad) {
-  const std::size_t n_all = t.size();
-  DirectionTest d;
-  d.flagged.assign(n_all, false);
-  d.v_mgon.assign(n_all, 0.0);
-  d.w.assign(n_all, std::nan(""));
-  // Offsets as differences to a reference (the reported mean), so that the
-  // arithmetic mean is free of the 0/400 gon wrap.
-  std::vector<double> x_mgon(n_all);
-  double sum = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < n_all; ++i) {
-    x_mgon[i] = RadToMgon(
-        AngleDifferenceRad(t[i]->orientation_offset_rad, reference_rad));
-    d.flagged[i] = t[i]->flagged;
-    if (t[i]->w_tested) d.w[i] = t[i]->w;
-    if (!d.flagged[i]) {
-      sum += x_mgon[i];
-      ++n;
-    }
-  }
-  const double mean = n > 0 ? sum / n : 0.0;
-  double ss = 0.0;
-  for (std::size_t i = 0; i < n_all; ++i) {
-    d.v_mgon[i] = x_mgon[i] - mean;
-    if (!d.flagged[i]) ss += d.v_mgon[i] * d.v_mgon[i];
-  }
-  d.mean_rad = reference_rad + MgonToRad(mean);
-  d.accepted = n;
-  d.sd_mgon = n >= 2 ? std::sqrt(ss / (n - 1)) : 0.0;
-  return d;
-}
-
 // Orientation offsets minus the mean of their direction, per set, with the
 // per-ride sigma as bars and the flagged transfers marked (Fig. 5 right):
 // bit 1 the residual test above (all methods), bit 2 a transfer whose
@@ -207,11 +160,11 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
   for (int di = 0; di < ndir; ++di) {
     const DirectionSummary& d = r.summary[di];
     const std::string dir_name = d.from + "->" + d.to;
-    std::vector<const TransferResult*> ts;
-    for (const TransferResult& t : r.transfers) {
-      if (t.from == d.from && t.to == d.to) ts.push_back(&t);
-    }
-    const DirectionTest test = TestDirection(ts, d.mean_rad);
+    // The library's flags; residuals to the mean of the unflagged transfers
+    // (estimator/report/plot_data.h).
+    const std::vector<const TransferResult*> ts =
+        TransfersOfDirection(r, d.from, d.to);
+    const DirectionResiduals test = ComputeDirectionResiduals(ts, d.mean_rad);
     const int nflagged = static_cast<int>(ts.size()) - test.accepted;
     const std::string mean_gon =
         F(u.large_fmt, u.Large(WrapRadSymmetric(test.mean_rad))) + " " +
@@ -231,7 +184,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
       any_residual_flag |= (flags & kFlagResidualTest) != 0;
       any_snooped |= (flags & kFlagDataSnooping) != 0;
       const int no = set_no.count(t.set) ? set_no[t.set] : 0;
-      o << no << " " << N(no + x_shift) << " " << N(test.v_mgon[i] * ks) << " "
+      o << no << " " << N(no + x_shift) << " " << N(test.residual_mgon[i] * ks) << " "
         << N(u.Small(t.sigma_rad)) << " " << N(test.w[i]) << " " << flags << " "
         << Column(t.set) << " " << Column(dir_name) << "\n";
       ++rows;
@@ -300,16 +253,7 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
     set_no[s.name] = static_cast<int>(set_names.size());
   }
   // One series per loop path (A-B-A, ...), in order of appearance.
-  std::vector<std::string> paths;
-  std::map<std::string, std::vector<const LoopMisclosure*>> by_path;
-  for (const LoopMisclosure& l : r.loops) {
-    std::string p;
-    for (std::size_t i = 0; i < l.stations.size(); ++i) {
-      p += (i ? "-" : "") + l.stations[i];
-    }
-    if (!by_path.count(p)) paths.push_back(p);
-    by_path[p].push_back(&l);
-  }
+  const std::vector<LoopPath> paths = LoopsByPath(r.loops);
   const double k = CombinationCritical(r);
   std::ostringstream o, plot;
   o << "# azt process: closed-loop misclosures (method " << MethodName(r.method)
@@ -323,17 +267,14 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
   bool any_flag = false;
   const int np = static_cast<int>(paths.size());
   for (int pi = 0; pi < np; ++pi) {
-    std::vector<double> m;
-    for (const LoopMisclosure* l : by_path[paths[pi]]) {
-      m.push_back(u.Small(l->misclosure_rad));
-    }
-    const ErrorStats st = ComputeErrorStats(m);
-    o << "# block " << pi << ": " << paths[pi] << ", n " << st.count
-      << ", mean " << F("%.3f", st.mean_mgon) << " " << u.small_unit << ", SD "
-      << F("%.3f", st.sd_mgon) << " " << u.small_unit << "\n";
+    const MisclosureStats st = ComputeMisclosureStats(paths[pi].loops);
+    const double mean = u.Small(st.mean_rad), sd = u.Small(st.sd_rad);
+    o << "# block " << pi << ": " << paths[pi].path << ", n " << st.count
+      << ", mean " << F("%.3f", mean) << " " << u.small_unit << ", SD "
+      << F("%.3f", sd) << " " << u.small_unit << "\n";
     const double x_shift =
         np > 1 ? 0.24 * (pi - 0.5 * (np - 1)) / (np - 1) : 0.0;
-    for (const LoopMisclosure* l : by_path[paths[pi]]) {
+    for (const LoopMisclosure* l : paths[pi].loops) {
       const double m_mgon = u.Small(l->misclosure_rad);  // or arcsec
       const double s_mgon = u.Small(l->sigma_rad);
       const double w = s_mgon > 0.0 ? l->w : std::nan("");
@@ -342,15 +283,15 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
       const int no = set_no.count(l->set) ? set_no[l->set] : 0;
       o << no << " " << N(no + x_shift) << " " << N(m_mgon) << " " << N(s_mgon)
         << " " << N(w) << " " << flagged << " " << Column(l->set) << " "
-        << Column(paths[pi]) << "\n";
+        << Column(paths[pi].path) << "\n";
     }
     o << "\n\n";
     plot << (pi ? ", \\\n     ''" : "plot $DATA") << " index " << pi
          << " using 2:3:4 with yerrorbars pt 7 ps 1.1 lw 1.2 lc rgb '"
          << Colour(pi) << "' title "
-         << Q(paths[pi] + ": n " + std::to_string(st.count) + ", mean " +
-              F("%.2f", st.mean_mgon) + " " + u.small_unit + ", SD " +
-              F("%.2f", st.sd_mgon) + " " + u.small_unit);
+         << Q(paths[pi].path + ": n " + std::to_string(st.count) + ", mean " +
+              F("%.2f", mean) + " " + u.small_unit + ", SD " + F("%.2f", sd) +
+              " " + u.small_unit);
   }
   plot << ", \\\n     0 with lines lc rgb 'black' lw 1 notitle";
   if (any_flag) {
@@ -374,34 +315,9 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
   return WritePlot(dir, spec);
 }
 
-// Standard normal density.
-double Phi(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi); }
-
-}  // namespace
-
-void MakeOutputFolder(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError(dir, 0,
-                     "cannot create the output folder: " + ec.message());
-  }
-}
-
-std::vector<PlotResult> WriteProcessPlots(const std::string& dir,
-                                          const ProcessResult& r,
-                                          const AngleFormat& units) {
-  return {HeadingPlot(dir, r, units), OffsetsPlot(dir, r, units),
-          LoopsPlot(dir, r, units)};
-}
-
-std::vector<PlotResult> WriteAllanPlots(
-    const std::string& dir, const std::string& log_name, const AllanResult& r,
-    double confidence_level, const PsdResult* psd, double psd_band_low_hz,
-    double psd_band_high_hz) {
-  std::vector<PlotResult> plots;
-  const std::string ci = F("%.1f %%", 100.0 * confidence_level);
-  // allan.dat: the curves (block 0) and the read-outs (block 1).
+// allan.dat: the curves (block 0) and the read-outs (block 1).
+std::string AllanData(const std::string& log_name, const AllanResult& r,
+                      const std::string& ci) {
   std::ostringstream d;
   d << "# azt allan " << log_name
     << ": overlapping Allan deviation (deg/h) per gyro axis, paper Fig. 3\n"
@@ -434,86 +350,98 @@ std::vector<PlotResult> WriteAllanPlots(
       << " " << N(x.bi_min_tau_s) << " " << N(x.adev_min_deg_per_h) << " "
       << N(x.bi_min_deg_per_h) << " " << (x.bi_min_at_grid_end ? 1 : 0) << "\n";
   }
-  const std::string axes_setup =
-      "set logscale xy\nset format x '%g'\nset format y '%g'\n"
-      "set autoscale xfix\n"
-      "set xlabel 'averaging time τ (s)'\n"
-      "set ylabel 'Allan deviation σ(τ) (deg/h)'\n"
-      "set grid xtics ytics mxtics mytics\n";
-  // Overlay of the three axes.
-  {
-    std::ostringstream plot;
-    plot << "set key top right\nplot ";
-    for (int a = 0; a < 3; ++a) {
-      const int c = 2 + 4 * a;
-      const AllanAxisResult& x = r.axes[a];
-      plot << (a ? ", \\\n     " : "") << (a ? "''" : "$DATA")
-           << " index 0 using 1:" << c + 1 << ":" << c + 2
-           << " with filledcurves fs transparent solid 0.2 noborder lc rgb '"
-           << kAxisColours[a] << "' notitle, \\\n     '' index 0 using 1:" << c
-           << " with linespoints pt 7 ps 0.5 lw 1.5 lc rgb '" << kAxisColours[a]
-           << "' title "
-           << Q(std::string(kAxisNames[a]) + ": ARW " +
-                F("%.4f", x.arw_deg_per_h_per_sqrt_hz) + " deg/h/√Hz, BI " +
-                F("%.4f", x.bi_min_deg_per_h) + " deg/h" +
-                (x.bi_min_at_grid_end ? " (upper bound)" : ""));
-    }
-    plot << ", \\\n     keyentry with filledcurves fs transparent solid 0.3 "
-            "lc rgb 'gray50' title "
-         << Q("bands: " + ci + " confidence interval");
-    PlotSpec spec;
-    spec.name = "allan";
-    spec.title = "Allan deviation of the gyros: " + log_name;
-    spec.data = d.str();
-    spec.commands = axes_setup + plot.str();
-    plots.push_back(WritePlot(dir, spec));
-  }
-  // One axis each, with the read-outs drawn: the -1/2 line through the
-  // ARW at tau = 1 s (sigma = N / sqrt(tau), N in deg/h/sqrt(Hz) =
-  // deg/h sqrt(s)) and the flat line at the Allan minimum, which is
-  // 0.664 BI for flicker noise (IEEE 952).
+  return d.str();
+}
+
+// Log-log axes of the Allan plots.
+const char* const kAllanAxesSetup =
+    "set logscale xy\nset format x '%g'\nset format y '%g'\n"
+    "set autoscale xfix\n"
+    "set xlabel 'averaging time τ (s)'\n"
+    "set ylabel 'Allan deviation σ(τ) (deg/h)'\n"
+    "set grid xtics ytics mxtics mytics\n";
+
+// Overlay of the three axes.
+PlotResult AllanOverlayPlot(const std::string& dir, const std::string& log_name,
+                            const AllanResult& r, const std::string& ci,
+                            const std::string& data) {
+  std::ostringstream plot;
+  plot << "set key top right\nplot ";
   for (int a = 0; a < 3; ++a) {
-    const AllanAxisResult& x = r.axes[a];
     const int c = 2 + 4 * a;
-    const double arw = x.arw_deg_per_h_per_sqrt_hz;
-    std::ostringstream plot;
-    plot << "set key outside below left Left reverse vertical maxrows 6\n"
-         << "arw = " << N(arw) << "\nadev_min = " << N(x.adev_min_deg_per_h)
-         << "\n"
-         << "plot $DATA index 0 using 1:" << c + 1 << ":" << c + 2
-         << " with filledcurves fs transparent solid 0.25 noborder lc rgb '"
-         << kAxisColours[a] << "' title " << Q(ci + " confidence interval")
-         << ", \\\n     '' index 0 using 1:" << c
-         << " with linespoints pt 7 ps 0.6 lw 1.5 lc rgb '" << kAxisColours[a]
-         << "' title " << Q(std::string("σ(τ), gyro ") + kAxisNames[a])
-         << ", \\\n     arw / sqrt(x) with lines dt 2 lw 1.5 lc rgb 'black' "
-            "title "
-         << Q("ARW N = σ(1 s) = " + F("%.4f", arw) + " deg/h/√Hz (" +
-              F("%.5f", ArwDegPerHPerSqrtHzToDegPerSqrtH(arw)) +
-              " deg/√h): slope −1/2 line N/√τ")
-         << ", \\\n     adev_min with lines dt 4 lw 1.5 lc rgb '#ff7f0e' "
-            "title "
-         << Q("BI = σ_min / 0.664 = " + F("%.4f", x.bi_min_deg_per_h) +
-              " deg/h" + (x.bi_min_at_grid_end ? " (upper bound)" : "") +
-              ": flat line at σ_min = " + F("%.4f", x.adev_min_deg_per_h) +
-              " deg/h, τ = " + F("%g", x.bi_min_tau_s) + " s")
-         << ", \\\n     '' index 1 every ::" << a << "::" << a
-         << " using 2:3 with points pt 6 ps 2.5 lw 2 lc rgb 'black' title "
-            "'ARW read-out (τ = 1 s)'"
-         << ", \\\n     '' index 1 every ::" << a << "::" << a
-         << " using 4:5 with points pt 4 ps 2.5 lw 2 lc rgb '#ff7f0e' title "
-            "'Allan minimum'";
-    PlotSpec spec;
-    spec.name = std::string("allan_") + kAxisNames[a];
-    spec.title = std::string("Allan deviation of gyro ") + kAxisNames[a] +
-                 ": " + log_name;
-    spec.data_from = "allan";
-    spec.height_px = 800;  // room for the key with the read-outs below
-    spec.commands = axes_setup + plot.str();
-    plots.push_back(WritePlot(dir, spec));
+    const AllanAxisResult& x = r.axes[a];
+    plot << (a ? ", \\\n     " : "") << (a ? "''" : "$DATA")
+         << " index 0 using 1:" << c + 1 << ":" << c + 2
+         << " with filledcurves fs transparent solid 0.2 noborder lc rgb '"
+         << kAxisColours[a] << "' notitle, \\\n     '' index 0 using 1:" << c
+         << " with linespoints pt 7 ps 0.5 lw 1.5 lc rgb '" << kAxisColours[a]
+         << "' title "
+         << Q(std::string(kAxisNames[a]) + ": ARW " +
+              F("%.4f", x.arw_deg_per_h_per_sqrt_hz) + " deg/h/√Hz, BI " +
+              F("%.4f", x.bi_min_deg_per_h) + " deg/h" +
+              (x.bi_min_at_grid_end ? " (upper bound)" : ""));
   }
-  if (psd == nullptr) return plots;
-  // Welch PSD per axis (Fig. 4), the DC bin left out (log axis).
+  plot << ", \\\n     keyentry with filledcurves fs transparent solid 0.3 "
+          "lc rgb 'gray50' title "
+       << Q("bands: " + ci + " confidence interval");
+  PlotSpec spec;
+  spec.name = "allan";
+  spec.title = "Allan deviation of the gyros: " + log_name;
+  spec.data = data;
+  spec.commands = kAllanAxesSetup + plot.str();
+  return WritePlot(dir, spec);
+}
+
+// One axis, with the read-outs drawn: the -1/2 line through the ARW at
+// tau = 1 s (sigma = N / sqrt(tau), N in deg/h/sqrt(Hz) = deg/h sqrt(s))
+// and the flat line at the Allan minimum, which is 0.664 BI for flicker
+// noise (IEEE 952).
+PlotResult AllanAxisPlot(const std::string& dir, const std::string& log_name,
+                         const AllanResult& r, const std::string& ci, int a) {
+  const AllanAxisResult& x = r.axes[a];
+  const int c = 2 + 4 * a;
+  const double arw = x.arw_deg_per_h_per_sqrt_hz;
+  std::ostringstream plot;
+  plot << "set key outside below left Left reverse vertical maxrows 6\n"
+       << "arw = " << N(arw) << "\nadev_min = " << N(x.adev_min_deg_per_h)
+       << "\n"
+       << "plot $DATA index 0 using 1:" << c + 1 << ":" << c + 2
+       << " with filledcurves fs transparent solid 0.25 noborder lc rgb '"
+       << kAxisColours[a] << "' title " << Q(ci + " confidence interval")
+       << ", \\\n     '' index 0 using 1:" << c
+       << " with linespoints pt 7 ps 0.6 lw 1.5 lc rgb '" << kAxisColours[a]
+       << "' title " << Q(std::string("σ(τ), gyro ") + kAxisNames[a])
+       << ", \\\n     arw / sqrt(x) with lines dt 2 lw 1.5 lc rgb 'black' "
+          "title "
+       << Q("ARW N = σ(1 s) = " + F("%.4f", arw) + " deg/h/√Hz (" +
+            F("%.5f", ArwDegPerHPerSqrtHzToDegPerSqrtH(arw)) +
+            " deg/√h): slope −1/2 line N/√τ")
+       << ", \\\n     adev_min with lines dt 4 lw 1.5 lc rgb '#ff7f0e' "
+          "title "
+       << Q("BI = σ_min / 0.664 = " + F("%.4f", x.bi_min_deg_per_h) +
+            " deg/h" + (x.bi_min_at_grid_end ? " (upper bound)" : "") +
+            ": flat line at σ_min = " + F("%.4f", x.adev_min_deg_per_h) +
+            " deg/h, τ = " + F("%g", x.bi_min_tau_s) + " s")
+       << ", \\\n     '' index 1 every ::" << a << "::" << a
+       << " using 2:3 with points pt 6 ps 2.5 lw 2 lc rgb 'black' title "
+          "'ARW read-out (τ = 1 s)'"
+       << ", \\\n     '' index 1 every ::" << a << "::" << a
+       << " using 4:5 with points pt 4 ps 2.5 lw 2 lc rgb '#ff7f0e' title "
+          "'Allan minimum'";
+  PlotSpec spec;
+  spec.name = std::string("allan_") + kAxisNames[a];
+  spec.title = std::string("Allan deviation of gyro ") + kAxisNames[a] +
+               ": " + log_name;
+  spec.data_from = "allan";
+  spec.height_px = 800;  // room for the key with the read-outs below
+  spec.commands = kAllanAxesSetup + plot.str();
+  return WritePlot(dir, spec);
+}
+
+// Welch PSD per axis (Fig. 4), the DC bin left out (log axis).
+PlotResult PsdPlot(const std::string& dir, const std::string& log_name,
+                   const PsdResult* psd, double psd_band_low_hz,
+                   double psd_band_high_hz) {
   std::ostringstream p;
   p << "# azt allan " << log_name
     << ": Welch PSD of the gyros, paper Fig. 4 "
@@ -567,7 +495,41 @@ std::vector<PlotResult> WriteAllanPlots(
   spec.title = "power spectral density of the gyros: " + log_name;
   spec.data = p.str();
   spec.commands = plot.str();
-  plots.push_back(WritePlot(dir, spec));
+  return WritePlot(dir, spec);
+}
+
+}  // namespace
+
+void MakeOutputFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError(dir, 0,
+                     "cannot create the output folder: " + ec.message());
+  }
+}
+
+std::vector<PlotResult> WriteProcessPlots(const std::string& dir,
+                                          const ProcessResult& r,
+                                          const AngleFormat& units) {
+  return {HeadingPlot(dir, r, units), OffsetsPlot(dir, r, units),
+          LoopsPlot(dir, r, units)};
+}
+
+std::vector<PlotResult> WriteAllanPlots(
+    const std::string& dir, const std::string& log_name, const AllanResult& r,
+    double confidence_level, const PsdResult* psd, double psd_band_low_hz,
+    double psd_band_high_hz) {
+  const std::string ci = F("%.1f %%", 100.0 * confidence_level);
+  std::vector<PlotResult> plots = {
+      AllanOverlayPlot(dir, log_name, r, ci, AllanData(log_name, r, ci))};
+  for (int a = 0; a < 3; ++a) {
+    plots.push_back(AllanAxisPlot(dir, log_name, r, ci, a));
+  }
+  if (psd != nullptr) {
+    plots.push_back(
+        PsdPlot(dir, log_name, psd, psd_band_low_hz, psd_band_high_hz));
+  }
   return plots;
 }
 
@@ -588,30 +550,12 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
     const int n = static_cast<int>(e.size());
     const double mean = m.error.mean_mgon, sd = m.error.sd_mgon;
     const double sigma_pred = m.mean_predicted_sigma_mgon;
-    // Range: every error, and +-3.5 sigma of both normal curves.
-    double lo = *std::min_element(e.begin(), e.end());
-    double hi = *std::max_element(e.begin(), e.end());
-    if (sd > 0.0) {
-      lo = std::min(lo, mean - 3.5 * sd);
-      hi = std::max(hi, mean + 3.5 * sd);
-    }
-    if (sigma_pred > 0.0) {
-      lo = std::min(lo, -3.5 * sigma_pred);
-      hi = std::max(hi, 3.5 * sigma_pred);
-    }
-    if (!(hi > lo)) {
-      lo -= 0.5;
-      hi += 0.5;
-    }
-    // sqrt(n) bins, 5 to 50.
-    const int bins = std::max(
-        5, std::min(50, static_cast<int>(std::lround(std::sqrt(double(n))))));
-    const double width = (hi - lo) / bins;
-    std::vector<int> counts(bins, 0);
-    for (double x : e) {
-      const int b = static_cast<int>(std::floor((x - lo) / width));
-      ++counts[std::max(0, std::min(bins - 1, b))];
-    }
+    // estimator/report/plot_data.h: every error and +-3.5 sigma of both normal
+    // curves, sqrt(n) bins.
+    const ErrorHistogram h = MakeErrorHistogram(e, mean, sd, sigma_pred);
+    const double lo = h.low_mgon, hi = h.high_mgon, width = h.bin_width_mgon;
+    const int bins = static_cast<int>(h.counts.size());
+    const std::vector<int>& counts = h.counts;
     const std::string sigma_kind = m.method == Method::kBatch
                                        ? "predicted σ (batch covariance)"
                                        : "a priori σ (ARW and AC model)";
@@ -634,11 +578,8 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
     constexpr int kCurvePoints = 241;
     for (int i = 0; i < kCurvePoints; ++i) {
       const double x = lo + (hi - lo) * i / (kCurvePoints - 1);
-      const double pred = sigma_pred > 0.0
-                              ? n * width * Phi(x / sigma_pred) / sigma_pred
-                              : std::nan("");
-      const double emp =
-          sd > 0.0 ? n * width * Phi((x - mean) / sd) / sd : std::nan("");
+      const double pred = ExpectedCountPerBin(h, n, x, 0.0, sigma_pred);
+      const double emp = ExpectedCountPerBin(h, n, x, mean, sd);
       d << N(x) << " " << N(pred) << " " << N(emp) << "\n";
     }
     d << "\n\n# block 2 (every error, run-major, in transfer order): "
@@ -677,26 +618,26 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
 }
 
 void ReportPlots(const std::string& verb, const std::string& dir,
-                 const std::vector<PlotResult>& plots) {
+                 const std::vector<PlotResult>& plots, std::ostream& err) {
   int images = 0, data = 0;
   for (const PlotResult& p : plots) {
     images += static_cast<int>(p.images.size());
     data += !p.script_path.empty();
   }
   if (images > 0) {
-    std::cerr << "azt " << verb << ": " << images / 2 << " plot(s) (PNG, SVG) "
-              << "with their data and gnuplot scripts in " << dir << "\n";
+    err << "azt " << verb << ": " << images / 2 << " plot(s) (PNG, SVG) "
+        << "with their data and gnuplot scripts in " << dir << "\n";
   }
   if (data > 0 && !GnuplotAvailable()) {
-    std::cerr << "azt " << verb << ": note: gnuplot not found: the data "
-              << "files (.dat) and scripts (.gp) are in " << dir
-              << ", no images; install gnuplot-nox and run 'gnuplot NAME.gp' "
-              << "there\n";
+    err << "azt " << verb << ": note: gnuplot not found: the data "
+        << "files (.dat) and scripts (.gp) are in " << dir
+        << ", no images; install gnuplot-nox and run 'gnuplot NAME.gp' "
+        << "there\n";
     return;
   }
   for (const PlotResult& p : plots) {
     if (!p.note.empty())
-      std::cerr << "azt " << verb << ": note: " << p.note << "\n";
+      err << "azt " << verb << ": note: " << p.note << "\n";
   }
 }
 

@@ -24,3 +24,5 @@ if(NOT AZT_SANITIZE)
   # measured on 2 cores).
   set_tests_properties(third_party.gama_local_build PROPERTIES COST 250)
 endif()
+azt_test(estimator plot_data DEPS azt::estimator)
+azt_test(estimator calibration_report DEPS azt::estimator)
