@@ -11,6 +11,8 @@ azt_test(estimator process_report DEPS azt::estimator)
 azt_test(estimator batch_factors DEPS azt::estimator)
 azt_test(estimator batch_statistics DEPS azt::estimator)
 azt_test(estimator batch_problem DEPS azt::estimator)
+# NormalMatrixCovariance against ceres::Covariance, the rank check both ways.
+azt_test(estimator batch_covariance DEPS azt::estimator)
 azt_test(estimator batch_montecarlo DEPS azt::estimator)
 # 60 Monte Carlo runs of the synthetic set: seconds here, minutes under ASan.
 set_tests_properties(estimator.batch_montecarlo PROPERTIES LABELS long)
