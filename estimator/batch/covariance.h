@@ -79,6 +79,13 @@ class NormalMatrixCovariance {
   int ColumnOffsetInBlock(int col) const { return column_offset_[col]; }
 
  private:
+  // Fills residuals_, jacobian_ and the column maps; the columns of the
+  // selected blocks in *selected_cols. False when Ceres cannot evaluate.
+  bool EvaluateJacobian(
+      ceres::Problem* problem, const std::vector<ParameterBlockInfo>& blocks,
+      const std::vector<ceres::ResidualBlockId>& residual_blocks,
+      std::vector<int>* selected_cols);
+
   Eigen::MatrixXd cov_;
   std::vector<int> selected_offset_;
   std::vector<double> residuals_;
