@@ -27,6 +27,12 @@ azt_library(estimator
     batch/covariance.cc
     batch/platform_track.cc
     batch/preintegration.cc
+    batch/parameters.cc
     batch/problem.cc
+    batch/residuals.cc
+    batch/results.cc
+    batch/snooping.cc
+    batch/solve.cc
+    batch/states.cc
     batch/statistics.cc
   DEPS azt::io azt::models Ceres::ceres glog::glog)

@@ -76,15 +76,7 @@ PlanResult PlanCampaign(const Scenario& scenario, const PlanOptions& options) {
   const batch::BatchResult b = batch::RunBatch(data, bo);
 
   PlanResult plan;
-  for (const batch::TransferEstimate& t : b.transfers) {
-    PlannedTransfer p;
-    p.set = t.set;
-    p.from = t.from;
-    p.to = t.to;
-    p.orientation_offset_rad = t.orientation_offset_rad;
-    p.sigma_rad = t.sigma_rad;
-    plan.transfers.push_back(p);
-  }
+  plan.transfers = b.transfers;
   for (const batch::StationEstimate& s : b.stations) {
     plan.stations.push_back({s.name, s.known, s.sigma_rad});
   }

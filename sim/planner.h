@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/result.h"
 #include "sim/scenario.h"
 
 namespace azt {
@@ -27,12 +28,10 @@ struct PlanOptions {
   std::string work_dir;     // scratch folder; "" a fresh one under $TMPDIR
 };
 
-struct PlannedTransfer {
-  std::string set;
-  std::string from, to;
-  double orientation_offset_rad = 0.0;  // true
-  double sigma_rad = 0.0;               // predicted, per ride
-};
+// A planned transfer is the batch adjustment's own (estimator/result.h):
+// at the noise-free truth its orientation_offset_rad is the true offset and
+// sigma_rad the predicted one, per ride.
+using PlannedTransfer = TransferResult;
 
 struct PlannedStation {
   std::string name;

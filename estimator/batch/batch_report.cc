@@ -184,13 +184,8 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
     // Transfers of this set (in RunBatch order) and their loops.
     std::size_t k = first_transfer;
     while (k < r.transfers.size() && r.transfers[k].set == s.name) {
-      const TransferEstimate& t = r.transfers[k];
-      TransferResult tr;
-      tr.set = t.set;
-      tr.from = t.from;
-      tr.to = t.to;
-      tr.from_period = t.from_period;
-      tr.to_period = t.to_period;
+      const TransferResult& t = r.transfers[k];
+      TransferResult tr = t;  // set, stations, periods, offset, sigmas
       for (const AcObservation& a : s.ac) {
         if (a.period == t.from_period) ++tr.readings_from;
         if (a.period == t.to_period) ++tr.readings_to;
@@ -203,9 +198,6 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
             s, r.sets[si], t.from_period, t.to_period, sr.track_time_s,
             sr.track_heading_rad);
       }
-      tr.orientation_offset_rad = t.orientation_offset_rad;
-      tr.sigma_rad = t.sigma_rad;
-      tr.sigma_rescaled_rad = t.sigma_rescaled_rad;
       sr.transfers.push_back(tr);
       ++k;
     }

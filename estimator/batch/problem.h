@@ -108,6 +108,7 @@
 
 #include "estimator/batch/model_tests.h"
 #include "estimator/rest_check.h"
+#include "estimator/result.h"
 #include "estimator/set_data.h"
 #include "models/rotation.h"
 
@@ -208,14 +209,10 @@ struct StationEstimate {
   double sigma_rescaled_rad = 0.0;
 };
 
-struct TransferEstimate {
-  std::string set;
-  std::string from, to;
-  int from_period = -1, to_period = -1;
-  double orientation_offset_rad = 0.0;  // o_to - o_from wrapped to (-pi, pi]
-  double sigma_rad = 0.0;
-  double sigma_rescaled_rad = 0.0;  // as StationEstimate
-};
+// A per-ride transfer is the process result's own type (estimator/result.h):
+// the batch fills set, stations, periods, offset and sigmas, the report the
+// rest (BatchToProcessResult).
+using TransferEstimate = TransferResult;
 
 // Diagnostics of one AC reading in the joint adjustment.
 struct AcDiagnostic {
@@ -277,7 +274,7 @@ struct SetEstimate {
 
 struct BatchResult {
   std::vector<StationEstimate> stations;    // joint adjustment
-  std::vector<TransferEstimate> transfers;  // per-ride (each set alone)
+  std::vector<TransferResult> transfers;    // per-ride (each set alone)
   std::vector<SetEstimate> sets;            // joint adjustment
   double delta_rad = 0.0, delta_sigma_rad = 0.0;
   double epsilon_rad = 0.0, epsilon_sigma_rad = 0.0;

@@ -1,0 +1,301 @@
+// BatchResult out of the adjustments (adjustment.h): the joint estimates
+// and their covariance report, the model tests, the per-ride transfers.
+#include <algorithm>
+#include <cmath>
+
+#include "estimator/batch/adjustment.h"
+#include "estimator/batch/statistics.h"
+#include "models/angle.h"
+
+namespace azt {
+namespace batch {
+namespace detail {
+namespace {
+
+void ExtractCalibration(const Adjustment& adj, BatchResult* res) {
+  res->delta_rad = WrapRad0To2Pi(adj.delta);
+  res->delta_estimated = adj.params.IsVariable(&adj.delta);
+  res->delta_sigma_rad = adj.SigmaOf(&adj.delta, 0);
+  res->epsilon_rad = adj.epsilon;
+  res->epsilon_estimated = adj.params.IsVariable(&adj.epsilon);
+  res->epsilon_sigma_rad = adj.SigmaOf(&adj.epsilon, 0);
+  res->scale_estimated = adj.params.IsVariable(adj.scale.data());
+  for (int i = 0; i < 3; ++i) res->scale(i) = adj.scale[i];
+  if (res->scale_estimated) {
+    for (std::size_t k = 0; k < adj.scale_axes.size(); ++k) {
+      const int axis = adj.scale_axes[k];
+      res->scale_axis_estimated[axis] = true;
+      res->scale_sigma(axis) =
+          adj.SigmaOf(adj.scale.data(), static_cast<int>(k));
+    }
+  }
+}
+
+void ExtractStations(const CampaignData& c, const Adjustment& adj,
+                     BatchResult* res) {
+  for (const auto& st : c.stations) {
+    StationEstimate e;
+    e.name = st.name;
+    e.known = st.known;
+    for (const auto& s : c.sets)
+      for (const auto& a : s.ac) e.readings += a.station == st.name;
+    auto it = adj.station_values.find(st.name);
+    if (it != adj.station_values.end()) {
+      e.orientation_rad = WrapRad0To2Pi(it->second);
+      e.estimated = adj.params.IsVariable(&it->second);
+      e.sigma_rad = adj.SigmaOf(&it->second, 0);
+    } else {
+      e.orientation_rad = st.known ? st.orientation_rad : 0.0;
+      e.sigma_rad = st.known ? st.sigma_rad : 0.0;
+    }
+    res->stations.push_back(e);
+  }
+}
+
+void ExtractSets(const Adjustment& adj, BatchResult* res) {
+  for (const auto& sbp : adj.sets) {
+    SetEstimate se;
+    se.name = sbp->data->name;
+    for (int i = 0; i < 3; ++i) {
+      se.bias_c_rad_s(i) = sbp->bias[i];
+      se.bias_sigma_c_rad_s(i) = adj.SigmaOf(sbp->bias.data(), i);
+    }
+    for (std::size_t k = 0; k < sbp->bias_nodes.size(); ++k) {
+      se.bias_drift_t_s.push_back(sbp->node_t_s[k]);
+      se.bias_drift_c_rad_s.emplace_back(sbp->bias_nodes[k][0],
+                                         sbp->bias_nodes[k][1],
+                                         sbp->bias_nodes[k][2]);
+    }
+    for (int st : sbp->period_state) {
+      se.static_attitudes.push_back(QuaternionToEuler(ToQuat(sbp->q[st])));
+      se.static_heading_sigma_rad.push_back(
+          adj.SigmaOf(sbp->q[st].data(), 2));
+    }
+    res->sets.push_back(se);
+  }
+}
+
+// Covariance report: calibration, stations, biases (selected, non-attitude),
+// one row per tangent component ("_x" .. for 3-vectors, the estimated case
+// axes for the scale), in SI units.
+void ExtractCovarianceReport(const Adjustment& adj, BatchResult* res) {
+  const Eigen::MatrixXd& Q = adj.cov.selected_covariance();
+  std::vector<int> idx;
+  for (int b = 0; b < adj.params.size(); ++b) {
+    const ParameterBlockInfo& blk = adj.params.info(b);
+    const ParameterKind kind = adj.params.tag(b).kind;
+    if (!blk.selected || kind == ParameterKind::kAttitude) continue;
+    const int off = adj.cov.SelectedOffset(b);
+    for (int k = 0; k < blk.tangent_size; ++k) {
+      std::string name = blk.name;
+      if (kind == ParameterKind::kGyroScale) {
+        name += std::string("_") + "xyz"[adj.scale_axes[k]];
+      } else if (blk.tangent_size == 3) {
+        name += std::string("_") + "xyz"[k];
+      }
+      res->covariance.parameters.push_back(name);
+      res->covariance.units.push_back(ParameterUnit(kind));
+      idx.push_back(off + k);
+    }
+  }
+  res->covariance.matrix.resize(idx.size(), idx.size());
+  for (std::size_t i = 0; i < idx.size(); ++i)
+    for (std::size_t j = 0; j < idx.size(); ++j)
+      res->covariance.matrix(i, j) = Q(idx[i], idx[j]);
+}
+
+// The occupations (set, rest, station) all of whose readings are excluded.
+void FindLostOccupations(const CampaignData& c, const Spec& joint,
+                         BatchResult* res) {
+  for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
+    const SetData& s = c.sets[si];
+    std::map<std::pair<int, std::string>, std::pair<int, int>> occ;
+    for (std::size_t k = 0; k < s.ac.size(); ++k) {
+      auto& n = occ[{s.ac[k].period, s.ac[k].station}];
+      ++n.first;
+      n.second += joint.Used(si, static_cast<int>(k)) ? 0 : 1;
+    }
+    for (const auto& [key, n] : occ) {
+      if (n.first > 0 && n.second == n.first) {
+        res->lost_occupations.push_back(
+            {s.name, key.second, key.first, n.first});
+      }
+    }
+  }
+}
+
+// The readings of set si in use, one per occupation (static period), in
+// time order: (period, station).
+std::vector<std::pair<int, std::string>> OccupationsInUse(
+    const SetData& s, int si, const Spec& joint) {
+  std::vector<int> periods;
+  std::vector<std::string> station_of;
+  for (std::size_t k = 0; k < s.ac.size(); ++k) {
+    if (!joint.Used(si, static_cast<int>(k))) continue;
+    if (periods.empty() || periods.back() != s.ac[k].period) {
+      if (std::find(periods.begin(), periods.end(), s.ac[k].period) ==
+          periods.end()) {
+        periods.push_back(s.ac[k].period);
+        station_of.push_back(s.ac[k].station);
+      }
+    }
+  }
+  std::vector<std::size_t> order(periods.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return periods[a] < periods[b];
+  });
+  std::vector<std::pair<int, std::string>> out;
+  for (std::size_t i : order) out.emplace_back(periods[i], station_of[i]);
+  return out;
+}
+
+// The spec of set si alone: one orientation per occupation, calibration at
+// the joint values.
+Spec SetAloneSpec(int si, const Spec& joint, const Adjustment& adj,
+                  const BatchResult& res) {
+  Spec one;
+  one.sets = {si};
+  one.per_occupation = true;
+  one.delta0_rad = adj.delta;
+  one.epsilon0_rad = adj.epsilon;
+  one.estimate_scale = res.scale_estimated;
+  one.scale0 = res.scale;
+  one.scale_prior_sigma = res.scale_sigma.cwiseMax(1e-12);
+  for (int i = 0; i < 3; ++i) one.scale_fixed[i] = !res.scale_axis_estimated[i];
+  one.excluded = joint.excluded;
+  return one;
+}
+
+// The transfers of one set alone; returns their covariance G Q1 G^T.
+Eigen::MatrixXd SetTransfers(const CampaignData& c, const BatchOptions& opt,
+                             int si, const Spec& one,
+                             const std::vector<std::pair<int, std::string>>& occ,
+                             const std::map<std::string, double>& per_group,
+                             BatchResult* res) {
+  const SetData& s = c.sets[si];
+  std::unique_ptr<Adjustment> a1;
+  std::vector<std::string> msg;
+  SolveWithPolicy(c, opt, one, &a1, &msg);
+  const Eigen::MatrixXd& Q1 = a1->cov.selected_covariance();
+  auto var_index = [&](int period) {
+    const int b = a1->params.IndexOf(&a1->occupation.at({si, period}));
+    return b < 0 ? -1 : a1->cov.SelectedOffset(b);
+  };
+  const std::size_t nt = occ.size() - 1;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nt, Q1.rows());
+  for (std::size_t t = 0; t < nt; ++t) {
+    const int pa = occ[t].first, pb = occ[t + 1].first;
+    TransferResult te;
+    te.set = s.name;
+    te.from = occ[t].second;
+    te.to = occ[t + 1].second;
+    te.from_period = pa;
+    te.to_period = pb;
+    te.orientation_offset_rad = WrapRadSymmetric(
+        a1->occupation.at({si, pb}) - a1->occupation.at({si, pa}));
+    const int ia = var_index(pa), ib = var_index(pb);
+    if (ib >= 0) G(t, ib) += 1.0;
+    if (ia >= 0) G(t, ia) -= 1.0;
+    const Eigen::MatrixXd V = G.row(t) * Q1 * G.row(t).transpose();
+    te.sigma_rad = std::sqrt(std::max(0.0, V(0, 0)));
+    res->transfers.push_back(te);
+    res->transfer_covariance.parameters.push_back(s.name + ":" + te.from +
+                                                  "->" + te.to);
+    res->transfer_covariance.units.push_back("rad");
+  }
+  if (!per_group.empty()) {
+    const Eigen::MatrixXd Vr =
+        G * CovarianceWithAcGroupsRescaled(*a1, per_group) * G.transpose();
+    for (std::size_t t = 0; t < nt; ++t)
+      res->transfers[res->transfers.size() - nt + t].sigma_rescaled_rad =
+          std::sqrt(std::max(0.0, Vr(t, t)));
+  }
+  return G * Q1 * G.transpose();
+}
+
+}  // namespace
+
+void ExtractJointResults(const CampaignData& c, const BatchOptions& opt,
+                         const Adjustment& adj, BatchResult* res) {
+  ExtractCalibration(adj, res);
+  ExtractStations(c, adj, res);
+  ExtractSets(adj, res);
+  ExtractCovarianceReport(adj, res);
+  res->ac = adj.diagnostics;
+  res->num_residuals = adj.num_residuals;
+  res->num_parameters = adj.num_parameters;
+  GlobalTest& g = res->global_test;
+  g.statistic = adj.omega;
+  g.dof = adj.num_residuals - adj.num_parameters;
+  g.alpha = opt.alpha_global;
+  if (g.dof > 0) {
+    res->variance_factor = adj.omega / g.dof;
+    g.quantile = ChiSquareQuantile(1.0 - opt.alpha_global, g.dof);
+    g.passed = g.statistic <= g.quantile;
+  }
+}
+
+std::map<std::string, double> RunJointModelTests(const CampaignData& c,
+                                                 const BatchOptions& opt,
+                                                 const Spec& joint,
+                                                 const Adjustment& adj,
+                                                 BatchResult* res) {
+  GroupTestInput in;
+  in.rows = adj.imu_rows;
+  for (const AcDiagnostic& d : adj.diagnostics) {
+    ResidualRow rr;
+    rr.kind = ResidualGroupKind::kAcStation;
+    rr.set = d.set_index;
+    rr.station = d.station;
+    rr.v = d.residual_rad / d.sigma_rad;
+    rr.redundancy = d.redundancy;
+    in.rows.push_back(rr);
+  }
+  for (const auto& s : c.sets) in.set_names.push_back(s.name);
+  in.set_parameters = adj.set_parameters;
+  in.num_residuals = adj.num_residuals;
+  in.num_parameters = adj.num_parameters;
+  res->group_tests = RunGroupTests(in, opt.alpha_global);
+  const std::map<std::string, double> per_group =
+      AcGroupsToRescale(res->group_tests);
+  if (!per_group.empty()) {
+    const Eigen::MatrixXd Qr = CovarianceWithAcGroupsRescaled(adj, per_group);
+    for (StationEstimate& e : res->stations) {
+      auto it = adj.station_values.find(e.name);
+      if (it == adj.station_values.end()) continue;
+      const int b = adj.params.IndexOf(&it->second);
+      if (b < 0) continue;
+      const int off = adj.cov.SelectedOffset(b);
+      if (off >= 0)
+        e.sigma_rescaled_rad = std::sqrt(std::max(0.0, Qr(off, off)));
+    }
+  }
+  FindLostOccupations(c, joint, res);
+  return per_group;
+}
+
+void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
+                      const Spec& joint, const Adjustment& adj,
+                      const std::map<std::string, double>& per_group,
+                      BatchResult* res) {
+  std::vector<Eigen::MatrixXd> tblocks;
+  for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
+    const auto occ = OccupationsInUse(c.sets[si], si, joint);
+    if (occ.size() < 2) continue;
+    tblocks.push_back(SetTransfers(c, opt, si,
+                                   SetAloneSpec(si, joint, adj, *res), occ,
+                                   per_group, res));
+  }
+  const int nt = static_cast<int>(res->transfers.size());
+  res->transfer_covariance.matrix = Eigen::MatrixXd::Zero(nt, nt);
+  int o = 0;
+  for (const auto& b : tblocks) {
+    res->transfer_covariance.matrix.block(o, o, b.rows(), b.cols()) = b;
+    o += static_cast<int>(b.rows());
+  }
+}
+
+}  // namespace detail
+}  // namespace batch
+}  // namespace azt
