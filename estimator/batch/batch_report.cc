@@ -113,6 +113,122 @@ void AppendBatchSettings(
   st.emplace_back("batch variance factor", num("%.4f", r.variance_factor));
 }
 
+// The static periods of a set with their mean rates, specific forces and
+// the readings in them.
+std::vector<StaticPeriodReport> StaticPeriodReports(const SetData& s) {
+  std::vector<StaticPeriodReport> out;
+  for (const StaticPeriod& sp : s.static_periods) {
+    StaticPeriodReport rep;
+    rep.t0_s = sp.t0_s;
+    rep.t1_s = sp.t1_s;
+    rep.samples = sp.end - sp.begin;
+    for (std::size_t i = sp.begin; i < sp.end; ++i) {
+      rep.mean_omega_ib_c_rad_s += s.samples[i].omega_ib_c_rad_s;
+      rep.mean_f_ib_c_m_s2 += s.samples[i].f_ib_c_m_s2;
+    }
+    if (rep.samples > 0) {
+      rep.mean_omega_ib_c_rad_s /= static_cast<double>(rep.samples);
+      rep.mean_f_ib_c_m_s2 /= static_cast<double>(rep.samples);
+    }
+    out.push_back(rep);
+  }
+  for (const AcObservation& a : s.ac) {
+    if (a.period < 0) continue;
+    StaticPeriodReport& rep = out[a.period];
+    ++rep.readings;
+    bool seen = false;
+    for (const auto& st : rep.stations) seen |= st == a.station;
+    if (!seen) rep.stations.push_back(a.station);
+  }
+  return out;
+}
+
+// The first static period's adjusted attitude and bias as the set's
+// "alignment", and its heading track.
+void AlignmentAndTrack(const CampaignData& data, const SetData& s,
+                       const SetEstimate& e, SetResult* sr) {
+  sr->alignment.period = 0;
+  if (!s.static_periods.empty()) {
+    sr->alignment.duration_s =
+        s.static_periods[0].t1_s - s.static_periods[0].t0_s;
+  }
+  sr->alignment.gyro_bias_c_rad_s = e.bias_c_rad_s;
+  if (!e.static_attitudes.empty()) {
+    sr->alignment.roll_rad = e.static_attitudes[0].roll_rad;
+    sr->alignment.pitch_rad = e.static_attitudes[0].pitch_rad;
+    sr->alignment.heading_rad = e.static_attitudes[0].yaw_rad;
+  }
+  sr->alignment.heading_source = "batch adjustment";
+  // Heading track for the plots only (paper Fig. 5, left): eq. (1)
+  // integrated from the first static period's adjusted attitude with
+  // the adjusted bias (scale factors left out), decimated to ~10 Hz as
+  // the Euler pipeline does. The transfers come from the adjustment.
+  if (s.static_periods.empty() || e.static_attitudes.empty()) return;
+  const HeadingTrack track = IntegrateAttitude3d(
+      s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
+      e.static_attitudes[0], data.site.latitude_rad);
+  const std::size_t step = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
+  for (std::size_t k = 0; k < track.time_s.size(); k += step) {
+    sr->track_time_s.push_back(track.time_s[k]);
+    sr->track_heading_rad.push_back(track.heading_rad[k]);
+  }
+}
+
+// The transfers of set s (in RunBatch order, from index `first`) with
+// their readings, epochs and heading change; returns the index after them.
+std::size_t SetTransfers(const SetData& s, const BatchResult& r,
+                         std::size_t si, std::size_t first, SetResult* sr) {
+  std::size_t k = first;
+  while (k < r.transfers.size() && r.transfers[k].set == s.name) {
+    const TransferResult& t = r.transfers[k];
+    TransferResult tr = t;  // set, stations, periods, offset, sigmas
+    for (const AcObservation& a : s.ac) {
+      if (a.period == t.from_period) ++tr.readings_from;
+      if (a.period == t.to_period) ++tr.readings_to;
+    }
+    // Epochs as in the Euler pipeline: the mean time of the readings.
+    tr.t_from_s = MeanReadingTime(s, t.from_period);
+    tr.t_to_s = MeanReadingTime(s, t.to_period);
+    if (si < r.sets.size()) {
+      tr.heading_change_rad = AdjustedHeadingChange(
+          s, r.sets[si], t.from_period, t.to_period, sr->track_time_s,
+          sr->track_heading_rad);
+    }
+    sr->transfers.push_back(tr);
+    ++k;
+  }
+  return k;
+}
+
+// Loops of the transfers [first, end) of a set: from each transfer, the
+// shortest run back to its start, with the sigma from the transfers'
+// covariance.
+void SetLoops(const SetData& s, const BatchResult& r, std::size_t first,
+              std::size_t end, SetResult* sr) {
+  for (std::size_t a = first; a < end; ++a) {
+    double sum = 0.0;
+    std::vector<std::string> stations{r.transfers[a].from};
+    for (std::size_t b = a; b < end; ++b) {
+      sum += r.transfers[b].orientation_offset_rad;
+      stations.push_back(r.transfers[b].to);
+      if (r.transfers[b].to == r.transfers[a].from) {
+        LoopMisclosure l;
+        l.set = s.name;
+        l.stations = stations;
+        l.misclosure_rad = WrapRadSymmetric(sum);
+        double var = 0.0;
+        for (std::size_t i = a; i <= b; ++i)
+          for (std::size_t j = a; j <= b; ++j)
+            var += r.transfer_covariance.matrix(i, j);
+        l.sigma_rad = std::sqrt(std::max(0.0, var));
+        sr->loops.push_back(l);
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ProcessResult BatchToProcessResult(const CampaignData& data,
@@ -127,103 +243,11 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
     sr.ok = true;
     sr.rate_hz = s.rate_hz;
     sr.samples = s.samples.size();
-    for (const StaticPeriod& sp : s.static_periods) {
-      StaticPeriodReport rep;
-      rep.t0_s = sp.t0_s;
-      rep.t1_s = sp.t1_s;
-      rep.samples = sp.end - sp.begin;
-      for (std::size_t i = sp.begin; i < sp.end; ++i) {
-        rep.mean_omega_ib_c_rad_s += s.samples[i].omega_ib_c_rad_s;
-        rep.mean_f_ib_c_m_s2 += s.samples[i].f_ib_c_m_s2;
-      }
-      if (rep.samples > 0) {
-        rep.mean_omega_ib_c_rad_s /= static_cast<double>(rep.samples);
-        rep.mean_f_ib_c_m_s2 /= static_cast<double>(rep.samples);
-      }
-      sr.static_periods.push_back(rep);
-    }
-    for (const AcObservation& a : s.ac) {
-      if (a.period < 0) continue;
-      StaticPeriodReport& rep = sr.static_periods[a.period];
-      ++rep.readings;
-      bool seen = false;
-      for (const auto& st : rep.stations) seen |= st == a.station;
-      if (!seen) rep.stations.push_back(a.station);
-    }
-    if (si < r.sets.size()) {
-      sr.alignment.period = 0;
-      if (!s.static_periods.empty()) {
-        sr.alignment.duration_s =
-            s.static_periods[0].t1_s - s.static_periods[0].t0_s;
-      }
-      sr.alignment.gyro_bias_c_rad_s = r.sets[si].bias_c_rad_s;
-      if (!r.sets[si].static_attitudes.empty()) {
-        sr.alignment.roll_rad = r.sets[si].static_attitudes[0].roll_rad;
-        sr.alignment.pitch_rad = r.sets[si].static_attitudes[0].pitch_rad;
-        sr.alignment.heading_rad = r.sets[si].static_attitudes[0].yaw_rad;
-      }
-      sr.alignment.heading_source = "batch adjustment";
-      // Heading track for the plots only (paper Fig. 5, left): eq. (1)
-      // integrated from the first static period's adjusted attitude with
-      // the adjusted bias (scale factors left out), decimated to ~10 Hz as
-      // the Euler pipeline does. The transfers come from the adjustment.
-      if (!s.static_periods.empty() &&
-          !r.sets[si].static_attitudes.empty()) {
-        const HeadingTrack track = IntegrateAttitude3d(
-            s.samples, s.static_periods[0].begin,
-            CaseToBody() * r.sets[si].bias_c_rad_s,
-            r.sets[si].static_attitudes[0], data.site.latitude_rad);
-        const std::size_t step = std::max<std::size_t>(
-            1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
-        for (std::size_t k = 0; k < track.time_s.size(); k += step) {
-          sr.track_time_s.push_back(track.time_s[k]);
-          sr.track_heading_rad.push_back(track.heading_rad[k]);
-        }
-      }
-    }
-    // Transfers of this set (in RunBatch order) and their loops.
-    std::size_t k = first_transfer;
-    while (k < r.transfers.size() && r.transfers[k].set == s.name) {
-      const TransferResult& t = r.transfers[k];
-      TransferResult tr = t;  // set, stations, periods, offset, sigmas
-      for (const AcObservation& a : s.ac) {
-        if (a.period == t.from_period) ++tr.readings_from;
-        if (a.period == t.to_period) ++tr.readings_to;
-      }
-      // Epochs as in the Euler pipeline: the mean time of the readings.
-      tr.t_from_s = MeanReadingTime(s, t.from_period);
-      tr.t_to_s = MeanReadingTime(s, t.to_period);
-      if (si < r.sets.size()) {
-        tr.heading_change_rad = AdjustedHeadingChange(
-            s, r.sets[si], t.from_period, t.to_period, sr.track_time_s,
-            sr.track_heading_rad);
-      }
-      sr.transfers.push_back(tr);
-      ++k;
-    }
-    // Loops: from each transfer, the shortest run back to its start.
-    for (std::size_t a = first_transfer; a < k; ++a) {
-      double sum = 0.0;
-      std::vector<std::string> stations{r.transfers[a].from};
-      for (std::size_t b = a; b < k; ++b) {
-        sum += r.transfers[b].orientation_offset_rad;
-        stations.push_back(r.transfers[b].to);
-        if (r.transfers[b].to == r.transfers[a].from) {
-          LoopMisclosure l;
-          l.set = s.name;
-          l.stations = stations;
-          l.misclosure_rad = WrapRadSymmetric(sum);
-          double var = 0.0;
-          for (std::size_t i = a; i <= b; ++i)
-            for (std::size_t j = a; j <= b; ++j)
-              var += r.transfer_covariance.matrix(i, j);
-          l.sigma_rad = std::sqrt(std::max(0.0, var));
-          sr.loops.push_back(l);
-          break;
-        }
-      }
-    }
-    first_transfer = k;
+    sr.static_periods = StaticPeriodReports(s);
+    if (si < r.sets.size()) AlignmentAndTrack(data, s, r.sets[si], &sr);
+    const std::size_t end = SetTransfers(s, r, si, first_transfer, &sr);
+    SetLoops(s, r, first_transfer, end, &sr);
+    first_transfer = end;
     p.transfers.insert(p.transfers.end(), sr.transfers.begin(),
                        sr.transfers.end());
     p.loops.insert(p.loops.end(), sr.loops.begin(), sr.loops.end());
@@ -272,18 +296,8 @@ void EdgeUnit(const std::string& si_unit, std::string* unit, double* factor) {
   }
 }
 
-}  // namespace
-
-nlohmann::json BatchExtrasToJson(const BatchResult& r) {
-  using nlohmann::json;
-  json j;
-  j["variance_factor"] = r.variance_factor;
-  j["global_test"] = {{"statistic", r.global_test.statistic},
-                      {"quantile", r.global_test.quantile},
-                      {"passed", r.global_test.passed},
-                      {"dof", r.global_test.dof},
-                      {"alpha", r.global_test.alpha}};
-  json outliers = json::array();
+nlohmann::json OutliersToJson(const BatchResult& r) {
+  nlohmann::json outliers = nlohmann::json::array();
   for (const Outlier& o : r.outliers) {
     outliers.push_back({{"set", o.set},
                         {"observation", o.observation + 1},
@@ -295,36 +309,43 @@ nlohmann::json BatchExtrasToJson(const BatchResult& r) {
                         {"residual_mgon", RadToMgon(o.residual_rad)},
                         {"iteration", o.iteration}});
   }
-  j["outliers"] = outliers;
-  // Model tests (model_tests.h): the group tests in one family with the
-  // global test, and the snooping stop rule.
-  {
-    json groups = json::array();
-    for (const GroupTest& g : r.group_tests.groups) {
-      groups.push_back(
-          {{"kind", g.kind == ResidualGroupKind::kAcStation ? "ac_station"
-                                                            : "imu_set"},
-           {"set", g.set},
-           {"station", g.station},
-           {"residuals", g.residuals},
-           {"redundancy", g.redundancy},
-           {"variance_factor", g.variance_factor},
-           {"critical", g.tested ? json(g.critical) : json()},
-           {"tested", g.tested},
-           {"passed", g.passed}});
-    }
-    j["group_tests"] = {{"alpha_family", r.group_tests.alpha_family},
-                        {"alpha_test", r.group_tests.alpha_test},
-                        {"tests", r.group_tests.tests},
-                        {"groups", groups}};
-    j["snooping_stop"] = {{"stopped", r.snooping_stop.stopped},
-                          {"rule", r.snooping_stop.rule},
-                          {"set", r.snooping_stop.set},
-                          {"station", r.snooping_stop.station},
-                          {"w", r.snooping_stop.w},
-                          {"message", r.snooping_stop.message}};
+  return outliers;
+}
+
+// Model tests (model_tests.h): the group tests in one family with the
+// global test, and the snooping stop rule.
+void ModelTestsToJson(const BatchResult& r, nlohmann::json* j) {
+  using nlohmann::json;
+  json groups = json::array();
+  for (const GroupTest& g : r.group_tests.groups) {
+    groups.push_back(
+        {{"kind", g.kind == ResidualGroupKind::kAcStation ? "ac_station"
+                                                          : "imu_set"},
+         {"set", g.set},
+         {"station", g.station},
+         {"residuals", g.residuals},
+         {"redundancy", g.redundancy},
+         {"variance_factor", g.variance_factor},
+         {"critical", g.tested ? json(g.critical) : json()},
+         {"tested", g.tested},
+         {"passed", g.passed}});
   }
-  // Covariance: joint parameters, then per-ride transfers.
+  (*j)["group_tests"] = {{"alpha_family", r.group_tests.alpha_family},
+                         {"alpha_test", r.group_tests.alpha_test},
+                         {"tests", r.group_tests.tests},
+                         {"groups", groups}};
+  (*j)["snooping_stop"] = {{"stopped", r.snooping_stop.stopped},
+                           {"rule", r.snooping_stop.rule},
+                           {"set", r.snooping_stop.set},
+                           {"station", r.snooping_stop.station},
+                           {"w", r.snooping_stop.w},
+                           {"message", r.snooping_stop.message}};
+}
+
+// Covariance: joint parameters, then per-ride transfers, at the report
+// edge's units.
+nlohmann::json CovarianceToJson(const BatchResult& r) {
+  using nlohmann::json;
   std::vector<std::string> names, units;
   std::vector<double> factors;
   for (std::size_t i = 0; i < r.covariance.parameters.size(); ++i) {
@@ -353,14 +374,17 @@ nlohmann::json BatchExtrasToJson(const BatchResult& r) {
     }
     matrix.push_back(row);
   }
-  j["covariance"] = {
-      {"parameters", names},
-      {"units", units},
-      {"matrix", matrix},
-      {"note",
-       "entries in unit_i * unit_j (mgon^2 between angles); stations, "
-       "calibration and biases from the joint adjustment, transfers from "
-       "the per-ride adjustments; cross terms between the two are 0"}};
+  return {{"parameters", names},
+          {"units", units},
+          {"matrix", matrix},
+          {"note",
+           "entries in unit_i * unit_j (mgon^2 between angles); stations, "
+           "calibration and biases from the joint adjustment, transfers from "
+           "the per-ride adjustments; cross terms between the two are 0"}};
+}
+
+nlohmann::json AcReadingsToJson(const BatchResult& r) {
+  using nlohmann::json;
   json ac = json::array();
   for (const AcDiagnostic& d : r.ac) {
     ac.push_back(
@@ -376,20 +400,26 @@ nlohmann::json BatchExtrasToJson(const BatchResult& r) {
          {"mdb_mgon",
           std::isfinite(d.mdb_rad) ? json(RadToMgon(d.mdb_rad)) : json()}});
   }
-  j["ac_readings"] = ac;
-  j["calibration"] = {
-      {"delta_gon", RadToGon(r.delta_rad)},
-      {"delta_sigma_mgon", RadToMgon(r.delta_sigma_rad)},
-      {"delta_estimated", r.delta_estimated},
-      {"epsilon_mgon", RadToMgon(r.epsilon_rad)},
-      {"epsilon_sigma_mgon", RadToMgon(r.epsilon_sigma_rad)},
-      {"epsilon_estimated", r.epsilon_estimated},
-      {"gyro_scale_ppm",
-       {r.scale.x() * 1e6, r.scale.y() * 1e6, r.scale.z() * 1e6}},
-      {"gyro_scale_sigma_ppm",
-       {r.scale_sigma.x() * 1e6, r.scale_sigma.y() * 1e6,
-        r.scale_sigma.z() * 1e6}},
-      {"gyro_scale_estimated", r.scale_estimated}};
+  return ac;
+}
+
+nlohmann::json CalibrationToJson(const BatchResult& r) {
+  return {{"delta_gon", RadToGon(r.delta_rad)},
+          {"delta_sigma_mgon", RadToMgon(r.delta_sigma_rad)},
+          {"delta_estimated", r.delta_estimated},
+          {"epsilon_mgon", RadToMgon(r.epsilon_rad)},
+          {"epsilon_sigma_mgon", RadToMgon(r.epsilon_sigma_rad)},
+          {"epsilon_estimated", r.epsilon_estimated},
+          {"gyro_scale_ppm",
+           {r.scale.x() * 1e6, r.scale.y() * 1e6, r.scale.z() * 1e6}},
+          {"gyro_scale_sigma_ppm",
+           {r.scale_sigma.x() * 1e6, r.scale_sigma.y() * 1e6,
+            r.scale_sigma.z() * 1e6}},
+          {"gyro_scale_estimated", r.scale_estimated}};
+}
+
+nlohmann::json BatchSetsToJson(const BatchResult& r) {
+  using nlohmann::json;
   json sets = json::array();
   for (const SetEstimate& s : r.sets) {
     const Eigen::Vector3d b = s.bias_c_rad_s * RadPerSToDegPerH(1.0);
@@ -406,7 +436,25 @@ nlohmann::json BatchExtrasToJson(const BatchResult& r) {
                     {"static_heading_gon", headings},
                     {"static_heading_sigma_mgon", sig}});
   }
-  j["batch_sets"] = sets;
+  return sets;
+}
+
+}  // namespace
+
+nlohmann::json BatchExtrasToJson(const BatchResult& r) {
+  nlohmann::json j;
+  j["variance_factor"] = r.variance_factor;
+  j["global_test"] = {{"statistic", r.global_test.statistic},
+                      {"quantile", r.global_test.quantile},
+                      {"passed", r.global_test.passed},
+                      {"dof", r.global_test.dof},
+                      {"alpha", r.global_test.alpha}};
+  j["outliers"] = OutliersToJson(r);
+  ModelTestsToJson(r, &j);
+  j["covariance"] = CovarianceToJson(r);
+  j["ac_readings"] = AcReadingsToJson(r);
+  j["calibration"] = CalibrationToJson(r);
+  j["batch_sets"] = BatchSetsToJson(r);
   j["messages"] = r.messages;
   j["num_residuals"] = r.num_residuals;
   j["num_parameters"] = r.num_parameters;
