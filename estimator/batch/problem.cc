@@ -8,8 +8,9 @@
 #include <sstream>
 
 #include "estimator/batch/adjustment.h"
-#include "estimator/batch/bias_drift_factor.h"
-#include "estimator/batch/statistics.h"
+#include "estimator/batch/factors/bias_drift_factor.h"
+#include "estimator/stats/baarda.h"
+#include "estimator/stats/chi_square.h"
 #include "estimator/motion_detection.h"
 #include "estimator/rest_check.h"
 #include "io/errors.h"

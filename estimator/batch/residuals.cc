@@ -6,14 +6,14 @@
 #include <cmath>
 #include <string>
 
-#include "estimator/batch/ac_factor.h"
+#include "estimator/batch/factors/ac_factor.h"
 #include "estimator/batch/adjustment.h"
-#include "estimator/batch/bias_drift_factor.h"
-#include "estimator/batch/calibration_prior_factor.h"
-#include "estimator/batch/gyro_factor.h"
-#include "estimator/batch/prior_factor.h"
-#include "estimator/batch/so3_manifold.h"
-#include "estimator/batch/static_accel_factor.h"
+#include "estimator/batch/factors/bias_drift_factor.h"
+#include "estimator/batch/factors/calibration_prior_factor.h"
+#include "estimator/batch/factors/gyro_factor.h"
+#include "estimator/batch/factors/prior_factor.h"
+#include "estimator/batch/factors/so3_manifold.h"
+#include "estimator/batch/factors/static_accel_factor.h"
 #include "io/errors.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"

@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include "estimator/batch/adjustment.h"
-#include "estimator/batch/statistics.h"
+#include "estimator/stats/baarda.h"
+#include "estimator/stats/chi_square.h"
 #include "models/angle.h"
 
 namespace azt {

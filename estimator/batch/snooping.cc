@@ -6,8 +6,9 @@
 #include <limits>
 
 #include "estimator/batch/adjustment.h"
-#include "estimator/batch/so3_manifold.h"
-#include "estimator/batch/statistics.h"
+#include "estimator/batch/factors/so3_manifold.h"
+#include "estimator/stats/baarda.h"
+#include "estimator/stats/chi_square.h"
 
 namespace azt {
 namespace batch {

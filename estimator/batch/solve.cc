@@ -15,7 +15,8 @@
 #include <sstream>
 
 #include "estimator/batch/adjustment.h"
-#include "estimator/batch/statistics.h"
+#include "estimator/stats/baarda.h"
+#include "estimator/stats/chi_square.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
