@@ -115,13 +115,9 @@ const char* AxisAdvice(int axis) {
   }
 }
 
-}  // namespace
-
-CalibrationResult RunCalibration(const CampaignData& campaign,
-                                 const CalibrationOptions& options) {
-  CalibrationResult out;
-  CampaignData c = campaign;
-  if (c.sets.empty()) Refuse(c, "the calibration campaign has no sets");
+// azt calibrate needs a known station with readings: delta = Hz + o -
+// heading is undetermined without one.
+void CheckKnownStationRead(const CampaignData& c) {
   bool known_read = false;
   std::string known_names;
   for (const StationPrior& st : c.stations) {
@@ -139,6 +135,10 @@ CalibrationResult RunCalibration(const CampaignData& campaign,
                     ? std::string(" (no station is known)")
                     : " (known but without readings: " + known_names + ")"));
   }
+}
+
+// Notes on the campaign's values that azt calibrate does not use.
+void NoteReplacedValues(const CampaignData& c, CalibrationResult& out) {
   if (c.delta_rad) {
     out.messages.push_back(
         "imu_to_gap1_offset_gon " + Num(RadToGon(*c.delta_rad), "%.5f") +
@@ -154,9 +154,14 @@ CalibrationResult RunCalibration(const CampaignData& campaign,
         "imu.gyro_scale_ppm (prior) is not used: azt calibrate estimates the "
         "scale factors without prior");
   }
-  c.delta_rad.reset();
-  c.epsilon_rad.reset();
+}
 
+// The batch options of a calibration: delta, epsilon and the scale factors
+// free, no transfers; an axis without a large rotation keeps its scale
+// factor at 0.
+BatchOptions CalibrationBatchOptions(const CampaignData& c,
+                                     const CalibrationOptions& options,
+                                     CalibrationResult& out) {
   BatchOptions opt = options.batch;
   opt.scale_mode = ScaleMode::kFree;
   opt.delta_prior_sigma_rad = 0.0;
@@ -186,6 +191,15 @@ CalibrationResult RunCalibration(const CampaignData& campaign,
     opt.scale_mode = ScaleMode::kFixed;
   }
 
+  return opt;
+}
+
+// The adjustment, repeated with epsilon or a scale factor fixed at 0 while
+// one is estimated to worse than the options allow.
+BatchResult SolveFixingUndetermined(CampaignData& c,
+                                    const CalibrationOptions& options,
+                                    BatchOptions& opt,
+                                    CalibrationResult& out) {
   BatchResult r;
   for (int attempt = 0; attempt < 8; ++attempt) {
     r = RunBatch(c, opt);
@@ -218,6 +232,12 @@ CalibrationResult RunCalibration(const CampaignData& campaign,
     }
     if (!again) break;
   }
+  return r;
+}
+
+// The poses, the notes on what stayed fixed, and the estimates.
+void CopyEstimates(const CampaignData& c, const BatchOptions& opt,
+                   const BatchResult& r, CalibrationResult& out) {
   out.poses = Poses(c, r);
   if (!r.epsilon_estimated && !c.epsilon_rad) {
     out.messages.push_back("epsilon not observable, fixed at 0 mgon: " +
@@ -241,7 +261,10 @@ CalibrationResult RunCalibration(const CampaignData& campaign,
     out.scale_estimated[i] = r.scale_estimated && r.scale_axis_estimated[i];
     out.scale_sigma(i) = out.scale_estimated[i] ? r.scale_sigma(i) : 0.0;
   }
-  // Covariance of the calibration parameters out of the joint one.
+}
+
+// Covariance of the calibration parameters out of the joint one.
+void CalibrationCovariance(const BatchResult& r, CalibrationResult& out) {
   std::vector<int> idx;
   const char* wanted[] = {"delta", "epsilon", "gyro_scale_x", "gyro_scale_y",
                           "gyro_scale_z"};
@@ -258,6 +281,23 @@ CalibrationResult RunCalibration(const CampaignData& campaign,
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       out.covariance(i, j) = r.covariance.matrix(idx[i], idx[j]);
+}
+
+}  // namespace
+
+CalibrationResult RunCalibration(const CampaignData& campaign,
+                                 const CalibrationOptions& options) {
+  CalibrationResult out;
+  CampaignData c = campaign;
+  if (c.sets.empty()) Refuse(c, "the calibration campaign has no sets");
+  CheckKnownStationRead(c);
+  NoteReplacedValues(c, out);
+  c.delta_rad.reset();
+  c.epsilon_rad.reset();
+  BatchOptions opt = CalibrationBatchOptions(c, options, out);
+  BatchResult r = SolveFixingUndetermined(c, options, opt, out);
+  CopyEstimates(c, opt, r, out);
+  CalibrationCovariance(r, out);
   out.batch = std::move(r);
   return out;
 }
