@@ -25,7 +25,13 @@ azt_library(estimator
     batch/model_tests.cc
     batch/platform_track.cc
     batch/preintegration.cc
+    batch/parameters.cc
     batch/problem.cc
+    batch/residuals.cc
+    batch/results.cc
+    batch/snooping.cc
+    batch/solve.cc
+    batch/states.cc
     noise/allan.cc
     noise/fft.cc
     noise/gap_bridge.cc
@@ -40,4 +46,6 @@ azt_library(estimator
     report/report_html.cc
   INTERNAL_HEADERS
     batch/factors
+    batch/adjustment.h
+    batch/parameters.h
   DEPS azt::io azt::models Ceres::ceres glog::glog)

@@ -76,10 +76,7 @@ PlanResult PlanCampaign(const Scenario& scenario, const PlanOptions& options) {
   const batch::BatchResult b = batch::RunBatch(data, bo);
 
   PlanResult plan;
-  for (const batch::TransferEstimate& t : b.transfers) {
-    plan.transfers.push_back(
-        {t.set, t.from, t.to, t.orientation_offset_rad, t.sigma_rad});
-  }
+  plan.transfers = b.transfers;
   for (const batch::StationEstimate& s : b.stations) {
     plan.stations.push_back({s.name, s.known, s.sigma_rad});
   }
