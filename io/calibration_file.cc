@@ -13,6 +13,7 @@
 
 #include "io/atomic_file.h"
 #include "io/errors.h"
+#include "io/yaml_check.h"
 
 namespace azt {
 namespace {
@@ -42,79 +43,6 @@ std::string Quote(const std::string& s) {
 std::string OptNum(const std::optional<double>& v) {
   return v ? Num(*v) : std::string("null");
 }
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& at, const std::string& m) const {
-    const YAML::Mark mark = at.Mark();
-    if (mark.is_null()) throw InputError(file_, 0, m);
-    throw InputError(file_, mark.line + 1, m, mark.column + 1);
-  }
-
-  void CheckKeys(const YAML::Node& map, const std::string& where,
-                 const std::vector<std::string>& valid) const {
-    if (!map.IsMap()) Fail(map, where + ": a mapping {key: value} expected");
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (!seen.insert(key).second)
-        Fail(it->first, "key '" + key + "' appears twice in " + where);
-      if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
-        std::string list;
-        for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
-        Fail(it->first,
-             "unknown key '" + key + "' in " + where + "; valid keys: " + list);
-      }
-    }
-  }
-
-  YAML::Node Required(const YAML::Node& map, const std::string& key) const {
-    const YAML::Node n = map[key];
-    if (!n) Fail(map, "missing required key '" + key + "'");
-    return n;
-  }
-
-  static bool IsNull(const YAML::Node& n) {
-    return n.IsNull() ||
-           (n.IsScalar() && (n.Scalar() == "null" || n.Scalar() == "~"));
-  }
-
-  double Number(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) Fail(n, what + ": a number expected");
-    const std::string& s = n.Scalar();
-    double v = 0.0;
-    const char* b = s.data();
-    const char* e = b + s.size();
-    if (b < e && *b == '+') ++b;
-    const auto r = std::from_chars(b, e, v);
-    if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v))
-      Fail(n, what + ": a finite number expected, got '" + s + "'");
-    return v;
-  }
-
-  std::optional<double> NumberOrNull(const YAML::Node& n,
-                                     const std::string& what) const {
-    if (IsNull(n)) return std::nullopt;
-    if (!n.IsScalar()) Fail(n, what + ": a number or null expected");
-    return Number(n, what);
-  }
-
-  double Sigma(const YAML::Node& n, const std::string& what) const {
-    const double v = Number(n, what);
-    if (!(v > 0.0)) Fail(n, what + ": a sigma > 0 expected, got " + n.Scalar());
-    return v;
-  }
-
-  std::string String(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) Fail(n, what + ": a string expected");
-    return n.Scalar();
-  }
-
- private:
-  std::string file_;
-};
 
 }  // namespace
 
@@ -197,137 +125,121 @@ void WriteCalibrationFile(const std::string& path, const CalibrationFile& c) {
   WriteFileAtomically(path, FormatCalibrationFile(c));
 }
 
-CalibrationFile LoadCalibrationFile(const std::string& path) {
-  Reader r(path);
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, 0, "calibration file does not exist");
-  YAML::Node loaded;
-  try {
-    loaded.reset(YAML::LoadFile(path));
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "YAML syntax error: " + e.msg,
-                     e.mark.column + 1);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, 0, std::string("cannot read YAML: ") + e.what());
-  }
-  const YAML::Node& root = loaded;
-  if (!root.IsMap())
-    throw InputError(path, 1,
-                     "a calibration mapping (format, imu_to_gap1_offset_gon, "
-                     "...) expected");
-  r.CheckKeys(
-      root, "the calibration file",
-      {"format", "azt_version", "date_utc", "source_campaign", "imu",
-       "imu_to_gap1_offset_gon", "imu_to_gap1_offset_sigma_mgon",
-       "imu_to_gap1_tilt_mgon", "imu_to_gap1_tilt_sigma_mgon", "gyro_scale_ppm",
-       "gyro_scale_sigma_ppm", "covariance", "variance_factor"});
-  CalibrationFile c;
-  c.path = path;
-  const YAML::Node format = r.Required(root, "format");
-  if (r.String(format, "format") != kFormat) {
+namespace {
+
+const std::vector<std::string> kTopKeys = {
+    "format", "azt_version", "date_utc", "source_campaign", "imu",
+    "imu_to_gap1_offset_gon", "imu_to_gap1_offset_sigma_mgon",
+    "imu_to_gap1_tilt_mgon", "imu_to_gap1_tilt_sigma_mgon", "gyro_scale_ppm",
+    "gyro_scale_sigma_ppm", "covariance", "variance_factor"};
+const char kWhere[] = "the calibration file";
+
+// A scalar, possibly empty (the descriptive strings).
+std::string Text(const YamlCheck& r, const YAML::Node& n,
+                 const std::string& what) {
+  if (!n.IsScalar()) r.Fail(n, what + ": a string expected");
+  return n.Scalar();
+}
+
+// format, azt_version, date_utc, source_campaign, imu.
+void ReadHeader(const YamlCheck& r, const YAML::Node& root,
+                CalibrationFile* c) {
+  const YAML::Node format = r.Required(root, "format", kWhere);
+  if (Text(r, format, "format") != kFormat) {
     r.Fail(format, std::string("format: '") + kFormat + "' expected, got '" +
                        format.Scalar() + "'");
   }
   if (root["azt_version"])
-    c.azt_version = r.String(root["azt_version"], "azt_version");
-  if (root["date_utc"]) c.date_utc = r.String(root["date_utc"], "date_utc");
-  if (root["source_campaign"]) {
-    const YAML::Node s = root["source_campaign"];
+    c->azt_version = Text(r, root["azt_version"], "azt_version");
+  if (root["date_utc"]) c->date_utc = Text(r, root["date_utc"], "date_utc");
+  if (const YAML::Node s = root["source_campaign"]) {
+    r.RequireMap(s, "source_campaign");
     r.CheckKeys(s, "source_campaign", {"name", "file"});
-    if (s["name"]) c.source_campaign_name = r.String(s["name"], "name");
-    if (s["file"]) c.source_campaign_file = r.String(s["file"], "file");
+    if (s["name"])
+      c->source_campaign_name = Text(r, s["name"], "source_campaign.name");
+    if (s["file"])
+      c->source_campaign_file = Text(r, s["file"], "source_campaign.file");
   }
-  if (root["imu"]) {
-    const YAML::Node s = root["imu"];
+  if (const YAML::Node s = root["imu"]) {
+    r.RequireMap(s, "imu");
     r.CheckKeys(s, "imu", {"id"});
-    if (s["id"]) c.imu_id = r.String(s["id"], "imu.id");
+    if (s["id"]) c->imu_id = Text(r, s["id"], "imu.id");
   }
+}
 
-  // A value and its sigma: both given (sigma > 0) or both null.
-  auto pair = [&](const char* key, const char* sigma_key,
-                  std::optional<double>* value, double* sigma) {
-    const YAML::Node v = r.Required(root, key);
-    *value = r.NumberOrNull(v, key);
-    const YAML::Node s = root[sigma_key];
-    if (*value) {
-      if (!s || Reader::IsNull(s))
-        r.Fail(s ? s : v, std::string(sigma_key) +
-                              ": a sigma > 0 expected "
-                              "for the given " +
-                              key);
-      *sigma = r.Sigma(s, sigma_key);
-    } else if (s && !Reader::IsNull(s)) {
-      r.Fail(s, std::string(sigma_key) + ": null expected, as " + key +
-                    " is null");
-    }
-  };
-  pair("imu_to_gap1_offset_gon", "imu_to_gap1_offset_sigma_mgon", &c.delta_gon,
-       &c.delta_sigma_mgon);
-  pair("imu_to_gap1_tilt_mgon", "imu_to_gap1_tilt_sigma_mgon", &c.epsilon_mgon,
-       &c.epsilon_sigma_mgon);
-  {
-    const YAML::Node v = r.Required(root, "gyro_scale_ppm");
-    if (!v.IsSequence() || v.size() != 3)
-      r.Fail(v, "gyro_scale_ppm: a list [x, y, z] of numbers or null expected");
-    const YAML::Node s = root["gyro_scale_sigma_ppm"];
-    bool any = false;
-    for (int i = 0; i < 3; ++i) {
-      c.scale_ppm[i] = r.NumberOrNull(v[i], "gyro_scale_ppm");
-      any |= c.scale_ppm[i].has_value();
-    }
-    if (any && (!s || !s.IsSequence() || s.size() != 3))
+double Sigma(const YamlCheck& r, const YAML::Node& n, const std::string& what) {
+  const double v = r.Number(n, what);
+  if (!(v > 0.0)) r.Fail(n, what + ": a sigma > 0 expected, got " + n.Scalar());
+  return v;
+}
+
+// A value and its sigma: both given (sigma > 0) or both null.
+void ReadValueAndSigma(const YamlCheck& r, const YAML::Node& root,
+                       const std::string& key, const std::string& sigma_key,
+                       std::optional<double>* value, double* sigma) {
+  const YAML::Node v = r.Required(root, key, kWhere);
+  *value = r.NumberOrNull(v, key);
+  const YAML::Node s = root[sigma_key];
+  if (*value) {
+    if (!s || YamlCheck::IsNull(s)) {
       r.Fail(s ? s : v,
-             "gyro_scale_sigma_ppm: a list [x, y, z] of sigmas > 0 (null "
-             "where the scale is null) expected");
-    for (int i = 0; i < 3 && s && s.IsSequence() && s.size() == 3; ++i) {
-      if (c.scale_ppm[i]) {
-        c.scale_sigma_ppm[i] = r.Sigma(s[i], "gyro_scale_sigma_ppm");
-      } else if (!Reader::IsNull(s[i])) {
-        r.Fail(s[i],
-               "gyro_scale_sigma_ppm: null expected where "
-               "gyro_scale_ppm is null");
-      }
+             sigma_key + ": a sigma > 0 expected for the given " + key);
     }
+    *sigma = Sigma(r, s, sigma_key);
+  } else if (s && !YamlCheck::IsNull(s)) {
+    r.Fail(s, sigma_key + ": null expected, as " + key + " is null");
   }
-  if (root["variance_factor"]) {
-    c.variance_factor = r.Number(root["variance_factor"], "variance_factor");
-    if (!(*c.variance_factor > 0.0))
-      r.Fail(root["variance_factor"], "variance_factor: a value > 0 expected");
-  }
+}
 
-  // Covariance of the non-null parameters.
-  const std::vector<std::string> params = c.Parameters();
-  const std::vector<std::string> units = c.Units();
-  const int k = static_cast<int>(params.size());
-  const YAML::Node cov = r.Required(root, "covariance");
-  r.CheckKeys(cov, "covariance", {"parameters", "units", "matrix"});
-  auto list_of = [&](const YAML::Node& n, const std::vector<std::string>& want,
-                     const char* what) {
-    std::string expected;
-    for (const auto& w : want) expected += (expected.empty() ? "" : ", ") + w;
-    bool ok = n.IsSequence() && n.size() == want.size();
-    for (std::size_t i = 0; ok && i < want.size(); ++i)
-      ok = n[i].IsScalar() && n[i].Scalar() == want[i];
-    if (!ok) {
-      r.Fail(n, std::string("covariance.") + what + ": [" + expected +
-                    "] expected (the non-null parameters, in this order)");
-    }
-  };
-  list_of(r.Required(cov, "parameters"), params, "parameters");
-  list_of(r.Required(cov, "units"), units, "units");
-  const YAML::Node m = r.Required(cov, "matrix");
-  if (!m.IsSequence() || static_cast<int>(m.size()) != k)
-    r.Fail(m, "covariance.matrix: " + std::to_string(k) + " rows expected");
-  c.covariance.resize(k, k);
-  for (int i = 0; i < k; ++i) {
-    const YAML::Node row = m[i];
-    if (!row.IsSequence() || static_cast<int>(row.size()) != k)
-      r.Fail(row, "covariance.matrix row " + std::to_string(i + 1) + ": " +
-                      std::to_string(k) + " numbers expected");
-    for (int j = 0; j < k; ++j)
-      c.covariance(i, j) = r.Number(row[j], "covariance.matrix");
+// gyro_scale_ppm and gyro_scale_sigma_ppm: [x, y, z], null where
+// undetermined.
+void ReadScales(const YamlCheck& r, const YAML::Node& root,
+                CalibrationFile* c) {
+  const YAML::Node v = r.Required(root, "gyro_scale_ppm", kWhere);
+  if (!v.IsSequence() || v.size() != 3)
+    r.Fail(v, "gyro_scale_ppm: a list [x, y, z] of numbers or null expected");
+  const YAML::Node s = root["gyro_scale_sigma_ppm"];
+  bool any = false;
+  for (int i = 0; i < 3; ++i) {
+    c->scale_ppm[i] = r.NumberOrNull(v[i], "gyro_scale_ppm");
+    any |= c->scale_ppm[i].has_value();
   }
+  if (any && (!s || !s.IsSequence() || s.size() != 3)) {
+    r.Fail(s ? s : v,
+           "gyro_scale_sigma_ppm: a list [x, y, z] of sigmas > 0 (null where "
+           "the scale is null) expected");
+  }
+  for (int i = 0; i < 3 && s && s.IsSequence() && s.size() == 3; ++i) {
+    if (c->scale_ppm[i]) {
+      c->scale_sigma_ppm[i] = Sigma(r, s[i], "gyro_scale_sigma_ppm");
+    } else if (!YamlCheck::IsNull(s[i])) {
+      r.Fail(s[i],
+             "gyro_scale_sigma_ppm: null expected where gyro_scale_ppm is "
+             "null");
+    }
+  }
+}
+
+// covariance.parameters / units: exactly `want`.
+void CheckNames(const YamlCheck& r, const YAML::Node& n,
+                const std::vector<std::string>& want, const char* what) {
+  std::string expected;
+  for (const auto& w : want) expected += (expected.empty() ? "" : ", ") + w;
+  bool ok = n.IsSequence() && n.size() == want.size();
+  for (std::size_t i = 0; ok && i < want.size(); ++i)
+    ok = n[i].IsScalar() && n[i].Scalar() == want[i];
+  if (!ok) {
+    r.Fail(n, std::string("covariance.") + what + ": [" + expected +
+                  "] expected (the non-null parameters, in this order)");
+  }
+}
+
+// The matrix: symmetric, its diagonal the sigmas squared, positive
+// definite.
+void CheckCovariance(const YamlCheck& r, const YAML::Node& m,
+                     const CalibrationFile& c) {
+  const std::vector<std::string> params = c.Parameters();
+  const int k = static_cast<int>(params.size());
   std::vector<double> sigma;
   if (c.delta_gon) sigma.push_back(c.delta_sigma_mgon);
   if (c.epsilon_mgon) sigma.push_back(c.epsilon_sigma_mgon);
@@ -358,6 +270,60 @@ CalibrationFile LoadCalibrationFile(const std::string& path) {
              "(correlations beyond +-1?)");
     }
   }
+}
+
+// covariance: {parameters, units, matrix} of the non-null parameters.
+void ReadCovariance(const YamlCheck& r, const YAML::Node& root,
+                    CalibrationFile* c) {
+  const std::vector<std::string> params = c->Parameters();
+  const int k = static_cast<int>(params.size());
+  const YAML::Node cov = r.Required(root, "covariance", kWhere);
+  r.RequireMap(cov, "covariance");
+  r.CheckKeys(cov, "covariance", {"parameters", "units", "matrix"});
+  CheckNames(r, r.Required(cov, "parameters", "covariance"), params,
+             "parameters");
+  CheckNames(r, r.Required(cov, "units", "covariance"), c->Units(), "units");
+  const YAML::Node m = r.Required(cov, "matrix", "covariance");
+  if (!m.IsSequence() || static_cast<int>(m.size()) != k)
+    r.Fail(m, "covariance.matrix: " + std::to_string(k) + " rows expected");
+  c->covariance.resize(k, k);
+  for (int i = 0; i < k; ++i) {
+    const YAML::Node row = m[i];
+    if (!row.IsSequence() || static_cast<int>(row.size()) != k)
+      r.Fail(row, "covariance.matrix row " + std::to_string(i + 1) + ": " +
+                      std::to_string(k) + " numbers expected");
+    for (int j = 0; j < k; ++j)
+      c->covariance(i, j) = r.Number(row[j], "covariance.matrix");
+  }
+  CheckCovariance(r, m, *c);
+}
+
+}  // namespace
+
+CalibrationFile LoadCalibrationFile(const std::string& path) {
+  const YamlCheck r(path);
+  const YAML::Node loaded = LoadYamlFile(path, "calibration file");
+  const YAML::Node& root = loaded;
+  if (!root.IsMap())
+    throw InputError(path, 1,
+                     "a calibration mapping (format, imu_to_gap1_offset_gon, "
+                     "...) expected");
+  r.CheckKeys(root, kWhere, kTopKeys);
+  CalibrationFile c;
+  c.path = path;
+  ReadHeader(r, root, &c);
+  ReadValueAndSigma(r, root, "imu_to_gap1_offset_gon",
+                    "imu_to_gap1_offset_sigma_mgon", &c.delta_gon,
+                    &c.delta_sigma_mgon);
+  ReadValueAndSigma(r, root, "imu_to_gap1_tilt_mgon",
+                    "imu_to_gap1_tilt_sigma_mgon", &c.epsilon_mgon,
+                    &c.epsilon_sigma_mgon);
+  ReadScales(r, root, &c);
+  if (root["variance_factor"]) {
+    c.variance_factor = r.NumberIn(root["variance_factor"], "variance_factor",
+                                   Range::Above(0));
+  }
+  ReadCovariance(r, root, &c);
   return c;
 }
 

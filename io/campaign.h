@@ -4,11 +4,12 @@
 // pipeline turns them into the SI/radian CampaignData of the estimator.
 //
 // LoadCampaign refuses, each with an InputError naming the campaign file,
-// the YAML line (1-based) and what was expected:
-//   YAML syntax errors; unknown keys (the valid ones are listed), except
-//   under `processing`, whose further keys are kept for later stages in
-//   ProcessingSpec::extra; missing required keys; values of the wrong type
-//   or out of range; duplicate station or set names; a remap with
+// the YAML line and column (1-based) and what was expected, in the words
+// of io/yaml_check.h (docs/formats.md "Errors in YAML files"):
+//   YAML syntax errors; unknown keys (the valid ones are listed), under
+//   `processing` too; duplicate keys (with the line of the first);
+//   missing required keys; values of the wrong type or out of range;
+//   duplicate station or set names; a remap with
 //   determinant -1; files that do not exist (paths are relative to the
 //   campaign file) or are not of the kind expected; a GSI file without its
 //   station; a station used by a TPS file but not listed under `stations`;
@@ -21,8 +22,6 @@
 // TpsFileSpec::readings); IMU logs are only checked to exist and to be logs.
 #ifndef AZT_IO_CAMPAIGN_H_
 #define AZT_IO_CAMPAIGN_H_
-
-#include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
 #include <optional>
@@ -191,9 +190,6 @@ struct ProcessingSpec {
   // Gyro bias model of the batch adjustment: "auto", "constant" or
   // "gauss_markov"; empty when not given (the default: auto).
   std::string bias_drift;
-  // Keys under `processing` other than method and static_intervals, kept
-  // for the stages that define them (a map; null when there are none).
-  YAML::Node extra;
 };
 
 struct Campaign {

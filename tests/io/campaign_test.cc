@@ -74,7 +74,7 @@ sets:
 processing:
   method: euler3d
   static_intervals: auto
-  outlier_alpha: 0.001
+  bias_drift: auto
 )";
 
 TEST_F(CampaignTest, LoadsTheSpecSchema) {
@@ -111,8 +111,7 @@ TEST_F(CampaignTest, LoadsTheSpecSchema) {
   EXPECT_DOUBLE_EQ((*c.sets[1].static_intervals)[1].t0_s, 101.2);
   EXPECT_EQ(c.processing.method, ProcessingMethod::kEuler3d);
   EXPECT_TRUE(c.processing.static_intervals_auto);
-  ASSERT_TRUE(c.processing.extra["outlier_alpha"]);
-  EXPECT_EQ(c.processing.extra["outlier_alpha"].as<double>(), 0.001);
+  EXPECT_EQ(c.processing.bias_drift, "auto");
 }
 
 // Replaces the first occurrence of `from` in the good campaign.
@@ -133,7 +132,7 @@ TEST_F(CampaignTest, ErrorsNameLineAndWhatWasExpected) {
       {Edit("tps: {ac_sigma_mgon: 0.5}", "tps: {ac_sigma: 0.5}"), 10,
        "unknown key 'ac_sigma' in tps; valid keys: ac_sigma_mgon"},
       {Edit("  rate_hz: 250\n", "  rate_hz: fast\n"), 7,
-       "imu.rate_hz: a finite number expected"},
+       "imu.rate_hz: a number expected, got 'fast'"},
       {Edit("  rate_hz: 250\n", "  rate_hz: -1\n"), 7,
        "imu.rate_hz: a value in (0, inf) Hz"},
       {Edit("  arw_deg_per_h_per_sqrt_hz: 0.55\n", ""), 4,
@@ -225,7 +224,7 @@ TEST_F(CampaignTest, StationReferenceErrorsNameTheLine) {
        "BOTTOM.reference.hz_gon: a value in [0, 400) gon"},
       {"{target: P12, hz_gon: -0.1}", "[0, 400) gon"},
       {"{target: P12, hz_gon: north}",
-       "BOTTOM.reference.hz_gon: a finite number"},
+       "BOTTOM.reference.hz_gon: a number expected, got 'north'"},
       {"{target: P12, hz_gon: 1, sigma_mgon: -1}",
        "BOTTOM.reference.sigma_mgon: a value in [0, inf) mgon"},
       {"{target: P12, hz_gon: 1, hz_mgon: 1}",
@@ -264,8 +263,7 @@ TEST_F(CampaignTest, StationPositionsAndBiasDrift) {
       "up_m: 2}}\n");
   text = EditText(text, "  BOTTOM: {}\n",
               "  BOTTOM: {position: {latitude_deg: 47.5, longitude_deg: 8.6}}\n");
-  text = EditText(text, "  outlier_alpha: 0.001\n",
-              "  outlier_alpha: 0.001\n  bias_drift: gauss_markov\n");
+  text = EditText(text, "  bias_drift: auto\n", "  bias_drift: gauss_markov\n");
   const Campaign c = LoadCampaign(Write(text));
   const StationSpec* top = c.FindStation("TOP");
   ASSERT_TRUE(top && top->position);
@@ -281,7 +279,6 @@ TEST_F(CampaignTest, StationPositionsAndBiasDrift) {
   EXPECT_EQ(bottom->position->height_m, 560.0);  // the site's by default
   EXPECT_FALSE(c.FindStation("TS2")->position);
   EXPECT_EQ(c.processing.bias_drift, "gauss_markov");
-  EXPECT_FALSE(c.processing.extra["bias_drift"]);
 }
 
 TEST_F(CampaignTest, BadStationPositionsAndBiasDriftNameTheLine) {
@@ -299,7 +296,7 @@ TEST_F(CampaignTest, BadStationPositionsAndBiasDriftNameTheLine) {
       {Edit("  BOTTOM: {}\n", "  BOTTOM: {position: {east: 1}}\n"), 16,
        "unknown key 'east' in BOTTOM.position"},
       {Edit("  BOTTOM: {}\n", "  BOTTOM: {position: {north_m: far}}\n"), 16,
-       "BOTTOM.position.north_m: a finite number expected"},
+       "BOTTOM.position.north_m: a number expected, got 'far'"},
       {Edit("  BOTTOM: {}\n", "  BOTTOM: {position: {latitude_deg: 47}}\n"),
        16, "missing required key 'longitude_deg' in BOTTOM.position"},
       {Edit("  BOTTOM: {}\n",
@@ -307,9 +304,8 @@ TEST_F(CampaignTest, BadStationPositionsAndBiasDriftNameTheLine) {
        16, "with local offsets give up_m"},
       {Edit("  BOTTOM: {}\n", "  BOTTOM: {position: [1, 2, 3]}\n"), 16,
        "BOTTOM.position: a mapping"},
-      {Edit("  outlier_alpha: 0.001\n",
-            "  outlier_alpha: 0.001\n  bias_drift: random_walk\n"),
-       27, "auto, constant or gauss_markov expected"},
+      {Edit("  bias_drift: auto\n", "  bias_drift: random_walk\n"), 26,
+       "auto, constant or gauss_markov expected"},
   };
   for (const Case& c : cases) {
     const InputError e = Error(c.text);
