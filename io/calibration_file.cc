@@ -167,10 +167,10 @@ void ReadHeader(const YamlCheck& r, const YAML::Node& root,
   }
 }
 
+// A sigma: > 0, in the unit of its key.
 double Sigma(const YamlCheck& r, const YAML::Node& n, const std::string& what) {
-  const double v = r.Number(n, what);
-  if (!(v > 0.0)) r.Fail(n, what + ": a sigma > 0 expected, got " + n.Scalar());
-  return v;
+  const std::string unit = what.substr(what.rfind('_') + 1);
+  return r.NumberIn(n, what, Range::Above(0, unit));
 }
 
 // A value and its sigma: both given (sigma > 0) or both null.

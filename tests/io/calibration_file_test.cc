@@ -136,7 +136,8 @@ TEST(CalibrationFile, BadFilesNameFileAndLine) {
        "imu_to_gap1_tilt_mgon: a number or null expected, got 'abc'"},
       {"imu_to_gap1_offset_sigma_mgon: 84.1234",
        "imu_to_gap1_offset_sigma_mgon: -1",
-       line_of("imu_to_gap1_offset_sigma_mgon:"), "a sigma > 0 expected"},
+       line_of("imu_to_gap1_offset_sigma_mgon:"),
+       "imu_to_gap1_offset_sigma_mgon: a value in (0, inf) mgon expected"},
       {"gyro_scale_ppm: [101.25, -35.5, 57.125]",
        "gyro_scale_ppm: [101.25, -35.5]", line_of("gyro_scale_ppm:"),
        "a list [x, y, z]"},
@@ -156,6 +157,56 @@ TEST(CalibrationFile, BadFilesNameFileAndLine) {
       EXPECT_EQ(e.file(), path);
       EXPECT_EQ(e.line(), b.line) << e.what();
       EXPECT_NE(e.message().find(b.message), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The common YAML errors (io/yaml_check.h) with their exact position.
+TEST(CalibrationFile, CommonYamlErrorsWithLineAndColumn) {
+  const std::string good = FormatCalibrationFile(Example());
+  auto line_of = [&](const std::string& key) {
+    const auto p = good.find(key);
+    return std::to_string(
+        1 + std::count(good.begin(), good.begin() + p, '\n'));
+  };
+  const std::string path = test::TempDir() + "/common.yaml";
+  struct Case {
+    std::string from, to, what;
+  };
+  const std::vector<Case> cases = {
+      {"variance_factor:", "bogus: 1\nvariance_factor:",
+       line_of("variance_factor:") +
+           ":1: unknown key 'bogus' in the calibration file; valid keys: "
+           "format, azt_version,"},
+      {"variance_factor:", "azt_version: \"0.2\"\nvariance_factor:",
+       line_of("variance_factor:") +
+           ":1: key 'azt_version' appears twice in the calibration file "
+           "(first at line " +
+           line_of("azt_version:") + ")"},
+      {"imu_to_gap1_tilt_mgon: 14.98765", "imu_to_gap1_tilt_mgon: abc",
+       line_of("imu_to_gap1_tilt_mgon:") +
+           ":24: imu_to_gap1_tilt_mgon: a number or null expected, got "
+           "'abc'"},
+      {"imu_to_gap1_offset_sigma_mgon: 84.1234",
+       "imu_to_gap1_offset_sigma_mgon: -1",
+       line_of("imu_to_gap1_offset_sigma_mgon:") +
+           ":32: imu_to_gap1_offset_sigma_mgon: a value in (0, inf) mgon "
+           "expected, got -1"},
+      {"imu_to_gap1_offset_sigma_mgon: 84.1234",
+       "imu_to_gap1_offset_sigma_gon: 0.0841234",
+       line_of("imu_to_gap1_offset_sigma_mgon:") +
+           ":1: unknown key 'imu_to_gap1_offset_sigma_gon' in the "
+           "calibration file: wrong unit, imu_to_gap1_offset_sigma_mgon "
+           "(mgon) expected"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(path) << Replace(good, c.from, c.to);
+    try {
+      LoadCalibrationFile(path);
+      ADD_FAILURE() << "accepted: " << c.to;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ":" + c.what, 0), 0u)
+          << e.what() << "\nexpected: " << c.what;
     }
   }
 }

@@ -175,6 +175,46 @@ TEST_F(CampaignTest, ErrorsNameLineAndWhatWasExpected) {
   }
 }
 
+// The common YAML errors (io/yaml_check.h) with their exact file:line:col,
+// `processing:` included.
+TEST_F(CampaignTest, CommonYamlErrorsWithLineAndColumn) {
+  struct Case {
+    std::string text;
+    std::string what;  // after "path:"
+  };
+  const Case cases[] = {
+      {Edit("tps: {ac_sigma_mgon: 0.5}", "tps: {ac_sigma: 0.5}"),
+       "10:7: unknown key 'ac_sigma' in tps; valid keys: ac_sigma_mgon"},
+      {Edit("  bias_drift: auto\n", "  bias_drift: auto\n  outlier_alpha: 0.001\n"),
+       "27:3: unknown key 'outlier_alpha' in processing; valid keys: method, "
+       "static_intervals, bias_drift"},
+      {Edit("  bias_drift: auto\n", "  bias_drift: auto\n  method: batch\n"),
+       "27:3: key 'method' appears twice in processing (first at line 24)"},
+      {Edit("  TS2:\n", "  TS2:\n  TOP: {}\n"),
+       "18:3: key 'TOP' appears twice in stations (first at line 15)"},
+      {Edit("  rate_hz: 250\n", "  rate_hz: fast\n"),
+       "7:12: imu.rate_hz: a number expected, got 'fast'"},
+      {Edit("BOTTOM: {}", "BOTTOM: {orientation_gon: 400}"),
+       "16:29: BOTTOM.orientation_gon: a value in [0, 400) gon expected, got "
+       "400"},
+      {Edit("sigma_mgon: 0.0}", "sigma_gon: 0.0}"),
+       "15:39: unknown key 'sigma_gon' in station TOP: wrong unit, sigma_mgon "
+       "(mgon) expected; valid keys: orientation_gon, sigma_mgon,"},
+      {Edit("  - {name: set01,", "  - {name: set01, name: set00,"),
+       "19:19: key 'name' appears twice in a set (first at line 19)"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write(c.text);
+    try {
+      LoadCampaign(path);
+      ADD_FAILURE() << "no error for " << c.what;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ":" + c.what, 0), 0u)
+          << e.what() << "\nexpected: " << c.what;
+    }
+  }
+}
+
 TEST_F(CampaignTest, GsiPeriodCountMismatchIsAnError) {
   const InputError e = Error(Edit("periods: [1, 3]", "periods: [1]"));
   EXPECT_EQ(e.line(), 20);
