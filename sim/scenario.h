@@ -2,9 +2,10 @@
 //
 // A scenario is a YAML file. Units are in the key names; angles in degrees
 // (attitude, site) or gon / mgon (azimuths, station orientations, AC), as
-// everywhere at the file edges (docs/conventions.md). Unknown keys are errors (typos must
-// not be silently ignored); every error names file:line and what was
-// expected.
+// everywhere at the file edges (docs/conventions.md). Unknown and duplicate
+// keys are errors (typos must not be silently ignored); every error names
+// file:line:column and what was expected, in the words common to azt's
+// YAML files (io/yaml_check.h, docs/formats.md "Errors in YAML files").
 //
 //   name: vertical shaft HIL            # required
 //   seed: 1                             # optional, default 1 (--seed wins)
@@ -243,8 +244,8 @@ struct Scenario {
   int StationIndex(const std::string& name) const;
 };
 
-// Reads and validates a scenario file; throws InputError (file:line, what
-// was expected) on any problem, including a static period in which the
+// Reads and validates a scenario file; throws InputError (file:line:col,
+// what was expected) on any problem, including a static period in which the
 // smoothed trajectory moves.
 Scenario LoadScenario(const std::string& path);
 // The same from text; file_name is used in messages and as source_file.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,86 @@ TEST(Scenario, MapPointsKeepThePreviousValuesAndDefaults) {
   EXPECT_TRUE(s.sets.new_switch_on_per_set);
 }
 
+// Every YAML file bundled under examples/ (all of them scenarios) loads.
+TEST(Scenario, EveryBundledYamlLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(
+           std::string(AZT_SOURCE_DIR) + "/examples")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = LoadScenario(entry.path().string());
+    EXPECT_FALSE(s.name.empty());
+    EXPECT_GE(s.static_periods.size(), 1u);
+    ++count;
+  }
+  EXPECT_GE(count, 11);
+}
+
+// The common YAML errors (io/yaml_check.h) with their exact line:col, as
+// in campaign and calibration files.
+TEST(Scenario, CommonYamlErrorsWithLineAndColumn) {
+  const std::string base = test::ScenarioText(
+      "    - [0, 0, 0, 0, 0, 0, 0]\n    - [10, 0, 0, 0, 0, 0, 0]\n",
+      "  - [0, 8]\n");
+  auto line_of = [&](const std::string& text, const std::string& what) {
+    const std::size_t at = text.find(what);
+    EXPECT_NE(at, std::string::npos) << what;
+    return std::to_string(
+        1 + std::count(text.begin(), text.begin() + static_cast<long>(at),
+                       '\n'));
+  };
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string t = base;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  const std::string dup_top = base + "name: again\n";
+  const std::string station_a = "  A: {orientation_gon: 37.12345}\n";
+  struct Case {
+    std::string text;
+    std::string what;  // after "bad.yaml:"
+  };
+  const std::vector<Case> cases = {
+      {replace("  accel_bias_mg: 0.05\n", "  accel_bias_mgg: 0.05\n"),
+       line_of(base, "  accel_bias_mg:") +
+           ":3: unknown key 'accel_bias_mgg' in imu; valid keys: "
+           "arw_deg_per_h_per_sqrt_hz,"},
+      {dup_top, line_of(dup_top, "name: again") +
+                    ":1: key 'name' appears twice in the scenario (first at "
+                    "line 1)"},
+      {replace("  B: {", "  A: {orientation_gon: 1}\n  B: {"),
+       line_of(base, "  B: {") +
+           ":3: key 'A' appears twice in stations (first at line " +
+           line_of(base, station_a) + ")"},
+      {replace("tilt_mgon: 0.0}", "offset_gon: 0.0}"),
+       line_of(base, "imu_to_gap1:") +
+           ":37: key 'offset_gon' appears twice in imu_to_gap1 (first at line " +
+           line_of(base, "imu_to_gap1:") + ")"},
+      {replace("  bias_instability_deg_per_h: 0.025\n",
+               "  bias_instability_deg_per_h: abc\n"),
+       line_of(base, "  bias_instability_deg_per_h") +
+           ":31: imu.bias_instability_deg_per_h: a number expected, got "
+           "'abc'"},
+      {replace("rate_hz: 250.000000\n", "rate_hz: 20000\n"),
+       line_of(base, "rate_hz:") +
+           ":10: rate_hz: a value in (0, 10000] Hz expected, got 20000"},
+      {replace(station_a, "  A: {orientation_deg: 37.12345}\n"),
+       line_of(base, station_a) +
+           ":7: unknown key 'orientation_deg' in stations.A: wrong unit, "
+           "orientation_gon (gon) expected"},
+  };
+  for (const Case& c : cases) {
+    try {
+      ParseScenario(c.text, "bad.yaml");
+      ADD_FAILURE() << "no error for " << c.what;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:" + c.what, 0), 0u)
+          << e.what() << "\nexpected: " << c.what;
+    }
+  }
+}
+
 struct BadCase {
   const char* what;
   std::string text;
@@ -133,7 +214,7 @@ TEST(Scenario, BadFilesGiveInputErrorWithLine) {
       {"negative",
        replace("  arw_deg_per_h_per_sqrt_hz: 0.55\n",
                "  arw_deg_per_h_per_sqrt_hz: -1\n"),
-       at(0), ">= 0"},
+       at(0), "imu.arw_deg_per_h_per_sqrt_hz: a value in [0, inf) expected"},
       {"missing rate", replace("rate_hz: 250.000000\n", ""), 1,
        "rate_hz"},  // the map
       {"static while moving", replace("  - [22, 30]\n", "  - [20, 30]\n"),
@@ -163,10 +244,10 @@ TEST(Scenario, BadFilesGiveInputErrorWithLine) {
       {"bad switch", replace("white: false", "white: maybe"), at(0),
        "true or false"},
       {"bad yaml", replace("  - [22, 30]\n", "  - [22, 30\n"), 0,
-       "not valid YAML"},
+       "YAML syntax error"},
       {"bad sets", base + "sets: {count: 0}\n",
        1 + static_cast<int>(std::count(base.begin(), base.end(), '\n')),
-       "from 1 to 99"},
+       "sets.count: a value in [1, 99] expected, got 0"},
       {"pitch 90",
        replace("    - [30, 5, 0, 0, 0, 0, 90]",
                "    - [30, 5, 0, 0, 0, 90, 90]"),
