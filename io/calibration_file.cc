@@ -127,11 +127,19 @@ void WriteCalibrationFile(const std::string& path, const CalibrationFile& c) {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {
-    "format", "azt_version", "date_utc", "source_campaign", "imu",
-    "imu_to_gap1_offset_gon", "imu_to_gap1_offset_sigma_mgon",
-    "imu_to_gap1_tilt_mgon", "imu_to_gap1_tilt_sigma_mgon", "gyro_scale_ppm",
-    "gyro_scale_sigma_ppm", "covariance", "variance_factor"};
+const std::vector<std::string> kTopKeys = {"format",
+                                           "azt_version",
+                                           "date_utc",
+                                           "source_campaign",
+                                           "imu",
+                                           "imu_to_gap1_offset_gon",
+                                           "imu_to_gap1_offset_sigma_mgon",
+                                           "imu_to_gap1_tilt_mgon",
+                                           "imu_to_gap1_tilt_sigma_mgon",
+                                           "gyro_scale_ppm",
+                                           "gyro_scale_sigma_ppm",
+                                           "covariance",
+                                           "variance_factor"};
 const char kWhere[] = "the calibration file";
 
 // A scalar, possibly empty (the descriptive strings).
@@ -320,8 +328,8 @@ CalibrationFile LoadCalibrationFile(const std::string& path) {
                     &c.epsilon_sigma_mgon);
   ReadScales(r, root, &c);
   if (root["variance_factor"]) {
-    c.variance_factor = r.NumberIn(root["variance_factor"], "variance_factor",
-                                   Range::Above(0));
+    c.variance_factor =
+        r.NumberIn(root["variance_factor"], "variance_factor", Range::Above(0));
   }
   ReadCovariance(r, root, &c);
   return c;

@@ -36,8 +36,8 @@ std::vector<StaticInterval> ReadIntervals(const YamlCheck& check,
   for (const YAML::Node& i : n) {
     const auto [t0_s, t1_s] = check.Interval(i, what);
     if (!out.empty() && !(t0_s >= out.back().t1_s)) {
-      check.Fail(i,
-                 what + ": intervals must be in time order and must not "
+      check.Fail(i, what +
+                        ": intervals must be in time order and must not "
                         "overlap");
     }
     out.push_back({t0_s, t1_s});
@@ -56,8 +56,9 @@ std::string ExistingFile(const YamlCheck& check, const YAML::Node& n,
                          : fs::path(folder) / written;
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) {
-    check.Fail(n, what + ": file '" + written + "' does not exist (looked for " +
-                      p.string() + "; paths are relative to the campaign file)");
+    check.Fail(n, what + ": file '" + written +
+                      "' does not exist (looked for " + p.string() +
+                      "; paths are relative to the campaign file)");
   }
   return p.string();
 }
@@ -147,7 +148,8 @@ void ReadExcludedSpan(const YamlCheck& check, const YAML::Node& n,
                "exclude entry: a log span concerns the whole log; give no "
                "station");
   }
-  const auto [t0_s, t1_s] = check.Interval(n["imu_time_s"], "exclude imu_time_s");
+  const auto [t0_s, t1_s] =
+      check.Interval(n["imu_time_s"], "exclude imu_time_s");
   x->t0_s = t0_s;
   x->t1_s = t1_s;
   x->kind = ExclusionKind::kImuSpan;
@@ -157,9 +159,9 @@ PendingExclusion ReadExclusion(const YamlCheck& check, const YAML::Node& n,
                                const std::string& folder) {
   const std::string where = "an exclude entry";
   check.RequireMap(n, "exclude entry");
-  check.CheckKeys(n, where,
-                  {"set", "station", "reading", "time_s", "imu_time_s",
-                   "reason"});
+  check.CheckKeys(
+      n, where,
+      {"set", "station", "reading", "time_s", "imu_time_s", "reason"});
   PendingExclusion p;
   p.node.reset(n);
   Exclusion& x = p.x;
@@ -183,8 +185,9 @@ PendingExclusion ReadExclusion(const YamlCheck& check, const YAML::Node& n,
     ReadExcludedSpan(check, n, &x);
   } else if (!x.station.empty()) {
     if (x.set.empty()) {
-      check.Fail(n, "exclude entry: a station's readings are excluded per "
-                    "set; give the set");
+      check.Fail(n,
+                 "exclude entry: a station's readings are excluded per "
+                 "set; give the set");
     }
     x.kind = ExclusionKind::kStation;
   } else {
@@ -205,7 +208,8 @@ std::vector<PendingExclusion> ReadExclusions(const YamlCheck& check,
                "imu_time_s, reason} entries expected");
   }
   std::vector<PendingExclusion> out;
-  for (const YAML::Node& n : list) out.push_back(ReadExclusion(check, n, folder));
+  for (const YAML::Node& n : list)
+    out.push_back(ReadExclusion(check, n, folder));
   return out;
 }
 
@@ -221,14 +225,14 @@ void ReadSite(const YamlCheck& check, const YAML::Node& root, Campaign* c) {
   const YAML::Node site = check.Required(root, "site", "the campaign");
   check.RequireMap(site, "site");
   check.CheckKeys(site, "site", {"latitude_deg", "longitude_deg", "height_m"});
-  c->latitude_deg =
-      check.NumberIn(check.Required(site, "latitude_deg", "site"),
-                     "site.latitude_deg", Range::Closed(-90, 90));
+  c->latitude_deg = check.NumberIn(check.Required(site, "latitude_deg", "site"),
+                                   "site.latitude_deg", Range::Closed(-90, 90));
   c->longitude_deg =
       check.NumberIn(check.Required(site, "longitude_deg", "site"),
                      "site.longitude_deg", Range::Closed(-180, 360));
   if (site["height_m"]) {
-    c->height_m = check.NumberIn(site["height_m"], "site.height_m", kHeightRange);
+    c->height_m =
+        check.NumberIn(site["height_m"], "site.height_m", kHeightRange);
   }
 }
 
@@ -241,12 +245,12 @@ void ReadImu(const YamlCheck& check, const YAML::Node& root, Campaign* c) {
                    "bias_correlation_time_s", "bias_offset_deg_per_h",
                    "accel_noise_mg_per_sqrt_hz", "accel_bias_mg",
                    "gyro_scale_ppm", "rate_hz", "rotation_format", "axes"});
-  c->imu.arw_deg_per_h_per_sqrt_hz = check.NumberIn(
-      check.Required(imu, "arw_deg_per_h_per_sqrt_hz", "imu"),
-      "imu.arw_deg_per_h_per_sqrt_hz", Range::Above(0));
-  c->imu.bias_instability_deg_per_h = check.NumberIn(
-      check.Required(imu, "bias_instability_deg_per_h", "imu"),
-      "imu.bias_instability_deg_per_h", Range::AtLeast(0));
+  c->imu.arw_deg_per_h_per_sqrt_hz =
+      check.NumberIn(check.Required(imu, "arw_deg_per_h_per_sqrt_hz", "imu"),
+                     "imu.arw_deg_per_h_per_sqrt_hz", Range::Above(0));
+  c->imu.bias_instability_deg_per_h =
+      check.NumberIn(check.Required(imu, "bias_instability_deg_per_h", "imu"),
+                     "imu.bias_instability_deg_per_h", Range::AtLeast(0));
   const struct {
     const char* key;
     double* value;
@@ -268,11 +272,11 @@ void ReadImu(const YamlCheck& check, const YAML::Node& root, Campaign* c) {
         check.NumberIn(imu["rate_hz"], "imu.rate_hz", Range::Above(0, "Hz"));
   }
   if (imu["rotation_format"]) {
-    c->rotation_format = check.Choice(imu["rotation_format"],
-                                      "imu.rotation_format",
-                                      {"rate", "delta"}) == "rate"
-                             ? RotationFormat::kRate
-                             : RotationFormat::kDelta;
+    c->rotation_format =
+        check.Choice(imu["rotation_format"], "imu.rotation_format",
+                     {"rate", "delta"}) == "rate"
+            ? RotationFormat::kRate
+            : RotationFormat::kDelta;
   }
   if (imu["axes"]) {
     const YAML::Node axes = imu["axes"];
@@ -295,9 +299,8 @@ void ReadTpsAndMisalignment(const YamlCheck& check, const YAML::Node& root,
     check.RequireMap(tps, "tps");
     check.CheckKeys(tps, "tps", {"ac_sigma_mgon"});
     if (tps["ac_sigma_mgon"]) {
-      c->ac_sigma_mgon = check.NumberIn(tps["ac_sigma_mgon"],
-                                        "tps.ac_sigma_mgon",
-                                        Range::Above(0, "mgon"));
+      c->ac_sigma_mgon = check.NumberIn(
+          tps["ac_sigma_mgon"], "tps.ac_sigma_mgon", Range::Above(0, "mgon"));
     }
   }
   if (root["imu_to_gap1_offset_gon"] || !root["calibration"]) {
@@ -334,8 +337,8 @@ void ReadGridPosition(const YamlCheck& check, const YAML::Node& pn,
                                    what + ".northing_m", grid);
   pos->height_m = site_height_m;
   if (pn["height_m"]) {
-    pos->height_m = check.NumberIn(pn["height_m"], what + ".height_m",
-                                   kHeightRange);
+    pos->height_m =
+        check.NumberIn(pn["height_m"], what + ".height_m", kHeightRange);
   }
 }
 
@@ -351,8 +354,8 @@ void ReadGeodeticPosition(const YamlCheck& check, const YAML::Node& pn,
                      what + ".longitude_deg", Range::Closed(-180, 360));
   pos->height_m = site_height_m;
   if (pn["height_m"]) {
-    pos->height_m = check.NumberIn(pn["height_m"], what + ".height_m",
-                                   kHeightRange);
+    pos->height_m =
+        check.NumberIn(pn["height_m"], what + ".height_m", kHeightRange);
   }
 }
 
@@ -361,13 +364,15 @@ void ReadGeodeticPosition(const YamlCheck& check, const YAML::Node& pn,
 void ReadLocalPosition(const YamlCheck& check, const YAML::Node& pn,
                        const std::string& what, StationPositionSpec* pos) {
   if (pn["height_m"]) {
-    check.Fail(pn["height_m"], what + ".height_m: with local offsets give up_m");
+    check.Fail(pn["height_m"],
+               what + ".height_m: with local offsets give up_m");
   }
   const struct {
     const char* key;
     double* value;
-  } offsets[] = {
-      {"east_m", &pos->east_m}, {"north_m", &pos->north_m}, {"up_m", &pos->up_m}};
+  } offsets[] = {{"east_m", &pos->east_m},
+                 {"north_m", &pos->north_m},
+                 {"up_m", &pos->up_m}};
   for (const auto& o : offsets) {
     if (pn[o.key]) {
       *o.value = check.NumberIn(pn[o.key], what + "." + o.key,
@@ -419,9 +424,9 @@ void ReadStationReference(const YamlCheck& check, const YAML::Node& r,
                       "reading from " +
                       s->name + " to a network point)");
   }
-  check.CheckKeys(r, where,
-                  {"target", "hz_gon", "sigma_mgon", "azimuth_gon",
-                   "azimuth_sigma_mgon"});
+  check.CheckKeys(
+      r, where,
+      {"target", "hz_gon", "sigma_mgon", "azimuth_gon", "azimuth_sigma_mgon"});
   StationReference ref;
   ref.yaml_line = r.Mark().line + 1;
   ref.target =
@@ -468,9 +473,9 @@ void ReadStationKeys(const YamlCheck& check, const YAML::Node& v,
                   {"orientation_gon", "sigma_mgon", "reference", "position",
                    "grid_convergence_gon", "deflection_eta_arcsec"});
   if (v["grid_convergence_gon"]) {
-    s->grid_convergence_gon = check.NumberIn(
-        v["grid_convergence_gon"], s->name + ".grid_convergence_gon",
-        Range::Closed(-10, 10, "gon"));
+    s->grid_convergence_gon = check.NumberIn(v["grid_convergence_gon"],
+                                             s->name + ".grid_convergence_gon",
+                                             Range::Closed(-10, 10, "gon"));
   }
   if (v["deflection_eta_arcsec"]) {
     s->deflection_eta_arcsec = check.NumberIn(
@@ -499,8 +504,7 @@ void ReadStationKeys(const YamlCheck& check, const YAML::Node& v,
   if (v["reference"]) ReadStationReference(check, v["reference"], s);
 }
 
-void ReadStations(const YamlCheck& check, const YAML::Node& root,
-                  Campaign* c) {
+void ReadStations(const YamlCheck& check, const YAML::Node& root, Campaign* c) {
   const YAML::Node stations = check.Required(root, "stations", "the campaign");
   if (!stations.IsMap() || stations.size() == 0) {
     check.Fail(stations,
@@ -519,8 +523,7 @@ void ReadStations(const YamlCheck& check, const YAML::Node& root,
 }
 
 // frame.projection: a UTM zone, or transverse Mercator parameters.
-void ReadProjection(const YamlCheck& check, const YAML::Node& p,
-                    FrameSpec* f) {
+void ReadProjection(const YamlCheck& check, const YAML::Node& p, FrameSpec* f) {
   const std::string where = "frame.projection";
   check.RequireMap(p, where);
   check.CheckKeys(p, where,
@@ -531,7 +534,8 @@ void ReadProjection(const YamlCheck& check, const YAML::Node& p,
     for (const char* k : {"central_meridian_deg", "scale", "false_easting_m",
                           "false_northing_m"}) {
       if (p[k]) {
-        check.Fail(p[k], where + "." + k + ": not with utm_zone (UTM fixes it)");
+        check.Fail(p[k],
+                   where + "." + k + ": not with utm_zone (UTM fixes it)");
       }
     }
     f->utm_zone = check.Integer(p["utm_zone"], where + ".utm_zone", 1, 60);
@@ -592,10 +596,9 @@ void CheckStationAgainstFrame(const YamlCheck& check, const FrameSpec& f,
                          "the convergence itself)");
   }
   if (grid && !f.projection && !s.grid_convergence_gon) {
-    check.FailAtLine(s.yaml_line,
-                     "station " + s.name +
-                         ": frame grid without a projection needs "
-                         "grid_convergence_gon for every station");
+    check.FailAtLine(s.yaml_line, "station " + s.name +
+                                      ": frame grid without a projection needs "
+                                      "grid_convergence_gon for every station");
   }
   const bool astro = f.type == FrameSpec::Type::kAstronomic;
   if (s.deflection_eta_arcsec.has_value() != astro) {
@@ -632,7 +635,8 @@ void ReadFrame(const YamlCheck& check, const YAML::Node& root, Campaign* c) {
       ReadProjection(check, n["projection"], &f);
     }
   }
-  for (const StationSpec& s : c->stations) CheckStationAgainstFrame(check, f, s);
+  for (const StationSpec& s : c->stations)
+    CheckStationAgainstFrame(check, f, s);
 }
 
 // The lines of `resolved` that exclusions skip in set `set_name`.
@@ -654,7 +658,8 @@ std::set<int> SkippedLines(const std::vector<PendingExclusion>& pending,
 void ReadTpsEntryKeys(const YamlCheck& check, const YAML::Node& t,
                       const std::string& where, TpsFileSpec* f) {
   check.CheckKeys(t, where + ".tps entry", {"file", "station", "periods"});
-  if (t["station"]) f->station = check.String(t["station"], where + ".tps station");
+  if (t["station"])
+    f->station = check.String(t["station"], where + ".tps station");
   if (t["periods"]) {
     const YAML::Node p = t["periods"];
     if (!p.IsSequence()) {
@@ -716,15 +721,16 @@ TpsFileSpec ReadTpsEntry(const YamlCheck& check, const YAML::Node& t,
     ReadTpsEntryKeys(check, t, where, &f);
     file_node.reset(check.Required(t, "file", where + ".tps entry"));
   } else if (!t.IsScalar()) {
-    check.Fail(t, where + ".tps: a file name or {file, station, periods} "
-                          "expected");
+    check.Fail(t, where +
+                      ".tps: a file name or {file, station, periods} "
+                      "expected");
   }
   f.path_as_written = check.String(file_node, where + ".tps file");
   f.path = ExistingFile(check, file_node, where + ".tps file", c.folder);
   const FileKind kind = DetectFileKind(f.path);
   if (kind == FileKind::kGsi8 || kind == FileKind::kGsi16) {
-    ReadGsiFile(check, t, file_node, where, SkippedLines(pending, f.path, s.name),
-                &f);
+    ReadGsiFile(check, t, file_node, where,
+                SkippedLines(pending, f.path, s.name), &f);
   } else if (kind == FileKind::kTpsText) {
     if (!f.station.empty() || !f.periods.empty()) {
       check.Fail(t, where + ": '" + f.path_as_written +
@@ -749,11 +755,10 @@ TpsFileSpec ReadTpsEntry(const YamlCheck& check, const YAML::Node& t,
     if (c.FindStation(r.station) == nullptr) {
       std::vector<std::string> names;
       for (const StationSpec& st : c.stations) names.push_back(st.name);
-      check.Fail(file_node, where + ": station '" + r.station + "' of " +
-                                r.source_file + ":" +
-                                std::to_string(r.source_line) +
-                                " is not listed under 'stations' (" +
-                                Names(names) + ")");
+      check.Fail(file_node,
+                 where + ": station '" + r.station + "' of " + r.source_file +
+                     ":" + std::to_string(r.source_line) +
+                     " is not listed under 'stations' (" + Names(names) + ")");
     }
   }
   return f;
@@ -813,7 +818,8 @@ void ReadSets(const YamlCheck& check, const YAML::Node& sets,
     if (!set_names.insert(s.name).second)
       check.Fail(sn["name"], "set name '" + s.name + "' appears twice");
     for (const PendingExclusion& p : pending)
-      if (p.x.kind == ExclusionKind::kSet && p.x.set == s.name) s.excluded = true;
+      if (p.x.kind == ExclusionKind::kSet && p.x.set == s.name)
+        s.excluded = true;
     // Excluded: nothing of it is read (its files may be broken).
     if (!s.excluded) ReadSetFiles(check, sn, *c, pending, &s);
     c->sets.push_back(std::move(s));
@@ -859,13 +865,13 @@ void ResolveExcludedTime(const YamlCheck& check, const SetSpec& set,
           std::fabs(r.time_s - *x.time_s) <= kExcludeTimeToleranceS)
         hits.push_back(&r);
   if (hits.size() != 1) {
-    check.Fail(p->node["time_s"],
-               "exclude time_s: " + std::to_string(hits.size()) +
-                   " readings of station " + x.station + " in set " + x.set +
-                   " within 0.5 s of this time (the file's own time, before "
-                   "tps_time_offset_s); exactly one expected" +
-                   (hits.size() > 1 ? "; give reading: FILE:LINE instead"
-                                    : ""));
+    check.Fail(
+        p->node["time_s"],
+        "exclude time_s: " + std::to_string(hits.size()) +
+            " readings of station " + x.station + " in set " + x.set +
+            " within 0.5 s of this time (the file's own time, before "
+            "tps_time_offset_s); exactly one expected" +
+            (hits.size() > 1 ? "; give reading: FILE:LINE instead" : ""));
   }
   x.file = hits[0]->source_file;
   x.line = hits[0]->source_line;
@@ -914,7 +920,8 @@ void ReadProcessing(const YamlCheck& check, const YAML::Node& root,
   const YAML::Node p = root["processing"];
   if (!p) return;
   check.RequireMap(p, "processing");
-  check.CheckKeys(p, "processing", {"method", "static_intervals", "bias_drift"});
+  check.CheckKeys(p, "processing",
+                  {"method", "static_intervals", "bias_drift"});
   if (p["method"]) {
     const std::string m = check.Choice(p["method"], "processing.method",
                                        {"euler1d", "euler3d", "batch"});
@@ -951,8 +958,8 @@ std::string Exclusion::Describe() const {
     case ExclusionKind::kReading:
       if (time_s && !station.empty()) {
         std::snprintf(buf, sizeof(buf), "%.3f", *time_s);
-        return "set " + set + ", station " + station + " at " + buf +
-               " s (" + file_as_written + ":" + std::to_string(line) + ")";
+        return "set " + set + ", station " + station + " at " + buf + " s (" +
+               file_as_written + ":" + std::to_string(line) + ")";
       }
       return file_as_written + ":" + std::to_string(line);
     case ExclusionKind::kImuSpan:

@@ -15,10 +15,28 @@ namespace {
 
 // Unit suffixes of azt's key names (docs/formats.md): a key with another
 // one of these than the allowed key is a wrong unit.
-const char* const kUnits[] = {
-    "gon",  "mgon", "deg", "rad", "mrad", "arcsec", "m", "mm", "km",
-    "s",    "ms",   "min", "h",   "hz",   "mg",     "g", "ppm",
-    "deg_per_h", "deg_per_h_per_sqrt_hz", "mg_per_sqrt_hz", "deg_s", "rad_s"};
+const char* const kUnits[] = {"gon",
+                              "mgon",
+                              "deg",
+                              "rad",
+                              "mrad",
+                              "arcsec",
+                              "m",
+                              "mm",
+                              "km",
+                              "s",
+                              "ms",
+                              "min",
+                              "h",
+                              "hz",
+                              "mg",
+                              "g",
+                              "ppm",
+                              "deg_per_h",
+                              "deg_per_h_per_sqrt_hz",
+                              "mg_per_sqrt_hz",
+                              "deg_s",
+                              "rad_s"};
 
 bool IsUnit(const std::string& s) {
   return std::find(std::begin(kUnits), std::end(kUnits), s) != std::end(kUnits);
@@ -85,7 +103,8 @@ std::string NumberHint(const std::string& s) {
   size_t num_end = end;
   while (num_end > 0 && s[num_end - 1] == ' ') --num_end;
   double v = 0.0;
-  if (end < s.size() && num_end > 0 && ParseYamlNumber(s.substr(0, num_end), &v))
+  if (end < s.size() && num_end > 0 &&
+      ParseYamlNumber(s.substr(0, num_end), &v))
     return " (the unit is in the key's name: write the number alone)";
   return "";
 }
@@ -187,8 +206,8 @@ void YamlCheck::CheckUniqueKeys(const YAML::Node& map,
   std::map<std::string, int> first_line;
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (!it->first.IsScalar() || it->first.Scalar().empty())
-      Fail(it->first, where + ": a name (a plain key) expected, got " +
-                          Got(it->first));
+      Fail(it->first,
+           where + ": a name (a plain key) expected, got " + Got(it->first));
     const std::string key = it->first.Scalar();
     const int line = it->first.Mark().line + 1;
     const auto [at, inserted] = first_line.emplace(key, line);
@@ -208,7 +227,8 @@ void YamlCheck::CheckKeys(const YAML::Node& map, const std::string& where,
     const std::string key = it->first.Scalar();
     const bool known =
         std::find(allowed.begin(), allowed.end(), key) != allowed.end();
-    const bool digits = key.find_first_not_of("0123456789") == std::string::npos;
+    const bool digits =
+        key.find_first_not_of("0123456789") == std::string::npos;
     if (!known && digits && IsNull(it->second) && !previous_number.empty()) {
       Fail(it->first, "a decimal comma? '" + previous_key + ": " +
                           previous_number + "," + key +
@@ -243,10 +263,9 @@ YAML::Node YamlCheck::Required(const YAML::Node& map, const std::string& key,
 }
 
 bool YamlCheck::IsNull(const YAML::Node& n) {
-  return n.IsNull() ||
-         (n.IsScalar() && n.Tag() != "!" &&
-          (n.Scalar() == "null" || n.Scalar() == "~" || n.Scalar() == "Null" ||
-           n.Scalar() == "NULL"));
+  return n.IsNull() || (n.IsScalar() && n.Tag() != "!" &&
+                        (n.Scalar() == "null" || n.Scalar() == "~" ||
+                         n.Scalar() == "Null" || n.Scalar() == "NULL"));
 }
 
 double YamlCheck::Number(const YAML::Node& n, const std::string& what) const {
@@ -324,7 +343,9 @@ std::string YamlCheck::Choice(const YAML::Node& n, const std::string& what,
                               const std::vector<std::string>& choices) const {
   std::string list;
   for (size_t i = 0; i < choices.size(); ++i) {
-    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") +
+    list += (i == 0                    ? ""
+             : i + 1 == choices.size() ? " or "
+                                       : ", ") +
             choices[i];
   }
   if (n.IsScalar() &&

@@ -5,8 +5,9 @@
 // the same words for the same mistake whatever the file:
 //
 //   unknown key 'ac_sigma' in tps; valid keys: ac_sigma_mgon
-//   unknown key 'hz_mgon' in BOTTOM.reference: wrong unit, hz_gon (gon) expected; valid keys: ...
-//   key 'name' appears twice in the campaign (first at line 1)
+//   unknown key 'sigma_gon' in station TOP: wrong unit, sigma_mgon (mgon)
+//     expected; valid keys: orientation_gon, sigma_mgon, ...
+//   key 'method' appears twice in processing (first at line 24)
 //   missing required key 'hz_gon' in BOTTOM.reference
 //   imu.rate_hz: a number expected, got 'fast'
 //   imu.rate_hz: a value in (0, inf) Hz expected, got -1

@@ -149,8 +149,9 @@ void ParseSettle(const Parser& p, const YAML::Node& st, Scenario* s) {
   if (!(lo >= 0.0 && hi >= lo && hi <= 90.0)) {
     p.Fail(a, what + ".amplitude_deg: 0 <= min <= max <= 90 expected");
   }
-  const double tau = p.NumberIn(p.Required(st, "time_constant_s", what),
-                                what + ".time_constant_s", Range::Above(0, "s"));
+  const double tau =
+      p.NumberIn(p.Required(st, "time_constant_s", what),
+                 what + ".time_constant_s", Range::Above(0, "s"));
   s->settle.enabled = true;
   s->settle.amplitude_min_rad = DegToRad(lo);
   s->settle.amplitude_max_rad = DegToRad(hi);
@@ -460,9 +461,9 @@ void ParseGrossErrors(const Parser& p, const YAML::Node& node, Scenario* s) {
     g.set = ref.set;
     g.station = ref.station;
     g.reading = ref.reading;
-    const double mgon = p.NumberIn(p.Required(q, "hz_mgon", what),
-                                   what + ".hz_mgon",
-                                   Range{-1.0e6, 1.0e6, true, true, "mgon"});
+    const double mgon =
+        p.NumberIn(p.Required(q, "hz_mgon", what), what + ".hz_mgon",
+                   Range{-1.0e6, 1.0e6, true, true, "mgon"});
     g.hz_rad = MgonToRad(mgon);
     s->gross_errors.push_back(g);
   }
@@ -496,8 +497,9 @@ void ParseMistakes(const Parser& p, const YAML::Node& node, Scenario* s) {
       p.OptionalBool(node, "face_two_unreduced", false, "mistakes");
   if (const YAML::Node list = node["mislabel"]) {
     if (!list.IsSequence()) {
-      p.Fail(list, "mistakes.mislabel: a list of {set: N, station: NAME, "
-                   "reading: K, as: NAME} expected");
+      p.Fail(list,
+             "mistakes.mislabel: a list of {set: N, station: NAME, "
+             "reading: K, as: NAME} expected");
     }
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node q = list[i];
@@ -512,8 +514,7 @@ void ParseMistakes(const Parser& p, const YAML::Node& node, Scenario* s) {
       g.reading = ref.reading;
       g.as = p.String(p.Required(q, "as", what), what + ".as");
       if (s->StationIndex(g.as) < 0 || g.as == g.station) {
-        p.Fail(q["as"],
-               what + ".as: another station of the scenario expected");
+        p.Fail(q["as"], what + ".as: another station of the scenario expected");
       }
       m.mislabel.push_back(g);
     }
@@ -526,8 +527,8 @@ void ParseHeader(const Parser& p, const YAML::Node& root, Scenario* s) {
   if (const YAML::Node seed = root["seed"]) {
     const double v = p.Number(seed, "seed");
     if (!(v >= 0 && v == std::floor(v) && v < 9.0e15)) {
-      p.Fail(seed, "seed: a non-negative integer expected, got " +
-                       seed.Scalar());
+      p.Fail(seed,
+             "seed: a non-negative integer expected, got " + seed.Scalar());
     }
     s->seed = static_cast<std::uint64_t>(v);
   }
@@ -560,9 +561,9 @@ void ParseTpsAndImuToGap1(const Parser& p, const YAML::Node& root,
     s->ac_sigma_rad =
         MgonToRad(p.NonNegative(tps, "ac_sigma_mgon", 0.5, "tps"));
     if (tps["zenith_gon"]) {
-      s->zenith_rad = GonToRad(p.NumberIn(tps["zenith_gon"], "tps.zenith_gon",
-                                          Range{50.0, 150.0, true, true,
-                                                "gon (face I)"}));
+      s->zenith_rad =
+          GonToRad(p.NumberIn(tps["zenith_gon"], "tps.zenith_gon",
+                              Range{50.0, 150.0, true, true, "gon (face I)"}));
     }
   }
   s->delta_rad = GonToRad(100.0);

@@ -166,8 +166,7 @@ TEST(CalibrationFile, CommonYamlErrorsWithLineAndColumn) {
   const std::string good = FormatCalibrationFile(Example());
   auto line_of = [&](const std::string& key) {
     const auto p = good.find(key);
-    return std::to_string(
-        1 + std::count(good.begin(), good.begin() + p, '\n'));
+    return std::to_string(1 + std::count(good.begin(), good.begin() + p, '\n'));
   };
   const std::string path = test::TempDir() + "/common.yaml";
   struct Case {

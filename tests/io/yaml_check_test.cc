@@ -30,8 +30,7 @@ TEST(YamlCheck, UnknownKeyListsTheAllowedOnesAtItsLineAndColumn) {
   const InputError e =
       ErrorOf("site:\n  latitude_deg: 47\n  hieght_m: 5\n",
               [](const YamlCheck& c, const YAML::Node& root) {
-                c.CheckKeys(root["site"], "site",
-                            {"latitude_deg", "height_m"});
+                c.CheckKeys(root["site"], "site", {"latitude_deg", "height_m"});
               });
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.column(), 3);
@@ -52,18 +51,18 @@ TEST(YamlCheck, KnownKeysPass) {
 
 TEST(YamlCheck, DuplicateKeyNamesTheFirstLine) {
   // yaml-cpp keeps both entries; the layer refuses the second.
-  const InputError e = ErrorOf(
-      "a: 1\nb: 2\na: 3\n", [](const YamlCheck& c, const YAML::Node& root) {
-        c.CheckKeys(root, "the file", {"a", "b"});
-      });
+  const InputError e = ErrorOf("a: 1\nb: 2\na: 3\n",
+                               [](const YamlCheck& c, const YAML::Node& root) {
+                                 c.CheckKeys(root, "the file", {"a", "b"});
+                               });
   EXPECT_EQ(std::string(e.what()),
             "f.yaml:3:1: key 'a' appears twice in the file (first at line 1)");
   // Also in a mapping of names, and in a flow mapping.
-  const InputError n = ErrorOf(
-      "stations: {TOP: {}, BOTTOM: {}, TOP: {}}\n",
-      [](const YamlCheck& c, const YAML::Node& root) {
-        c.CheckUniqueKeys(root["stations"], "stations");
-      });
+  const InputError n =
+      ErrorOf("stations: {TOP: {}, BOTTOM: {}, TOP: {}}\n",
+              [](const YamlCheck& c, const YAML::Node& root) {
+                c.CheckUniqueKeys(root["stations"], "stations");
+              });
   EXPECT_EQ(n.line(), 1);
   EXPECT_EQ(n.column(), 33);
   EXPECT_NE(n.message().find("key 'TOP' appears twice in stations"),
@@ -72,22 +71,21 @@ TEST(YamlCheck, DuplicateKeyNamesTheFirstLine) {
 }
 
 TEST(YamlCheck, WrongUnitIsNamed) {
-  const InputError e =
-      ErrorOf("TOP: {orientation_deg: 37}\n",
-              [](const YamlCheck& c, const YAML::Node& root) {
-                c.CheckKeys(root["TOP"], "station TOP",
-                            {"orientation_gon", "sigma_mgon"});
-              });
+  const InputError e = ErrorOf("TOP: {orientation_deg: 37}\n",
+                               [](const YamlCheck& c, const YAML::Node& root) {
+                                 c.CheckKeys(root["TOP"], "station TOP",
+                                             {"orientation_gon", "sigma_mgon"});
+                               });
   EXPECT_EQ(e.column(), 7);
   EXPECT_EQ(e.message(),
             "unknown key 'orientation_deg' in station TOP: wrong unit, "
             "orientation_gon (gon) expected; valid keys: orientation_gon, "
             "sigma_mgon");
   // A unit in the value.
-  const InputError v = ErrorOf(
-      "hz_gon: 12.5 gon\n", [](const YamlCheck& c, const YAML::Node& root) {
-        c.Number(root["hz_gon"], "hz_gon");
-      });
+  const InputError v = ErrorOf("hz_gon: 12.5 gon\n",
+                               [](const YamlCheck& c, const YAML::Node& root) {
+                                 c.Number(root["hz_gon"], "hz_gon");
+                               });
   EXPECT_EQ(v.message(),
             "hz_gon: a number expected, got '12.5 gon' (the unit is in the "
             "key's name: write the number alone)");
@@ -105,14 +103,15 @@ TEST(YamlCheck, NumbersAreReadOneWay) {
                           "0x10", "+-1", " 1", "1 ", "1e999"}) {
     EXPECT_FALSE(ParseYamlNumber(bad, &v)) << bad;
   }
-  const InputError e = ErrorOf(
-      "imu:\n  rate_hz: fast\n", [](const YamlCheck& c, const YAML::Node& root) {
-        c.Number(root["imu"]["rate_hz"], "imu.rate_hz");
-      });
+  const InputError e =
+      ErrorOf("imu:\n  rate_hz: fast\n",
+              [](const YamlCheck& c, const YAML::Node& root) {
+                c.Number(root["imu"]["rate_hz"], "imu.rate_hz");
+              });
   EXPECT_EQ(std::string(e.what()),
             "f.yaml:2:12: imu.rate_hz: a number expected, got 'fast'");
-  const InputError list = ErrorOf(
-      "x: [1, 2]\n", [](const YamlCheck& c, const YAML::Node& root) {
+  const InputError list =
+      ErrorOf("x: [1, 2]\n", [](const YamlCheck& c, const YAML::Node& root) {
         c.Number(root["x"], "x");
       });
   EXPECT_EQ(list.message(), "x: a number expected, got a list");
@@ -125,8 +124,8 @@ TEST(YamlCheck, RangesAreWrittenWithTheirUnit) {
   EXPECT_TRUE(Range::HalfOpen(0, 400).Contains(0));
   EXPECT_FALSE(Range::HalfOpen(0, 400).Contains(400));
   EXPECT_FALSE(Range::Above(0).Contains(0));
-  const InputError e = ErrorOf(
-      "o: 400\n", [](const YamlCheck& c, const YAML::Node& root) {
+  const InputError e =
+      ErrorOf("o: 400\n", [](const YamlCheck& c, const YAML::Node& root) {
         c.NumberIn(root["o"], "o", Range::HalfOpen(0, 400, "gon"));
       });
   EXPECT_EQ(std::string(e.what()),
@@ -138,10 +137,10 @@ TEST(YamlCheck, RangesAreWrittenWithTheirUnit) {
 }
 
 TEST(YamlCheck, MissingKeyChoiceBoolInteger) {
-  const InputError m = ErrorOf(
-      "imu: {rate_hz: 1}\n", [](const YamlCheck& c, const YAML::Node& root) {
-        c.Required(root["imu"], "arw", "imu");
-      });
+  const InputError m = ErrorOf("imu: {rate_hz: 1}\n",
+                               [](const YamlCheck& c, const YAML::Node& root) {
+                                 c.Required(root["imu"], "arw", "imu");
+                               });
   EXPECT_EQ(std::string(m.what()),
             "f.yaml:1:6: missing required key 'arw' in imu");
   const InputError ch = ErrorOf(
@@ -150,13 +149,13 @@ TEST(YamlCheck, MissingKeyChoiceBoolInteger) {
       });
   EXPECT_EQ(ch.message(),
             "method: euler1d, euler3d or batch expected, got 'kalman'");
-  const InputError b = ErrorOf(
-      "white: maybe\n", [](const YamlCheck& c, const YAML::Node& root) {
+  const InputError b =
+      ErrorOf("white: maybe\n", [](const YamlCheck& c, const YAML::Node& root) {
         c.Bool(root["white"], "white");
       });
   EXPECT_EQ(b.message(), "white: true or false expected, got 'maybe'");
-  const InputError i = ErrorOf(
-      "n: 2.5\n", [](const YamlCheck& c, const YAML::Node& root) {
+  const InputError i =
+      ErrorOf("n: 2.5\n", [](const YamlCheck& c, const YAML::Node& root) {
         c.Integer(root["n"], "n", 1, 9);
       });
   EXPECT_EQ(i.message(), "n: a whole number expected, got 2.5");

@@ -75,15 +75,15 @@ TEST(GrossErrorScenario, BadEntriesNameFileLineAndWhat) {
     std::string entry, what;
   };
   const Case cases[] = {
-      {"{set: 11, station: BOTTOM, reading: 1, hz_mgon: 15}", "set from 1 to 10"},
+      {"{set: 11, station: BOTTOM, reading: 1, hz_mgon: 15}", "gross_errors[0].set: a value in [1, 10] expected, got 11"},
       {"{set: 1, station: NOWHERE, reading: 1, hz_mgon: 15}",
        "not a station with readings"},
       // TOP reads in two periods of 4: readings 1..8.
       {"{set: 1, station: TOP, reading: 9, hz_mgon: 15}", "from 1 to 8"},
-      {"{set: 1, station: TOP, reading: 1}", "'hz_mgon' is required"},
+      {"{set: 1, station: TOP, reading: 1}", "missing required key 'hz_mgon' in gross_errors[0]"},
       {"{set: 1, station: TOP, reading: 1, hz_mgon: 1, face: 2}",
        "unknown key 'face'"},
-      {"{set: 1, station: TOP, reading: 1.5, hz_mgon: 1}", "an integer"},
+      {"{set: 1, station: TOP, reading: 1.5, hz_mgon: 1}", "gross_errors[0].reading: a whole number expected, got 1.5"},
   };
   const std::string text = ShaftText();
   // The entry sits on the line after 'gross_errors:'.

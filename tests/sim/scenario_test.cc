@@ -122,9 +122,9 @@ TEST(Scenario, CommonYamlErrorsWithLineAndColumn) {
   auto line_of = [&](const std::string& text, const std::string& what) {
     const std::size_t at = text.find(what);
     EXPECT_NE(at, std::string::npos) << what;
-    return std::to_string(
-        1 + std::count(text.begin(), text.begin() + static_cast<long>(at),
-                       '\n'));
+    return std::to_string(1 + std::count(text.begin(),
+                                         text.begin() + static_cast<long>(at),
+                                         '\n'));
   };
   auto replace = [&](const std::string& from, const std::string& to) {
     std::string t = base;
@@ -152,7 +152,8 @@ TEST(Scenario, CommonYamlErrorsWithLineAndColumn) {
            line_of(base, station_a) + ")"},
       {replace("tilt_mgon: 0.0}", "offset_gon: 0.0}"),
        line_of(base, "imu_to_gap1:") +
-           ":37: key 'offset_gon' appears twice in imu_to_gap1 (first at line " +
+           ":37: key 'offset_gon' appears twice in imu_to_gap1 (first at "
+           "line " +
            line_of(base, "imu_to_gap1:") + ")"},
       {replace("  bias_instability_deg_per_h: 0.025\n",
                "  bias_instability_deg_per_h: abc\n"),
