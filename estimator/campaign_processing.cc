@@ -5,31 +5,27 @@
 #include <cstdio>
 #include <memory>
 
-#include "estimator/report/batch_report.h"
 #include "estimator/batch/problem.h"
 #include "estimator/plausibility.h"
+#include "estimator/report/batch_report.h"
 #include "estimator/rest_check.h"
 #include "io/campaign.h"
 #include "io/errors.h"
 #include "io/file_kind.h"
 #include "io/kvh_binary.h"
 #include "io/kvh_csv.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
 namespace {
 
-std::string Num(double v, const char* fmt = "%g") {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
-
 std::string ListPeriods(const std::vector<StaticPeriod>& p) {
   std::string s;
   for (std::size_t i = 0; i < p.size() && i < 8; ++i) {
     if (i > 0) s += ", ";
-    s += "[" + Num(p[i].t0_s, "%.2f") + ", " + Num(p[i].t1_s, "%.2f") + "]";
+    s += "[" + StrPrintf("%.2f", p[i].t0_s) + ", " +
+         StrPrintf("%.2f", p[i].t1_s) + "]";
   }
   if (p.size() > 8) s += ", ...";
   if (s.empty()) return "none";
@@ -148,18 +144,6 @@ std::vector<StaticPeriod> CutSpans(const std::vector<StaticPeriod>& periods,
   return out;
 }
 
-Method ToMethod(ProcessingMethod m) {
-  switch (m) {
-    case ProcessingMethod::kEuler1d:
-      return Method::kEuler1d;
-    case ProcessingMethod::kEuler3d:
-      return Method::kEuler3d;
-    case ProcessingMethod::kBatch:
-      return Method::kBatch;
-  }
-  return Method::kEuler3d;
-}
-
 ImuLog ReadLog(const std::string& path, const ImuReadOptions& options) {
   const FileKind kind = DetectFileKind(path);
   switch (kind) {
@@ -192,28 +176,30 @@ void AddManualRestFindings(const SetData& d,
     f.set = d.name;
     std::string spans;
     if (!check.settled) {
-      spans = "[" + Num(p.t0_s, "%.2f") + ", " + Num(p.t1_s, "%.2f") + "]";
+      spans = "[" + StrPrintf("%.2f", p.t0_s) + ", " +
+              StrPrintf("%.2f", p.t1_s) + "]";
       f.message = "the hand-given static interval " + spans +
                   " s never settles into the IMU noise: the platform turns "
                   "or accelerates throughout";
     } else {
       if (check.period.t0_s > p.t0_s) {
-        spans += "[" + Num(p.t0_s, "%.2f") + ", " +
-                 Num(check.period.t0_s, "%.2f") + "]";
+        spans += "[" + StrPrintf("%.2f", p.t0_s) + ", " +
+                 StrPrintf("%.2f", check.period.t0_s) + "]";
       }
       if (check.period.t1_s < p.t1_s) {
         if (!spans.empty()) spans += " and ";
-        spans += "[" + Num(check.period.t1_s, "%.2f") + ", " +
-                 Num(p.t1_s, "%.2f") + "]";
+        spans += "[" + StrPrintf("%.2f", check.period.t1_s) + ", " +
+                 StrPrintf("%.2f", p.t1_s) + "]";
       }
-      f.message = "the hand-given static interval [" + Num(p.t0_s, "%.2f") +
-                  ", " + Num(p.t1_s, "%.2f") + "] s still moves in " + spans +
+      f.message = "the hand-given static interval [" +
+                  StrPrintf("%.2f", p.t0_s) + ", " + StrPrintf("%.2f", p.t1_s) +
+                  "] s still moves in " + spans +
                   " s (rate or specific force differ from the rest's mean "
                   "beyond the IMU noise; the platform settles after the "
                   "ride); the rest is modelled as one attitude, so this "
                   "motion goes into the transfer: start the interval at " +
-                  Num(check.period.t0_s, "%.2f") + " s and end it at " +
-                  Num(check.period.t1_s, "%.2f") + " s, or use 'auto'";
+                  StrPrintf("%.2f", check.period.t0_s) + " s and end it at " +
+                  StrPrintf("%.2f", check.period.t1_s) + " s, or use 'auto'";
     }
     f.where = "t = " + spans + " s (" + d.imu_file + ")";
     out->findings.push_back(std::move(f));
@@ -237,11 +223,12 @@ void TieToSettlingRest(const SetData& d,
     f.check = "reading_in_settle";
     f.set = d.name;
     f.where = a->source_file + ":" + std::to_string(a->source_line);
-    f.message = "reading of station " + a->station + " at t = " +
-                Num(a->time_s, "%.2f") + " s lies in the settle " +
+    f.message = "reading of station " + a->station +
+                " at t = " + StrPrintf("%.2f", a->time_s) +
+                " s lies in the settle " +
                 (a->time_s < p.t0_s ? "before" : "after") + " rest " +
-                std::to_string(q + 1) + " [" + Num(p.t0_s, "%.2f") + ", " +
-                Num(p.t1_s, "%.2f") +
+                std::to_string(q + 1) + " [" + StrPrintf("%.2f", p.t0_s) +
+                ", " + StrPrintf("%.2f", p.t1_s) +
                 "] s (the platform still turns there): tied to the attitude "
                 "at its own epoch (batch knot chain, docs/rests.md)";
     out->findings.push_back(std::move(f));
@@ -419,14 +406,14 @@ bool TieReading(const SetSpec& spec, const TpsFileSpec& f, const TpsReading& r,
   const AcObservation& a = outside.front();
   const std::string offset_text =
       spec.tps_time_offset_s != 0.0
-          ? "tps_time_offset_s " + Num(spec.tps_time_offset_s, "%.3f") +
+          ? "tps_time_offset_s " + StrPrintf("%.3f", spec.tps_time_offset_s) +
                 " s applied"
           : std::string("no tps_time_offset_s set");
   std::string message =
-      "reading of station " + a.station + " at t = " + Num(a.time_s, "%.3f") +
-      " s" + Utc(a.time_s) + " (" + offset_text +
-      ") lies outside every static period of set " + spec.name + " (" +
-      ListPeriods(d.static_periods) + " s); expected a time at rest";
+      "reading of station " + a.station +
+      " at t = " + StrPrintf("%.3f", a.time_s) + " s" + Utc(a.time_s) + " (" +
+      offset_text + ") lies outside every static period of set " + spec.name +
+      " (" + ListPeriods(d.static_periods) + " s); expected a time at rest";
   std::vector<double> times_s;
   for (const AcObservation& o : d.ac) times_s.push_back(o.time_s);
   for (const AcObservation& o : outside) times_s.push_back(o.time_s);
@@ -438,7 +425,7 @@ bool TieReading(const SetSpec& spec, const TpsFileSpec& f, const TpsReading& r,
                std::to_string(times_s.size()) +
                " readings miss the rests, and all of them fall at rest "
                "with tps_time_offset_s: " +
-               Num(spec.tps_time_offset_s + shift_s, "%.1f") +
+               StrPrintf("%.1f", spec.tps_time_offset_s + shift_s) +
                " (IMU time = TPS time + tps_time_offset_s; were the "
                "clocks synchronised, is a time zone forgotten?)";
   } else if (outside.size() > 1) {
@@ -548,16 +535,16 @@ void ApplyCalibration(const Campaign& c, LoadedCampaign* out) {
     if (c.imu_to_gap1_offset_given && c.imu_to_gap1_offset_gon) {
       note("calibration delta",
            "not used: the campaign's imu_to_gap1_offset_gon " +
-               Num(*c.imu_to_gap1_offset_gon, "%.5f") +
-               " gon takes precedence (file: " + Num(*f.delta_gon, "%.5f") +
-               " gon)");
+               StrPrintf("%.5f", *c.imu_to_gap1_offset_gon) +
+               " gon takes precedence (file: " +
+               StrPrintf("%.5f", *f.delta_gon) + " gon)");
     } else {
       d.delta_rad = GonToRad(*f.delta_gon);
       prior.delta_rad = GonToRad(*f.delta_gon);
       file_index.push_back(row);
       sigma_edge.push_back(MgonToRad(1.0));
-      used += "delta " + Num(*f.delta_gon, "%.5f") + " gon +- " +
-              Num(f.delta_sigma_mgon, "%.2f") + " mgon";
+      used += "delta " + StrPrintf("%.5f", *f.delta_gon) + " gon +- " +
+              StrPrintf("%.2f", f.delta_sigma_mgon) + " mgon";
     }
     ++row;
   } else if (!c.imu_to_gap1_offset_given) {
@@ -571,17 +558,17 @@ void ApplyCalibration(const Campaign& c, LoadedCampaign* out) {
     if (c.imu_to_gap1_tilt_given && c.imu_to_gap1_tilt_mgon) {
       note("calibration epsilon",
            "not used: the campaign's imu_to_gap1_tilt_mgon " +
-               Num(*c.imu_to_gap1_tilt_mgon, "%.3f") +
+               StrPrintf("%.3f", *c.imu_to_gap1_tilt_mgon) +
                " mgon takes precedence (file: " +
-               Num(*f.epsilon_mgon, "%.3f") + " mgon)");
+               StrPrintf("%.3f", *f.epsilon_mgon) + " mgon)");
     } else {
       d.epsilon_rad = MgonToRad(*f.epsilon_mgon);
       prior.epsilon_rad = MgonToRad(*f.epsilon_mgon);
       file_index.push_back(row);
       sigma_edge.push_back(MgonToRad(1.0));
       used += std::string(used.empty() ? "" : ", ") + "epsilon " +
-              Num(*f.epsilon_mgon, "%.3f") + " +- " +
-              Num(f.epsilon_sigma_mgon, "%.3f") + " mgon";
+              StrPrintf("%.3f", *f.epsilon_mgon) + " +- " +
+              StrPrintf("%.3f", f.epsilon_sigma_mgon) + " mgon";
     }
     ++row;
   }
@@ -591,9 +578,9 @@ void ApplyCalibration(const Campaign& c, LoadedCampaign* out) {
     out->calibration_scale(i) = *f.scale_ppm[i] * 1e-6;
     file_index.push_back(row++);
     sigma_edge.push_back(1e-6);
-    used += std::string(used.empty() ? "" : ", ") + "scale " + "xyz"[i] +
-            " " + Num(*f.scale_ppm[i], "%.2f") + " +- " +
-            Num(f.scale_sigma_ppm[i], "%.2f") + " ppm";
+    used += std::string(used.empty() ? "" : ", ") + "scale " + "xyz"[i] + " " +
+            StrPrintf("%.2f", *f.scale_ppm[i]) + " +- " +
+            StrPrintf("%.2f", f.scale_sigma_ppm[i]) + " ppm";
   }
   if (c.imu.gyro_scale_ppm > 0.0 &&
       (f.scale_ppm[0] || f.scale_ppm[1] || f.scale_ppm[2])) {
@@ -673,7 +660,7 @@ LoadedCampaign LoadCampaignData(const Campaign& c,
     ApplyCalibration(c, &out);
   }
   if (c.processing.method_given) {
-    out.campaign_method = ToMethod(c.processing.method);
+    out.campaign_method = c.processing.method;
   }
   if (!c.processing.bias_drift.empty()) {
     batch::BiasDrift b = batch::BiasDrift::kAuto;
@@ -786,11 +773,12 @@ ProcessResult WithLoadFailures(const LoadedCampaign& loaded,
 void AddMotionSettings(const MotionDetectionOptions& m, ProcessResult* r) {
   r->settings.emplace_back(
       "motion detection",
-      "noise model (docs/rests.md): window " + Num(m.window_s) +
-          " s, step " + Num(m.step_s) + " s, alpha change " +
-          Num(m.alpha_change) + ", alpha settle " + Num(m.alpha_settle) +
-          ", cruise above " + Num(m.velocity_threshold_m_s) +
-          " m/s, min static " + Num(m.min_static_s) + " s, noise " +
+      "noise model (docs/rests.md): window " + StrPrintf("%g", m.window_s) +
+          " s, step " + StrPrintf("%g", m.step_s) + " s, alpha change " +
+          StrPrintf("%g", m.alpha_change) + ", alpha settle " +
+          StrPrintf("%g", m.alpha_settle) + ", cruise above " +
+          StrPrintf("%g", m.velocity_threshold_m_s) + " m/s, min static " +
+          StrPrintf("%g", m.min_static_s) + " s, noise " +
           (m.gyro_noise_rad_per_sqrt_s > 0.0
                ? "from the campaign imu"
                : std::string("estimated from each log")));
@@ -800,15 +788,15 @@ void AddPreprocessSettings(const ProcessOptions& po, ProcessResult* r) {
   r->settings.emplace_back(
       "outlier threshold",
       po.preprocess.max_rate_step_rad_s > 0.0
-          ? Num(RadToDeg(po.preprocess.max_rate_step_rad_s)) +
+          ? StrPrintf("%g", RadToDeg(po.preprocess.max_rate_step_rad_s)) +
                 " deg/s between epochs"
           : std::string("off"));
   r->settings.emplace_back(
-      "low-pass",
-      po.preprocess.lowpass_corner_hz > 0.0
-          ? "zero-phase Butterworth 2nd order, corner " +
-                Num(po.preprocess.lowpass_corner_hz) + " Hz"
-          : std::string("off"));
+      "low-pass", po.preprocess.lowpass_corner_hz > 0.0
+                      ? "zero-phase Butterworth 2nd order, corner " +
+                            StrPrintf("%g", po.preprocess.lowpass_corner_hz) +
+                            " Hz"
+                      : std::string("off"));
 }
 
 }  // namespace

@@ -7,18 +7,13 @@
 #include <map>
 
 #include "estimator/batch/model_tests.h"
-#include "estimator/stats/chi_square.h"
 #include "estimator/pipeline.h"
+#include "estimator/stats/chi_square.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
 namespace {
-
-std::string Fmt(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 std::string TransferName(const TransferResult& t) {
   return t.from + " -> " + t.to + " (rests " +
@@ -135,26 +130,24 @@ TransferTests TestTransfers(const std::vector<StationPrior>& stations,
         std::max(2.0, batch::kMaxRemovedFraction * static_cast<double>(n))) {
       out.stopped = true;
       out.stop_transfer = worst;
-      out.stop_message = "the w-tests would remove " +
-                         std::to_string(removed + 1) + " of " +
-                         std::to_string(n) +
-                         " transfers (more than 10 %; next: set " +
-                         transfers[worst].set + " " +
-                         TransferName(transfers[worst]) + ", w = " +
-                         Fmt("%.1f", out.w[worst]) +
-                         "): the model does not fit these data";
+      out.stop_message =
+          "the w-tests would remove " + std::to_string(removed + 1) + " of " +
+          std::to_string(n) + " transfers (more than 10 %; next: set " +
+          transfers[worst].set + " " + TransferName(transfers[worst]) +
+          ", w = " + StrPrintf("%.1f", out.w[worst]) +
+          "): the model does not fit these data";
       break;
     }
     if (removed > 0 && same_set && !shares &&
         std::abs(out.w[worst]) > batch::kMaxWAfterRemoval) {
       out.stopped = true;
       out.stop_transfer = worst;
-      out.stop_message =
-          "after removing " + std::to_string(removed) +
-          " transfer(s), |w| is still " + Fmt("%.1f", std::abs(out.w[worst])) +
-          " > 10 in the same set (set " + transfers[worst].set + " " +
-          TransferName(transfers[worst]) +
-          "): a systematic error of the set, not a blunder";
+      out.stop_message = "after removing " + std::to_string(removed) +
+                         " transfer(s), |w| is still " +
+                         StrPrintf("%.1f", std::abs(out.w[worst])) +
+                         " > 10 in the same set (set " + transfers[worst].set +
+                         " " + TransferName(transfers[worst]) +
+                         "): a systematic error of the set, not a blunder";
       break;
     }
     out.flagged[worst] = true;
@@ -181,10 +174,11 @@ void TestAndCombineTransfers(const std::vector<StationPrior>& stations,
     }
   };
   const std::string family =
-      "family-wise alpha " + Fmt("%g", t.alpha_family * 100.0) + " % over " +
-      std::to_string(t.tests) + " transfer and loop tests, each at " +
-      Fmt("%.3g", t.alpha_test * 100.0) + " %, critical |w| " +
-      Fmt("%.2f", t.critical);
+      "family-wise alpha " + StrPrintf("%g", t.alpha_family * 100.0) +
+      " % over " + std::to_string(t.tests) +
+      " transfer and loop tests, each at " +
+      StrPrintf("%.3g", t.alpha_test * 100.0) + " %, critical |w| " +
+      StrPrintf("%.2f", t.critical);
   // Write w and flags back (campaign list and per-set copies, same order).
   std::map<std::string, std::size_t> next_in_set;
   std::map<std::string, bool> set_flagged;
@@ -225,9 +219,11 @@ void TestAndCombineTransfers(const std::vector<StationPrior>& stations,
     f.set = tr.set;
     f.station = tr.to;
     f.where = "transfer " + TransferName(tr);
-    f.message = "transfer flagged: w = " + Fmt("%+.2f", tr.w) + " (" + family +
+    f.message = "transfer flagged: w = " + StrPrintf("%+.2f", tr.w) + " (" +
+                family +
                 "), removed from the station combination; likely causes: a "
-                "blunder in the readings at " + tr.from + " or " + tr.to +
+                "blunder in the readings at " +
+                tr.from + " or " + tr.to +
                 ", a disturbance during the ride, a clock offset";
     attach(f);
   }
@@ -244,10 +240,9 @@ void TestAndCombineTransfers(const std::vector<StationPrior>& stations,
     f.where = "loop " + path;
     f.check = "loop_misclosure";
     const bool explained = set_flagged[l.set];
-    const std::string text = "loop misclosure " +
-                             Fmt("%.2f", RadToMgon(l.misclosure_rad)) +
-                             " mgon, w = " + Fmt("%+.1f", l.w) + " (" +
-                             family + ")";
+    const std::string text =
+        "loop misclosure " + StrPrintf("%.2f", RadToMgon(l.misclosure_rad)) +
+        " mgon, w = " + StrPrintf("%+.1f", l.w) + " (" + family + ")";
     if (std::abs(l.w) > batch::kMaxWAfterRemoval && !explained) {
       f.severity = FindingSeverity::kModelRejected;
       f.message = text + ", not explained by a flagged transfer: the set is "

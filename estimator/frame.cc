@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "estimator/batch/problem.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
@@ -16,12 +17,6 @@ GeographicLib::TransverseMercator Projection(const FrameSpec& f) {
   return GeographicLib::TransverseMercator(GeographicLib::Constants::WGS84_a(),
                                            GeographicLib::Constants::WGS84_f(),
                                            f.scale);
-}
-
-std::string Num(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
 }
 
 // Gaussian mean radius of curvature sqrt(M N) at latitude phi.
@@ -137,10 +132,10 @@ std::string FrameInfo::Description() const {
          (spec.south ? " south" : " north");
   } else {
     d += "transverse Mercator, central meridian " +
-         Num("%.6f", spec.central_meridian_deg) + " deg, scale " +
-         Num("%.8f", spec.scale) + ", false easting " +
-         Num("%.3f", spec.false_easting_m) + " m, false northing " +
-         Num("%.3f", spec.false_northing_m) + " m";
+         StrPrintf("%.6f", spec.central_meridian_deg) + " deg, scale " +
+         StrPrintf("%.8f", spec.scale) + ", false easting " +
+         StrPrintf("%.3f", spec.false_easting_m) + " m, false northing " +
+         StrPrintf("%.3f", spec.false_northing_m) + " m";
   }
   return d + "; arc-to-chord not applied)";
 }
@@ -149,26 +144,28 @@ std::vector<std::string> FrameInfo::StationLines() const {
   std::vector<std::string> lines;
   for (const StationFrame& s : stations) {
     std::string l =
-        s.station + ": lat " + Num("%.7f", RadToDeg(s.position.latitude_rad)) +
-        " deg, lon " + Num("%.7f", RadToDeg(s.position.longitude_rad)) + " deg";
+        s.station + ": lat " +
+        StrPrintf("%.7f", RadToDeg(s.position.latitude_rad)) + " deg, lon " +
+        StrPrintf("%.7f", RadToDeg(s.position.longitude_rad)) + " deg";
     if (spec.type == FrameSpec::Type::kGrid) {
       if (s.has_grid) {
-        l += ", E " + Num("%.3f", s.easting_m) + " m, N " +
-             Num("%.3f", s.northing_m) + " m";
+        l += ", E " + StrPrintf("%.3f", s.easting_m) + " m, N " +
+             StrPrintf("%.3f", s.northing_m) + " m";
       }
-      l += ", convergence " + Num("%.4f", RadToMgon(s.convergence_rad)) +
+      l += ", convergence " + StrPrintf("%.4f", RadToMgon(s.convergence_rad)) +
            " mgon";
-      l += s.has_grid ? ", arc-to-chord <= " +
-                            Num("%.4f", RadToMgon(s.arc_to_chord_1km_rad)) +
-                            " mgon for a 1 km sight (not applied)"
-                      : ", arc-to-chord <= s (|E'| + s/3) / (2 k0^2 R^2) "
-                        "(not applied)";
+      l += s.has_grid
+               ? ", arc-to-chord <= " +
+                     StrPrintf("%.4f", RadToMgon(s.arc_to_chord_1km_rad)) +
+                     " mgon for a 1 km sight (not applied)"
+               : ", arc-to-chord <= s (|E'| + s/3) / (2 k0^2 R^2) "
+                 "(not applied)";
     } else if (spec.type == FrameSpec::Type::kAstronomic) {
-      l += ", Laplace eta tan(phi) " + Num("%.4f", RadToMgon(s.laplace_rad)) +
-           " mgon";
+      l += ", Laplace eta tan(phi) " +
+           StrPrintf("%.4f", RadToMgon(s.laplace_rad)) + " mgon";
     }
-    l +=
-        "; frame - geodetic " + Num("%+.4f", RadToMgon(s.offset_rad)) + " mgon";
+    l += "; frame - geodetic " + StrPrintf("%+.4f", RadToMgon(s.offset_rad)) +
+         " mgon";
     lines.push_back(l);
   }
   return lines;

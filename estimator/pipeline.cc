@@ -1,8 +1,8 @@
 #include "estimator/pipeline.h"
 
 #include <Eigen/Dense>
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -11,16 +11,11 @@
 
 #include "estimator/combination_tests.h"
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
 namespace {
-
-std::string Num(double v, const char* fmt = "%g") {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 // The largest tilt of the platform over the set's static periods, from the
 // mean specific force (level: f along +z of the case).
@@ -66,16 +61,19 @@ void TestEuler1dAgainst3d(const CampaignData& data, const SetData& set,
     f.check = "euler1d_model";
     f.set = r->name;
     f.where = "transfer " + t1.from + " -> " + t1.to + " [" +
-              Num(t1.t_from_s, "%.2f") + " -> " + Num(t1.t_to_s, "%.2f") +
-              " s]";
-    f.message = "the 1-D integration (z gyro only, platform assumed level) "
-                "differs from the 3-D integration of the same samples by " +
-                Num(RadToMgon(d_rad), "%+.2f") + " mgon, " +
-                Num(ratio, "%.1f") + " times the transfer's sigma; the "
-                "platform is tilted up to " + Num(tilt_deg, "%.3f") +
-                " deg in this set's rests. The 1-D model does not hold "
-                "here (tilt or tilt changes between the rests): use --method "
-                "euler3d or batch";
+              StrPrintf("%.2f", t1.t_from_s) + " -> " +
+              StrPrintf("%.2f", t1.t_to_s) + " s]";
+    f.message =
+        "the 1-D integration (z gyro only, platform assumed level) "
+        "differs from the 3-D integration of the same samples by " +
+        StrPrintf("%+.2f", RadToMgon(d_rad)) + " mgon, " +
+        StrPrintf("%.1f", ratio) +
+        " times the transfer's sigma; the "
+        "platform is tilted up to " +
+        StrPrintf("%.3f", tilt_deg) +
+        " deg in this set's rests. The 1-D model does not hold "
+        "here (tilt or tilt changes between the rests): use --method "
+        "euler3d or batch";
     r->findings.push_back(f);
   }
 }
@@ -363,18 +361,20 @@ ProcessResult ProcessCampaignData(const CampaignData& data,
   auto& st = result.settings;
   st.emplace_back("method", MethodName(options.method));
   st.emplace_back("alignment", "once per set, first static period (>= " +
-                                   Num(options.min_alignment_s) + " s)");
+                                   StrPrintf("%g", options.min_alignment_s) +
+                                   " s)");
   st.emplace_back("integration", options.method == Method::kEuler1d
                                      ? "1D Euler per axis (case z)"
                                      : "3D Euler angles, paper eq. (1), "
                                        "earth rate removed");
   st.emplace_back("latitude_deg",
-                  Num(RadToDeg(data.site.latitude_rad), "%.6f"));
+                  StrPrintf("%.6f", RadToDeg(data.site.latitude_rad)));
   st.emplace_back("arw_deg_per_h_per_sqrt_hz",
-                  Num(data.imu.arw_deg_per_h_per_sqrt_hz));
-  st.emplace_back("ac_sigma_mgon", Num(RadToMgon(data.ac_sigma_rad)));
+                  StrPrintf("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
+  st.emplace_back("ac_sigma_mgon",
+                  StrPrintf("%g", RadToMgon(data.ac_sigma_rad)));
   st.emplace_back("imu_to_gap1_offset_gon",
-                  data.delta_rad ? Num(RadToGon(*data.delta_rad), "%.5f")
+                  data.delta_rad ? StrPrintf("%.5f", RadToGon(*data.delta_rad))
                                  : std::string("estimate (0 used; cancels)"));
   return result;
 }

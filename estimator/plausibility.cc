@@ -7,25 +7,20 @@
 #include <set>
 
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
 namespace azt {
 namespace {
 
-std::string Num(double v, const char* fmt = "%g") {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
-
 std::string Where(const AcObservation& a) {
   return a.source_file + ":" + std::to_string(a.source_line);
 }
 
 std::string Span(const SetData& s, const StaticPeriod& p) {
-  return "t = " + Num(p.t0_s, "%.2f") + " .. " + Num(p.t1_s, "%.2f") + " s (" +
-         s.imu_file + ")";
+  return "t = " + StrPrintf("%.2f", p.t0_s) + " .. " +
+         StrPrintf("%.2f", p.t1_s) + " s (" + s.imu_file + ")";
 }
 
 // Rest numbers are 1-based in messages, as in the report.
@@ -74,12 +69,14 @@ std::string GyroCause(double ratio, double rate_hz) {
   }
   if (rate_hz > 0.0 && near(ratio, 1.0 / rate_hz)) {
     return "the log holds delta angles (per sample) read as rates (a factor "
-           "1/" + Num(rate_hz) + " Hz): set imu.rotation_format: delta, or "
+           "1/" +
+           StrPrintf("%g", rate_hz) +
+           " Hz): set imu.rotation_format: delta, or "
            "write rates";
   }
   if (rate_hz > 0.0 && near(ratio, rate_hz)) {
     return "the log holds rates read as delta angles (a factor " +
-           Num(rate_hz) + " Hz): set imu.rotation_format: rate";
+           StrPrintf("%g", rate_hz) + " Hz): set imu.rotation_format: rate";
   }
   return "a unit or format mistake in the gyro columns (header, "
          "imu.rotation_format) or a broken gyro";
@@ -106,18 +103,16 @@ bool CheckUpComponent(const SetData& s, const StaticPeriod& sp,
       std::fabs(omega_up + expected_up) <= rate_tol_rad_s &&
       std::fabs(expected_up) > 2.0 * rate_tol_rad_s;
   findings->push_back(
-      {flipped ? FindingSeverity::kModelRejected
-               : FindingSeverity::kWarning,
-       "gyro_up_component", s.name, "",
-       Span(s, sp),
+      {flipped ? FindingSeverity::kModelRejected : FindingSeverity::kWarning,
+       "gyro_up_component", s.name, "", Span(s, sp),
        "the rate about the measured up direction (from the "
        "accelerometers) is " +
-           Num(RadPerSToDegPerH(omega_up), "%.4g") +
+           StrPrintf("%.4g", RadPerSToDegPerH(omega_up)) +
            " deg/h, the earth rate gives omega_ie sin(latitude) = " +
-           Num(RadPerSToDegPerH(expected_up), "%.4g") +
-           " deg/h at latitude " +
-           Num(RadToDeg(latitude), "%.4f") + " deg (allowed +- " +
-           Num(RadPerSToDegPerH(rate_tol_rad_s), "%.3g") + " deg/h): " +
+           StrPrintf("%.4g", RadPerSToDegPerH(expected_up)) +
+           " deg/h at latitude " + StrPrintf("%.4f", RadToDeg(latitude)) +
+           " deg (allowed +- " +
+           StrPrintf("%.3g", RadPerSToDegPerH(rate_tol_rad_s)) + " deg/h): " +
            (flipped ? "the sign is reversed: likely a flipped gyro or "
                       "accelerometer axis (check imu.axes and the "
                       "log's axis signs)"
@@ -193,16 +188,18 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
     if (!accel_done && std::fabs(f_norm - gamma_m_s2) > f_tol_m_s2) {
       accel_done = true;
       const double ratio = f_norm / gamma_m_s2;
-      std::string msg = "the accelerometers read |f| = " +
-                        Num(f_norm, "%.4f") + " m/s^2 at rest, normal gravity "
-                        "here is " + Num(gamma_m_s2, "%.4f") +
-                        " m/s^2 (allowed +- " + Num(f_tol_m_s2, "%.4f") +
-                        " m/s^2 for imu.accel_bias_mg and noise)";
+      std::string msg =
+          "the accelerometers read |f| = " + StrPrintf("%.4f", f_norm) +
+          " m/s^2 at rest, normal gravity "
+          "here is " +
+          StrPrintf("%.4f", gamma_m_s2) + " m/s^2 (allowed +- " +
+          StrPrintf("%.4f", f_tol_m_s2) +
+          " m/s^2 for imu.accel_bias_mg and noise)";
       if (ratio > kUnitRatio || ratio < 1.0 / kUnitRatio) {
         throw InputError(
             s.imu_file, 0,
-            "set " + s.name + ", " + Span(s, sp) + ": " + msg +
-                ", a factor " + Num(ratio, "%.3g") +
+            "set " + s.name + ", " + Span(s, sp) + ": " + msg + ", a factor " +
+                StrPrintf("%.3g", ratio) +
                 ": the accelerations are in the wrong unit (m/s^2 under a "
                 "(g) header, or g under m/s^2); fix the header or the values");
       }
@@ -221,15 +218,15 @@ void CheckImuAtRest(const PlausibilityContext& ctx, const SetData& s,
       const double ratio = omega_norm / omega_ie;
       const std::string msg =
           "the gyros read |omega| = " +
-          Num(RadPerSToDegPerH(omega_norm), "%.4g") +
+          StrPrintf("%.4g", RadPerSToDegPerH(omega_norm)) +
           " deg/h at rest, the earth rate is 15.04 deg/h (allowed +- " +
-          Num(RadPerSToDegPerH(rate_tol_rad_s), "%.3g") +
+          StrPrintf("%.3g", RadPerSToDegPerH(rate_tol_rad_s)) +
           " deg/h for the switch-on bias bound " +
-          Num(bias_bound_deg_per_h) + " deg/h per axis and noise)";
+          StrPrintf("%g", bias_bound_deg_per_h) + " deg/h per axis and noise)";
       if (ratio > kUnitRatio || ratio < 1.0 / kUnitRatio) {
         throw InputError(s.imu_file, 0,
                          "set " + s.name + ", " + Span(s, sp) + ": " + msg +
-                             ", a factor " + Num(ratio, "%.3g") +
+                             ", a factor " + StrPrintf("%.3g", ratio) +
                              ": likely " + GyroCause(ratio, s.rate_hz));
       }
       // A warning: the Euler methods estimate the bias freely; the batch's
@@ -267,15 +264,6 @@ constexpr double kZenithRangeGon = 50.0;
 // data.
 constexpr double kSpreadSigmas = 10.0;
 
-double CircularMean(const std::vector<double>& a_rad) {
-  double sx = 0.0, sy = 0.0;
-  for (double a : a_rad) {
-    sx += std::cos(a);
-    sy += std::sin(a);
-  }
-  return std::atan2(sy, sx);
-}
-
 void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
                       int period, const std::vector<const AcObservation*>& r,
                       std::vector<Finding>* findings) {
@@ -290,9 +278,9 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
       const bool no_face_column = a->face == 1 && first.face == 1;
       throw InputError(
           a->source_file, a->source_line,
-          "Hz " + Num(RadToGon(a->hz_rad), "%.5f") + " gon differs by " +
-              Num(RadToGon(std::fabs(d)), "%.4f") + " gon from Hz " +
-              Num(RadToGon(first.hz_rad), "%.5f") + " gon at " +
+          "Hz " + StrPrintf("%.5f", RadToGon(a->hz_rad)) + " gon differs by " +
+              StrPrintf("%.4f", RadToGon(std::fabs(d))) + " gon from Hz " +
+              StrPrintf("%.5f", RadToGon(first.hz_rad)) + " gon at " +
               Where(first) + " (" + who + "): a face-II reading not reduced" +
               (no_face_column
                    ? " - both are read as face I (no V/face columns, or face "
@@ -312,16 +300,17 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
     if (a->face == 2 && first2 == nullptr) first2 = a;
   }
   if (!hz1.empty() && !hz2.empty()) {
-    const double dhz = WrapRadSymmetric(CircularMean(hz1) - CircularMean(hz2));
-    const double dv = CircularMean(v1) - CircularMean(v2);
+    const double dhz =
+        WrapRadSymmetric(CircularMeanRad(hz1) - CircularMeanRad(hz2));
+    const double dv = CircularMeanRad(v1) - CircularMeanRad(v2);
     const bool hz_deg = std::fabs(std::fabs(dhz) - GonToRad(20.0)) < kFaceTolRad;
     const bool v_deg = std::fabs(std::fabs(dv) - GonToRad(40.0)) < kFaceTolRad;
     if (hz_deg || v_deg) {
       throw InputError(
           first2->source_file, first2->source_line,
           "face I and face II of " + who + " differ by " +
-              Num(RadToGon(std::fabs(dhz)), "%.4f") + " gon in Hz and " +
-              Num(RadToGon(std::fabs(dv)), "%.4f") +
+              StrPrintf("%.4f", RadToGon(std::fabs(dhz))) + " gon in Hz and " +
+              StrPrintf("%.4f", RadToGon(std::fabs(dv))) +
               " gon in V after the reduction by 200 / 400 gon: the angles "
               "are in degrees (faces 180 deg apart) written into a gon file; "
               "convert them to gon (x 400/360)");
@@ -336,9 +325,11 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
       findings->push_back(
           {FindingSeverity::kWarning, "tps_zenith", s.name, first.station,
            Where(*a),
-           "V " + Num(RadToGon(a->v_rad), "%.4f") + " gon (face I) of " + who +
+           "V " + StrPrintf("%.4f", RadToGon(a->v_rad)) + " gon (face I) of " +
+               who +
                " is far from the horizontal line of sight of autocollimation "
-               "(100 +- " + Num(kZenithRangeGon) +
+               "(100 +- " +
+               StrPrintf("%g", kZenithRangeGon) +
                " gon): likely a mistyped V or a reading of another target; "
                "check the file"});
       break;
@@ -357,7 +348,7 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
           {FindingSeverity::kWarning, "tps_zenith_spread", s.name,
            first.station, Where(*vmax_at),
            "the zenith angles of " + who + " spread " +
-               Num(RadToGon(vmax - vmin), "%.4f") +
+               StrPrintf("%.4f", RadToGon(vmax - vmin)) +
                " gon (face I after reduction): one set-up pointing at a "
                "resting prism reads one V to mgon; likely a mistyped V, a "
                "face-II V not reduced, or a reading of another target; check "
@@ -368,7 +359,7 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
   if (r.size() >= 2 && ctx.ac_sigma_rad > 0.0) {
     std::vector<double> hz;
     for (const AcObservation* a : r) hz.push_back(a->hz_rad);
-    const double mean = CircularMean(hz);
+    const double mean = CircularMeanRad(hz);
     double worst = 0.0;
     const AcObservation* worst_at = nullptr;
     for (const AcObservation* a : r) {
@@ -379,10 +370,11 @@ void CheckStationRest(const PlausibilityContext& ctx, const SetData& s,
       findings->push_back(
           {FindingSeverity::kWarning, "tps_hz_spread", s.name, first.station,
            Where(*worst_at),
-           "Hz " + Num(RadToGon(worst_at->hz_rad), "%.5f") + " gon lies " +
-               Num(RadToMgon(worst), "%.2f") + " mgon from the mean of the " +
-               std::to_string(r.size()) + " readings of " + who + ", " +
-               Num(worst / ctx.ac_sigma_rad, "%.1f") +
+           "Hz " + StrPrintf("%.5f", RadToGon(worst_at->hz_rad)) +
+               " gon lies " + StrPrintf("%.2f", RadToMgon(worst)) +
+               " mgon from the mean of the " + std::to_string(r.size()) +
+               " readings of " + who + ", " +
+               StrPrintf("%.1f", worst / ctx.ac_sigma_rad) +
                " x tps.ac_sigma_mgon: a blunder (mistyped reading, another "
                "target, the platform touched) or a too small ac_sigma_mgon; "
                "the batch method tests each reading, the Euler methods "
@@ -457,9 +449,10 @@ std::string NoRestCause(const PlausibilityContext& context,
                                                 context.site.height_m);
   const double ratio = median_m_s2 / gamma_m_s2;
   if (!(ratio > kUnitRatio || ratio < 1.0 / kUnitRatio)) return "";
-  return "the accelerometers read |f| = " + Num(median_m_s2, "%.4g") +
+  return "the accelerometers read |f| = " + StrPrintf("%.4g", median_m_s2) +
          " m/s^2 (median over the log), normal gravity is " +
-         Num(gamma_m_s2, "%.4f") + " m/s^2, a factor " + Num(ratio, "%.3g") +
+         StrPrintf("%.4f", gamma_m_s2) + " m/s^2, a factor " +
+         StrPrintf("%.3g", ratio) +
          ": the accelerations are in the wrong unit (m/s^2 under a (g) "
          "header, or g under m/s^2), so no sample looks at rest; fix the "
          "header or the values";
@@ -502,17 +495,19 @@ std::vector<Finding> CheckKnownStationTransfers(const CampaignData& campaign,
     if (std::fabs(z) <= kZCritical) continue;
     findings.push_back(
         {FindingSeverity::kWarning, "datum_consistency", t.set, t.to,
-         "t = " + Num(t.t_from_s, "%.2f") + " .. " + Num(t.t_to_s, "%.2f") +
-             " s",
+         "t = " + StrPrintf("%.2f", t.t_from_s) + " .. " +
+             StrPrintf("%.2f", t.t_to_s) + " s",
          "the transfer " + t.from + " -> " + t.to + " of set " + t.set +
-             " measures " + Num(RadToMgon(t.orientation_offset_rad), "%.2f") +
+             " measures " +
+             StrPrintf("%.2f", RadToMgon(t.orientation_offset_rad)) +
              " mgon, the known orientations give " +
-             Num(RadToMgon(expected), "%.2f") + " mgon: misfit " +
-             Num(RadToMgon(misfit), "%.2f") + " mgon = " + Num(z, "%.1f") +
+             StrPrintf("%.2f", RadToMgon(expected)) + " mgon: misfit " +
+             StrPrintf("%.2f", RadToMgon(misfit)) +
+             " mgon = " + StrPrintf("%.1f", z) +
              " sigma (> 3.29, alpha 0.001): one of the known orientations "
              "is wrong (another network, a typo, an old value) or its "
-             "sigma_mgon too small; check orientation_gon of " + t.from +
-             " and " + t.to});
+             "sigma_mgon too small; check orientation_gon of " +
+             t.from + " and " + t.to});
   }
   return findings;
 }
@@ -559,14 +554,17 @@ std::vector<Finding> CheckReferenceTargets(
         {FindingSeverity::kWarning, "reference_target", "", ref.station,
          ref.where,
          "station " + ref.station + ": orientation " +
-             Num(RadToGon(st->orientation_rad), "%.5f") + " gon + reference "
-             "Hz " + Num(RadToGon(ref.hz_rad), "%.5f") + " gon to " +
-             ref.target + " gives the azimuth " +
-             Num(RadToGon(azimuth_measured_rad), "%.5f") +
-             " gon, the network gives " + Num(RadToGon(ref.azimuth_rad), "%.5f") +
-             " gon: misfit " + Num(RadToMgon(misfit_rad), "%.2f") + " mgon = " +
-             Num(z, "%.1f") + " sigma (> 3.29, alpha 0.001); likely cause: " +
-             cause});
+             StrPrintf("%.5f", RadToGon(st->orientation_rad)) +
+             " gon + reference "
+             "Hz " +
+             StrPrintf("%.5f", RadToGon(ref.hz_rad)) + " gon to " + ref.target +
+             " gives the azimuth " +
+             StrPrintf("%.5f", RadToGon(azimuth_measured_rad)) +
+             " gon, the network gives " +
+             StrPrintf("%.5f", RadToGon(ref.azimuth_rad)) + " gon: misfit " +
+             StrPrintf("%.2f", RadToMgon(misfit_rad)) +
+             " mgon = " + StrPrintf("%.1f", z) +
+             " sigma (> 3.29, alpha 0.001); likely cause: " + cause});
   }
   return findings;
 }

@@ -10,26 +10,20 @@
 #ifndef AZT_ESTIMATOR_RESULT_H_
 #define AZT_ESTIMATOR_RESULT_H_
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
+#include "io/method.h"
 
 namespace azt {
 
 namespace batch {
 struct BatchResult;
 }  // namespace batch
-
-enum class Method { kEuler1d, kEuler3d, kBatch };
-
-// "euler1d", "euler3d", "batch".
-const char* MethodName(Method method);
-// Parses a method name; false when unknown.
-bool ParseMethod(const std::string& name, Method* method);
 
 // One static period as processed, with the statistics the paper's
 // alignment uses (docs/campaign.md: static means at rest, readings or not).

@@ -13,6 +13,7 @@
 
 #include "io/atomic_file.h"
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "io/yaml_check.h"
 
 namespace azt {
@@ -25,23 +26,8 @@ constexpr double kSigmaAgreement = 1e-4;
 // Relative asymmetry |C_ij - C_ji| / sqrt(C_ii C_jj) tolerated.
 constexpr double kSymmetryTolerance = 1e-8;
 
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.10g", v);
-  return buf;
-}
-
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string OptNum(const std::optional<double>& v) {
-  return v ? Num(*v) : std::string("null");
+  return v ? StrPrintf("%.10g", *v) : std::string("null");
 }
 
 }  // namespace
@@ -80,24 +66,25 @@ std::string FormatCalibrationFile(const CalibrationFile& c) {
        "# The covariance is that of the non-null parameters, in the units "
        "listed.\n";
   y << "format: " << kFormat << "\n";
-  y << "azt_version: " << Quote(c.azt_version) << "\n";
-  y << "date_utc: " << Quote(c.date_utc) << "\n";
-  y << "source_campaign: {name: " << Quote(c.source_campaign_name)
-    << ", file: " << Quote(c.source_campaign_file) << "}\n";
-  if (!c.imu_id.empty()) y << "imu: {id: " << Quote(c.imu_id) << "}\n";
+  y << "azt_version: " << YamlQuoted(c.azt_version) << "\n";
+  y << "date_utc: " << YamlQuoted(c.date_utc) << "\n";
+  y << "source_campaign: {name: " << YamlQuoted(c.source_campaign_name)
+    << ", file: " << YamlQuoted(c.source_campaign_file) << "}\n";
+  if (!c.imu_id.empty()) y << "imu: {id: " << YamlQuoted(c.imu_id) << "}\n";
   y << "imu_to_gap1_offset_gon: " << OptNum(c.delta_gon) << "   # delta\n";
   y << "imu_to_gap1_offset_sigma_mgon: "
-    << (c.delta_gon ? Num(c.delta_sigma_mgon) : "null") << "\n";
+    << (c.delta_gon ? StrPrintf("%.10g", c.delta_sigma_mgon) : "null") << "\n";
   y << "imu_to_gap1_tilt_mgon: " << OptNum(c.epsilon_mgon) << "   # epsilon\n";
   y << "imu_to_gap1_tilt_sigma_mgon: "
-    << (c.epsilon_mgon ? Num(c.epsilon_sigma_mgon) : "null") << "\n";
+    << (c.epsilon_mgon ? StrPrintf("%.10g", c.epsilon_sigma_mgon) : "null")
+    << "\n";
   y << "gyro_scale_ppm: [" << OptNum(c.scale_ppm[0]) << ", "
     << OptNum(c.scale_ppm[1]) << ", " << OptNum(c.scale_ppm[2])
     << "]   # x, y, z\n";
   y << "gyro_scale_sigma_ppm: [";
   for (int i = 0; i < 3; ++i) {
     y << (i ? ", " : "")
-      << (c.scale_ppm[i] ? Num(c.scale_sigma_ppm[i]) : "null");
+      << (c.scale_ppm[i] ? StrPrintf("%.10g", c.scale_sigma_ppm[i]) : "null");
   }
   y << "]\n";
   y << "covariance:\n  parameters: [";
@@ -113,11 +100,12 @@ std::string FormatCalibrationFile(const CalibrationFile& c) {
     y << "    - [";
     for (std::size_t j = 0; j < params.size(); ++j)
       y << (j ? ", " : "")
-        << Num(c.covariance(static_cast<int>(i), static_cast<int>(j)));
+        << StrPrintf("%.10g",
+                     c.covariance(static_cast<int>(i), static_cast<int>(j)));
     y << "]\n";
   }
   if (c.variance_factor)
-    y << "variance_factor: " << Num(*c.variance_factor) << "\n";
+    y << "variance_factor: " << StrPrintf("%.10g", *c.variance_factor) << "\n";
   return y.str();
 }
 
@@ -258,8 +246,9 @@ void CheckCovariance(const YamlCheck& r, const YAML::Node& m,
     if (!(d > 0.0) ||
         !(std::abs(std::sqrt(d) - sigma[i]) <= kSigmaAgreement * sigma[i])) {
       r.Fail(m[i][i], "covariance.matrix: diagonal of " + params[i] + " (" +
-                          Num(d) + ") expected to be its sigma squared (" +
-                          Num(sigma[i] * sigma[i]) + ")");
+                          StrPrintf("%.10g", d) +
+                          ") expected to be its sigma squared (" +
+                          StrPrintf("%.10g", sigma[i] * sigma[i]) + ")");
     }
     for (int j = 0; j < i; ++j) {
       const double scale = std::sqrt(c.covariance(i, i) * c.covariance(j, j));

@@ -926,9 +926,7 @@ void ReadProcessing(const YamlCheck& check, const YAML::Node& root,
     const std::string m = check.Choice(p["method"], "processing.method",
                                        {"euler1d", "euler3d", "batch"});
     processing->method_given = true;
-    processing->method = m == "euler1d"   ? ProcessingMethod::kEuler1d
-                         : m == "euler3d" ? ProcessingMethod::kEuler3d
-                                          : ProcessingMethod::kBatch;
+    ParseMethod(m, &processing->method);  // one of the three, checked above
   }
   if (const YAML::Node si = p["static_intervals"]) {
     if (si.IsScalar() && si.Scalar() == "auto") {
@@ -979,18 +977,6 @@ const char* FrameTypeName(FrameSpec::Type t) {
       return "geodetic";
     case FrameSpec::Type::kAstronomic:
       return "astronomic";
-  }
-  return "?";
-}
-
-const char* ProcessingMethodName(ProcessingMethod m) {
-  switch (m) {
-    case ProcessingMethod::kEuler1d:
-      return "euler1d";
-    case ProcessingMethod::kEuler3d:
-      return "euler3d";
-    case ProcessingMethod::kBatch:
-      return "batch";
   }
   return "?";
 }

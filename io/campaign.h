@@ -29,14 +29,12 @@
 #include <vector>
 
 #include "io/imu_log.h"
+#include "io/method.h"
 #include "io/tps_reading.h"
 #include "models/earth.h"
 #include "models/imu_error_model.h"
 
 namespace azt {
-
-enum class ProcessingMethod { kEuler1d, kEuler3d, kBatch };
-const char* ProcessingMethodName(ProcessingMethod m);
 
 struct StaticInterval {
   double t0_s = 0.0;
@@ -183,7 +181,7 @@ struct Exclusion {
 };
 
 struct ProcessingSpec {
-  ProcessingMethod method = ProcessingMethod::kBatch;
+  Method method = Method::kBatch;
   bool method_given = false;  // processing.method written
   bool static_intervals_auto = true;
   std::vector<StaticInterval> static_intervals;  // when not auto

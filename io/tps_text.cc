@@ -8,6 +8,7 @@
 
 #include "io/errors.h"
 #include "io/file_kind.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
@@ -67,22 +68,16 @@ std::string NumberHint(const std::string& s) {
   return "";
 }
 
-std::string Format(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
-
 }  // namespace
 
 bool ReduceToFaceOne(double hz_gon, double v_gon, int face, TpsReading* r,
                      std::string* error) {
   if (!(hz_gon >= 0.0 && hz_gon < 400.0)) {
-    *error = "Hz " + Format("%.6f", hz_gon) + " gon outside [0, 400) gon";
+    *error = "Hz " + StrPrintf("%.6f", hz_gon) + " gon outside [0, 400) gon";
     return false;
   }
   if (!(v_gon > 0.0 && v_gon < 400.0)) {
-    *error = "V " + Format("%.6f", v_gon) + " gon outside (0, 400) gon";
+    *error = "V " + StrPrintf("%.6f", v_gon) + " gon outside (0, 400) gon";
     return false;
   }
   if (face != 1 && face != 2) {
@@ -91,7 +86,7 @@ bool ReduceToFaceOne(double hz_gon, double v_gon, int face, TpsReading* r,
   }
   if ((face == 1 && v_gon > 200.0) || (face == 2 && v_gon < 200.0)) {
     *error = "face " + std::to_string(face) + " contradicts V " +
-             Format("%.6f", v_gon) +
+             StrPrintf("%.6f", v_gon) +
              " gon (face I has V < 200 gon, face II V > 200 gon)";
     return false;
   }

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "io/errors.h"
+#include "io/text_format.h"
 
 namespace azt {
 namespace {
@@ -51,9 +52,8 @@ std::string List(const std::vector<std::string>& items) {
 // A bound as messages write it: 400, 0.5, 1e8, inf.
 std::string Bound(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), std::fabs(v) >= 1e6 ? "%g" : "%.10g", v);
-  std::string s = buf;
+  std::string s =
+      std::fabs(v) >= 1e6 ? StrPrintf("%g", v) : StrPrintf("%.10g", v);
   const size_t e = s.find("e+");
   if (e != std::string::npos) {
     s.erase(e + 1, 1);  // 1e+08 -> 1e08 -> 1e8

@@ -4,6 +4,7 @@
 #define AZT_MODELS_ANGLE_H_
 
 #include <cmath>
+#include <vector>
 
 namespace azt {
 
@@ -48,6 +49,17 @@ inline double WrapRad0To2Pi(double rad) {
 }
 inline double WrapRadSymmetric(double rad) {
   return WrapToSymmetric(rad, 2.0 * kPi);
+}
+
+// Circular mean of angles (rad): the direction of the sum of their unit
+// vectors, in (-pi, pi]; immune to the wrap at 0 / 2 pi.
+inline double CircularMeanRad(const std::vector<double>& angles_rad) {
+  double sum_sin = 0.0, sum_cos = 0.0;
+  for (double a : angles_rad) {
+    sum_sin += std::sin(a);
+    sum_cos += std::cos(a);
+  }
+  return std::atan2(sum_sin, sum_cos);
 }
 
 // Smallest signed difference a - b in radians, in [-pi, pi]. Templated so

@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.h"
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
@@ -44,12 +45,6 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   return f;
 }
 
-std::string Fmt(double v, const char* fmt) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
-
 // The KVH CSV of io/log_writer.h: data rows are
 // time,sequence,gx,gy,gz (deg/s),ax,ay,az (g),temperature,status.
 void RewriteImu(const ScenarioMistakes& m, double rate_hz,
@@ -70,8 +65,8 @@ void RewriteImu(const ScenarioMistakes& m, double rate_hz,
     for (int k = 0; k < 3; ++k) {
       double g = std::stod(f[2 + k]) * gyro_factor;
       if (k == m.gyro_axis_flip) g = -g;
-      f[2 + k] = Fmt(g, "%.12g");
-      f[5 + k] = Fmt(std::stod(f[5 + k]) * accel_factor, "%.9f");
+      f[2 + k] = StrPrintf("%.12g", g);
+      f[5 + k] = StrPrintf("%.9f", std::stod(f[5 + k]) * accel_factor);
     }
     std::string out;
     for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
@@ -127,9 +122,9 @@ std::vector<std::string> ApplyMistakes(const Scenario& scenario,
       }
       double hz_gon = std::stod(hz), v_gon = std::stod(v);
       if (m.tps_degrees) hz_gon = GonToDeg(hz_gon), v_gon = GonToDeg(v_gon);
-      line = station + " " + time + " " + Fmt(hz_gon, "%.6f");
+      line = station + " " + time + " " + StrPrintf("%.6f", hz_gon);
       if (!(m.face_two_unreduced && face == 2)) {
-        line += " " + Fmt(v_gon, "%.6f") + " " + std::to_string(face);
+        line += " " + StrPrintf("%.6f", v_gon) + " " + std::to_string(face);
       }
       changed = true;
     }

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <exception>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iterator>
 #include <map>
@@ -19,6 +19,7 @@
 #include "io/atomic_file.h"
 #include "io/errors.h"
 #include "io/log_writer.h"
+#include "io/text_format.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
@@ -38,27 +39,11 @@ constexpr long kProgressEverySamples = 8192;
 
 // 12 significant digits: exact for values given in the scenario with up to
 // 12 digits (gon, mgon, deg/h), far below any noise.
-std::string Num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.12g", x);
-  return buf;
-}
-double Round12(double x) { return std::stod(Num(x)) + 0.0; }  // no -0
+double Round12(double x) {
+  return std::stod(StrPrintf("%.12g", x)) + 0.0;
+}  // no -0
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string SetName(int index) {
-  char buf[16];
-  std::snprintf(buf, sizeof(buf), "set%02d", index + 1);
-  return buf;
-}
+std::string SetName(int index) { return StrPrintf("set%02d", index + 1); }
 
 nlohmann::json Vec(const Eigen::Vector3d& v, double scale) {
   return nlohmann::json::array(
@@ -122,38 +107,42 @@ std::string CampaignYaml(const Scenario& s, const SimulationResult& r,
   const ImuErrorModel& m = s.imu.model;
   std::string y;
   y += "# Written by azt simulate from " +
-       Quote(std::filesystem::path(s.source_file).filename().string()) +
+       YamlQuoted(std::filesystem::path(s.source_file).filename().string()) +
        ", seed " + std::to_string(r.seed) + ". Truth: truth.json.\n";
-  y += "name: " + Quote(s.name) + "\n";
-  y += "site: {latitude_deg: " + Num(RadToDeg(s.site.latitude_rad)) +
-       ", longitude_deg: " + Num(RadToDeg(s.site.longitude_rad)) +
-       ", height_m: " + Num(s.site.height_m) + "}\n";
+  y += "name: " + YamlQuoted(s.name) + "\n";
+  y += "site: {latitude_deg: " +
+       StrPrintf("%.12g", RadToDeg(s.site.latitude_rad)) + ", longitude_deg: " +
+       StrPrintf("%.12g", RadToDeg(s.site.longitude_rad)) +
+       ", height_m: " + StrPrintf("%.12g", s.site.height_m) + "}\n";
   y += "imu:\n";
-  y +=
-      "  arw_deg_per_h_per_sqrt_hz: " + Num(m.arw_deg_per_h_per_sqrt_hz) + "\n";
-  y += "  bias_instability_deg_per_h: " + Num(m.bias_instability_deg_per_h) +
-       "\n";
+  y += "  arw_deg_per_h_per_sqrt_hz: " +
+       StrPrintf("%.12g", m.arw_deg_per_h_per_sqrt_hz) + "\n";
+  y += "  bias_instability_deg_per_h: " +
+       StrPrintf("%.12g", m.bias_instability_deg_per_h) + "\n";
   if (m.bias_correlation_time_s > 0.0) {
-    y += "  bias_correlation_time_s: " + Num(m.bias_correlation_time_s) + "\n";
+    y += "  bias_correlation_time_s: " +
+         StrPrintf("%.12g", m.bias_correlation_time_s) + "\n";
   }
   if (m.bias_offset_deg_per_h > 0.0) {
-    y += "  bias_offset_deg_per_h: " + Num(m.bias_offset_deg_per_h) + "\n";
+    y += "  bias_offset_deg_per_h: " +
+         StrPrintf("%.12g", m.bias_offset_deg_per_h) + "\n";
   }
   if (m.accel_noise_mg_per_sqrt_hz > 0.0) {
-    y += "  accel_noise_mg_per_sqrt_hz: " + Num(m.accel_noise_mg_per_sqrt_hz) +
-         "\n";
+    y += "  accel_noise_mg_per_sqrt_hz: " +
+         StrPrintf("%.12g", m.accel_noise_mg_per_sqrt_hz) + "\n";
   }
   if (m.accel_bias_mg > 0.0)
-    y += "  accel_bias_mg: " + Num(m.accel_bias_mg) + "\n";
-  y += "  rate_hz: " + Num(s.rate_hz) + "\n";
-  y += "tps: {ac_sigma_mgon: " + Num(RadToMgon(s.ac_sigma_rad)) + "}\n";
+    y += "  accel_bias_mg: " + StrPrintf("%.12g", m.accel_bias_mg) + "\n";
+  y += "  rate_hz: " + StrPrintf("%.12g", s.rate_hz) + "\n";
+  y += "tps: {ac_sigma_mgon: " + StrPrintf("%.12g", RadToMgon(s.ac_sigma_rad)) +
+       "}\n";
   y += "imu_to_gap1_offset_gon: " +
        (s.estimate_delta ? std::string("estimate")
-                         : Num(RadToGon(s.delta_rad))) +
+                         : StrPrintf("%.12g", RadToGon(s.delta_rad))) +
        "\n";
   y += "imu_to_gap1_tilt_mgon: " +
        (s.estimate_epsilon ? std::string("estimate")
-                           : Num(RadToMgon(s.epsilon_rad))) +
+                           : StrPrintf("%.12g", RadToMgon(s.epsilon_rad))) +
        "\n";
   y += "stations:\n";
   for (const ScenarioStation* st : ObservedStations(s)) {
@@ -161,15 +150,15 @@ std::string CampaignYaml(const Scenario& s, const SimulationResult& r,
     std::string sep;
     if (st->known) {
       y += "orientation_gon: " +
-           Num(WrapGon0To400(RadToGon(st->orientation_rad))) +
-           ", sigma_mgon: " + Num(st->sigma_mgon);
+           StrPrintf("%.12g", WrapGon0To400(RadToGon(st->orientation_rad))) +
+           ", sigma_mgon: " + StrPrintf("%.12g", st->sigma_mgon);
       sep = ", ";
     }
     const auto it = enu.find(st->name);
     if (it != enu.end()) {
-      y += sep + "position: {east_m: " + Num(it->second.x()) +
-           ", north_m: " + Num(it->second.y()) +
-           ", up_m: " + Num(it->second.z()) + "}";
+      y += sep + "position: {east_m: " + StrPrintf("%.12g", it->second.x()) +
+           ", north_m: " + StrPrintf("%.12g", it->second.y()) +
+           ", up_m: " + StrPrintf("%.12g", it->second.z()) + "}";
     }
     y += "}\n";
   }
@@ -378,7 +367,7 @@ std::vector<int> SimulateReadings(const Scenario& s, std::uint64_t seed, int i,
                                   s.zenith_rad, &azimuth_rad)) {
         throw InputError(s.source_file, period.line,
                          "no autocollimation possible at zenith angle " +
-                             Num(RadToGon(s.zenith_rad)) +
+                             StrPrintf("%.12g", RadToGon(s.zenith_rad)) +
                              " gon with the platform's tilt in this period");
       }
       TpsReading reading;

@@ -304,8 +304,7 @@ void InspectCampaign(const std::string& path, std::ostream& out,
   const Campaign c = LoadCampaign(path);
   out << "kind:             campaign YAML (valid)\n"
       << "name:             " << c.name << "\n"
-      << "method:           " << ProcessingMethodName(c.processing.method)
-      << "\n"
+      << "method:           " << MethodName(c.processing.method) << "\n"
       << "stations:         " << c.stations.size() << "\n";
   nlohmann::json stations = nlohmann::json::array();
   for (const StationSpec& s : c.stations) {

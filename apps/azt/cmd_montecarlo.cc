@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -16,11 +17,10 @@
 #include "apps/azt/process_flags.h"
 #include "estimator/batch/problem.h"
 #include "io/atomic_file.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "sim/monte_carlo.h"
 #include "sim/scenario.h"
-
-#include <nlohmann/json.hpp>
 
 DEFINE_int32(runs, 20, "Number of Monte Carlo runs (simulate + process)");
 DEFINE_string(methods, "euler1d,euler3d",
@@ -58,14 +58,6 @@ std::vector<Method> ParseMethods(const std::string& list) {
   return methods;
 }
 
-// printf into a string (one line of the report).
-template <typename... Args>
-std::string Line(const char* format, Args... args) {
-  char buf[512];
-  std::snprintf(buf, sizeof(buf), format, args...);
-  return buf;
-}
-
 // Data snooping of the batch runs: detection of the injected gross errors
 // and false alarms against 1 - (1 - alpha0)^n for n w-tests per run.
 nlohmann::json SnoopingSummary(const MethodStats& m, std::ostream& out) {
@@ -77,15 +69,16 @@ nlohmann::json SnoopingSummary(const MethodStats& m, std::ostream& out) {
   }
   predicted /= static_cast<double>(m.snooping.size());
   const int n = static_cast<int>(m.snooping.size());
-  out << Line("           data snooping (alpha0 %.3g): ", alpha0);
+  out << StrPrintf("           data snooping (alpha0 %.3g): ", alpha0);
   if (m.runs_with_gross_error > 0) {
-    out << Line("gross error removed in %d of %d runs; ",
-                m.runs_gross_error_removed, m.runs_with_gross_error);
+    out << StrPrintf("gross error removed in %d of %d runs; ",
+                     m.runs_gross_error_removed, m.runs_with_gross_error);
   }
-  out << Line("false alarm in %d of %d runs (%.1f %%, predicted %.1f %% "
-              "for %.0f w-tests); mean MDB %.2f mgon\n",
-              m.runs_with_false_alarm, n, 100.0 * m.runs_with_false_alarm / n,
-              100.0 * predicted, m.mean_w_tests, m.mean_mdb_mgon);
+  out << StrPrintf(
+      "false alarm in %d of %d runs (%.1f %%, predicted %.1f %% "
+      "for %.0f w-tests); mean MDB %.2f mgon\n",
+      m.runs_with_false_alarm, n, 100.0 * m.runs_with_false_alarm / n,
+      100.0 * predicted, m.mean_w_tests, m.mean_mdb_mgon);
   return {{"runs", n},
           {"alpha0", alpha0},
           {"runs_with_gross_error", m.runs_with_gross_error},
@@ -99,19 +92,20 @@ nlohmann::json SnoopingSummary(const MethodStats& m, std::ostream& out) {
 // One method's lines of the report and its object under "methods" of the
 // JSON (docs/results.md).
 nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
-  out << Line("  %-8s pooled: n %d, mean %9.3f, SD %7.3f  (mean a priori "
-              "sigma %.3f)\n",
-              MethodName(m.method), m.error.count, m.error.mean_mgon,
-              m.error.sd_mgon, m.mean_predicted_sigma_mgon);
+  out << StrPrintf(
+      "  %-8s pooled: n %d, mean %9.3f, SD %7.3f  (mean a priori "
+      "sigma %.3f)\n",
+      MethodName(m.method), m.error.count, m.error.mean_mgon, m.error.sd_mgon,
+      m.mean_predicted_sigma_mgon);
   nlohmann::json jm;
   jm["error_mgon"] = {{"mean", m.error.mean_mgon},
                       {"sd", m.error.sd_mgon},
                       {"count", m.error.count}};
   nlohmann::json bt = nlohmann::json::array();
   for (const DirectionErrorStats& d : m.by_transfer) {
-    out << Line("           %s -> %s: n %d, mean %9.3f, SD %7.3f\n",
-                d.from.c_str(), d.to.c_str(), d.error.count, d.error.mean_mgon,
-                d.error.sd_mgon);
+    out << StrPrintf("           %s -> %s: n %d, mean %9.3f, SD %7.3f\n",
+                     d.from.c_str(), d.to.c_str(), d.error.count,
+                     d.error.mean_mgon, d.error.sd_mgon);
     bt.push_back({{"from", d.from},
                   {"to", d.to},
                   {"mean", d.error.mean_mgon},
@@ -131,12 +125,13 @@ nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
   // azt process) and runs with warnings only; on clean data the status
   // is "ok" in about 1 - alpha_fw (5 %) of the runs.
   if (m.runs_processed > 0) {
-    out << Line("           model tests: ok in %d, warnings in %d, "
-                "rejected (exit 3) in %d of %d runs\n",
-                m.runs_processed - m.runs_with_warnings - m.runs_model_rejected,
-                m.runs_with_warnings, m.runs_model_rejected, m.runs_processed);
+    out << StrPrintf(
+        "           model tests: ok in %d, warnings in %d, "
+        "rejected (exit 3) in %d of %d runs\n",
+        m.runs_processed - m.runs_with_warnings - m.runs_model_rejected,
+        m.runs_with_warnings, m.runs_model_rejected, m.runs_processed);
     if (!m.rejections.empty()) {
-      out << Line("           e.g. %s\n", m.rejections[0].c_str());
+      out << StrPrintf("           e.g. %s\n", m.rejections[0].c_str());
     }
   }
   jm["model_tests"] = {{"runs", m.runs_processed},
@@ -146,8 +141,8 @@ nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
   jm["failed_sets"] = m.failed_sets;
   jm["failures"] = m.failures;
   if (m.failed_sets > 0) {
-    out << Line("           %d set(s) failed, e.g. %s\n", m.failed_sets,
-                m.failures.empty() ? "" : m.failures[0].c_str());
+    out << StrPrintf("           %d set(s) failed, e.g. %s\n", m.failed_sets,
+                     m.failures.empty() ? "" : m.failures[0].c_str());
   }
   return jm;
 }
@@ -175,12 +170,13 @@ int RunMonteCarloCommand(const std::vector<std::string>& positional,
   if (StderrIsTerminal()) options.progress = &DrawProgress;
   const MonteCarloResult r = RunMonteCarlo(scenario, options);
 
-  ctx.out << Line("Monte Carlo of '%s': %d runs, seeds %llu..%llu, %d "
-                  "thread(s), %.1f s (%.2f runs/s)\n",
-                  scenario.name.c_str(), r.runs,
-                  static_cast<unsigned long long>(r.base_seed),
-                  static_cast<unsigned long long>(r.base_seed + r.runs - 1),
-                  options.threads, r.wall_s, r.runs / r.wall_s)
+  ctx.out << StrPrintf(
+                 "Monte Carlo of '%s': %d runs, seeds %llu..%llu, %d "
+                 "thread(s), %.1f s (%.2f runs/s)\n",
+                 scenario.name.c_str(), r.runs,
+                 static_cast<unsigned long long>(r.base_seed),
+                 static_cast<unsigned long long>(r.base_seed + r.runs - 1),
+                 options.threads, r.wall_s, r.runs / r.wall_s)
           << "orientation offset error (estimated - true), mgon:\n";
   nlohmann::json j;
   j["scenario"] = scenario.name;

@@ -12,10 +12,11 @@
 #include <utility>
 
 #include "estimator/batch/problem.h"
-#include "estimator/stats/chi_square.h"
 #include "estimator/combination_tests.h"
 #include "estimator/report/plot_data.h"
+#include "estimator/stats/chi_square.h"
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
@@ -31,19 +32,11 @@ constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 constexpr const char* kAxisColours[3] = {"#1f77b4", "#2ca02c", "#d62728"};
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 
-std::string F(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string F(const char* fmt, ...) {
-  char buf[512];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof(buf), fmt, args);
-  va_end(args);
-  return buf;
-}
-
 // A number for a data column: %.9g, "nan" for a non-finite value (gnuplot
 // reads it as undefined and skips the point).
-std::string N(double v) { return std::isfinite(v) ? F("%.9g", v) : "nan"; }
+std::string N(double v) {
+  return std::isfinite(v) ? StrPrintf("%.9g", v) : "nan";
+}
 
 std::string Q(const std::string& s) { return GnuplotQuote(s); }
 
@@ -150,7 +143,7 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
     << "# w = the correlated w-test of the transfer in the station "
        "combination (Euler methods; nan: untestable or batch); flags: bit 1 "
        "flagged and removed, |w| > "
-    << F("%.2f", k) << " (family-wise alpha 5 %"
+    << StrPrintf("%.2f", k) << " (family-wise alpha 5 %"
     << "), bit 2 a reading of it removed by data snooping (batch)\n"
     << "# one block per direction (gnuplot index), in the order of the key\n"
     << "# columns: set_no x residual_" << u.small_unit << " sigma_"
@@ -167,11 +160,11 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
     const DirectionResiduals test = ComputeDirectionResiduals(ts, d.mean_rad);
     const int nflagged = static_cast<int>(ts.size()) - test.accepted;
     const std::string mean_gon =
-        F(u.large_fmt, u.Large(WrapRadSymmetric(test.mean_rad))) + " " +
+        StrPrintf(u.large_fmt, u.Large(WrapRadSymmetric(test.mean_rad))) + " " +
         u.large_unit;
     o << "# block " << di << ": " << dir_name << ", n " << ts.size() << " ("
       << nflagged << " flagged), mean of the unflagged " << mean_gon << ", SD "
-      << F("%.3f", test.sd_mgon * ks) << " " << u.small_unit << "\n";
+      << StrPrintf("%.3f", test.sd_mgon * ks) << " " << u.small_unit << "\n";
     const double x_shift =
         ndir > 1 ? 0.24 * (di - 0.5 * (ndir - 1)) / (ndir - 1) : 0.0;
     for (std::size_t i = 0; i < ts.size(); ++i) {
@@ -195,8 +188,8 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
          << Colour(di) << "' title "
          << Q(d.from + " → " + d.to + ": n " + std::to_string(ts.size()) +
               (nflagged ? " (" + std::to_string(nflagged) + " flagged)" : "") +
-              ", mean " + mean_gon + ", SD " + F("%.2f", test.sd_mgon * ks) +
-              " " + u.small_unit);
+              ", mean " + mean_gon + ", SD " +
+              StrPrintf("%.2f", test.sd_mgon * ks) + " " + u.small_unit);
   }
   if (rows == 0) {
     PlotResult none;
@@ -207,12 +200,13 @@ PlotResult OffsetsPlot(const std::string& dir, const ProcessResult& r,
   if (any_residual_flag) {
     plot << ", \\\n     '' using 2:((int($6) & 1) ? $3 : 1/0) with points "
             "pt 12 ps 3 lw 2 lc rgb '#ff7f0e' title "
-         << Q(F("flagged: |w| > %.2f (transfer w-test, family-wise α %g %%)",
-                k, 5.0));
+         << Q(StrPrintf(
+                "flagged: |w| > %.2f (transfer w-test, family-wise α %g %%)", k,
+                5.0));
   } else {
     plot << ", \\\n     keyentry with points pt 12 ps 0 lc rgb '#ff7f0e' "
             "title "
-         << Q(F("none with |w| > %.2f (family-wise α %g %%)", k, 5.0));
+         << Q(StrPrintf("none with |w| > %.2f (family-wise α %g %%)", k, 5.0));
   }
   if (r.batch) {
     if (any_snooped) {
@@ -260,7 +254,7 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
     << "), paper Fig. 7\n"
     << "# misclosure = sum of the orientation offsets of the loop (0 without "
        "error); w = misclosure / sigma; flagged: |w| > "
-    << F("%.2f", k) << "\n"
+    << StrPrintf("%.2f", k) << "\n"
     << "# one block per loop (gnuplot index), in the order of the key\n"
     << "# columns: set_no x misclosure_" << u.small_unit << " sigma_"
     << u.small_unit << " w flagged set loop\n";
@@ -270,8 +264,8 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
     const MisclosureStats st = ComputeMisclosureStats(paths[pi].loops);
     const double mean = u.Small(st.mean_rad), sd = u.Small(st.sd_rad);
     o << "# block " << pi << ": " << paths[pi].path << ", n " << st.count
-      << ", mean " << F("%.3f", mean) << " " << u.small_unit << ", SD "
-      << F("%.3f", sd) << " " << u.small_unit << "\n";
+      << ", mean " << StrPrintf("%.3f", mean) << " " << u.small_unit << ", SD "
+      << StrPrintf("%.3f", sd) << " " << u.small_unit << "\n";
     const double x_shift =
         np > 1 ? 0.24 * (pi - 0.5 * (np - 1)) / (np - 1) : 0.0;
     for (const LoopMisclosure* l : paths[pi].loops) {
@@ -290,17 +284,17 @@ PlotResult LoopsPlot(const std::string& dir, const ProcessResult& r,
          << " using 2:3:4 with yerrorbars pt 7 ps 1.1 lw 1.2 lc rgb '"
          << Colour(pi) << "' title "
          << Q(paths[pi].path + ": n " + std::to_string(st.count) + ", mean " +
-              F("%.2f", mean) + " " + u.small_unit + ", SD " + F("%.2f", sd) +
-              " " + u.small_unit);
+              StrPrintf("%.2f", mean) + " " + u.small_unit + ", SD " +
+              StrPrintf("%.2f", sd) + " " + u.small_unit);
   }
   plot << ", \\\n     0 with lines lc rgb 'black' lw 1 notitle";
   if (any_flag) {
     plot << ", \\\n     '' using 2:($6 > 0 ? $3 : 1/0) with points pt 12 "
             "ps 3 lw 2 lc rgb '#ff7f0e' title "
-         << Q(F("flagged: |w| > %.2f (family-wise α %g %%)", k, 5.0));
+         << Q(StrPrintf("flagged: |w| > %.2f (family-wise α %g %%)", k, 5.0));
   } else {
     plot << ", \\\n     keyentry with points pt 12 ps 0 title "
-         << Q(F("none with |w| > %.2f (family-wise α %g %%)", k, 5.0));
+         << Q(StrPrintf("none with |w| > %.2f (family-wise α %g %%)", k, 5.0));
   }
   PlotSpec spec;
   spec.name = "loops";
@@ -377,9 +371,9 @@ PlotResult AllanOverlayPlot(const std::string& dir, const std::string& log_name,
          << " with linespoints pt 7 ps 0.5 lw 1.5 lc rgb '" << kAxisColours[a]
          << "' title "
          << Q(std::string(kAxisNames[a]) + ": ARW " +
-              F("%.4f", x.arw_deg_per_h_per_sqrt_hz) + " deg/h/√Hz, BI " +
-              F("%.4f", x.bi_min_deg_per_h) + " deg/h" +
-              (x.bi_min_at_grid_end ? " (upper bound)" : ""));
+              StrPrintf("%.4f", x.arw_deg_per_h_per_sqrt_hz) +
+              " deg/h/√Hz, BI " + StrPrintf("%.4f", x.bi_min_deg_per_h) +
+              " deg/h" + (x.bi_min_at_grid_end ? " (upper bound)" : ""));
   }
   plot << ", \\\n     keyentry with filledcurves fs transparent solid 0.3 "
           "lc rgb 'gray50' title "
@@ -413,15 +407,16 @@ PlotResult AllanAxisPlot(const std::string& dir, const std::string& log_name,
        << "' title " << Q(std::string("σ(τ), gyro ") + kAxisNames[a])
        << ", \\\n     arw / sqrt(x) with lines dt 2 lw 1.5 lc rgb 'black' "
           "title "
-       << Q("ARW N = σ(1 s) = " + F("%.4f", arw) + " deg/h/√Hz (" +
-            F("%.5f", ArwDegPerHPerSqrtHzToDegPerSqrtH(arw)) +
+       << Q("ARW N = σ(1 s) = " + StrPrintf("%.4f", arw) + " deg/h/√Hz (" +
+            StrPrintf("%.5f", ArwDegPerHPerSqrtHzToDegPerSqrtH(arw)) +
             " deg/√h): slope −1/2 line N/√τ")
        << ", \\\n     adev_min with lines dt 4 lw 1.5 lc rgb '#ff7f0e' "
           "title "
-       << Q("BI = σ_min / 0.664 = " + F("%.4f", x.bi_min_deg_per_h) +
+       << Q("BI = σ_min / 0.664 = " + StrPrintf("%.4f", x.bi_min_deg_per_h) +
             " deg/h" + (x.bi_min_at_grid_end ? " (upper bound)" : "") +
-            ": flat line at σ_min = " + F("%.4f", x.adev_min_deg_per_h) +
-            " deg/h, τ = " + F("%g", x.bi_min_tau_s) + " s")
+            ": flat line at σ_min = " +
+            StrPrintf("%.4f", x.adev_min_deg_per_h) +
+            " deg/h, τ = " + StrPrintf("%g", x.bi_min_tau_s) + " s")
        << ", \\\n     '' index 1 every ::" << a << "::" << a
        << " using 2:3 with points pt 6 ps 2.5 lw 2 lc rgb 'black' title "
           "'ARW read-out (τ = 1 s)'"
@@ -487,8 +482,9 @@ PlotResult PsdPlot(const std::string& dir, const std::string& log_name,
          << N(2.0 * arw * arw) << " with lines dt 2 lw 1.5 lc rgb '"
          << kAxisColours[a] << "' title "
          << Q(std::string("white level of ") + kAxisNames[a] + " in " +
-              F("%g", psd_band_low_hz) + "–" + F("%g", psd_band_high_hz) +
-              " Hz: 2 ARW², ARW = " + F("%.4f", arw) + " deg/h/√Hz");
+              StrPrintf("%g", psd_band_low_hz) + "–" +
+              StrPrintf("%g", psd_band_high_hz) +
+              " Hz: 2 ARW², ARW = " + StrPrintf("%.4f", arw) + " deg/h/√Hz");
   }
   PlotSpec spec;
   spec.name = "psd";
@@ -520,7 +516,7 @@ std::vector<PlotResult> WriteAllanPlots(
     const std::string& dir, const std::string& log_name, const AllanResult& r,
     double confidence_level, const PsdResult* psd, double psd_band_low_hz,
     double psd_band_high_hz) {
-  const std::string ci = F("%.1f %%", 100.0 * confidence_level);
+  const std::string ci = StrPrintf("%.1f %%", 100.0 * confidence_level);
   std::vector<PlotResult> plots = {
       AllanOverlayPlot(dir, log_name, r, ci, AllanData(log_name, r, ci))};
   for (int a = 0; a < 3; ++a) {
@@ -599,13 +595,14 @@ std::vector<PlotResult> WriteMonteCarloPlots(const std::string& dir,
     if (sigma_pred > 0.0) {
       plot << ", \\\n     '' index 1 using 1:2 with lines lw 2 lc rgb "
               "'#d62728' title "
-           << Q("N(0, " + F("%.3f", sigma_pred) + " mgon): " + sigma_kind);
+           << Q("N(0, " + StrPrintf("%.3f", sigma_pred) +
+                " mgon): " + sigma_kind);
     }
     if (sd > 0.0) {
       plot << ", \\\n     '' index 1 using 1:3 with lines lw 2 dt 2 lc rgb "
               "'black' title "
-           << Q("N(mean " + F("%.3f", mean) + ", SD " + F("%.3f", sd) +
-                " mgon): empirical");
+           << Q("N(mean " + StrPrintf("%.3f", mean) + ", SD " +
+                StrPrintf("%.3f", sd) + " mgon): empirical");
     }
     PlotSpec spec;
     spec.name = "montecarlo_" + method;

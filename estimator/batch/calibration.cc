@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
@@ -19,12 +20,6 @@ Eigen::MatrixXd CalibrationResult::Correlation() const {
 }
 
 namespace {
-
-std::string Num(double v, const char* fmt) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 [[noreturn]] void Refuse(const CampaignData& c, const std::string& what) {
   throw InputError(c.name.empty() ? "campaign" : c.name, 0, what);
@@ -94,9 +89,9 @@ std::string EpsilonAdvice(const std::vector<CalibrationPose>& poses) {
   }
   return "the " + std::to_string(poses.size()) +
          " poses with AC readings are tilted by at most " +
-         Num(RadToGon(tilt), "%.3f") +
-         " gon and sighted at V = " + Num(RadToGon(vmin), "%.3f") + ".." +
-         Num(RadToGon(vmax), "%.3f") +
+         StrPrintf("%.3f", RadToGon(tilt)) +
+         " gon and sighted at V = " + StrPrintf("%.3f", RadToGon(vmin)) + ".." +
+         StrPrintf("%.3f", RadToGon(vmax)) +
          " gon; epsilon needs readings with the platform tilted by a few "
          "degrees towards and away from the line of sight, or zenith angles "
          "away from 100 gon";
@@ -141,12 +136,13 @@ void CheckKnownStationRead(const CampaignData& c) {
 void NoteReplacedValues(const CampaignData& c, CalibrationResult& out) {
   if (c.delta_rad) {
     out.messages.push_back(
-        "imu_to_gap1_offset_gon " + Num(RadToGon(*c.delta_rad), "%.5f") +
+        "imu_to_gap1_offset_gon " + StrPrintf("%.5f", RadToGon(*c.delta_rad)) +
         " gon of the campaign is not used: azt calibrate estimates delta");
   }
   if (c.epsilon_rad && *c.epsilon_rad != 0.0) {
     out.messages.push_back(
-        "imu_to_gap1_tilt_mgon " + Num(RadToMgon(*c.epsilon_rad), "%.3f") +
+        "imu_to_gap1_tilt_mgon " +
+        StrPrintf("%.3f", RadToMgon(*c.epsilon_rad)) +
         " mgon of the campaign is not used: azt calibrate estimates epsilon");
   }
   if (c.imu.gyro_scale_ppm > 0.0) {
@@ -179,9 +175,9 @@ BatchOptions CalibrationBatchOptions(const CampaignData& c,
           " not determined, fixed at 0 ppm: the largest rotation about the "
           "IMU " +
           "xyz"[i] + " axis between two static periods is " +
-          Num(RadToGon(out.max_ride_rotation_rad(i)), "%.2f") +
+          StrPrintf("%.2f", RadToGon(out.max_ride_rotation_rad(i))) +
           " gon (at least " +
-          Num(RadToGon(options.min_axis_rotation_rad), "%.1f") +
+          StrPrintf("%.1f", RadToGon(options.min_axis_rotation_rad)) +
           " gon needed): " + AxisAdvice(i) +
           ", with static periods before and after");
     }
@@ -208,8 +204,8 @@ BatchResult SolveFixingUndetermined(CampaignData& c,
         !(r.epsilon_sigma_rad <= options.max_epsilon_sigma_rad)) {
       out.messages.push_back(
           "epsilon not determined (sigma " +
-          Num(RadToMgon(r.epsilon_sigma_rad), "%.1f") + " mgon > " +
-          Num(RadToMgon(options.max_epsilon_sigma_rad), "%.1f") +
+          StrPrintf("%.1f", RadToMgon(r.epsilon_sigma_rad)) + " mgon > " +
+          StrPrintf("%.1f", RadToMgon(options.max_epsilon_sigma_rad)) +
           " mgon), fixed at 0 mgon: " + EpsilonAdvice(Poses(c, r)));
       c.epsilon_rad = 0.0;
       again = true;
@@ -217,11 +213,11 @@ BatchResult SolveFixingUndetermined(CampaignData& c,
     for (int i = 0; i < 3 && r.scale_estimated; ++i) {
       if (r.scale_axis_estimated[i] &&
           !(r.scale_sigma(i) <= options.max_scale_sigma)) {
-        out.messages.push_back(std::string("gyro scale ") + "xyz"[i] +
-                               " not determined (sigma " +
-                               Num(r.scale_sigma(i) * 1e6, "%.0f") + " ppm > " +
-                               Num(options.max_scale_sigma * 1e6, "%.0f") +
-                               " ppm), fixed at 0 ppm: " + AxisAdvice(i));
+        out.messages.push_back(
+            std::string("gyro scale ") + "xyz"[i] + " not determined (sigma " +
+            StrPrintf("%.0f", r.scale_sigma(i) * 1e6) + " ppm > " +
+            StrPrintf("%.0f", options.max_scale_sigma * 1e6) +
+            " ppm), fixed at 0 ppm: " + AxisAdvice(i));
         opt.scale_axis_fixed[i] = true;
         again = true;
       }

@@ -7,18 +7,13 @@
 
 #include "estimator/batch/problem.h"
 #include "estimator/stats/chi_square.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
 namespace azt {
 namespace batch {
 namespace {
-
-std::string Fmt(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 std::string RestText(int period) {
   return period >= 0 ? "rest " + std::to_string(period + 1) : std::string();
@@ -183,7 +178,7 @@ SnoopingStop CheckSnoopingStop(
     same += (s == set && st == station);
     same_set |= s == set;
   }
-  const std::string w_text = Fmt("%.1f", w);
+  const std::string w_text = StrPrintf("%.1f", w);
   if (same + 1 > kMaxRemovedPerOccupation) {
     stop.stopped = true;
     stop.rule = "per_station";
@@ -207,7 +202,8 @@ SnoopingStop CheckSnoopingStop(
     stop.stopped = true;
     stop.rule = "w_after_removal";
     stop.message = "after removing " + std::to_string(removed.size()) +
-                   " reading(s), |w| is still " + Fmt("%.1f", std::abs(w)) +
+                   " reading(s), |w| is still " +
+                   StrPrintf("%.1f", std::abs(w)) +
                    " > 10 in the same set (station " + station + " in set " +
                    set + "): a systematic error of the set, not a blunder";
   }
@@ -269,11 +265,12 @@ void AddDirectRejections(const BatchResult& r, std::vector<Finding>* out) {
     f.message = std::to_string(io.excluded.size()) + " of the " +
                 std::to_string(io.readings) + " readings of station " +
                 io.station + " in " + RestText(io.period) + " of set " +
-                io.set + " deviate by up to " + Fmt("%.4f", worst_gon) +
+                io.set + " deviate by up to " + StrPrintf("%.4f", worst_gon) +
                 " gon from the others (expected <= 10 x " +
-                Fmt("%.2f", RadToMgon(io.sigma_d_rad)) +
+                StrPrintf("%.2f", RadToMgon(io.sigma_d_rad)) +
                 " mgon): the occupation is inconsistent, those readings were "
-                "left out of the adjustment; " + first + LikelyCausesText();
+                "left out of the adjustment; " +
+                first + LikelyCausesText();
     rejected.push_back(f);
   }
   // 2. w-tests still beyond the critical value (stop, or snooping off).
@@ -293,11 +290,13 @@ void AddDirectRejections(const BatchResult& r, std::vector<Finding>* out) {
       f.station = worst->station;
       f.where = ReadingPlace(worst->source_file, worst->source_line,
                              worst->time_s);
-      f.message = std::to_string(beyond) +
-                  " AC reading(s) still beyond the w-test's critical value " +
-                  Fmt("%.2f", r.w_critical) + " after data snooping; worst w = " +
-                  Fmt("%.1f", worst->w) + " (residual " +
-                  Fmt("%.2f", RadToMgon(worst->residual_rad)) + " mgon)";
+      f.message =
+          std::to_string(beyond) +
+          " AC reading(s) still beyond the w-test's critical value " +
+          StrPrintf("%.2f", r.w_critical) +
+          " after data snooping; worst w = " + StrPrintf("%.1f", worst->w) +
+          " (residual " + StrPrintf("%.2f", RadToMgon(worst->residual_rad)) +
+          " mgon)";
       rejected.push_back(f);
     }
   }
@@ -349,10 +348,10 @@ GroupOutcome AddGroupFindings(const GroupTestSummary& gt,
         g.kind == ResidualGroupKind::kAcStation
             ? "the AC readings of station " + g.station
             : "the IMU residuals (gyro, levelling) of set " + g.set;
-    const std::string stat = "variance factor " + Fmt("%.3g", g.variance_factor) +
-                             " (redundancy " + Fmt("%.1f", g.redundancy) +
-                             ", critical " + Fmt("%.3g", g.critical) + "; " +
-                             family + ")";
+    const std::string stat =
+        "variance factor " + StrPrintf("%.3g", g.variance_factor) +
+        " (redundancy " + StrPrintf("%.1f", g.redundancy) + ", critical " +
+        StrPrintf("%.3g", g.critical) + "; " + family + ")";
     if (g.variance_factor > kModelErrorVarianceFactor) {
       f.severity = FindingSeverity::kModelRejected;
       f.message = what + " are inconsistent as a whole: " + stat +
@@ -406,9 +405,10 @@ void AddGlobalTestFinding(const BatchResult& r, const std::string& family,
         f.severity = FindingSeverity::kWarning;
         f.check = "global_test";
         f.message = "noise level off: global variance factor s0^2 = " +
-                    Fmt("%.3g", r.variance_factor) + " (dof " +
-                    Fmt("%.0f", dof) + ", critical " + Fmt("%.3g", q / dof) +
-                    "; " + family + ") while no group stands out; sigmas "
+                    StrPrintf("%.3g", r.variance_factor) + " (dof " +
+                    StrPrintf("%.0f", dof) + ", critical " +
+                    StrPrintf("%.3g", q / dof) + "; " + family +
+                    ") while no group stands out; sigmas "
                     "rescaled, see below";
         warnings.push_back(f);
       }
@@ -417,7 +417,7 @@ void AddGlobalTestFinding(const BatchResult& r, const std::string& family,
       f.severity = FindingSeverity::kModelRejected;
       f.check = "global_test";
       f.message = "global variance factor s0^2 = " +
-                  Fmt("%.3g", r.variance_factor) +
+                  StrPrintf("%.3g", r.variance_factor) +
                   " is beyond a noise level (> 4); " + LikelyCausesText();
       rejected.push_back(f);
     }
@@ -441,8 +441,8 @@ void AddRescaling(const BatchResult& r, const GroupOutcome& outcome,
       f.check = "group_rescaled";
       f.station = station;
       f.message = "sigma of the AC readings of station " + station +
-                  " rescaled by s_g = sqrt(" + Fmt("%.3g", s2) + ") = " +
-                  Fmt("%.3f", std::sqrt(s2)) +
+                  " rescaled by s_g = sqrt(" + StrPrintf("%.3g", s2) +
+                  ") = " + StrPrintf("%.3f", std::sqrt(s2)) +
                   " (only this group is off, the IMU groups pass: the other "
                   "sigmas stay, no global s0); the stations' and transfers' "
                   "sigmas propagate it, report and result.json give both";
@@ -453,8 +453,9 @@ void AddRescaling(const BatchResult& r, const GroupOutcome& outcome,
     Finding f;
     f.severity = FindingSeverity::kWarning;
     f.check = "sigma_rescaled";
-    f.message = "sigmas rescaled by s0 = sqrt(" + Fmt("%.3g", r.variance_factor) +
-                ") = " + Fmt("%.3f", *sigma_scale) +
+    f.message = "sigmas rescaled by s0 = sqrt(" +
+                StrPrintf("%.3g", r.variance_factor) +
+                ") = " + StrPrintf("%.3f", *sigma_scale) +
                 "; report and result.json give both the a-priori and the "
                 "rescaled sigma";
     warnings.push_back(f);
@@ -480,8 +481,9 @@ void AddNotes(const BatchResult& r, const GroupOutcome& outcome,
       f.set = worst_group->set;
       f.station = worst_group->station;
       f.message = "worst residual group: variance factor " +
-                  Fmt("%.3g", worst_group->variance_factor) + " (critical " +
-                  Fmt("%.3g", worst_group->critical) + ")";
+                  StrPrintf("%.3g", worst_group->variance_factor) +
+                  " (critical " + StrPrintf("%.3g", worst_group->critical) +
+                  ")";
       notes.push_back(f);
     }
   }
@@ -494,8 +496,8 @@ void AddNotes(const BatchResult& r, const GroupOutcome& outcome,
     f.station = o.station;
     f.where = ReadingPlace(o.source_file, o.source_line, o.time_s) + ", " +
               RestText(o.period);
-    f.message = "removed by data snooping: w = " + Fmt("%.1f", o.w) +
-                ", residual " + Fmt("%.2f", RadToMgon(o.residual_rad)) +
+    f.message = "removed by data snooping: w = " + StrPrintf("%.1f", o.w) +
+                ", residual " + StrPrintf("%.2f", RadToMgon(o.residual_rad)) +
                 " mgon";
     notes.push_back(f);
   }
@@ -539,10 +541,11 @@ void AddBatchFindings(const BatchResult& r, ProcessResult* p,
   *sigma_scale = 1.0;
   std::vector<Finding> rejected, warnings, notes;
   const GroupTestSummary& gt = r.group_tests;
-  const std::string family =
-      "family-wise alpha " + Fmt("%g", gt.alpha_family * 100.0) + " % over " +
-      std::to_string(gt.tests) + " tests (global + groups), each at " +
-      Fmt("%.3g", gt.alpha_test * 100.0) + " %";
+  const std::string family = "family-wise alpha " +
+                             StrPrintf("%g", gt.alpha_family * 100.0) +
+                             " % over " + std::to_string(gt.tests) +
+                             " tests (global + groups), each at " +
+                             StrPrintf("%.3g", gt.alpha_test * 100.0) + " %";
   AddDirectRejections(r, &rejected);
   GroupOutcome outcome = AddGroupFindings(gt, family, &rejected, &warnings);
   AddGlobalTestFinding(r, family, &outcome, &rejected, &warnings);

@@ -9,6 +9,7 @@
 #include "estimator/euler/alignment.h"
 #include "estimator/euler/euler_integration.h"
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
 #include "models/conventions.h"
@@ -25,21 +26,7 @@ const StationPrior* FindStation(const CampaignData& c, const std::string& n) {
 }
 
 // An angle in mgon with one decimal, for messages.
-std::string MgonText(double rad) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.1f", RadToMgon(rad));
-  return buf;
-}
-
-// Circular mean of angles (rad).
-double CircularMean(const std::vector<double>& a) {
-  double s = 0.0, c = 0.0;
-  for (double x : a) {
-    s += std::sin(x);
-    c += std::cos(x);
-  }
-  return std::atan2(s, c);
-}
+std::string MgonText(double rad) { return StrPrintf("%.1f", RadToMgon(rad)); }
 
 // Azimuth of the line of sight in autocollimation for the attitude, per the
 // method (see transfer.h).
@@ -305,7 +292,7 @@ HeadingTrack AlignAndIntegrate(const CampaignData& campaign,
                                      campaign.epsilon_rad.value_or(0.0),
                                      a.v_rad));
     }
-    heading = CircularMean(h);
+    heading = CircularMeanRad(h);
     alignment->heading_source =
         "external azimuth (station " + o0.station + ")";
   } else {
@@ -486,7 +473,7 @@ SetResult ProcessSet(const CampaignData& campaign, const SetData& set,
                                       epsilon_rad, a.v_rad) -
                    a.hz_rad);
     }
-    o_rad[j] = CircularMean(oi);
+    o_rad[j] = CircularMeanRad(oi);
     CheckOccupationSpread(campaign, set, occ[j], oi, &r.findings);
   }
   r.transfers = TransfersBetween(set, occ, o_rad, track);

@@ -11,6 +11,7 @@
 #include "estimator/combination_tests.h"
 #include "estimator/euler/euler_integration.h"
 #include "estimator/pipeline.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/conventions.h"
 #include "models/imu_noise.h"
@@ -74,17 +75,12 @@ double AdjustedHeadingChange(const SetData& s, const SetEstimate& e,
 void AppendBatchSettings(
     const CampaignData& data, const BatchResult& r,
     std::vector<std::pair<std::string, std::string>>* settings) {
-  auto num = [](const char* fmt, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), fmt, v);
-    return std::string(buf);
-  };
   // "value fixed" or "value estimated, sigma s mgon".
   auto parameter = [&](const char* fmt, double value, bool estimated,
                        double sigma_rad) {
-    return num(fmt, value) +
+    return StrPrintf(fmt, value) +
            (estimated ? " estimated, sigma " +
-                            num("%.3f", RadToMgon(sigma_rad)) + " mgon"
+                            StrPrintf("%.3f", RadToMgon(sigma_rad)) + " mgon"
                       : std::string(" fixed"));
   };
   auto& st = *settings;
@@ -100,17 +96,19 @@ void AppendBatchSettings(
                   drift ? "Gauss-Markov drift (bias segments)"
                         : "one constant bias per set");
   st.emplace_back("latitude_deg",
-                  num("%.6f", RadToDeg(data.site.latitude_rad)));
+                  StrPrintf("%.6f", RadToDeg(data.site.latitude_rad)));
   st.emplace_back("arw_deg_per_h_per_sqrt_hz",
-                  num("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
-  st.emplace_back("ac_sigma_mgon", num("%g", RadToMgon(data.ac_sigma_rad)));
+                  StrPrintf("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
+  st.emplace_back("ac_sigma_mgon",
+                  StrPrintf("%g", RadToMgon(data.ac_sigma_rad)));
   st.emplace_back("imu_to_gap1_offset_gon",
                   parameter("%.5f", RadToGon(r.delta_rad), r.delta_estimated,
                             r.delta_sigma_rad));
   st.emplace_back("imu_to_gap1_tilt_mgon",
                   parameter("%.3f", RadToMgon(r.epsilon_rad),
                             r.epsilon_estimated, r.epsilon_sigma_rad));
-  st.emplace_back("batch variance factor", num("%.4f", r.variance_factor));
+  st.emplace_back("batch variance factor",
+                  StrPrintf("%.4f", r.variance_factor));
 }
 
 // The static periods of a set with their mean rates, specific forces and

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/errors.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
@@ -17,14 +18,8 @@ namespace {
 // 1 mgon = 10 cc (centicentigon, 1e-4 gon).
 constexpr double kCcPerMgon = 10.0;
 
-std::string Num(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
-
 // Matrix entries: 12 significant digits.
-std::string Entry(double v) { return Num("%.12g", v); }
+std::string Entry(double v) { return StrPrintf("%.12g", v); }
 
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -122,7 +117,7 @@ int CovarianceIndex(const batch::BatchResult& r, const std::string& name,
       "station " + name + " is estimated but has no covariance entry");
 }
 
-std::string Mgon(double rad) { return Num("%.4f", RadToMgon(rad)); }
+std::string Mgon(double rad) { return StrPrintf("%.4f", RadToMgon(rad)); }
 
 // The header lines on the datum (NetworkExport::header).
 std::vector<std::string> DatumHeader(const NetworkExport& e) {
@@ -134,8 +129,8 @@ std::vector<std::string> DatumHeader(const NetworkExport& e) {
   std::string d = "datum (known stations, not exported as results):";
   bool weighted = false;
   for (const DatumStation& s : e.datum) {
-    d += " " + s.station + " " + Num("%.9f", RadToGon(s.orientation_rad)) +
-         " gon " +
+    d += " " + s.station + " " +
+         StrPrintf("%.9f", RadToGon(s.orientation_rad)) + " gon " +
          (s.sigma_rad > 0.0 ? "sigma " + Mgon(s.sigma_rad) + " mgon"
                             : std::string("fixed"));
     weighted |= s.sigma_rad > 0.0;
@@ -309,7 +304,8 @@ std::string CovarianceCsv(const NetworkExport& ex) {
   o << "# azt covariance export for network adjustment, campaign '"
     << ex.campaign << "'\n"
     << "# batch adjustment, a-posteriori variance factor s0^2 = "
-    << Num("%.4f", ex.variance_factor) << " (covariance not scaled by it)\n";
+    << StrPrintf("%.4f", ex.variance_factor)
+    << " (covariance not scaled by it)\n";
   for (const std::string& h : ex.header) o << "# " << h << "\n";
   o << "# kind station: orientation o of the station (joint adjustment of all "
        "sets), azimuth of a line of sight = Hz + o, value in [0, 400) gon\n"
@@ -326,8 +322,8 @@ std::string CovarianceCsv(const NetworkExport& ex) {
     o << i + 1 << "," << CsvField(p.name) << "," << KindName(p.kind) << ","
       << CsvField(p.station) << "," << CsvField(p.set) << ","
       << CsvField(p.from) << "," << CsvField(p.to) << ","
-      << Num("%.9f", RadToGon(p.value_rad)) << ","
-      << Num("%.6f", RadToMgon(p.sigma_rad)) << "\n";
+      << StrPrintf("%.9f", RadToGon(p.value_rad)) << ","
+      << StrPrintf("%.6f", RadToMgon(p.sigma_rad)) << "\n";
   }
   o << "\ncovariance_mgon2";
   for (const ExportParameter& p : ex.parameters) o << "," << CsvField(p.name);
@@ -518,7 +514,7 @@ std::string GamaLocalXml(const AzimuthExport& az,
     o << "  <azimuth ";
     if (n != 1) o << "from=\"" << XmlEscape(a.from) << "\" ";
     o << "to=\"" << XmlEscape(a.to) << "\" val=\""
-      << Num("%.9f", RadToGon(a.azimuth_rad)) << "\" />\n";
+      << StrPrintf("%.9f", RadToGon(a.azimuth_rad)) << "\" />\n";
   }
   const double f = RadToMgon(1.0) * kCcPerMgon;
   const std::size_t band = n > 0 ? n - 1 : 0;
@@ -556,7 +552,7 @@ std::string Jag3dRefusal(const AzimuthExport& az, int* yaml_line) {
       if (std::abs(rho) <= kJag3dMaxCorrelation) continue;
       return "JAG3D: the azimuths " + az.azimuths[i].from + "->" +
              az.azimuths[i].to + " and " + az.azimuths[j].from + "->" +
-             az.azimuths[j].to + " are correlated (" + Num("%+.3f", rho) +
+             az.azimuths[j].to + " are correlated (" + StrPrintf("%+.3f", rho) +
              ") and the flat file carries no correlations; use "
              "gama-local.xml (with its cov-mat) or covariance.csv";
     }
@@ -580,11 +576,12 @@ std::string Jag3dDirections(const AzimuthExport& az,
   for (const std::string& h : az.header) o << "# " << h << "\n";
   o << "# the flat format carries no correlations: this file is written "
        "only for uncorrelated azimuths (|correlation| <= "
-    << Num("%.2f", kJag3dMaxCorrelation)
+    << StrPrintf("%.2f", kJag3dMaxCorrelation)
     << "); correlated ones go through gama-local.xml or covariance.csv\n";
   for (const AzimuthObservation& a : az.azimuths) {
-    o << a.from << " " << a.to << " " << Num("%.9f", RadToGon(a.azimuth_rad))
-      << " " << Num("%.9f", RadToGon(a.sigma_rad)) << "\n";
+    o << a.from << " " << a.to << " "
+      << StrPrintf("%.9f", RadToGon(a.azimuth_rad)) << " "
+      << StrPrintf("%.9f", RadToGon(a.sigma_rad)) << "\n";
   }
   return o.str();
 }

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "estimator/report/batch_report.h"
 #include "estimator/batch/problem.h"
+#include "estimator/report/batch_report.h"
 #include "estimator/report/plot_data.h"
-
+#include "io/text_format.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
@@ -17,12 +17,6 @@ namespace azt {
 namespace {
 
 constexpr double kArcsecPerDeg = 3600.0;
-
-std::string Fmt(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 std::string Join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
@@ -84,7 +78,7 @@ void WriteBatchTests(const batch::BatchResult& b, const AngleFormat& u,
                 100.0 * (1.0 - b.global_test.alpha), b.global_test.quantile,
                 b.global_test.passed ? "passed" : "REJECTED");
   out << line;
-  out << "  IMU-to-GAP1 offset " << Fmt(u.large_fmt, u.Large(b.delta_rad))
+  out << "  IMU-to-GAP1 offset " << StrPrintf(u.large_fmt, u.Large(b.delta_rad))
       << " " << u.large_unit;
   if (b.delta_estimated) {
     std::snprintf(line, sizeof(line), " +- %.2f %s (estimated)",
@@ -250,7 +244,7 @@ void WriteSetDetails(const ProcessResult& r, const SetResult& s,
     out << "FAILED\n  " << s.error << "\n";
     return;
   }
-  out << s.samples << " samples at " << Fmt("%.3f", s.rate_hz) << " Hz";
+  out << s.samples << " samples at " << StrPrintf("%.3f", s.rate_hz) << " Hz";
   if (s.preprocess.outliers > 0 || !s.preprocess.filter.empty()) {
     out << "; " << s.preprocess.outliers << " outliers replaced";
     if (!s.preprocess.filter.empty()) out << "; " << s.preprocess.filter;
@@ -260,12 +254,13 @@ void WriteSetDetails(const ProcessResult& r, const SetResult& s,
   for (std::size_t p = 0; p < s.static_periods.size(); ++p) {
     const StaticPeriodReport& sp = s.static_periods[p];
     const Eigen::Vector3d w = sp.mean_omega_ib_c_rad_s / DegPerHToRadPerS(1.0);
-    out << "    " << p + 1 << "  [" << Fmt("%.2f", sp.t0_s) << ", "
-        << Fmt("%.2f", sp.t1_s) << "] s  rate " << Fmt("%8.3f", w.x()) << " "
-        << Fmt("%8.3f", w.y()) << " " << Fmt("%8.3f", w.z()) << "  f "
-        << Fmt("%.5f", sp.mean_f_ib_c_m_s2.x()) << " "
-        << Fmt("%.5f", sp.mean_f_ib_c_m_s2.y()) << " "
-        << Fmt("%.5f", sp.mean_f_ib_c_m_s2.z());
+    out << "    " << p + 1 << "  [" << StrPrintf("%.2f", sp.t0_s) << ", "
+        << StrPrintf("%.2f", sp.t1_s) << "] s  rate "
+        << StrPrintf("%8.3f", w.x()) << " " << StrPrintf("%8.3f", w.y()) << " "
+        << StrPrintf("%8.3f", w.z()) << "  f "
+        << StrPrintf("%.5f", sp.mean_f_ib_c_m_s2.x()) << " "
+        << StrPrintf("%.5f", sp.mean_f_ib_c_m_s2.y()) << " "
+        << StrPrintf("%.5f", sp.mean_f_ib_c_m_s2.z());
     if (sp.readings > 0) {
       out << "  " << sp.readings << " readings (" << Join(sp.stations, ", ")
           << ")";
@@ -274,28 +269,32 @@ void WriteSetDetails(const ProcessResult& r, const SetResult& s,
   }
   const AlignmentReport& a = s.alignment;
   out << "  alignment on period " << a.period + 1 << " ("
-      << Fmt("%.1f", a.duration_s) << " s): gyro bias case "
-      << Fmt("%.4f", a.gyro_bias_c_rad_s.x() / DegPerHToRadPerS(1.0)) << " "
-      << Fmt("%.4f", a.gyro_bias_c_rad_s.y() / DegPerHToRadPerS(1.0)) << " "
-      << Fmt("%.4f", a.gyro_bias_c_rad_s.z() / DegPerHToRadPerS(1.0))
+      << StrPrintf("%.1f", a.duration_s) << " s): gyro bias case "
+      << StrPrintf("%.4f", a.gyro_bias_c_rad_s.x() / DegPerHToRadPerS(1.0))
+      << " "
+      << StrPrintf("%.4f", a.gyro_bias_c_rad_s.y() / DegPerHToRadPerS(1.0))
+      << " "
+      << StrPrintf("%.4f", a.gyro_bias_c_rad_s.z() / DegPerHToRadPerS(1.0))
       << " deg/h";
   if (r.method == Method::kEuler1d) {
     out << " (z only, earth rotation included)\n";
   } else {
-    out << "\n    roll " << Fmt("%.4f", RadToDeg(a.roll_rad))
-        << " deg, pitch " << Fmt("%.4f", RadToDeg(a.pitch_rad))
-        << " deg, heading " << Fmt(L, u.Large(a.heading_rad)) << lu
+    out << "\n    roll " << StrPrintf("%.4f", RadToDeg(a.roll_rad))
+        << " deg, pitch " << StrPrintf("%.4f", RadToDeg(a.pitch_rad))
+        << " deg, heading " << StrPrintf(L, u.Large(a.heading_rad)) << lu
         << " from " << a.heading_source << "\n";
   }
   out << "  transfers:\n";
   for (const TransferResult& t : s.transfers) {
     out << "    " << t.from << " -> " << t.to << "  ["
-        << Fmt("%.2f", t.t_from_s) << " -> " << Fmt("%.2f", t.t_to_s)
-        << " s]  heading change " << Fmt(L, u.Large(t.heading_change_rad))
-        << lu << "  offset " << Fmt(L, u.Large(t.orientation_offset_rad))
-        << lu << "  sigma " << Fmt("%.2f", u.Small(t.sigma_rad)) << su;
+        << StrPrintf("%.2f", t.t_from_s) << " -> "
+        << StrPrintf("%.2f", t.t_to_s) << " s]  heading change "
+        << StrPrintf(L, u.Large(t.heading_change_rad)) << lu << "  offset "
+        << StrPrintf(L, u.Large(t.orientation_offset_rad)) << lu << "  sigma "
+        << StrPrintf("%.2f", u.Small(t.sigma_rad)) << su;
     if (t.w_tested) {
-      out << "  w " << Fmt("%+.2f", t.w) << (t.flagged ? "  FLAGGED" : "");
+      out << "  w " << StrPrintf("%+.2f", t.w)
+          << (t.flagged ? "  FLAGGED" : "");
     } else if (r.method != Method::kBatch) {
       out << "  w untestable";
     }
@@ -303,9 +302,9 @@ void WriteSetDetails(const ProcessResult& r, const SetResult& s,
   }
   for (const LoopMisclosure& l : s.loops) {
     out << "  loop " << Join(l.stations, " -> ") << ": misclosure "
-        << Fmt("%.2f", u.Small(l.misclosure_rad)) << su << " (sigma "
-        << Fmt("%.2f", u.Small(l.sigma_rad)) << ")";
-    out << "  w " << Fmt("%+.2f", l.w) << (l.flagged ? "  FLAGGED" : "");
+        << StrPrintf("%.2f", u.Small(l.misclosure_rad)) << su << " (sigma "
+        << StrPrintf("%.2f", u.Small(l.sigma_rad)) << ")";
+    out << "  w " << StrPrintf("%+.2f", l.w) << (l.flagged ? "  FLAGGED" : "");
     out << "\n";
   }
 }
@@ -330,19 +329,20 @@ void WriteStations(const ProcessResult& r, const AngleFormat& u,
       out << "not determined (no transfer connects it to a known station)\n";
       continue;
     }
-    out << Fmt(u.large_fmt, u.Large(st.orientation_rad)) << lu;
+    out << StrPrintf(u.large_fmt, u.Large(st.orientation_rad)) << lu;
     if (st.known && st.sigma_rad == 0.0) {
       out << " (fixed datum)\n";
       continue;
     }
-    out << " +- " << Fmt("%.2f", u.Small(st.sigma_rad)) << su;
+    out << " +- " << StrPrintf("%.2f", u.Small(st.sigma_rad)) << su;
     if (r.sigma_scale != 1.0) {
       out << " a priori, +- "
-          << Fmt("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
-          << " rescaled (s0 = " << Fmt("%.3f", r.sigma_scale) << ")";
+          << StrPrintf("%.2f", u.Small(st.sigma_rad * r.sigma_scale)) << su
+          << " rescaled (s0 = " << StrPrintf("%.3f", r.sigma_scale) << ")";
     } else if (st.sigma_rescaled_rad > 0.0) {
-      out << " a priori, +- " << Fmt("%.2f", u.Small(st.sigma_rescaled_rad))
-          << su << " rescaled (per residual group)";
+      out << " a priori, +- "
+          << StrPrintf("%.2f", u.Small(st.sigma_rescaled_rad)) << su
+          << " rescaled (per residual group)";
     }
     out << (st.known ? " (known, adjusted)" : "") << "\n";
   }
@@ -357,8 +357,8 @@ void WriteTransferSummary(const ProcessResult& r, const AngleFormat& u,
   out << "\ntransfers per direction (orientation offset):\n";
   for (const DirectionSummary& d : r.summary) {
     out << "  " << d.from << " -> " << d.to << ": n " << d.count << ", mean "
-        << Fmt(u.large_fmt, u.Large(d.mean_rad)) << lu << ", SD "
-        << Fmt("%.2f", u.Small(d.sd_rad)) << su << "\n";
+        << StrPrintf(u.large_fmt, u.Large(d.mean_rad)) << lu << ", SD "
+        << StrPrintf("%.2f", u.Small(d.sd_rad)) << su << "\n";
   }
   if (!r.loops.empty()) {
     // The statistics of the loops plot (estimator/report/plot_data.h), over all.
@@ -366,9 +366,9 @@ void WriteTransferSummary(const ProcessResult& r, const AngleFormat& u,
     for (const LoopMisclosure& l : r.loops) loops.push_back(&l);
     const MisclosureStats st = ComputeMisclosureStats(loops);
     out << "  closed loops: n " << r.loops.size() << ", mean misclosure "
-        << Fmt("%.2f", u.Small(st.mean_rad)) << su;
+        << StrPrintf("%.2f", u.Small(st.mean_rad)) << su;
     if (r.loops.size() > 1) {
-      out << ", SD " << Fmt("%.2f", u.Small(st.sd_rad)) << su;
+      out << ", SD " << StrPrintf("%.2f", u.Small(st.sd_rad)) << su;
     }
     out << "\n";
   }
@@ -376,8 +376,8 @@ void WriteTransferSummary(const ProcessResult& r, const AngleFormat& u,
     for (const TransferResult& t : s.transfers) {
       if (!t.flagged) continue;
       out << "  FLAGGED: set " << s.name << " " << t.from << " -> " << t.to
-          << " [" << Fmt("%.2f", t.t_from_s) << " -> "
-          << Fmt("%.2f", t.t_to_s) << " s], w " << Fmt("%+.2f", t.w)
+          << " [" << StrPrintf("%.2f", t.t_from_s) << " -> "
+          << StrPrintf("%.2f", t.t_to_s) << " s], w " << StrPrintf("%+.2f", t.w)
           << "\n";
     }
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "estimator/batch/problem.h"
+#include "io/text_format.h"
 #include "models/angle.h"
 
 namespace azt {
@@ -38,12 +39,6 @@ figcaption { font-size: 9pt; color: #333; }
 pre { font-size: 7.5pt; white-space: pre-wrap; word-break: break-all; }
 @media print { h2 { break-after: avoid; } }
 )css";
-
-std::string Fmt(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, v);
-  return buf;
-}
 
 std::string ReplaceAll(std::string s, const std::string& from,
                        const std::string& to) {
@@ -117,11 +112,14 @@ void WriteSummary(const ProcessResult& r, const AngleFormat& u,
       continue;
     }
     const bool fixed = st.known && st.sigma_rad == 0.0;
-    out << "<td class=\"num\">" << Fmt(u.large_fmt, u.Large(st.orientation_rad))
+    out << "<td class=\"num\">"
+        << StrPrintf(u.large_fmt, u.Large(st.orientation_rad))
         << "</td><td class=\"num\">"
-        << (fixed ? std::string("0") : Fmt("%.2f", u.Small(st.sigma_rad)))
+        << (fixed ? std::string("0") : StrPrintf("%.2f", u.Small(st.sigma_rad)))
         << "</td><td>"
-        << (fixed ? "fixed datum" : st.known ? "known, adjusted" : "estimated")
+        << (fixed      ? "fixed datum"
+            : st.known ? "known, adjusted"
+                       : "estimated")
         << "</td></tr>\n";
   }
   out << "</table>\n";
@@ -130,13 +128,13 @@ void WriteSummary(const ProcessResult& r, const AngleFormat& u,
       << "]</th><th>&sigma; [" << su << "]</th><th>heading change [" << lu
       << "]</th></tr>\n";
   for (const TransferResult& t : r.transfers) {
-    out << "<tr><td>" << HtmlEscape(t.set) << "</td><td>"
-        << HtmlEscape(t.from) << " &rarr; " << HtmlEscape(t.to)
+    out << "<tr><td>" << HtmlEscape(t.set) << "</td><td>" << HtmlEscape(t.from)
+        << " &rarr; " << HtmlEscape(t.to) << "</td><td class=\"num\">"
+        << StrPrintf(u.large_fmt, u.Large(t.orientation_offset_rad))
+        << "</td><td class=\"num\">" << StrPrintf("%.2f", u.Small(t.sigma_rad))
         << "</td><td class=\"num\">"
-        << Fmt(u.large_fmt, u.Large(t.orientation_offset_rad))
-        << "</td><td class=\"num\">" << Fmt("%.2f", u.Small(t.sigma_rad))
-        << "</td><td class=\"num\">"
-        << Fmt(u.large_fmt, u.Large(t.heading_change_rad)) << "</td></tr>\n";
+        << StrPrintf(u.large_fmt, u.Large(t.heading_change_rad))
+        << "</td></tr>\n";
   }
   out << "</table>\n";
   if (!r.summary.empty()) {
@@ -144,10 +142,10 @@ void WriteSummary(const ProcessResult& r, const AngleFormat& u,
         << "<th>n</th><th>mean offset [" << lu << "]</th><th>SD [" << su
         << "]</th></tr>\n";
     for (const DirectionSummary& d : r.summary) {
-      out << "<tr><td>" << HtmlEscape(d.from) << " &rarr; "
-          << HtmlEscape(d.to) << "</td><td class=\"num\">" << d.count
-          << "</td><td class=\"num\">" << Fmt(u.large_fmt, u.Large(d.mean_rad))
-          << "</td><td class=\"num\">" << Fmt("%.2f", u.Small(d.sd_rad))
+      out << "<tr><td>" << HtmlEscape(d.from) << " &rarr; " << HtmlEscape(d.to)
+          << "</td><td class=\"num\">" << d.count << "</td><td class=\"num\">"
+          << StrPrintf(u.large_fmt, u.Large(d.mean_rad))
+          << "</td><td class=\"num\">" << StrPrintf("%.2f", u.Small(d.sd_rad))
           << "</td></tr>\n";
     }
     out << "</table>\n";
@@ -157,12 +155,13 @@ void WriteSummary(const ProcessResult& r, const AngleFormat& u,
     out << "<h2>Tests of the adjustment</h2>\n<table>\n"
         << "<tr><th>a-posteriori variance factor s0&sup2;</th><td "
            "class=\"num\">"
-        << Fmt("%.3f", b.variance_factor) << "</td></tr>\n"
+        << StrPrintf("%.3f", b.variance_factor) << "</td></tr>\n"
         << "<tr><th>global test (&alpha; = "
-        << Fmt("%g", 100.0 * b.global_test.alpha) << " %)</th><td>&Omega; = "
-        << Fmt("%.2f", b.global_test.statistic) << ", dof "
-        << Fmt("%.0f", b.global_test.dof) << ", quantile "
-        << Fmt("%.2f", b.global_test.quantile) << ": "
+        << StrPrintf("%g", 100.0 * b.global_test.alpha)
+        << " %)</th><td>&Omega; = "
+        << StrPrintf("%.2f", b.global_test.statistic) << ", dof "
+        << StrPrintf("%.0f", b.global_test.dof) << ", quantile "
+        << StrPrintf("%.2f", b.global_test.quantile) << ": "
         << (b.global_test.passed ? "passed" : "REJECTED") << "</td></tr>\n"
         << "<tr><th>AC readings removed by data snooping</th><td "
            "class=\"num\">"

@@ -20,9 +20,9 @@ namespace {
 // Issue 5: plan and Monte Carlo agree within 10 % over 500 runs
 // (AZT_MC_RUNS=500). With N runs of two transfers the empirical SD itself
 // scatters by 1/sqrt(2 * 2N) (1 sigma): 2.2 % at N = 500, so 10 % is a
-// 4.5-sigma bound; CI runs N = 150 and keeps the same 4.5-sigma bound
-// (11.6 %).
-constexpr int kCiRuns = 150;
+// 4.5-sigma bound; CI runs N = 80 and keeps the same 4.5-sigma bound
+// (25 %; sim.planner compares the plan with a Monte Carlo in-process too).
+constexpr int kCiRuns = 80;
 double PlanVsMonteCarloRelTol(int runs) {
   return std::max(0.10, 4.5 / std::sqrt(4.0 * runs));
 }

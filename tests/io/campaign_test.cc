@@ -109,7 +109,7 @@ TEST_F(CampaignTest, LoadsTheSpecSchema) {
   EXPECT_DOUBLE_EQ(c.sets[1].tps_time_offset_s, 0.5);
   ASSERT_TRUE(c.sets[1].static_intervals.has_value());
   EXPECT_DOUBLE_EQ((*c.sets[1].static_intervals)[1].t0_s, 101.2);
-  EXPECT_EQ(c.processing.method, ProcessingMethod::kEuler3d);
+  EXPECT_EQ(c.processing.method, Method::kEuler3d);
   EXPECT_TRUE(c.processing.static_intervals_auto);
   EXPECT_EQ(c.processing.bias_drift, "auto");
 }
@@ -383,7 +383,7 @@ TEST_F(CampaignTest, MethodGivenOrNot) {
   EXPECT_TRUE(LoadCampaign(Write(kGood)).processing.method_given);
   const Campaign c = LoadCampaign(Write(Edit("  method: euler3d\n", "")));
   EXPECT_FALSE(c.processing.method_given);
-  EXPECT_EQ(c.processing.method, ProcessingMethod::kBatch);
+  EXPECT_EQ(c.processing.method, Method::kBatch);
 }
 
 // set01 and set02 share set01_tps.txt (TOP at 1.0 s line 1, BOTTOM at

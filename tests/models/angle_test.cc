@@ -1,10 +1,11 @@
 #include "models/angle.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include <gtest/gtest.h>
+#include <vector>
 
 #include "tests/test_util.h"
 
@@ -68,6 +69,16 @@ TEST(Angle, DifferenceAcrossWrap) {
               GonToRad(0.002), test::kAngleTolRad);
   EXPECT_NEAR(AngleDifferenceRad(GonToRad(399.999), GonToRad(0.001)),
               GonToRad(-0.002), test::kAngleTolRad);
+}
+
+TEST(CircularMean, AcrossTheWrapAndAgainstTheArithmeticMean) {
+  // 399.9 and 0.1 gon: the mean is 0, not 200 gon.
+  const double m = CircularMeanRad({GonToRad(399.9), GonToRad(0.1)});
+  EXPECT_NEAR(WrapRadSymmetric(m), 0.0, 1e-15);
+  // Away from the wrap, close angles: the arithmetic mean to second order.
+  const std::vector<double> a = {1.0, 1.001, 1.003};
+  EXPECT_NEAR(CircularMeanRad(a), (1.0 + 1.001 + 1.003) / 3.0, 1e-6);
+  EXPECT_NEAR(CircularMeanRad({-3.0}), -3.0, 1e-15);
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ TEST(CampaignRoundTrip, LoadCampaignReadsTheSimulatedCampaign) {
           0.0, 0.6e-6);  // 6 decimals of a gon in the file
     }
   }
-  EXPECT_EQ(c.processing.method, ProcessingMethod::kBatch);
+  EXPECT_EQ(c.processing.method, Method::kBatch);
   EXPECT_TRUE(c.processing.static_intervals_auto);
   std::filesystem::remove_all(opt.out_dir);
 }
