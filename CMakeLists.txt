@@ -13,7 +13,6 @@ option(AZT_WERROR "Treat compiler warnings as errors" OFF)
 option(AZT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AZT_BUILD_TESTS "Build the unit tests" ON)
 option(AZT_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(AZT_TEST_PCH "Compile the tests with a shared precompiled header" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
      "/usr/share/cmake/geographiclib")

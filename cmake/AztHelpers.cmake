@@ -38,26 +38,6 @@ function(azt_test module name)
   target_compile_definitions(${target} PRIVATE
     AZT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${module}.${name} COMMAND ${target})
-  azt_use_test_pch(${target})
-endfunction()
-
-# azt_use_test_pch(TARGET): with AZT_TEST_PCH (CI sets it; off by default
-# because ccache does not cache precompiled headers), the test compiles
-# against one precompiled header of gtest, Eigen and the standard library,
-# built once: parsing them is about a fifth of a test's compile time.
-function(azt_use_test_pch target)
-  if(NOT AZT_TEST_PCH)
-    return()
-  endif()
-  if(NOT TARGET azt_test_pch)
-    file(WRITE ${CMAKE_BINARY_DIR}/azt_test_pch.cc "// precompiled header only\n")
-    add_library(azt_test_pch OBJECT ${CMAKE_BINARY_DIR}/azt_test_pch.cc)
-    target_link_libraries(azt_test_pch PRIVATE GTest::gtest Eigen3::Eigen)
-    target_precompile_headers(azt_test_pch PRIVATE
-      <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <algorithm> <cmath>
-      <map> <memory> <string> <vector>)
-  endif()
-  target_precompile_headers(${target} REUSE_FROM azt_test_pch)
 endfunction()
 
 # azt_benchmark(NAME [DEPS ...]): benchmarks/<NAME>_benchmark.cc

@@ -367,16 +367,22 @@ ProcessResult ProcessCampaignData(const CampaignData& data,
                                      ? "1D Euler per axis (case z)"
                                      : "3D Euler angles, paper eq. (1), "
                                        "earth rate removed");
-  st.emplace_back("latitude_deg",
-                  StrPrintf("%.6f", RadToDeg(data.site.latitude_rad)));
-  st.emplace_back("arw_deg_per_h_per_sqrt_hz",
-                  StrPrintf("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
-  st.emplace_back("ac_sigma_mgon",
-                  StrPrintf("%g", RadToMgon(data.ac_sigma_rad)));
+  AddCampaignNoiseSettings(data, &st);
   st.emplace_back("imu_to_gap1_offset_gon",
                   data.delta_rad ? StrPrintf("%.5f", RadToGon(*data.delta_rad))
                                  : std::string("estimate (0 used; cancels)"));
   return result;
+}
+
+void AddCampaignNoiseSettings(
+    const CampaignData& data,
+    std::vector<std::pair<std::string, std::string>>* settings) {
+  settings->emplace_back("latitude_deg",
+                         StrPrintf("%.6f", RadToDeg(data.site.latitude_rad)));
+  settings->emplace_back("arw_deg_per_h_per_sqrt_hz",
+                         StrPrintf("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
+  settings->emplace_back("ac_sigma_mgon",
+                         StrPrintf("%g", RadToMgon(data.ac_sigma_rad)));
 }
 
 }  // namespace azt

@@ -19,13 +19,14 @@
 #define AZT_ESTIMATOR_PIPELINE_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "estimator/euler/transfer.h"
 #include "estimator/motion_detection.h"
 #include "estimator/preprocess.h"
 #include "estimator/result.h"
 #include "estimator/set_data.h"
-#include "estimator/euler/transfer.h"
 
 namespace azt {
 
@@ -70,6 +71,12 @@ std::vector<StationResult> CombineStations(
 // order of first appearance.
 std::vector<DirectionSummary> SummarizeByDirection(
     const std::vector<TransferResult>& transfers);
+
+// The report's settings every method shares: latitude, ARW and sigma_AC of
+// the campaign, appended to `settings` (name, value).
+void AddCampaignNoiseSettings(
+    const CampaignData& data,
+    std::vector<std::pair<std::string, std::string>>* settings);
 
 }  // namespace azt
 

@@ -95,12 +95,7 @@ void AppendBatchSettings(
   st.emplace_back("gyro bias model",
                   drift ? "Gauss-Markov drift (bias segments)"
                         : "one constant bias per set");
-  st.emplace_back("latitude_deg",
-                  StrPrintf("%.6f", RadToDeg(data.site.latitude_rad)));
-  st.emplace_back("arw_deg_per_h_per_sqrt_hz",
-                  StrPrintf("%g", data.imu.arw_deg_per_h_per_sqrt_hz));
-  st.emplace_back("ac_sigma_mgon",
-                  StrPrintf("%g", RadToMgon(data.ac_sigma_rad)));
+  AddCampaignNoiseSettings(data, &st);
   st.emplace_back("imu_to_gap1_offset_gon",
                   parameter("%.5f", RadToGon(r.delta_rad), r.delta_estimated,
                             r.delta_sigma_rad));
