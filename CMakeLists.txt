@@ -13,6 +13,10 @@ option(AZT_WERROR "Treat compiler warnings as errors" OFF)
 option(AZT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AZT_BUILD_TESTS "Build the unit tests" ON)
 option(AZT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# OFF: the test executables are not part of `all`; build the ones a ctest
+# selection needs by name (scripts/test-targets.cmake). The CI script uses
+# it to build each test executable only in the build that runs it.
+option(AZT_TESTS_IN_ALL "Build the test executables with the default target" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
      "/usr/share/cmake/geographiclib")

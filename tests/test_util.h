@@ -6,8 +6,11 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,22 +42,6 @@ inline int MonteCarloRuns(int ci_runs) {
   return ci_runs;
 }
 
-// Statistical ensembles (tens of seeds through code that other tests run
-// once) are skipped under AddressSanitizer: the sanitizers check memory and
-// undefined behaviour along code paths, an ensemble adds no path, only ten
-// to fifty times the run time under the sanitizers. The normal build runs
-// them in full.
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr bool kUnderSanitizers = true;
-#else
-inline constexpr bool kUnderSanitizers = false;
-#endif
-#define AZT_SKIP_ENSEMBLE_UNDER_SANITIZERS()                              \
-  if (::azt::test::kUnderSanitizers)                                      \
-  GTEST_SKIP() << "statistical ensemble: runs in the normal build, its "  \
-                  "code paths are covered under the sanitizers by the "   \
-                  "single-run tests"
-
 // Folder that holds docs/.md, data/ and paper/ (the ../shared beside the
 // checkout, or $AZT_SHARED_DIR).
 inline std::string SharedDir() {
@@ -69,16 +56,44 @@ inline std::string SharedDataFile(const std::string& name) {
   return f.good() ? path : std::string();
 }
 
-// A scratch folder for this test, under the build tree's temp space.
+// The scratch folders of this test program, removed when it ends (kept
+// for inspection with AZT_KEEP_TEST_DIRS=1).
+class ScratchFolders {
+ public:
+  ~ScratchFolders() {
+    if (std::getenv("AZT_KEEP_TEST_DIRS") != nullptr) return;
+    for (const std::string& dir : dirs_) {
+      std::error_code ignored;
+      std::filesystem::remove_all(dir, ignored);
+    }
+  }
+  void Add(const std::string& dir) { dirs_.push_back(dir); }
+
+ private:
+  std::vector<std::string> dirs_;
+};
+
+inline ScratchFolders& ScratchFoldersOfThisProgram() {
+  static ScratchFolders folders;
+  return folders;
+}
+
+// A scratch folder for this test, under $TMPDIR (else /tmp), named after
+// the test and the process; removed when the test program ends.
 inline std::string TempDir() {
   const char* t = std::getenv("TMPDIR");
   std::string base = t ? t : "/tmp";
   const testing::TestInfo* info =
       testing::UnitTest::GetInstance()->current_test_info();
-  std::string dir = base + "/azt_test_" + info->test_suite_name() + "_" +
-                    info->name() + "_" + std::to_string(::getpid());
-  std::string cmd = "mkdir -p '" + dir + "'";
-  if (std::system(cmd.c_str()) != 0) ADD_FAILURE() << "cannot create " << dir;
+  std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  const std::string dir =
+      base + "/azt_test_" + name + "_" + std::to_string(::getpid());
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) ADD_FAILURE() << "cannot create " << dir << ": " << error.message();
+  ScratchFoldersOfThisProgram().Add(dir);
   return dir;
 }
 

@@ -47,9 +47,10 @@ struct RunResult {
 
 const char* MethodLabel(Method m) { return MethodName(m); }
 
-// Simulates (2 sets), writes the mistakes, processes with `method`.
-RunResult SimulateAndProcess(const std::string& mistakes_yaml, Method method,
-                       const std::string& dir, std::uint64_t seed) {
+// Simulates the shaft (2 sets) into `dir` and writes the mistakes into its
+// files; returns the scenario.
+Scenario SimulateWithMistakes(const std::string& mistakes_yaml,
+                              const std::string& dir, std::uint64_t seed) {
   const Scenario s = ParseScenario(
       ExampleText("vertical_shaft.yaml") + mistakes_yaml, "shaft.yaml");
   SimulationOptions so;
@@ -58,6 +59,11 @@ RunResult SimulateAndProcess(const std::string& mistakes_yaml, Method method,
   so.seed = seed;
   const SimulationResult sim = Simulate(s, so);
   ApplyMistakes(s, dir, sim);
+  return s;
+}
+
+// Processes the campaign in `dir` (simulated from `s`) with `method`.
+RunResult Process(const Scenario& s, const std::string& dir, Method method) {
   CampaignProcessOptions po;
   po.method = method;
   RunResult run;
@@ -119,19 +125,22 @@ const Row kRows[] = {
 
 class MistakeRow : public testing::TestWithParam<Row> {};
 
+// One simulation per row, processed with each method (processing reads the
+// files only).
 TEST_P(MistakeRow, ErrorOrRejectedNamingTheCauseWithEveryMethod) {
   const Row& row = GetParam();
+  const std::string dir = test::TempDir() + "/" + row.name;
+  const Scenario s = SimulateWithMistakes(row.mistakes, dir, 11);
   for (Method m : {Method::kEuler1d, Method::kEuler3d, Method::kBatch}) {
-    const std::string dir = test::TempDir() + "/" + MethodLabel(m);
-    const RunResult run = SimulateAndProcess(row.mistakes, m, dir, 11);
+    const RunResult run = Process(s, dir, m);
     EXPECT_NE(run.outcome, Outcome::kWrong)
         << row.name << " " << MethodLabel(m) << ": " << run.text;
     EXPECT_EQ(run.outcome, row.expected)
         << row.name << " " << MethodLabel(m) << ": " << run.text;
     EXPECT_NE(run.text.find(row.cause), std::string::npos)
         << row.name << " " << MethodLabel(m) << ": " << run.text;
-    std::filesystem::remove_all(dir);
   }
+  std::filesystem::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Plausibility, MistakeRow, testing::ValuesIn(kRows),
@@ -141,12 +150,13 @@ INSTANTIATE_TEST_SUITE_P(Plausibility, MistakeRow, testing::ValuesIn(kRows),
 
 // Without mistakes the same campaign is right within 3 sigma, quiet.
 TEST(CleanShaft, RightWithEveryMethod) {
+  const std::string dir = test::TempDir() + "/clean";
+  const Scenario s = SimulateWithMistakes("", dir, 11);
   for (Method m : {Method::kEuler1d, Method::kEuler3d, Method::kBatch}) {
-    const std::string dir = test::TempDir() + "/" + MethodLabel(m);
-    const RunResult run = SimulateAndProcess("", m, dir, 11);
+    const RunResult run = Process(s, dir, m);
     EXPECT_EQ(run.outcome, Outcome::kRight) << MethodLabel(m) << ": " << run.text;
-    std::filesystem::remove_all(dir);
   }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Mistakes, ScenarioKeysAreValidated) {

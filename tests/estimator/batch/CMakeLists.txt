@@ -9,12 +9,13 @@ azt_test(estimator batch_heading_change DEPS azt::estimator azt::sim)
 # The simulator as oracle (tests may link sim; the estimator library may not).
 azt_test(estimator batch_sim_oracle DEPS azt::estimator azt::sim)
 set_tests_properties(estimator.batch_sim_oracle PROPERTIES LABELS long)
-# azt calibrate against the simulator (calibration.yaml): 3 seeds within
+# azt calibrate against the simulator (calibration.yaml): one seed within
 # 3 sigma, observability messages, the prior factor, a shaft with a prior.
 azt_test(estimator calibration_sim DEPS azt::estimator azt::sim)
 set_tests_properties(estimator.calibration_sim PROPERTIES
   ENVIRONMENT "GTEST_FILTER=-CalibrationEnsemble.*")
-# 30-run ensemble: empirical SD vs reported sigma.
+# Seeds 2 and 3 within 3 sigma, and the 50-run ensemble: empirical SD vs
+# reported sigma.
 add_test(NAME estimator.calibration_ensemble COMMAND estimator_calibration_sim_test
          --gtest_filter=CalibrationEnsemble.*)
 set_tests_properties(estimator.calibration_ensemble PROPERTIES LABELS long)

@@ -91,31 +91,38 @@ void Print(const CalRun& r, std::uint64_t seed) {
       e[4] * 1e6, r.cal.scale_sigma(2) * 1e6, z[0], z[1], z[2], z[3], z[4]);
 }
 
-TEST(CalibrationOracle, WithinThreeSigmaOfTruthOverSeeds) {
+// One calibration of the simulated campaign with the given seed: every
+// parameter estimated and within kSigmaBound sigma of the truth, the
+// covariance report consistent with the sigmas.
+void CheckOracleSeed(std::uint64_t seed) {
   const Scenario s = Example("calibration.yaml");
-  // One seed under the sanitizers (the same code paths), three otherwise.
-  const int seeds = test::kUnderSanitizers ? 1 : 3;
-  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds);
-       ++seed) {
-    const CalRun r = Calibrate(s, seed);
-    Print(r, seed);
-    const auto& c = r.cal;
-    ASSERT_TRUE(c.delta_estimated);
-    ASSERT_TRUE(c.epsilon_estimated);
-    for (int i = 0; i < 3; ++i) ASSERT_TRUE(c.scale_estimated[i]) << i;
-    std::array<double, 5> e;
-    const auto z = Normalised(r, &e);
-    for (int k = 0; k < 5; ++k) EXPECT_LT(std::abs(z[k]), kSigmaBound) << k;
-    // The covariance report has all five, consistent with the sigmas.
-    ASSERT_EQ(c.parameters.size(), 5u);
-    EXPECT_NEAR(std::sqrt(c.covariance(0, 0)), c.delta_sigma_rad,
-                1e-12 + 1e-9 * c.delta_sigma_rad);
-    const Eigen::MatrixXd rho = c.Correlation();
-    for (int i = 0; i < 5; ++i) {
-      EXPECT_NEAR(rho(i, i), 1.0, 1e-12);
-      for (int j = 0; j < 5; ++j) EXPECT_LE(std::abs(rho(i, j)), 1.0 + 1e-12);
-    }
+  const CalRun r = Calibrate(s, seed);
+  Print(r, seed);
+  const auto& c = r.cal;
+  ASSERT_TRUE(c.delta_estimated);
+  ASSERT_TRUE(c.epsilon_estimated);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(c.scale_estimated[i]) << i;
+  std::array<double, 5> e;
+  const auto z = Normalised(r, &e);
+  for (int k = 0; k < 5; ++k) EXPECT_LT(std::abs(z[k]), kSigmaBound) << k;
+  // The covariance report has all five, consistent with the sigmas.
+  ASSERT_EQ(c.parameters.size(), 5u);
+  EXPECT_NEAR(std::sqrt(c.covariance(0, 0)), c.delta_sigma_rad,
+              1e-12 + 1e-9 * c.delta_sigma_rad);
+  const Eigen::MatrixXd rho = c.Correlation();
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(rho(i, i), 1.0, 1e-12);
+    for (int j = 0; j < 5; ++j) EXPECT_LE(std::abs(rho(i, j)), 1.0 + 1e-12);
   }
+}
+
+TEST(CalibrationOracle, WithinThreeSigmaOfTruth) { CheckOracleSeed(1); }
+
+// Two more seeds: the same code paths as above, so they run in the
+// optimised build only (ctest estimator.calibration_ensemble, label long).
+TEST(CalibrationEnsemble, WithinThreeSigmaOfTruthSeeds2And3) {
+  CheckOracleSeed(2);
+  CheckOracleSeed(3);
 }
 
 // Ensemble: N seeds (100..100+N-1, two threads; N = 100 with

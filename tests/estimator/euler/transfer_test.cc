@@ -143,8 +143,10 @@ TEST(Transfer, SigmaFormula) {
   EXPECT_LT(RadToMgon(expected), 2.5);
 }
 
-TEST(Transfer, NoisyShaftScatterMatchesPredictedSigma) {
-  AZT_SKIP_ENSEMBLE_UNDER_SANITIZERS();
+// Statistical ensembles (tens of sets through code that the tests above
+// run once): ctest estimator.transfer_ensemble, label long, optimised build
+// only.
+TEST(TransferEnsemble, NoisyShaftScatterMatchesPredictedSigma) {
   // 40 sets with KVH 1750 white noise: the empirical SD of the offsets
   // lies within the chi-square 99 % band of the predicted sigma (without
   // the AC part, as the synthetic readings are exact).
@@ -180,8 +182,7 @@ TEST(Transfer, NoisyShaftScatterMatchesPredictedSigma) {
   }
 }
 
-TEST(Transfer, JointStationSigmaOfOneSetIsHonest) {
-  AZT_SKIP_ENSEMBLE_UNDER_SANITIZERS();
+TEST(TransferEnsemble, JointStationSigmaOfOneSetIsHonest) {
   // Each of 40 noisy shaft sets alone: o_BOTTOM from its two rides. The
   // rides share the alignment bias, so their estimates of o_BOTTOM are
   // correlated; the reported sigma must match the scatter (chi-square 99 %
