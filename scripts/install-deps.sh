@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libceres-dev libeigen3-dev libgeographiclib-dev libgflags-dev
   libgoogle-glog-dev libgtest-dev libbenchmark-dev libyaml-cpp-dev
   nlohmann-json3-dev gnuplot-nox libxml2-utils

@@ -39,6 +39,19 @@ export CTEST_OUTPUT_ON_FAILURE=1
 sanitizers=1
 if [ "${AZT_SKIP_SANITIZERS:-0}" = "1" ]; then sanitizers=0; fi
 
+# configure BUILD_DIR CMAKE_ARGS...: Ninja for a new build tree (it
+# compiles a target's sources while the libraries it links are still being
+# built, where make waits), the existing generator otherwise.
+configure() {
+  local dir="$1"
+  shift
+  local generator=()
+  if [ ! -f "$dir/CMakeCache.txt" ] && command -v ninja >/dev/null 2>&1; then
+    generator=(-G Ninja)
+  fi
+  cmake -S . -B "$dir" "${generator[@]}" "$@" >/dev/null
+}
+
 # build_tests BUILD_DIR CTEST_SELECTION...: builds `all` (libraries, azt,
 # benchmarks where enabled) and the test executables of that selection.
 build_tests() {
@@ -58,8 +71,8 @@ build_tests() {
 echo "== optimised build (-O2, warnings as errors) =="
 normal_select=()
 if [ "$sanitizers" = "1" ]; then normal_select=(-L "long|gama"); fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAZT_WERROR=ON \
-  -DAZT_TESTS_IN_ALL=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" >/dev/null
+configure build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAZT_WERROR=ON \
+  -DAZT_TESTS_IN_ALL=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
 build_tests build "${normal_select[@]}"
 wait_for_chromium
 (cd build && ctest -j "$jobs" --timeout 900 "${normal_select[@]}")
@@ -105,9 +118,9 @@ if [ "$sanitizers" = "1" ]; then
   # the numeric tests several times faster than -O0. Tests labelled "long"
   # would take hours under the sanitizers; they ran above. gama-local is a
   # third-party tool, tested in the optimised build only.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DAZT_WERROR=ON \
+  configure build-asan -DCMAKE_BUILD_TYPE=Debug -DAZT_WERROR=ON \
     -DAZT_SANITIZE=ON -DAZT_BUILD_BENCHMARKS=OFF -DAZT_TESTS_IN_ALL=OFF \
-    "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" >/dev/null
+    "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1"
   build_tests build-asan -LE long
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
      ctest -j "$jobs" --timeout 1800 -LE long)
