@@ -150,6 +150,110 @@ std::size_t SettledEnd(const Context& c, std::size_t b, std::size_t e,
   return run;
 }
 
+// Where a rest after a settle should begin: the decay is fitted where the
+// gyro sees it well, and the ride takes the part of it that is not worth
+// leaving in the rest.
+//
+// From the rest's settled start `pass` (the edge test's), the window
+// means of the rate in the lookback [from, pass), less the rest's mean
+// rate over [pass, e), are projected on the direction u of the largest of
+// them (its window: the peak, where the settle began). After the peak,
+// where u . r stands above 6 sigma of a window mean, ln(u . r) is fitted
+// by a straight line in time, weights (u . r)^2 (its variance is
+// sigma^2 / (u . r)^2): r(t) = r_pass exp(-(t - pass) / tau). The angle
+// still to come at t is r(t) tau. Leaving R in the rest is a model error
+// of R; moving M seconds more into the ride leaves R exp(-M / tau) and
+// costs the angle random walk N_g^2 M (carried honestly by the gyro):
+// R^2 exp(-2 M / tau) + N_g^2 M is smallest where what is left is
+// N_g sqrt(tau / 2) (0.17 mgon for the KVH 1750 and tau = 2 s; N_g
+// cancels from the margin, M = (tau / 2) ln(2 R^2 / (N_g^2 tau))).
+// Returns the new start (>= pass), or pass when there is no first-order
+// decay to fit: fewer than kMinFitSpanS of windows above 6 sigma, a fit
+// rejected by its chi-square at alpha_settle, tau outside [kMinTauS,
+// kMaxTauS], or a decay seen over less than two time constants (the
+// smoothed end of a ride's turn; on the bundled clean scenarios nothing
+// moves).
+constexpr double kLookbackS = 20.0;
+constexpr double kMinFitSpanS = 1.0;
+constexpr double kMinTauS = 0.2;
+constexpr double kMaxTauS = 20.0;
+
+std::size_t FittedSettleStart(const Context& c, std::size_t from,
+                              std::size_t pass, std::size_t e) {
+  if (pass < from + 2 * c.m || e <= pass + c.m) return pass;
+  const Eigen::Vector3d rest = c.sums.W(pass, e);
+  std::size_t peak = from;
+  double peak_norm = 0.0;
+  for (std::size_t k = from; k + c.m <= pass; k += c.step) {
+    const double n = (c.sums.W(k, k + c.m) - rest).norm();
+    if (n > peak_norm) {
+      peak_norm = n;
+      peak = k;
+    }
+  }
+  if (!(peak_norm > 0.0)) return pass;
+  const Eigen::Vector3d u = (c.sums.W(peak, peak + c.m) - rest) / peak_norm;
+  const double sigma_win = std::sqrt(c.var_w / static_cast<double>(c.m));
+  double sw = 0, st = 0, sy = 0, stt = 0, sty = 0, t_first = 0, t_last = 0;
+  int points = 0;
+  std::vector<double> fit_t, fit_y;
+  for (std::size_t k = peak + c.m; k + c.m <= pass + c.m; k += c.step) {
+    const double y = u.dot(c.sums.W(k, k + c.m) - rest);
+    if (!(y > 6.0 * sigma_win)) continue;
+    // Seconds from the pass to the window's centre.
+    const double t =
+        (static_cast<double>(k) + 0.5 * static_cast<double>(c.m) -
+         static_cast<double>(pass)) /
+        c.rate_hz;
+    if (points == 0) t_first = t;
+    t_last = t;
+    const double w = y * y, ly = std::log(y);
+    sw += w;
+    st += w * t;
+    sy += w * ly;
+    stt += w * t * t;
+    sty += w * t * ly;
+    fit_t.push_back(t);
+    fit_y.push_back(y);
+    ++points;
+  }
+  const double det = sw * stt - st * st;
+  if (points < 3 || t_last - t_first < kMinFitSpanS || !(det > 0.0)) {
+    return pass;
+  }
+  const double slope = (sw * sty - st * sy) / det;  // -1 / tau
+  const double ln_r_pass = (sy - slope * st) / sw;
+  if (!(slope < 0.0)) return pass;
+  // Is it a first-order decay? The windows overlap (m / step of them per
+  // independent one), so the weighted residual sum over them, divided by
+  // m / step, is about chi-square with (independent windows - 2) dof.
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < fit_t.size(); ++i) {
+    const double r = std::log(fit_y[i]) - (ln_r_pass + slope * fit_t[i]);
+    chi2 += fit_y[i] * fit_y[i] / (sigma_win * sigma_win) * r * r;
+  }
+  const double overlap =
+      static_cast<double>(c.m) / static_cast<double>(c.step);
+  const double independent =
+      std::max(3.0, static_cast<double>(points) / overlap);
+  if (chi2 / overlap >
+      ChiSquareQuantile(1.0 - c.o.alpha_settle, independent - 2.0)) {
+    return pass;
+  }
+  const double tau_s = -1.0 / slope;
+  if (tau_s < kMinTauS || tau_s > kMaxTauS) return pass;
+  // Seen over two time constants at least (the rate falling by e^2 = 7.4
+  // within the fit): the smoothed end of a ride's turn is no settle.
+  if (t_last - t_first < 2.0 * tau_s) return pass;
+  const double noise = std::sqrt(c.var_w / c.rate_hz);  // N_g, rad/sqrt(s)
+  const double left_rad = noise * std::sqrt(0.5 * tau_s);
+  // r(t) tau = left  <=>  t = (ln(left / tau) - ln r_pass) / slope.
+  const double t_s = (std::log(left_rad / tau_s) - ln_r_pass) / slope;
+  if (!(t_s > 0.0)) return pass;
+  return std::min(
+      e, pass + static_cast<std::size_t>(std::lround(t_s * c.rate_hz)));
+}
+
 // Stage 3 on [b, e): start, end, start again (the first start is tested
 // against a mean that may still hold an unsettled end). false when
 // nothing settled is left.
@@ -163,16 +267,30 @@ bool Settle(const Context& c, std::size_t* b, std::size_t* e) {
   bb = SettledStart(c, *b, ee, q);
   if (bb >= ee) return false;
   // A settle the change test could not see (the edge moved by more than
-  // half a window, Delta; on clean rests it moves by 0 .. 0.3 s): a first-order decay needs about 1.3 tau from
-  // where the change test stops seeing it (rate ~18 sigma of a window
+  // half a window, Delta; on clean rests it moves by 0 .. 0.3 s): a
+  // first-order decay needs about 1.3 tau from where the change test stops seeing it (rate ~18 sigma of a window
   // mean) to where the edge test passes (~5 sigma), so Delta ~ 1.3 tau,
   // and the angle still to come at the pass (~1.7 mgon for the KVH 1750
-  // and tau = 2 s) falls by exp(-1.3) = 0.27 over one more Delta. That
-  // margin is added; on a clean rest Delta is 0 and nothing changes.
+  // and tau = 2 s) falls by exp(-1.3) = 0.27 over one more Delta. At a
+  // rest's start (after a ride) the decay fitted where the gyro sees it
+  // well decides the start instead (FittedSettleStart: what is left is
+  // independent of how early the noise let the edge test pass); where
+  // there is nothing to fit, the margin Delta is added. On a clean rest
+  // Delta is 0 and nothing changes.
   const std::size_t delta_b = bb - *b, delta_e = *e - ee;
   const std::size_t trigger = c.m / 2;
+  const std::size_t lookback =
+      static_cast<std::size_t>(std::lround(kLookbackS * c.rate_hz));
   // (Not at the log's own ends: no ride before or after them.)
-  if (delta_b > trigger && *b > 0) bb += delta_b;
+  if (*b > 0) {
+    const std::size_t from = *b > lookback ? *b - lookback : 0;
+    const std::size_t fitted = FittedSettleStart(c, from, bb, ee);
+    if (fitted > bb) {
+      bb = fitted;
+    } else if (delta_b > trigger) {
+      bb += delta_b;
+    }
+  }
   if (delta_e > trigger && *e < c.samples.size()) {
     ee = ee > delta_e ? ee - delta_e : 0;
   }

@@ -38,7 +38,13 @@
 //     the rest of the rest, rate and specific force, at alpha_settle per
 //     test; the rest starts at the first grid point where every test
 //     passes (the same backwards for its end). A first-order settle after
-//     a ride thus belongs to the ride. Rests shorter than min_static_s
+//     a ride thus belongs to the ride. What is left of it below the
+//     test's limit (up to ~2 mgon) is taken from the decay itself: where
+//     the gyro sees the settle well (window means above 6 sigma, seen over
+//     two time constants and first-order by a chi-square test), ln of the
+//     rate is fitted by a line, and the rest begins where the angle still
+//     to come is N_g sqrt(tau / 2), the best trade against the angle
+//     random walk of a longer ride. Rests shorter than min_static_s
 //     after this are dropped.
 //
 // Noise: the options' densities (from the campaign's imu), else estimated

@@ -108,11 +108,11 @@ Scenario SettleShaft() {
 
 TEST(RestDetectionSim, SettleBelongsToTheRide) {
   // Between where a detected rest begins and where it ends, the true yaw
-  // may turn by at most 1.5 mgon (the fixed thresholds of before declared
+  // may turn by at most 0.5 mgon (the fixed thresholds of before declared
   // rest at 0.013 deg/s with ~25 mgon still to come). The detection limit
-  // of one test is ~1.7 mgon for tau = 2 s (docs/rests.md); the
-  // confirmation run and the margin after a detected settle take it to
-  // 0.5 mgon typically, ~1.1 in the worst of these 12 rests.
+  // of one test is ~1.7 mgon for tau = 2 s (docs/rests.md); the fitted
+  // decay takes it to the trade's N_g sqrt(tau / 2) = 0.17 mgon (before
+  // it, with the margin Delta only, ~1.1 in the worst of these 12 rests).
   const Scenario s = SettleShaft();
   const std::uint64_t seed = 21;
   SimulationResult r = SimulateSets(s, 6, seed);
@@ -131,7 +131,7 @@ TEST(RestDetectionSim, SettleBelongsToTheRide) {
           RadToMgon(std::abs(traj.At(q.t1_s - set.time_origin_s).attitude.yaw_rad -
                              traj.At(q.t0_s - set.time_origin_s).attitude.yaw_rad));
       worst_mgon = std::max(worst_mgon, turn_mgon);
-      EXPECT_LT(turn_mgon, 1.5) << "rest [" << q.t0_s << ", " << q.t1_s << "]";
+      EXPECT_LT(turn_mgon, 0.5) << "rest [" << q.t0_s << ", " << q.t1_s << "]";
     }
     for (const TpsReading& rd : set.readings) {
       bool inside = false;
@@ -360,6 +360,66 @@ TEST(RestDetectionSim, CleanShaftRestsAgainstTheFixedThresholds) {
   std::printf("rest edges: %d of %d within 0.5 s of the true edge (worst "
               "%.2f s); new beyond the fixed thresholds' by up to %.2f s\n",
               near, edges, worst_true_s, worst_old_s);
+}
+
+}  // namespace
+}  // namespace azt
+
+namespace azt {
+namespace {
+
+// The settle left in the detected rests of 10 settling sets, against the
+// trade of docs/rests.md: the ride takes the settle up to where what is
+// still to come is N_g sqrt(tau / 2) = 0.17 mgon (KVH 1750, tau = 2 s);
+// more would cost more angle random walk than it removes. Before the
+// fitted decay the edge test's pass left up to 2.1 mgon (RMS 0.58) in
+// the rests whose pass came early by the noise.
+TEST(RestDetectionSim, SettleLeftAtTheTradeOptimum) {
+  const Scenario s = SettleShaft();
+  const MotionDetectionOptions opt =
+      MotionOptionsForImu(MotionDetectionOptions(), s.imu.model);
+  const std::uint64_t seed = 101;
+  SimulationResult r = SimulateSets(s, 10, seed);
+  double sum_sq_mgon2 = 0.0, worst_mgon = 0.0, latest_s = 0.0;
+  int rests = 0;
+  for (int k = 0; k < static_cast<int>(r.sets.size()); ++k) {
+    const SimulatedSet& set = r.sets[static_cast<std::size_t>(k)];
+    SCOPED_TRACE(set.name);
+    const Trajectory traj = SetTrajectory(s, seed, k);
+    const double o = set.time_origin_s;
+    const std::vector<StaticPeriod> p =
+        DetectStaticPeriods(set.samples, s.rate_hz, opt);
+    ASSERT_EQ(p.size(), 3u);
+    for (std::size_t j = 1; j < 3; ++j) {
+      // What the readings see of the settle after the rest's start: the
+      // true yaw at their mean epoch less the yaw at the start.
+      double t_mean = 0.0;
+      int n = 0;
+      for (const TpsReading& rd : set.readings) {
+        if (rd.time_s >= p[j].t0_s && rd.time_s <= p[j].t1_s) {
+          t_mean += rd.time_s;
+          ++n;
+        }
+      }
+      ASSERT_GT(n, 0);
+      t_mean /= n;
+      const double left_mgon =
+          RadToMgon(traj.At(t_mean - o).attitude.yaw_rad -
+                    traj.At(p[j].t0_s - o).attitude.yaw_rad);
+      sum_sq_mgon2 += left_mgon * left_mgon;
+      worst_mgon = std::max(worst_mgon, std::abs(left_mgon));
+      // The rides end at 102 and 204 s (the scenario's points).
+      latest_s = std::max(latest_s, p[j].t0_s - o - (j == 1 ? 102.0 : 204.0));
+      ++rests;
+    }
+  }
+  const double rms_mgon = std::sqrt(sum_sq_mgon2 / rests);
+  std::printf("settle left in %d rests: RMS %.3f, worst %.3f mgon; rests "
+              "begin at most %.1f s after the ride\n",
+              rests, rms_mgon, worst_mgon, latest_s);
+  EXPECT_LT(rms_mgon, 0.25);
+  EXPECT_LT(worst_mgon, 0.35);
+  EXPECT_LT(latest_s, 26.0);
 }
 
 }  // namespace
