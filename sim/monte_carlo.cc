@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "estimator/batch/problem.h"
@@ -34,6 +35,7 @@ struct RunOutcome {
     bool model_rejected = false;  // a finding of kModelRejected (exit 3)
     bool warnings = false;        // a warning, no rejection
     std::string first_rejection;
+    std::set<std::string> checks;  // of its findings, any severity
   };
   std::vector<PerMethod> methods;
 };
@@ -104,6 +106,7 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
     pm.processed = true;
     pm.model_rejected = r.ModelRejected();
     for (const Finding& f : r.AllFindings()) {
+      pm.checks.insert(f.check);
       if (f.severity == FindingSeverity::kWarning) pm.warnings = true;
       if (f.severity == FindingSeverity::kModelRejected &&
           pm.first_rejection.empty()) {
@@ -277,6 +280,7 @@ MethodStats SummariseMethod(const std::vector<RunOutcome>& outcomes,
     ms.failed_sets += static_cast<int>(pm.failures.size());
     if (pm.processed) {
       ++ms.runs_processed;
+      for (const std::string& check : pm.checks) ++ms.runs_with_check[check];
       if (pm.model_rejected) {
         ++ms.runs_model_rejected;
         if (ms.rejections.size() < 5) ms.rejections.push_back(pm.first_rejection);

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +81,10 @@ struct MethodStats {
   int runs_model_rejected = 0;
   int runs_with_warnings = 0;
   std::vector<std::string> rejections;
+  // Per finding check (rest_motion, rest_knots, ...): the runs with at
+  // least one finding of it, any severity (a false-alarm count on clean
+  // data against its alpha).
+  std::map<std::string, int> runs_with_check;
   // Method::kBatch: per run in run order (runs whose processing failed
   // are missing), and the summary.
   std::vector<SnoopingRun> snooping;

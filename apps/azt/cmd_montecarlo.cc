@@ -133,10 +133,20 @@ nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
     if (!m.rejections.empty()) {
       out << StrPrintf("           e.g. %s\n", m.rejections[0].c_str());
     }
+    std::string checks;
+    for (const auto& [check, runs] : m.runs_with_check) {
+      checks += StrPrintf("%s%s %d", checks.empty() ? "" : ", ",
+                          check.c_str(), runs);
+    }
+    if (!checks.empty()) {
+      out << StrPrintf("           runs with findings, per check: %s\n",
+                       checks.c_str());
+    }
   }
   jm["model_tests"] = {{"runs", m.runs_processed},
                        {"runs_model_rejected", m.runs_model_rejected},
                        {"runs_with_warnings", m.runs_with_warnings},
+                       {"runs_with_check", m.runs_with_check},
                        {"rejections", m.rejections}};
   jm["failed_sets"] = m.failed_sets;
   jm["failures"] = m.failures;
