@@ -308,6 +308,7 @@ bool NormalMatrixCovariance::EvaluateJacobian(
   for (const auto& b : blocks) eval.parameter_blocks.push_back(b.values);
   eval.residual_blocks = residual_blocks;
   eval.apply_loss_function = false;
+  eval.num_threads = num_threads_;
   ceres::CRSMatrix crs;
   double cost = 0.0;
   if (!problem->Evaluate(eval, &cost, &residuals_, nullptr, &crs)) {

@@ -58,6 +58,10 @@ class NormalMatrixCovariance {
                const std::vector<ceres::ResidualBlockId>& residual_blocks,
                double rank_tolerance, std::string* error, int* deficient_block);
 
+  // Threads of the Jacobian evaluation in Compute (Ceres; each residual
+  // block is evaluated alone, so the Jacobian does not depend on them).
+  void set_num_threads(int num_threads) { num_threads_ = num_threads; }
+
   // Covariance among the selected blocks' tangent parameters, in the order
   // of `blocks` (selected only).
   const Eigen::MatrixXd& selected_covariance() const { return cov_; }
@@ -91,6 +95,7 @@ class NormalMatrixCovariance {
   std::vector<double> residuals_;
   Eigen::SparseMatrix<double, Eigen::RowMajor> jacobian_;
   std::vector<int> column_block_, column_offset_;
+  int num_threads_ = 1;
 };
 
 }  // namespace batch

@@ -189,7 +189,14 @@ struct BatchOptions {
   double reintegrate_threshold_rad = 1e-6;
   double rank_tolerance = 1e-11;
   int max_iterations = 100;
+  // Threads of the Ceres solve. More than 1 is faster but not
+  // reproducible: Ceres sums cost and gradient over its threads in the
+  // order they finish, so results change in the last bits from run to run
+  // (docs/performance.md).
   int num_threads = 1;
+  // Threads of the covariance's Jacobian evaluation (each residual block
+  // alone: the same bits on any number); 0: one per hardware thread.
+  int covariance_threads = 0;
   // Knot chain (docs/rests.md): rest edges whose 1 s chunks still turn
   // are moved into the ride before the solve (estimator/rest_check.h,
   // MoveTurningEdges; alpha for the whole campaign).

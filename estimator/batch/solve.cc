@@ -13,6 +13,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "estimator/batch/adjustment.h"
 #include "estimator/stats/baarda.h"
@@ -45,6 +46,12 @@ void SetWTest(double v, double delta0, double sigma_rad, AcDiagnostic* d) {
 }
 
 namespace {
+
+// BatchOptions::covariance_threads, 0 resolved to the hardware threads.
+int CovarianceThreads(const BatchOptions& opt) {
+  if (opt.covariance_threads > 0) return opt.covariance_threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 // Solves, and re-integrates where bias / scale moved beyond the linear
 // range of the pre-integration (up to 4 rounds).
@@ -360,6 +367,7 @@ void Solve(const CampaignData& c, const BatchOptions& opt, const Spec& spec,
   // Covariance and diagnostics.
   std::string error;
   int deficient = -1;
+  adj->cov.set_num_threads(CovarianceThreads(opt));
   if (!adj->cov.Compute(&problem, adj->params.infos(), adj->residual_ids,
                         opt.rank_tolerance, &error, &deficient)) {
     throw RankDeficiency{deficient, error};

@@ -199,6 +199,38 @@ TEST(BatchCovariance, MatchesCeresCovarianceOnSelectedBlocks) {
   for (int k = 0; k < Q.rows(); ++k) EXPECT_GT(Q(k, k), 0.0);
 }
 
+TEST(BatchCovariance, ThreadsGiveTheSameBits) {
+  // The Jacobian is evaluated block by block on the threads
+  // (set_num_threads): residuals, Jacobian and covariance are bit for bit
+  // those of one thread.
+  std::mt19937 rng(7);
+  SmallProblem p;
+  p.AddDetermined(&rng);
+  NormalMatrixCovariance one, many;
+  one.set_num_threads(1);
+  many.set_num_threads(4);
+  std::string error;
+  int deficient = -2;
+  ASSERT_TRUE(one.Compute(&p.problem, p.blocks, p.residuals, 1e-11, &error,
+                          &deficient))
+      << error;
+  ASSERT_TRUE(many.Compute(&p.problem, p.blocks, p.residuals, 1e-11, &error,
+                           &deficient))
+      << error;
+  ASSERT_EQ(one.residuals().size(), many.residuals().size());
+  ASSERT_GT(one.residuals().size(), 0u);
+  for (std::size_t i = 0; i < one.residuals().size(); ++i) {
+    EXPECT_EQ(one.residuals()[i], many.residuals()[i]) << i;
+  }
+  const Eigen::MatrixXd j_one(one.jacobian()), j_many(many.jacobian());
+  EXPECT_TRUE(j_one.cwiseEqual(j_many).all());
+  const Eigen::MatrixXd& q_one = one.selected_covariance();
+  const Eigen::MatrixXd& q_many = many.selected_covariance();
+  ASSERT_EQ(q_one.rows(), q_many.rows());
+  ASSERT_GT(q_one.rows(), 0);
+  EXPECT_TRUE(q_one.cwiseEqual(q_many).all());
+}
+
 TEST(BatchCovariance, ConstantBlockIsNotAParameter) {
   // The constant y enters residuals but is no column: the Jacobian has the
   // variable blocks' tangent columns only, and the residuals all rows.
