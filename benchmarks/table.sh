@@ -29,3 +29,18 @@ echo "== 4. azt simulate, 10-set shaft, CSV written (reference: gnss-ins-sim ~50
 hf --prepare "rm -rf $work/sim" "$azt simulate $shaft --out $work/sim --seed 1234"
 echo "samples: $(grep -h -c '^[0-9]' "$work"/shaft/set*_imu.csv | paste -sd+ | bc)"
 cat /proc/loadavg
+# Instruction counts (independent of the load) where the machine has
+# hardware counters; a VM without them prints "<not supported>".
+echo "== instructions (perf stat; all threads)"
+count() {
+  perf stat -x, -e instructions -- "$@" 2>&1 >/dev/null |
+    awk -F, -v what="$*" '/instructions/ {print $1, "instructions:", what}'
+}
+if command -v perf > /dev/null; then
+  count wc -l "$work/kvh_1M.csv"
+  count "$azt" inspect "$work/kvh_1M.csv"
+  count sha256sum "$work"/shaft/set*_imu.csv
+  count "$azt" process "$work/shaft/campaign.yaml" --method batch --json "$work/result.json"
+  count "$azt" allan "$work/kvh_5M.csv" --json "$work/allan.json"
+  count "$azt" simulate "$shaft" --out "$work/sim" --seed 1234
+fi
