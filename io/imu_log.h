@@ -29,6 +29,10 @@ struct ImuReadOptions {
   // the messages but gives NaN times (azt inspect); when true it is an
   // error.
   bool require_time = true;
+  // CSV logs: true maps the file into memory (no copy out of the page
+  // cache; the reader falls back to blocks where mapping fails), false
+  // reads it in 4 MiB blocks. The same samples and errors either way.
+  bool map_file = true;
 };
 
 // A run of missing samples, found from the sequence counter (or, without

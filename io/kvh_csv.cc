@@ -14,6 +14,7 @@
 
 #ifdef __linux__
 #include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 #include "io/errors.h"
@@ -350,6 +351,17 @@ std::string MissingColumns(const int col_gyro[3], const int col_accel[3],
   return missing;
 }
 
+// The start of the memory page holding file offset `offset` (mappings
+// start at a page boundary).
+size_t PageFloor(size_t offset) {
+#ifdef __linux__
+  static const size_t page = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
+  return offset / page * page;
+#else
+  return offset;
+#endif
+}
+
 }  // namespace
 
 void AdviseHugePages(std::vector<ImuSample>* samples) {
@@ -375,7 +387,42 @@ KvhCsvReader::KvhCsvReader(const ImuReadOptions& options)
       identity_remap_(options.C_c_sensor == Eigen::Matrix3d::Identity()) {}
 
 KvhCsvReader::~KvhCsvReader() {
+#ifdef __linux__
+  if (map_ != nullptr) ::munmap(map_, map_bytes_);
+#endif
   if (file_ != nullptr) std::fclose(file_);
+}
+
+bool KvhCsvReader::MapFile(long file_bytes) {
+#ifdef __linux__
+  // Mapping saves the copy of every byte out of the page cache that fread
+  // makes (17 % of azt allan's CPU on a 635 MB log, benchmarks/README.md).
+  if (!options_.map_file || file_bytes <= 0) return false;
+  void* m = ::mmap(nullptr, static_cast<size_t>(file_bytes), PROT_READ,
+                   MAP_PRIVATE, ::fileno(file_), 0);
+  if (m == MAP_FAILED) return false;
+  map_ = static_cast<char*>(m);
+  map_bytes_ = static_cast<size_t>(file_bytes);
+  released_ = 0;
+  end_ = map_bytes_;
+  eof_ = true;  // all bytes are there: NextLine never refills
+  return true;
+#else
+  (void)file_bytes;
+  return false;
+#endif
+}
+
+void KvhCsvReader::ReleaseMappedBefore(size_t offset) {
+#ifdef __linux__
+  const size_t aligned = PageFloor(offset);
+  if (aligned > released_) {
+    ::madvise(map_ + released_, aligned - released_, MADV_DONTNEED);
+    released_ = aligned;
+  }
+#else
+  (void)offset;
+#endif
 }
 
 void KvhCsvReader::Fail(const char* line_begin, const char* at,
@@ -408,7 +455,7 @@ void KvhCsvReader::FailCount(const char* line_begin,
 
 bool KvhCsvReader::NextLine(const char** begin, const char** end) {
   for (;;) {
-    char* data = buffer_.data();
+    char* data = map_ != nullptr ? map_ : buffer_.data();
     char* start = data + pos_;
     const void* nl = std::memchr(start, '\n', end_ - pos_);
     const char* line_end = nullptr;
@@ -421,6 +468,16 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
       pos_ = end_;
     }
     if (line_end != nullptr) {
+      if (map_ != nullptr) {
+        if (static_cast<size_t>(line_end - start) >= kBlockBytes) {
+          throw InputError(path_, static_cast<int>(line_ + 1),
+                           "line longer than 4 MiB; a KVH CSV row expected");
+        }
+        const size_t line_offset = static_cast<size_t>(start - data);
+        if (line_offset >= released_ + kBlockBytes) {
+          ReleaseMappedBefore(line_offset);  // the rows before this line
+        }
+      }
       ++line_;
       last_line_unterminated_ = nl == nullptr;
       if (line_end > start && line_end[-1] == '\r') --line_end;
@@ -465,7 +522,7 @@ void KvhCsvReader::Open(const std::string& path) {
   std::fseek(file_, 0, SEEK_END);
   const long file_bytes = std::ftell(file_);
   std::fseek(file_, 0, SEEK_SET);
-  buffer_.resize(kBlockBytes);
+  if (!MapFile(file_bytes)) buffer_.resize(kBlockBytes);
 
   // Preamble: free text; "Data rate (Hz): N" and "Rotation format: X" are
   // read where present.
@@ -555,16 +612,17 @@ void KvhCsvReader::Open(const std::string& path) {
   // Row count estimate from the buffered rows' mean length.
   size_t lines = 0;
   size_t last_nl = pos_;
-  for (const char* q = buffer_.data() + pos_;;) {
-    const char* const end = buffer_.data() + end_;
+  const char* const data = map_ != nullptr ? map_ : buffer_.data();
+  // At most one block's rows (a mapped file has all of them).
+  const char* const end = data + std::min(end_, pos_ + kBlockBytes);
+  for (const char* q = data + pos_;;) {
     q = static_cast<const char*>(std::memchr(q, '\n', end - q));
     if (q == nullptr) break;
     ++lines;
-    last_nl = static_cast<size_t>(q - buffer_.data());
+    last_nl = static_cast<size_t>(q - data);
     ++q;
   }
-  const double consumed =
-      static_cast<double>(std::ftell(file_)) - static_cast<double>(end_ - pos_);
+  const double consumed = static_cast<double>(DataOffset());
   const double remaining =
       std::max(0.0, static_cast<double>(file_bytes) - consumed);
   if (lines > 0) {
@@ -827,11 +885,16 @@ ImuLog KvhCsvReader::Summary() const {
 }
 
 long KvhCsvReader::DataOffset() const {
+  if (map_ != nullptr) return static_cast<long>(pos_);
   return std::ftell(file_) - static_cast<long>(end_ - pos_);
 }
 
 void KvhCsvReader::LimitTo(long end_offset) {
   at_file_end_ = false;
+  if (map_ != nullptr) {
+    end_ = std::min(end_, static_cast<size_t>(end_offset));
+    return;
+  }
   const long buffered_end = std::ftell(file_);  // file offset of end_
   if (end_offset >= buffered_end) {
     bytes_left_ = static_cast<size_t>(end_offset - buffered_end);
@@ -866,7 +929,16 @@ void KvhCsvReader::OpenPart(const KvhCsvReader& first, long begin_offset) {
   nominal_rate_hz_ = first.nominal_rate_hz_;
   part_ = true;
   file_ = std::fopen(path_.c_str(), "rb");
-  if (file_ == nullptr || std::fseek(file_, begin_offset, SEEK_SET) != 0) {
+  if (file_ == nullptr || std::fseek(file_, 0, SEEK_END) != 0) {
+    throw InputError(path_, 0,
+                     "cannot open: " + std::string(std::strerror(errno)));
+  }
+  if (MapFile(std::ftell(file_))) {
+    pos_ = static_cast<size_t>(begin_offset);
+    released_ = PageFloor(pos_);
+    return;
+  }
+  if (std::fseek(file_, begin_offset, SEEK_SET) != 0) {
     throw InputError(path_, 0,
                      "cannot open: " + std::string(std::strerror(errno)));
   }

@@ -40,8 +40,8 @@
 // that row is dropped, the rows before it are used, and
 // truncation_warning() / ImuLog::truncation_warning says which line.
 //
-// Performance: the file is read in 4 MiB blocks, without a copy of the
-// rows; lines are found with memchr (vectorised in glibc), digits eight at
+// Performance: the file is mapped into memory (mmap; where that fails it
+// is read in 4 MiB blocks), without a copy of the rows; lines are found with memchr (vectorised in glibc), digits eight at
 // a time (SWAR). Decimals with up to 19 significant digits, with or without
 // an exponent ("-0.001320000", "-1.320000000e-03"), are converted by one
 // multiplication or division by an exact power of ten (Clinger's fast
@@ -131,8 +131,19 @@ class KvhCsvReader {
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<char> buffer_;
-  size_t pos_ = 0;  // next unread byte in buffer_
-  size_t end_ = 0;  // end of valid bytes in buffer_
+  // The whole file mapped read-only (Linux; nullptr when mapping failed:
+  // then blocks are read into buffer_). When mapped, pos_ and end_ are
+  // file offsets into it and the reader never copies.
+  char* map_ = nullptr;
+  size_t map_bytes_ = 0;
+  // Pages before this file offset (page-aligned) have been given back
+  // (the rows there are parsed), so that the resident memory of a large
+  // log stays that of its samples; the page cache keeps the file.
+  size_t released_ = 0;
+  bool MapFile(long file_bytes);
+  void ReleaseMappedBefore(size_t offset);
+  size_t pos_ = 0;  // next unread byte in buffer_ (or map_)
+  size_t end_ = 0;  // end of valid bytes in buffer_ (or map_)
   bool eof_ = false;
   size_t bytes_left_ = static_cast<size_t>(-1);  // allowed reads (LimitTo)
   bool at_file_end_ = true;  // this reader's rows end where the file does

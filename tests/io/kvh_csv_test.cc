@@ -750,6 +750,43 @@ TEST(KvhCsv, TwoPartsGiveTheOnePassLog) {
   }
 }
 
+// The file mapped into memory or read in 4 MiB blocks (rows across the
+// block boundaries): the same log bit for bit, in one pass and in two
+// parts, and a bad row beyond the first block named by the same line and
+// column.
+TEST(KvhCsv, MappedAndBlockReadsGiveTheSameLog) {
+  const std::string path = test::TempDir() + "/mapped.csv";
+  auto all = MakeSamples(60000, 1000.0, 11);  // ~7 MB: two blocks
+  for (long i = 0; i < 60000; ++i) {
+    all[i].sequence = static_cast<std::int16_t>(i % 128);
+  }
+  all.erase(all.begin() + 40000, all.begin() + 40010);  // a gap of 10
+  WriteLog(path, all, 1000.0);
+  ImuReadOptions blocks;
+  blocks.map_file = false;
+  const ImuLog want = OnePass(path, blocks);
+  ASSERT_EQ(want.samples.size(), all.size());
+  EXPECT_EQ(want.missing_samples, 10);
+  ExpectSameLog(want, OnePass(path));
+  for (const double f : {0.3, 0.5, 0.9}) {
+    SCOPED_TRACE(f);
+    ExpectSameLog(want, TwoParts(path, f));
+    ExpectSameLog(want, TwoParts(path, f, blocks));
+  }
+  std::vector<std::string> lines = Lines(path);
+  const size_t bad = 50000;  // past 4 MiB (~115 bytes a row)
+  lines[bad].replace(lines[bad].find(',') + 1, 1, "x");
+  WriteLines(path, lines);
+  for (const ImuReadOptions& o : {ImuReadOptions(), blocks}) {
+    const InputError e = ReadError(path, o);
+    EXPECT_EQ(e.line(), static_cast<int>(bad + 1));
+    EXPECT_EQ(e.column(), static_cast<int>(lines[bad].find(',') + 2));
+    const InputError one = ErrorOf([&] { OnePass(path, o); }, path);
+    EXPECT_EQ(one.line(), static_cast<int>(bad + 1));
+    EXPECT_EQ(one.column(), e.column());
+  }
+}
+
 // A bad row in either part, or on either side of the split, is named by
 // its line and column in the file, as in one pass.
 TEST(KvhCsv, TwoPartsNameBadRowsByLineAndColumn) {
