@@ -94,6 +94,9 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
     CampaignProcessOptions po;
     po.method = options.methods[m];
     po.process = options.process;
+    // The runs already fill the threads of the pool: one covariance thread
+    // per run (the result does not depend on it).
+    po.batch.covariance_threads = 1;
     ProcessResult r;
     try {
       r = ProcessCampaignFile((dir / "campaign.yaml").string(), po);
