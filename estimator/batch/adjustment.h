@@ -58,6 +58,10 @@ struct Spec {
   std::vector<int> sets;
   bool per_occupation =
       false;  // one orientation per static period with readings
+  // per_occupation: the one occupation (set, period) held fixed as the
+  // gauge (its known orientation, else its initial value); {-1, -1}: the
+  // first in (set, period) order.
+  std::pair<int, int> gauge = {-1, -1};
   bool estimate_delta = false, estimate_epsilon = false;
   double delta0_rad = 0.0, epsilon0_rad = 0.0;
   double delta_prior_sigma_rad = 0.0, epsilon_prior_sigma_rad = 0.0;
@@ -212,8 +216,11 @@ std::map<std::string, double> RunJointModelTests(const CampaignData& c,
                                                  const Spec& joint,
                                                  const Adjustment& adj,
                                                  BatchResult* res);
-// Each set alone, one orientation per occupation, its first as datum,
-// calibration at the joint values: the transfers and their covariance.
+// One adjustment of all sets with one orientation per occupation (no
+// station ties, one occupation held as the gauge) and the calibration
+// treated as in the joint adjustment: the per-ride transfers
+// o_end - o_start and their full covariance (cross-set correlations
+// through the shared calibration included).
 void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
                       const Spec& joint, const Adjustment& adj,
                       const std::map<std::string, double>& per_group,

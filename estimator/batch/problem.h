@@ -274,7 +274,7 @@ struct SetEstimate {
 
 struct BatchResult {
   std::vector<StationEstimate> stations;    // joint adjustment
-  std::vector<TransferResult> transfers;    // per-ride (each set alone)
+  std::vector<TransferResult> transfers;    // per-ride (per-occupation solve)
   std::vector<SetEstimate> sets;            // joint adjustment
   double delta_rad = 0.0, delta_sigma_rad = 0.0;
   double epsilon_rad = 0.0, epsilon_sigma_rad = 0.0;
@@ -288,7 +288,7 @@ struct BatchResult {
   std::vector<Outlier> outliers;         // removed by data snooping, in order
   std::vector<AcDiagnostic> ac;          // final joint adjustment
   CovarianceReport covariance;           // joint: stations, calibration, biases
-  CovarianceReport transfer_covariance;  // per-ride transfers
+  CovarianceReport transfer_covariance;  // per-ride transfers, full
   std::vector<std::string> messages;     // parameters fixed, stations skipped
   int num_residuals = 0;
   int num_parameters = 0;  // tangent, variable

@@ -86,9 +86,12 @@ void InitialOrientations(const CampaignData& c, const Spec& spec,
       if (spec.per_occupation) {
         if (!adj.occupation.count({sb.set_index, a.period})) {
           const StationPrior* st = FindStation(c, a.station);
-          const bool first = adj.occupation.empty();
+          const bool gauge =
+              spec.gauge.first < 0
+                  ? adj.occupation.empty()
+                  : spec.gauge == std::make_pair(sb.set_index, a.period);
           adj.occupation[{sb.set_index, a.period}] =
-              (first && st->known) ? st->orientation_rad : o;
+              (gauge && st->known) ? st->orientation_rad : o;
         }
       } else if (!adj.station_init[a.station]) {
         adj.station_values[a.station] = o;
@@ -152,7 +155,7 @@ void AddScaleBlock(const Spec& spec, BlockAdder* add, Adjustment* adj) {
            adj->scale_manifold.get(), -1, Tag(ParameterKind::kGyroScale));
 }
 
-// Orientations: one per occupation (a set alone, the first the datum) or
+// Orientations: one per occupation (one of them the gauge, Spec::gauge) or
 // one per station (known: fixed, or weighted by its prior).
 void AddOrientationBlocks(const CampaignData& c, const Spec& spec,
                           ceres::Problem* problem, BlockAdder* add,
@@ -167,9 +170,11 @@ void AddOrientationBlocks(const CampaignData& c, const Spec& spec,
       ParameterTag tag = Tag(ParameterKind::kOccupation, key.first);
       tag.station = station;
       tag.period = key.second;
+      const bool gauge =
+          spec.gauge.first < 0 ? first : spec.gauge == key;
       add->Add(&value, 1,
                "o_" + station + "@" + std::to_string(key.second + 1), true,
-               first, nullptr, -1, tag);
+               gauge, nullptr, -1, tag);
       first = false;
     }
     return;

@@ -151,68 +151,40 @@ std::vector<std::pair<int, std::string>> OccupationsInUse(
   return out;
 }
 
-// The spec of set si alone: one orientation per occupation, calibration at
-// the joint values.
-Spec SetAloneSpec(int si, const Spec& joint, const Adjustment& adj,
-                  const BatchResult& res) {
-  Spec one;
-  one.sets = {si};
-  one.per_occupation = true;
-  one.delta0_rad = adj.delta;
-  one.epsilon0_rad = adj.epsilon;
-  one.estimate_scale = res.scale_estimated;
-  one.scale0 = res.scale;
-  one.scale_prior_sigma = res.scale_sigma.cwiseMax(1e-12);
-  for (int i = 0; i < 3; ++i) one.scale_fixed[i] = !res.scale_axis_estimated[i];
-  one.excluded = joint.excluded;
-  return one;
+// The spec of the transfers' adjustment: the joint one (calibration
+// estimated, weighted or fixed as there, the same readings set aside) with
+// one orientation per occupation; the gauge is the first occupation of a
+// known station in use (its datum: delta keeps its meaning), else the
+// first occupation. A transfer o_end - o_start does not depend on the
+// gauge.
+Spec PerOccupationSpec(const CampaignData& c, const Spec& joint) {
+  Spec po = joint;
+  po.per_occupation = true;
+  po.gauge = {-1, -1};
+  for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
+    const SetData& s = c.sets[si];
+    for (std::size_t k = 0; k < s.ac.size(); ++k) {
+      if (!joint.Used(si, static_cast<int>(k))) continue;
+      const StationPrior* st = FindStation(c, s.ac[k].station);
+      if (st != nullptr && st->known) {
+        po.gauge = {si, s.ac[k].period};
+        return po;
+      }
+    }
+  }
+  return po;
 }
 
-// The transfers of one set alone; returns their covariance G Q1 G^T.
-Eigen::MatrixXd SetTransfers(const CampaignData& c, const BatchOptions& opt,
-                             int si, const Spec& one,
-                             const std::vector<std::pair<int, std::string>>& occ,
-                             const std::map<std::string, double>& per_group,
-                             BatchResult* res) {
-  const SetData& s = c.sets[si];
-  std::unique_ptr<Adjustment> a1;
-  std::vector<std::string> msg;
-  SolveWithPolicy(c, opt, one, &a1, &msg);
-  const Eigen::MatrixXd& Q1 = a1->cov.selected_covariance();
-  auto var_index = [&](int period) {
-    const int b = a1->params.IndexOf(&a1->occupation.at({si, period}));
-    return b < 0 ? -1 : a1->cov.SelectedOffset(b);
+// Row t of G: the transfer's occupations in the covariance's columns.
+void AddTransferRow(const Adjustment& a1, int si, int pa, int pb, int t,
+                    Eigen::MatrixXd* G) {
+  auto column = [&](int period) {
+    const int b = a1.params.IndexOf(&a1.occupation.at({si, period}));
+    return b < 0 ? -1 : a1.cov.SelectedOffset(b);
   };
-  const std::size_t nt = occ.size() - 1;
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nt, Q1.rows());
-  for (std::size_t t = 0; t < nt; ++t) {
-    const int pa = occ[t].first, pb = occ[t + 1].first;
-    TransferResult te;
-    te.set = s.name;
-    te.from = occ[t].second;
-    te.to = occ[t + 1].second;
-    te.from_period = pa;
-    te.to_period = pb;
-    te.orientation_offset_rad = WrapRadSymmetric(
-        a1->occupation.at({si, pb}) - a1->occupation.at({si, pa}));
-    const int ia = var_index(pa), ib = var_index(pb);
-    if (ib >= 0) G(t, ib) += 1.0;
-    if (ia >= 0) G(t, ia) -= 1.0;
-    const Eigen::MatrixXd V = G.row(t) * Q1 * G.row(t).transpose();
-    te.sigma_rad = std::sqrt(std::max(0.0, V(0, 0)));
-    res->transfers.push_back(te);
-    res->transfer_covariance.parameters.push_back(s.name + ":" + te.from +
-                                                  "->" + te.to);
-    res->transfer_covariance.units.push_back("rad");
-  }
-  if (!per_group.empty()) {
-    const Eigen::MatrixXd Vr =
-        G * CovarianceWithAcGroupsRescaled(*a1, per_group) * G.transpose();
-    for (std::size_t t = 0; t < nt; ++t)
-      res->transfers[res->transfers.size() - nt + t].sigma_rescaled_rad =
-          std::sqrt(std::max(0.0, Vr(t, t)));
-  }
-  return G * Q1 * G.transpose();
+  const int ia = column(pa), ib = column(pb);
+  if (ib >= 0) (*G)(t, ib) += 1.0;
+  if (ia >= 0) (*G)(t, ia) -= 1.0;
 }
 
 }  // namespace
@@ -277,23 +249,56 @@ std::map<std::string, double> RunJointModelTests(const CampaignData& c,
 }
 
 void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
-                      const Spec& joint, const Adjustment& adj,
+                      const Spec& joint, const Adjustment& /*adj*/,
                       const std::map<std::string, double>& per_group,
                       BatchResult* res) {
-  std::vector<Eigen::MatrixXd> tblocks;
+  std::vector<std::vector<std::pair<int, std::string>>> occ(c.sets.size());
+  int nt = 0;
   for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
-    const auto occ = OccupationsInUse(c.sets[si], si, joint);
-    if (occ.size() < 2) continue;
-    tblocks.push_back(SetTransfers(c, opt, si,
-                                   SetAloneSpec(si, joint, adj, *res), occ,
-                                   per_group, res));
+    occ[si] = OccupationsInUse(c.sets[si], si, joint);
+    if (occ[si].size() >= 2) nt += static_cast<int>(occ[si].size()) - 1;
   }
-  const int nt = static_cast<int>(res->transfers.size());
   res->transfer_covariance.matrix = Eigen::MatrixXd::Zero(nt, nt);
-  int o = 0;
-  for (const auto& b : tblocks) {
-    res->transfer_covariance.matrix.block(o, o, b.rows(), b.cols()) = b;
-    o += static_cast<int>(b.rows());
+  if (nt == 0) return;
+  std::unique_ptr<Adjustment> a1;
+  std::vector<std::string> msg;
+  SolveWithPolicy(c, opt, PerOccupationSpec(c, joint), &a1, &msg);
+  for (const std::string& m : msg) {
+    const std::string line = "per-ride transfers: " + m;
+    if (std::find(res->messages.begin(), res->messages.end(), line) ==
+        res->messages.end())
+      res->messages.push_back(line);
+  }
+  const Eigen::MatrixXd& Q1 = a1->cov.selected_covariance();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nt, Q1.rows());
+  int t = 0;
+  for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
+    for (std::size_t k = 0; k + 1 < occ[si].size(); ++k, ++t) {
+      const int pa = occ[si][k].first, pb = occ[si][k + 1].first;
+      TransferResult te;
+      te.set = c.sets[si].name;
+      te.from = occ[si][k].second;
+      te.to = occ[si][k + 1].second;
+      te.from_period = pa;
+      te.to_period = pb;
+      te.orientation_offset_rad = WrapRadSymmetric(
+          a1->occupation.at({si, pb}) - a1->occupation.at({si, pa}));
+      AddTransferRow(*a1, si, pa, pb, t, &G);
+      res->transfers.push_back(te);
+      res->transfer_covariance.parameters.push_back(te.set + ":" + te.from +
+                                                    "->" + te.to);
+      res->transfer_covariance.units.push_back("rad");
+    }
+  }
+  res->transfer_covariance.matrix = G * Q1 * G.transpose();
+  for (int i = 0; i < nt; ++i)
+    res->transfers[i].sigma_rad = std::sqrt(
+        std::max(0.0, res->transfer_covariance.matrix(i, i)));
+  if (!per_group.empty()) {
+    const Eigen::MatrixXd Vr =
+        G * CovarianceWithAcGroupsRescaled(*a1, per_group) * G.transpose();
+    for (int i = 0; i < nt; ++i)
+      res->transfers[i].sigma_rescaled_rad = std::sqrt(std::max(0.0, Vr(i, i)));
   }
 }
 

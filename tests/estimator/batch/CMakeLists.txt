@@ -44,3 +44,14 @@ azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
 # measured on 2 cores).
 set_tests_properties(estimator.batch_drift_oracle_long PROPERTIES COST 90)
 set_tests_properties(estimator.calibration_ensemble PROPERTIES COST 60)
+
+# Per-ride transfers from one joint adjustment (issue 15): cross-set
+# correlation through the shared scale; the Monte Carlo (AZT_MC_RUNS runs,
+# 12 by default) of the turning table and the shaft, labelled long.
+azt_test(estimator batch_joint_transfers DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.batch_joint_transfers PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-BatchJointTransfersLong.*")
+add_test(NAME estimator.batch_joint_transfers_long
+         COMMAND estimator_batch_joint_transfers_test
+         --gtest_filter=BatchJointTransfersLong.*)
+set_tests_properties(estimator.batch_joint_transfers_long PROPERTIES LABELS long)
