@@ -30,6 +30,7 @@ azt_library(estimator
     batch/residuals.cc
     batch/results.cc
     batch/snooping.cc
+    batch/variance_components.cc
     batch/solve.cc
     batch/states.cc
     noise/allan.cc

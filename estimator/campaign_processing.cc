@@ -667,6 +667,7 @@ LoadedCampaign LoadCampaignData(const Campaign& c,
     batch::ParseBiasDrift(c.processing.bias_drift, &b);  // validated by io
     out.campaign_bias_drift = b;
   }
+  out.campaign_variance_components = c.processing.variance_components;
   for (const Exclusion& x : c.exclusions) {
     if (x.kind != ExclusionKind::kSet) continue;
     Finding f;
@@ -728,6 +729,7 @@ ProcessResult RunMethod(const LoadedCampaign& loaded,
   if (bo.bias_drift == batch::BiasDrift::kAuto && loaded.campaign_bias_drift) {
     bo.bias_drift = *loaded.campaign_bias_drift;
   }
+  bo.variance_components |= loaded.campaign_variance_components;
   auto batch_result =
       std::make_shared<batch::BatchResult>(batch::RunBatch(*data, bo));
   ApplyKnotMoves(batch_result->knots, data);

@@ -86,6 +86,8 @@ struct LoadedCampaign {
   std::vector<std::pair<std::string, std::string>> calibration_settings;
   // processing.bias_drift of the campaign; nullopt when not given.
   std::optional<batch::BiasDrift> campaign_bias_drift;
+  // processing.variance_components of the campaign.
+  bool campaign_variance_components = false;
   // The campaign's exclusions, one kNote each with the user's reason
   // (check "excluded"); whole sets excluded are not in `sets`.
   std::vector<Finding> findings;

@@ -914,14 +914,16 @@ void ResolveExclusions(const YamlCheck& check,
   }
 }
 
-// processing: {method, static_intervals, bias_drift}; nothing else.
+// processing: {method, static_intervals, bias_drift, variance_components};
+// nothing else.
 void ReadProcessing(const YamlCheck& check, const YAML::Node& root,
                     ProcessingSpec* processing) {
   const YAML::Node p = root["processing"];
   if (!p) return;
   check.RequireMap(p, "processing");
   check.CheckKeys(p, "processing",
-                  {"method", "static_intervals", "bias_drift"});
+                  {"method", "static_intervals", "bias_drift",
+                   "variance_components"});
   if (p["method"]) {
     const std::string m = check.Choice(p["method"], "processing.method",
                                        {"euler1d", "euler3d", "batch"});
@@ -941,6 +943,10 @@ void ReadProcessing(const YamlCheck& check, const YAML::Node& root,
     processing->bias_drift =
         check.Choice(p["bias_drift"], "processing.bias_drift",
                      {"auto", "constant", "gauss_markov"});
+  }
+  if (p["variance_components"]) {
+    processing->variance_components =
+        check.Bool(p["variance_components"], "processing.variance_components");
   }
 }
 

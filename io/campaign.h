@@ -188,6 +188,9 @@ struct ProcessingSpec {
   // Gyro bias model of the batch adjustment: "auto", "constant" or
   // "gauss_markov"; empty when not given (the default: auto).
   std::string bias_drift;
+  // Variance component estimation in the batch adjustment (AC readings
+  // per station, IMU); false when not given.
+  bool variance_components = false;
 };
 
 struct Campaign {

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <memory>
@@ -74,6 +75,17 @@ struct Spec {
   bool Used(int set, int reading) const {
     return !excluded.count({set, reading});
   }
+  // Variance components (variance_components.cc): factors of the
+  // a-priori variances of the AC readings per station and of the IMU rows
+  // (gyro intervals, levelling, bias prior and drift chain); 1: a-priori.
+  double imu_variance_factor = 1.0;
+  std::map<std::string, double> ac_variance_factor;
+  // sigma multipliers: sqrt of the factors.
+  double AcSigmaScale(const std::string& station) const {
+    const auto it = ac_variance_factor.find(station);
+    return it == ac_variance_factor.end() ? 1.0 : std::sqrt(it->second);
+  }
+  double ImuSigmaScale() const { return std::sqrt(imu_variance_factor); }
 };
 
 struct SetBlocks {
@@ -117,6 +129,12 @@ struct Adjustment {
   std::vector<AcRef> ac;
   std::vector<ceres::ResidualBlockId> residual_ids;  // covariance row order
   std::vector<std::string> messages;
+  // The AC sigma multiplier of each station (Spec::AcSigmaScale) used.
+  std::map<std::string, double> ac_sigma_scale;
+  double AcSigmaRad(const CampaignData& c, const std::string& station) const {
+    const auto it = ac_sigma_scale.find(station);
+    return c.ac_sigma_rad * (it == ac_sigma_scale.end() ? 1.0 : it->second);
+  }
   // Results.
   NormalMatrixCovariance cov;
   ParameterRegistry params;  // variable blocks, covariance column order
@@ -203,6 +221,15 @@ std::unique_ptr<Adjustment> SolveWithSnooping(const CampaignData& c,
 Eigen::MatrixXd CovarianceWithAcGroupsRescaled(
     const Adjustment& adj,
     const std::map<std::string, double>& variance_factor_by_station);
+
+// variance_components.cc
+// Iterated variance component estimation on the joint adjustment `*adj`
+// (BatchOptions::variance_components): sets the factors in *joint,
+// re-solves until they settle, replaces *adj by the final adjustment and
+// fills res->variance_components.
+void EstimateVarianceComponents(const CampaignData& c, const BatchOptions& opt,
+                                Spec* joint, std::unique_ptr<Adjustment>* adj,
+                                BatchResult* res);
 
 // results.cc
 // Calibration, stations, sets, covariance report, diagnostics and the

@@ -211,8 +211,10 @@ BatchResult RunBatchOnRests(const CampaignData& c, const BatchOptions& opt) {
   // Joint adjustment with iterative data snooping.
   for (const auto& s : c.sets) res.ac_readings += static_cast<int>(s.ac.size());
   const double k_crit = NormalQuantile(1.0 - 0.5 * opt.alpha0_snooping);
-  const std::unique_ptr<detail::Adjustment> adj =
+  std::unique_ptr<detail::Adjustment> adj =
       detail::SolveWithSnooping(c, opt, k_crit, &joint, &res);
+  if (opt.variance_components)
+    detail::EstimateVarianceComponents(c, opt, &joint, &adj, &res);
 
   // Joint results, model tests (groups, lost occupations), transfers.
   detail::ExtractJointResults(c, opt, *adj, &res);

@@ -195,6 +195,27 @@ struct BatchOptions {
   // MoveTurningEdges; alpha for the whole campaign).
   bool knot_chain = true;
   double knot_chain_alpha = 1e-3;
+  // Variance component estimation (campaign `processing:
+  // variance_components: true`; docs/results.md): the variance factors of
+  // the AC readings per station and of the IMU rows estimated by
+  // Foerstner's iterated estimator, f_g <- f_g Omega_g / r_g, until every
+  // ratio is within `variance_component_tolerance` of 1; the reported
+  // sigmas then carry them.
+  bool variance_components = false;
+  int variance_component_iterations = 10;
+  double variance_component_tolerance = 0.01;
+};
+
+// One estimated variance component: the factor of the a-priori variances
+// of a group of observations, with its sigma f sqrt(2 / r_g).
+struct VarianceComponent {
+  std::string group;    // "ac" (one station's readings) or "imu"
+  std::string station;  // "ac": the station
+  int residuals = 0;
+  double redundancy = 0.0;  // r_g at the final weights
+  double factor = 1.0;      // 1: a-priori (not estimated)
+  double sigma = 0.0;
+  bool estimated = false;   // false: r_g < 1, left at 1
 };
 
 struct StationEstimate {
@@ -306,6 +327,11 @@ struct BatchResult {
   // Rest edges moved into the ride by the knot chain (set, rest, span);
   // the adjustment used the rests shortened by them (ApplyKnotMoves).
   std::vector<KnotMove> knots;
+  // Variance components (BatchOptions::variance_components): empty when
+  // not asked; the iterations done and whether the ratios converged.
+  std::vector<VarianceComponent> variance_components;
+  int variance_component_iterations = 0;
+  bool variance_components_converged = false;
 };
 
 // Whether the Gauss-Markov bias model applies to this campaign and options;

@@ -262,13 +262,15 @@ void AddCalibrationPriors(const Spec& spec, ceres::Problem* problem,
 }
 
 // The bias prior (switch-on bound) and the Gauss-Markov chain of a set.
-void AddBiasResiduals(const CampaignData& c, ceres::Problem* problem,
-                      SetBlocks* sbp, Adjustment* adj) {
+void AddBiasResiduals(const CampaignData& c, const Spec& spec,
+                      ceres::Problem* problem, SetBlocks* sbp,
+                      Adjustment* adj) {
   SetBlocks& sb = *sbp;
   auto& ids = adj->residual_ids;
+  const double k = spec.ImuSigmaScale();
   const double bias_prior_sigma =
       c.imu.bias_offset_deg_per_h > 0.0
-          ? DegPerHToRadPerS(c.imu.bias_offset_deg_per_h) / std::sqrt(3.0)
+          ? k * DegPerHToRadPerS(c.imu.bias_offset_deg_per_h) / std::sqrt(3.0)
           : 0.0;
   if (bias_prior_sigma > 0.0) {
     ids.push_back(problem->AddResidualBlock(
@@ -277,17 +279,17 @@ void AddBiasResiduals(const CampaignData& c, ceres::Problem* problem,
         nullptr, sb.bias.data()));
   }
   if (sb.bias_nodes.empty()) return;
-  const double sigma_gm = GaussMarkovSigmaPerBiasInstability() *
+  const double sigma_gm = k * GaussMarkovSigmaPerBiasInstability() *
                           DegPerHToRadPerS(c.imu.bias_instability_deg_per_h);
   ids.push_back(problem->AddResidualBlock(
       GaussMarkovStartFactor::Create(sigma_gm), nullptr,
       sb.bias_nodes[0].data(), sb.bias.data()));
-  for (std::size_t k = 0; k + 1 < sb.bias_nodes.size(); ++k) {
+  for (std::size_t j = 0; j + 1 < sb.bias_nodes.size(); ++j) {
     ids.push_back(problem->AddResidualBlock(
         GaussMarkovBiasFactor::Create(DiscreteGaussMarkov(
             sigma_gm, c.imu.bias_correlation_time_s,
-            sb.node_t_s[k + 1] - sb.node_t_s[k])),
-        nullptr, sb.bias_nodes[k].data(), sb.bias_nodes[k + 1].data(),
+            sb.node_t_s[j + 1] - sb.node_t_s[j])),
+        nullptr, sb.bias_nodes[j].data(), sb.bias_nodes[j + 1].data(),
         sb.bias.data()));
   }
 }
@@ -295,12 +297,13 @@ void AddBiasResiduals(const CampaignData& c, ceres::Problem* problem,
 // Gyro residuals of the pre-integrated intervals (static chunks and ride
 // intervals) and the levelling residual of each rest.
 void AddImuResiduals(const CampaignData& c, const BatchOptions& opt,
-                     ceres::Problem* problem, SetBlocks* sbp,
-                     Adjustment* adj) {
+                     const Spec& spec, ceres::Problem* problem,
+                     SetBlocks* sbp, Adjustment* adj) {
   SetBlocks& sb = *sbp;
   const SetData& s = *sb.data;
   auto& ids = adj->residual_ids;
   const double arw =
+      spec.ImuSigmaScale() *
       ArwDegPerHPerSqrtHzToRadPerSqrtS(c.imu.arw_deg_per_h_per_sqrt_hz);
   const double accel_noise =
       MgToMPerS2(c.imu.accel_noise_mg_per_sqrt_hz > 0
@@ -330,6 +333,7 @@ void AddImuResiduals(const CampaignData& c, const BatchOptions& opt,
     const Eigen::Vector3d f = MeanAccel(s, sp);
     const double T = static_cast<double>(sp.end - sp.begin) / s.rate_hz;
     const double sigma_tilt =
+        spec.ImuSigmaScale() *
         std::sqrt(accel_noise * accel_noise / T + accel_bias * accel_bias) /
         f.norm();
     ids.push_back(
@@ -357,8 +361,11 @@ void AddAcResiduals(const CampaignData& c, const BatchOptions& opt,
     ref.index = static_cast<int>(k);
     ref.orientation = o;
     ref.station = a.station;
+    const double sigma_scale = spec.AcSigmaScale(a.station);
+    adj->ac_sigma_scale[a.station] = sigma_scale;
     ref.id = problem->AddResidualBlock(
-        AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad), loss,
+        AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad * sigma_scale),
+        loss,
         sb.q[sb.ac_state[k]].data(), &adj->delta, &adj->epsilon, o);
     adj->residual_ids.push_back(ref.id);
     adj->ac.push_back(ref);
@@ -385,8 +392,8 @@ void AddResidualBlocks(const CampaignData& c, const BatchOptions& opt,
                        Adjustment* adj) {
   AddCalibrationPriors(spec, problem, adj);
   for (auto& sbp : adj->sets) {
-    AddBiasResiduals(c, problem, sbp.get(), adj);
-    AddImuResiduals(c, opt, problem, sbp.get(), adj);
+    AddBiasResiduals(c, spec, problem, sbp.get(), adj);
+    AddImuResiduals(c, opt, spec, problem, sbp.get(), adj);
     AddAcResiduals(c, opt, spec, problem, sbp.get(), adj);
   }
 }

@@ -37,7 +37,7 @@ namespace {
 constexpr double kMaxLinearStepRad = 1e-4;
 constexpr double kMinLinearRedundancy = 0.1;
 
-bool RemoveReadingLinear(const CampaignData& c, const BatchOptions& opt,
+bool RemoveReadingLinear(const CampaignData& /*c*/, const BatchOptions& opt,
                          std::size_t k, Adjustment* adj) {
   const Eigen::MatrixXd& Q = adj->cov.selected_covariance();
   const int m = static_cast<int>(Q.rows());
@@ -75,7 +75,7 @@ bool RemoveReadingLinear(const CampaignData& c, const BatchOptions& opt,
     AcDiagnostic& d = adj->diagnostics[j];
     adj->ac_v[j] += sj * v / r;
     d.redundancy = std::max(0.0, d.redundancy - sj * sj / r);
-    SetWTest(adj->ac_v[j], delta0, c.ac_sigma_rad, &d);
+    SetWTest(adj->ac_v[j], delta0, d.sigma_rad, &d);
   }
   adj->omega -= v * v / r;
   adj->num_residuals -= 1;

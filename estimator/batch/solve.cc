@@ -208,10 +208,10 @@ void AcDiagnostics(const CampaignData& c, const BatchOptions& opt,
     d.time_s = obs.time_s;
     d.source_file = obs.source_file;
     d.source_line = obs.source_line;
-    d.sigma_rad = c.ac_sigma_rad;
+    d.sigma_rad = adj->AcSigmaRad(c, ref.station);
     const double v = adj->cov.residuals()[row];
     d.redundancy = std::max(0.0, 1.0 - q);
-    SetWTest(v, delta0, c.ac_sigma_rad, &d);
+    SetWTest(v, delta0, d.sigma_rad, &d);
     adj->diagnostics.push_back(d);
     adj->ac_rows.push_back(std::move(a));
     adj->ac_v.push_back(v);

@@ -104,6 +104,20 @@ void AppendBatchSettings(
                             r.epsilon_estimated, r.epsilon_sigma_rad));
   st.emplace_back("batch variance factor",
                   StrPrintf("%.4f", r.variance_factor));
+  if (!r.variance_components.empty()) {
+    std::string v = std::string(r.variance_components_converged
+                                    ? "estimated"
+                                    : "estimated, NOT converged") +
+                    " (Foerstner, iterated; the sigmas carry them):";
+    for (const VarianceComponent& vc : r.variance_components) {
+      v += " " + (vc.group == "ac" ? "AC " + vc.station : std::string("IMU")) +
+           " " +
+           (vc.estimated ? StrPrintf("%.3f", vc.factor) + " +- " +
+                               StrPrintf("%.3f", vc.sigma)
+                         : std::string("1 (r < 1, not estimated)"));
+    }
+    st.emplace_back("variance components", v);
+  }
 }
 
 // The static periods of a set with their mean rates, specific forces and
@@ -448,6 +462,23 @@ nlohmann::json BatchExtrasToJson(const BatchResult& r) {
   j["ac_readings"] = AcReadingsToJson(r);
   j["calibration"] = CalibrationToJson(r);
   j["batch_sets"] = BatchSetsToJson(r);
+  if (!r.variance_components.empty()) {
+    nlohmann::json groups = nlohmann::json::array();
+    for (const VarianceComponent& vc : r.variance_components) {
+      groups.push_back({{"group", vc.group},
+                        {"station", vc.station},
+                        {"residuals", vc.residuals},
+                        {"redundancy", vc.redundancy},
+                        {"factor", vc.factor},
+                        {"sigma", vc.sigma},
+                        {"estimated", vc.estimated}});
+    }
+    j["variance_components"] = {
+        {"method", "Foerstner, iterated"},
+        {"iterations", r.variance_component_iterations},
+        {"converged", r.variance_components_converged},
+        {"groups", groups}};
+  }
   j["messages"] = r.messages;
   j["num_residuals"] = r.num_residuals;
   j["num_parameters"] = r.num_parameters;

@@ -152,8 +152,6 @@ std::vector<std::string> DatumHeader(const NetworkExport& e) {
                         : "; azt process --export_datum_sigma includes the "
                           "weighted datum's sigma"));
   }
-  h.push_back(
-      "sigmas a-priori (not scaled by the a-posteriori variance factor)");
   return h;
 }
 
@@ -239,6 +237,21 @@ NetworkExport BuildNetworkExport(const batch::BatchResult& r,
   if (nt > 0)
     e.covariance_rad2.block(ns, ns, nt, nt) = r.transfer_covariance.matrix;
   e.header = DatumHeader(e);
+  if (!r.variance_components.empty()) {
+    e.sigma = "estimated components";
+    e.sigma_line = "sigmas from estimated variance components (a-priori "
+                   "variances times the factor of their group:";
+    for (const batch::VarianceComponent& vc : r.variance_components) {
+      e.sigma_line += " " + (vc.group == "ac" ? "AC " + vc.station
+                                              : std::string("IMU")) +
+                      " " +
+                      (vc.estimated ? StrPrintf("%.3f", vc.factor) + " +- " +
+                                          StrPrintf("%.3f", vc.sigma)
+                                    : std::string("1 (not estimated)"));
+    }
+    e.sigma_line += ")";
+  }
+  e.header.push_back(e.sigma_line);
   if (!options.frame.empty()) {
     e.header.insert(e.header.begin(), "frame of every value: " + options.frame);
   }
@@ -470,7 +483,7 @@ nlohmann::json CovarianceJson(const NetworkExport& ex) {
           {"variance_factor", ex.variance_factor},
           {"datum", datum},
           {"conditional_on_datum", !ex.datum_sigma_included},
-          {"sigma", "a-priori"},
+          {"sigma", ex.sigma},
           {"header", ex.header},
           {"parameters", names},
           {"units", units},

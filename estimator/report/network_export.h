@@ -76,6 +76,13 @@ struct NetworkExport {
   // the weighted datum's sigma is included with the correlations that
   // follow (ExportOptions::include_datum_sigma).
   bool datum_sigma_included = false;
+  // Which sigmas the covariance carries: "a-priori" (the campaign's noise
+  // model), or "estimated components" (variance component estimation,
+  // BatchOptions::variance_components: each group's a-priori variances
+  // times its estimated factor); the header line says which factors.
+  std::string sigma = "a-priori";
+  std::string sigma_line =
+      "sigmas a-priori (not scaled by the a-posteriori variance factor)";
   // What the file headers say about the datum and the sigmas, one line
   // each (without comment markers).
   std::vector<std::string> header;

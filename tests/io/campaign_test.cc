@@ -187,7 +187,7 @@ TEST_F(CampaignTest, CommonYamlErrorsWithLineAndColumn) {
        "10:7: unknown key 'ac_sigma' in tps; valid keys: ac_sigma_mgon"},
       {Edit("  bias_drift: auto\n", "  bias_drift: auto\n  outlier_alpha: 0.001\n"),
        "27:3: unknown key 'outlier_alpha' in processing; valid keys: method, "
-       "static_intervals, bias_drift"},
+       "static_intervals, bias_drift, variance_components"},
       {Edit("  bias_drift: auto\n", "  bias_drift: auto\n  method: batch\n"),
        "27:3: key 'method' appears twice in processing (first at line 24)"},
       {Edit("  TS2:\n", "  TS2:\n  TOP: {}\n"),
@@ -319,6 +319,19 @@ TEST_F(CampaignTest, StationPositionsAndBiasDrift) {
   EXPECT_EQ(bottom->position->height_m, 560.0);  // the site's by default
   EXPECT_FALSE(c.FindStation("TS2")->position);
   EXPECT_EQ(c.processing.bias_drift, "gauss_markov");
+  EXPECT_FALSE(c.processing.variance_components);  // not given
+}
+
+TEST_F(CampaignTest, VarianceComponentsKey) {
+  const Campaign on = LoadCampaign(Write(Edit(
+      "  bias_drift: auto\n", "  bias_drift: auto\n  variance_components: true\n")));
+  EXPECT_TRUE(on.processing.variance_components);
+  const InputError e = Error(Edit(
+      "  bias_drift: auto\n",
+      "  bias_drift: auto\n  variance_components: yes please\n"));
+  EXPECT_EQ(e.line(), 27) << e.what();
+  EXPECT_NE(e.message().find("true or false expected"), std::string::npos)
+      << e.what();
 }
 
 TEST_F(CampaignTest, BadStationPositionsAndBiasDriftNameTheLine) {

@@ -48,10 +48,11 @@ set_tests_properties(estimator.calibration_ensemble PROPERTIES COST 60)
 # Per-ride transfers from one joint adjustment (issue 15): cross-set
 # correlation through the shared scale; the Monte Carlo (AZT_MC_RUNS runs,
 # 12 by default) of the turning table and the shaft, labelled long.
+# Variance components (the same file): AC noise 2x gives AC factors ~4.
 azt_test(estimator batch_joint_transfers DEPS azt::estimator azt::sim)
 set_tests_properties(estimator.batch_joint_transfers PROPERTIES
-  ENVIRONMENT "GTEST_FILTER=-BatchJointTransfersLong.*")
+  ENVIRONMENT "GTEST_FILTER=-*Long.*")
 add_test(NAME estimator.batch_joint_transfers_long
          COMMAND estimator_batch_joint_transfers_test
-         --gtest_filter=BatchJointTransfersLong.*)
+         --gtest_filter=*Long.*)
 set_tests_properties(estimator.batch_joint_transfers_long PROPERTIES LABELS long)

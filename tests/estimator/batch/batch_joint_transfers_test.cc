@@ -5,10 +5,14 @@
 // table (a 400 gon turn, where the gyro scale matters) and the vertical
 // shaft, with the scale factors (prior from the IMU model) and delta
 // estimated. The Monte Carlo runs AZT_MC_RUNS runs (tests/test_util.h).
+// Variance components (item 4): AC noise twice the declared sigma gives AC
+// factors ~4 and an IMU factor ~1; the declared noise gives factors ~1.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -154,6 +158,118 @@ TEST(BatchJointTransfersLong, TurningTableSdMatchesSigma) {
 
 TEST(BatchJointTransfersLong, VerticalShaftSdMatchesSigma) {
   MonteCarlo("vertical_shaft.yaml", 2, 20.0, 12, 7000);
+}
+
+}  // namespace
+}  // namespace azt
+
+namespace azt {
+namespace {
+
+// Variance components (issue 15, item 4): the vertical shaft simulated
+// with AC noise `ac_factor` times the declared sigma_AC, adjusted with
+// variance component estimation.
+batch::BatchResult ShaftWithVce(double ac_factor, std::uint64_t seed,
+                                int sets) {
+  Scenario sc = test::ExampleScenario("vertical_shaft.yaml");
+  const double declared = sc.ac_sigma_rad;
+  sc.ac_sigma_rad = ac_factor * declared;
+  SimulationOptions so;
+  so.write_files = false;
+  so.keep_samples = true;
+  so.sets = sets;
+  so.seed = seed;
+  SimulationResult sim = Simulate(sc, so);
+  CampaignData cd = test::SimulationToCampaign(sc, &sim);
+  cd.ac_sigma_rad = declared;
+  batch::BatchOptions bo;
+  bo.data_snooping = false;
+  bo.variance_components = true;
+  return batch::RunBatch(cd, bo);
+}
+
+void PrintComponents(const char* what, const batch::BatchResult& r) {
+  for (const batch::VarianceComponent& vc : r.variance_components)
+    std::printf("%s: %s %s factor %.3f +- %.3f (r %.1f, n %d)\n", what,
+                vc.group.c_str(), vc.station.c_str(), vc.factor, vc.sigma,
+                vc.redundancy, vc.residuals);
+  std::printf("%s: %d iterations, converged %d, s0^2 %.3f\n", what,
+              r.variance_component_iterations,
+              r.variance_components_converged ? 1 : 0, r.variance_factor);
+}
+
+TEST(BatchVarianceComponents, AcNoiseTwiceTheDeclaredGivesFactorFour) {
+  const batch::BatchResult r = ShaftWithVce(2.0, 21, 4);
+  PrintComponents("AC sigma 2x", r);
+  ASSERT_TRUE(r.variance_components_converged);
+  ASSERT_EQ(r.variance_components.size(), 3u);  // TOP, BOTTOM, IMU
+  for (const batch::VarianceComponent& vc : r.variance_components) {
+    ASSERT_TRUE(vc.estimated);
+    if (vc.group == "ac") {
+      // Within 2 sigma (a single draw; the sigma is f sqrt(2 / r)).
+      EXPECT_NEAR(vc.factor, 4.0, 2.0 * vc.sigma) << vc.station;
+    } else {
+      EXPECT_NEAR(vc.factor, 1.0, std::max(0.1, 3.0 * vc.sigma));
+    }
+  }
+  // The factors are carried: the a-posteriori variance factor is ~1 and
+  // the readings' sigma is the estimated one.
+  EXPECT_NEAR(r.variance_factor, 1.0, 0.1);
+  ASSERT_FALSE(r.ac.empty());
+  EXPECT_GT(r.ac[0].sigma_rad, 1.5 * MgonToRad(0.5));
+}
+
+TEST(BatchVarianceComponents, DeclaredNoiseGivesFactorsNearOne) {
+  const batch::BatchResult r = ShaftWithVce(1.0, 22, 4);
+  PrintComponents("AC sigma as declared", r);
+  ASSERT_EQ(r.variance_components.size(), 3u);
+  for (const batch::VarianceComponent& vc : r.variance_components) {
+    ASSERT_TRUE(vc.estimated);
+    EXPECT_NEAR(vc.factor, 1.0, std::max(0.1, 3.0 * vc.sigma)) << vc.station;
+  }
+}
+
+// An ensemble of AZT_MC_RUNS campaigns (4 by default) with AC noise twice
+// the declared: the mean AC factor of each station is 4 and the IMU factor
+// 1, each within three standard errors of the runs' factors.
+TEST(BatchVarianceComponentsLong, EnsembleMeanFactors) {
+  if (test::kUnderSanitizers) GTEST_SKIP() << "ensemble; normal build only";
+  const int runs = test::MonteCarloRuns(4);
+  std::map<std::string, std::vector<double>> factors;
+  for (int k = 0; k < runs; ++k) {
+    const batch::BatchResult r = ShaftWithVce(2.0, 9000 + k, 4);
+    ASSERT_TRUE(r.variance_components_converged);
+    for (const batch::VarianceComponent& vc : r.variance_components)
+      factors[vc.group + " " + vc.station].push_back(vc.factor);
+  }
+  for (const auto& [group, f] : factors) {
+    double mean = 0.0, var = 0.0;
+    for (double x : f) mean += x / f.size();
+    for (double x : f) var += (x - mean) * (x - mean) / (f.size() - 1);
+    const double se = std::sqrt(var / f.size());
+    std::printf("VCE ensemble, %d runs, AC sigma 2x: %s mean factor %.3f, "
+                "SD %.3f, standard error %.3f\n",
+                runs, group.c_str(), mean, std::sqrt(var), se);
+    const double truth = group.rfind("ac", 0) == 0 ? 4.0 : 1.0;
+    EXPECT_NEAR(mean, truth, std::max(3.0 * se, 0.05 * truth)) << group;
+  }
+}
+
+TEST(BatchVarianceComponents, OffByDefault) {
+  Scenario sc = test::ExampleScenario("vertical_shaft.yaml");
+  SimulationOptions so;
+  so.write_files = false;
+  so.keep_samples = true;
+  so.sets = 1;
+  so.seed = 3;
+  SimulationResult sim = Simulate(sc, so);
+  CampaignData cd = test::SimulationToCampaign(sc, &sim);
+  batch::BatchOptions bo;
+  bo.data_snooping = false;
+  const batch::BatchResult r = batch::RunBatch(cd, bo);
+  EXPECT_TRUE(r.variance_components.empty());
+  ASSERT_FALSE(r.ac.empty());
+  EXPECT_DOUBLE_EQ(r.ac[0].sigma_rad, cd.ac_sigma_rad);
 }
 
 }  // namespace
