@@ -12,8 +12,9 @@
 //                 observability policy and the user's terms of a block;
 //   snooping.cc   data snooping: the test loop, the exact removal of a
 //                 reading from the linearised adjustment, group rescaling;
+//   variance_components.cc  the iterated variance component estimation;
 //   results.cc    BatchResult out of the joint adjustment, the model tests,
-//                 the per-ride transfers;
+//                 the per-ride transfers (one per-occupation adjustment);
 //   problem.cc    the public entry points: checks, the joint adjustment's
 //                 spec, RunBatchOnRests and the knot chain of RunBatch.
 #ifndef AZT_ESTIMATOR_BATCH_ADJUSTMENT_H_
