@@ -60,10 +60,13 @@ struct Spec {
   std::vector<int> sets;
   bool per_occupation =
       false;  // one orientation per static period with readings
-  // per_occupation: the one occupation (set, period) held fixed as the
-  // gauge (its known orientation, else its initial value); {-1, -1}: the
+  // per_occupation: the occupations (set, period) held fixed as the gauge
+  // (at their known orientation, else their initial value); empty: the
   // first in (set, period) order.
-  std::pair<int, int> gauge = {-1, -1};
+  std::set<std::pair<int, int>> gauges;
+  bool IsGauge(const std::pair<int, int>& occupation, bool first) const {
+    return gauges.empty() ? first : gauges.count(occupation) > 0;
+  }
   bool estimate_delta = false, estimate_epsilon = false;
   double delta0_rad = 0.0, epsilon0_rad = 0.0;
   double delta_prior_sigma_rad = 0.0, epsilon_prior_sigma_rad = 0.0;

@@ -86,10 +86,8 @@ void InitialOrientations(const CampaignData& c, const Spec& spec,
       if (spec.per_occupation) {
         if (!adj.occupation.count({sb.set_index, a.period})) {
           const StationPrior* st = FindStation(c, a.station);
-          const bool gauge =
-              spec.gauge.first < 0
-                  ? adj.occupation.empty()
-                  : spec.gauge == std::make_pair(sb.set_index, a.period);
+          const bool gauge = spec.IsGauge({sb.set_index, a.period},
+                                          adj.occupation.empty());
           adj.occupation[{sb.set_index, a.period}] =
               (gauge && st->known) ? st->orientation_rad : o;
         }
@@ -155,7 +153,7 @@ void AddScaleBlock(const Spec& spec, BlockAdder* add, Adjustment* adj) {
            adj->scale_manifold.get(), -1, Tag(ParameterKind::kGyroScale));
 }
 
-// Orientations: one per occupation (one of them the gauge, Spec::gauge) or
+// Orientations: one per occupation (the gauges fixed, Spec::gauges) or
 // one per station (known: fixed, or weighted by its prior).
 void AddOrientationBlocks(const CampaignData& c, const Spec& spec,
                           ceres::Problem* problem, BlockAdder* add,
@@ -170,8 +168,7 @@ void AddOrientationBlocks(const CampaignData& c, const Spec& spec,
       ParameterTag tag = Tag(ParameterKind::kOccupation, key.first);
       tag.station = station;
       tag.period = key.second;
-      const bool gauge =
-          spec.gauge.first < 0 ? first : spec.gauge == key;
+      const bool gauge = spec.IsGauge(key, first);
       add->Add(&value, 1,
                "o_" + station + "@" + std::to_string(key.second + 1), true,
                gauge, nullptr, -1, tag);

@@ -153,22 +153,24 @@ std::vector<std::pair<int, std::string>> OccupationsInUse(
 
 // The spec of the transfers' adjustment: the joint one (calibration
 // estimated, weighted or fixed as there, the same readings set aside) with
-// one orientation per occupation; the gauge is the first occupation of a
-// known station in use (its datum: delta keeps its meaning), else the
-// first occupation. A transfer o_end - o_start does not depend on the
-// gauge.
+// one orientation per occupation. The gauge: in every set its first
+// occupation of a known station, at the datum (the set's heading is then
+// tied to the datum as in the joint adjustment, not left to
+// gyrocompassing, whose heading is weak against the horizontal bias);
+// without any, the first occupation. A transfer o_end - o_start does not
+// depend on the gauge to first order.
 Spec PerOccupationSpec(const CampaignData& c, const Spec& joint) {
   Spec po = joint;
   po.per_occupation = true;
-  po.gauge = {-1, -1};
+  po.gauges.clear();
   for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
     const SetData& s = c.sets[si];
     for (std::size_t k = 0; k < s.ac.size(); ++k) {
       if (!joint.Used(si, static_cast<int>(k))) continue;
       const StationPrior* st = FindStation(c, s.ac[k].station);
       if (st != nullptr && st->known) {
-        po.gauge = {si, s.ac[k].period};
-        return po;
+        po.gauges.insert({si, s.ac[k].period});
+        break;
       }
     }
   }
