@@ -132,7 +132,6 @@ double Rms(const std::vector<double>& v) {
 // least the brief's 10 %.
 void MonteCarlo(const std::string& scenario, int sets, double scale_ppm,
                 int ci_runs, std::uint64_t seed0) {
-  if (test::kUnderSanitizers) GTEST_SKIP() << "ensemble; normal build only";
   const int runs = test::MonteCarloRuns(ci_runs);
   std::vector<double> err, sig;
   for (int k = 0; k < runs; ++k) {
@@ -233,7 +232,6 @@ TEST(BatchVarianceComponents, DeclaredNoiseGivesFactorsNearOne) {
 // the declared: the mean AC factor of each station is 4 and the IMU factor
 // 1, each within three standard errors of the runs' factors.
 TEST(BatchVarianceComponentsLong, EnsembleMeanFactors) {
-  if (test::kUnderSanitizers) GTEST_SKIP() << "ensemble; normal build only";
   const int runs = test::MonteCarloRuns(4);
   std::map<std::string, std::vector<double>> factors;
   for (int k = 0; k < runs; ++k) {
