@@ -151,6 +151,10 @@ void MonteCarlo(const std::string& scenario, int sets, double scale_ppm,
   EXPECT_LT(std::abs(Mean(err)), 3.0 * pred / std::sqrt(runs));
 }
 
+// Measured once (AZT_MC_RUNS, 2 sets per run, scale prior 20 ppm, delta
+// estimated): turning table 400 runs, SD 7.589 mgon against sigma 7.938
+// mgon (SD/sigma 0.956, mean 0.289 mgon); vertical shaft 200 runs, SD
+// 1.129 mgon against 1.127 mgon (1.002, mean -0.038 mgon).
 TEST(BatchJointTransfersLong, TurningTableSdMatchesSigma) {
   MonteCarlo("turning_table_tilted.yaml", 2, 20.0, 12, 5000);
 }
