@@ -12,8 +12,9 @@
 //                 observability policy and the user's terms of a block;
 //   snooping.cc   data snooping: the test loop, the exact removal of a
 //                 reading from the linearised adjustment, group rescaling;
+//   variance_components.cc  the iterated variance component estimation;
 //   results.cc    BatchResult out of the joint adjustment, the model tests,
-//                 the per-ride transfers;
+//                 the per-ride transfers (one per-occupation adjustment);
 //   problem.cc    the public entry points: checks, the joint adjustment's
 //                 spec, RunBatchOnRests and the knot chain of RunBatch.
 #ifndef AZT_ESTIMATOR_BATCH_ADJUSTMENT_H_
@@ -25,6 +26,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <memory>
@@ -58,6 +60,13 @@ struct Spec {
   std::vector<int> sets;
   bool per_occupation =
       false;  // one orientation per static period with readings
+  // per_occupation: the occupations (set, period) held fixed as the gauge
+  // (at their known orientation, else their initial value); empty: the
+  // first in (set, period) order.
+  std::set<std::pair<int, int>> gauges;
+  bool IsGauge(const std::pair<int, int>& occupation, bool first) const {
+    return gauges.empty() ? first : gauges.count(occupation) > 0;
+  }
   bool estimate_delta = false, estimate_epsilon = false;
   double delta0_rad = 0.0, epsilon0_rad = 0.0;
   double delta_prior_sigma_rad = 0.0, epsilon_prior_sigma_rad = 0.0;
@@ -70,6 +79,17 @@ struct Spec {
   bool Used(int set, int reading) const {
     return !excluded.count({set, reading});
   }
+  // Variance components (variance_components.cc): factors of the
+  // a-priori variances of the AC readings per station and of the IMU rows
+  // (gyro intervals, levelling, bias prior and drift chain); 1: a-priori.
+  double imu_variance_factor = 1.0;
+  std::map<std::string, double> ac_variance_factor;
+  // sigma multipliers: sqrt of the factors.
+  double AcSigmaScale(const std::string& station) const {
+    const auto it = ac_variance_factor.find(station);
+    return it == ac_variance_factor.end() ? 1.0 : std::sqrt(it->second);
+  }
+  double ImuSigmaScale() const { return std::sqrt(imu_variance_factor); }
 };
 
 struct SetBlocks {
@@ -113,6 +133,12 @@ struct Adjustment {
   std::vector<AcRef> ac;
   std::vector<ceres::ResidualBlockId> residual_ids;  // covariance row order
   std::vector<std::string> messages;
+  // The AC sigma multiplier of each station (Spec::AcSigmaScale) used.
+  std::map<std::string, double> ac_sigma_scale;
+  double AcSigmaRad(const CampaignData& c, const std::string& station) const {
+    const auto it = ac_sigma_scale.find(station);
+    return c.ac_sigma_rad * (it == ac_sigma_scale.end() ? 1.0 : it->second);
+  }
   // Results.
   NormalMatrixCovariance cov;
   ParameterRegistry params;  // variable blocks, covariance column order
@@ -200,6 +226,15 @@ Eigen::MatrixXd CovarianceWithAcGroupsRescaled(
     const Adjustment& adj,
     const std::map<std::string, double>& variance_factor_by_station);
 
+// variance_components.cc
+// Iterated variance component estimation on the joint adjustment `*adj`
+// (BatchOptions::variance_components): sets the factors in *joint,
+// re-solves until they settle, replaces *adj by the final adjustment and
+// fills res->variance_components.
+void EstimateVarianceComponents(const CampaignData& c, const BatchOptions& opt,
+                                Spec* joint, std::unique_ptr<Adjustment>* adj,
+                                BatchResult* res);
+
 // results.cc
 // Calibration, stations, sets, covariance report, diagnostics and the
 // global test of the joint adjustment.
@@ -212,8 +247,11 @@ std::map<std::string, double> RunJointModelTests(const CampaignData& c,
                                                  const Spec& joint,
                                                  const Adjustment& adj,
                                                  BatchResult* res);
-// Each set alone, one orientation per occupation, its first as datum,
-// calibration at the joint values: the transfers and their covariance.
+// One adjustment of all sets with one orientation per occupation (no
+// station ties, one occupation held as the gauge) and the calibration
+// treated as in the joint adjustment: the per-ride transfers
+// o_end - o_start and their full covariance (cross-set correlations
+// through the shared calibration included).
 void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
                       const Spec& joint, const Adjustment& adj,
                       const std::map<std::string, double>& per_group,

@@ -202,6 +202,27 @@ struct BatchOptions {
   // MoveTurningEdges; alpha for the whole campaign).
   bool knot_chain = true;
   double knot_chain_alpha = 1e-3;
+  // Variance component estimation (campaign `processing:
+  // variance_components: true`; docs/results.md): the variance factors of
+  // the AC readings per station and of the IMU rows estimated by
+  // Foerstner's iterated estimator, f_g <- f_g Omega_g / r_g, until every
+  // ratio is within `variance_component_tolerance` of 1; the reported
+  // sigmas then carry them.
+  bool variance_components = false;
+  int variance_component_iterations = 10;
+  double variance_component_tolerance = 0.01;
+};
+
+// One estimated variance component: the factor of the a-priori variances
+// of a group of observations, with its sigma f sqrt(2 / r_g).
+struct VarianceComponent {
+  std::string group;    // "ac" (one station's readings) or "imu"
+  std::string station;  // "ac": the station
+  int residuals = 0;
+  double redundancy = 0.0;  // r_g at the final weights
+  double factor = 1.0;      // 1: a-priori (not estimated)
+  double sigma = 0.0;
+  bool estimated = false;   // false: r_g < 1, left at 1
 };
 
 struct StationEstimate {
@@ -281,7 +302,7 @@ struct SetEstimate {
 
 struct BatchResult {
   std::vector<StationEstimate> stations;    // joint adjustment
-  std::vector<TransferResult> transfers;    // per-ride (each set alone)
+  std::vector<TransferResult> transfers;    // per-ride (per-occupation solve)
   std::vector<SetEstimate> sets;            // joint adjustment
   double delta_rad = 0.0, delta_sigma_rad = 0.0;
   double epsilon_rad = 0.0, epsilon_sigma_rad = 0.0;
@@ -295,7 +316,7 @@ struct BatchResult {
   std::vector<Outlier> outliers;         // removed by data snooping, in order
   std::vector<AcDiagnostic> ac;          // final joint adjustment
   CovarianceReport covariance;           // joint: stations, calibration, biases
-  CovarianceReport transfer_covariance;  // per-ride transfers
+  CovarianceReport transfer_covariance;  // per-ride transfers, full
   std::vector<std::string> messages;     // parameters fixed, stations skipped
   int num_residuals = 0;
   int num_parameters = 0;  // tangent, variable
@@ -313,6 +334,11 @@ struct BatchResult {
   // Rest edges moved into the ride by the knot chain (set, rest, span);
   // the adjustment used the rests shortened by them (ApplyKnotMoves).
   std::vector<KnotMove> knots;
+  // Variance components (BatchOptions::variance_components): empty when
+  // not asked; the iterations done and whether the ratios converged.
+  std::vector<VarianceComponent> variance_components;
+  int variance_component_iterations = 0;
+  bool variance_components_converged = false;
 };
 
 // Whether the Gauss-Markov bias model applies to this campaign and options;

@@ -86,9 +86,10 @@ void InitialOrientations(const CampaignData& c, const Spec& spec,
       if (spec.per_occupation) {
         if (!adj.occupation.count({sb.set_index, a.period})) {
           const StationPrior* st = FindStation(c, a.station);
-          const bool first = adj.occupation.empty();
+          const bool gauge = spec.IsGauge({sb.set_index, a.period},
+                                          adj.occupation.empty());
           adj.occupation[{sb.set_index, a.period}] =
-              (first && st->known) ? st->orientation_rad : o;
+              (gauge && st->known) ? st->orientation_rad : o;
         }
       } else if (!adj.station_init[a.station]) {
         adj.station_values[a.station] = o;
@@ -152,7 +153,7 @@ void AddScaleBlock(const Spec& spec, BlockAdder* add, Adjustment* adj) {
            adj->scale_manifold.get(), -1, Tag(ParameterKind::kGyroScale));
 }
 
-// Orientations: one per occupation (a set alone, the first the datum) or
+// Orientations: one per occupation (the gauges fixed, Spec::gauges) or
 // one per station (known: fixed, or weighted by its prior).
 void AddOrientationBlocks(const CampaignData& c, const Spec& spec,
                           ceres::Problem* problem, BlockAdder* add,
@@ -167,9 +168,10 @@ void AddOrientationBlocks(const CampaignData& c, const Spec& spec,
       ParameterTag tag = Tag(ParameterKind::kOccupation, key.first);
       tag.station = station;
       tag.period = key.second;
+      const bool gauge = spec.IsGauge(key, first);
       add->Add(&value, 1,
                "o_" + station + "@" + std::to_string(key.second + 1), true,
-               first, nullptr, -1, tag);
+               gauge, nullptr, -1, tag);
       first = false;
     }
     return;
@@ -257,13 +259,15 @@ void AddCalibrationPriors(const Spec& spec, ceres::Problem* problem,
 }
 
 // The bias prior (switch-on bound) and the Gauss-Markov chain of a set.
-void AddBiasResiduals(const CampaignData& c, ceres::Problem* problem,
-                      SetBlocks* sbp, Adjustment* adj) {
+void AddBiasResiduals(const CampaignData& c, const Spec& spec,
+                      ceres::Problem* problem, SetBlocks* sbp,
+                      Adjustment* adj) {
   SetBlocks& sb = *sbp;
   auto& ids = adj->residual_ids;
+  const double k = spec.ImuSigmaScale();
   const double bias_prior_sigma =
       c.imu.bias_offset_deg_per_h > 0.0
-          ? DegPerHToRadPerS(c.imu.bias_offset_deg_per_h) / std::sqrt(3.0)
+          ? k * DegPerHToRadPerS(c.imu.bias_offset_deg_per_h) / std::sqrt(3.0)
           : 0.0;
   if (bias_prior_sigma > 0.0) {
     ids.push_back(problem->AddResidualBlock(
@@ -272,17 +276,17 @@ void AddBiasResiduals(const CampaignData& c, ceres::Problem* problem,
         nullptr, sb.bias.data()));
   }
   if (sb.bias_nodes.empty()) return;
-  const double sigma_gm = GaussMarkovSigmaPerBiasInstability() *
+  const double sigma_gm = k * GaussMarkovSigmaPerBiasInstability() *
                           DegPerHToRadPerS(c.imu.bias_instability_deg_per_h);
   ids.push_back(problem->AddResidualBlock(
       GaussMarkovStartFactor::Create(sigma_gm), nullptr,
       sb.bias_nodes[0].data(), sb.bias.data()));
-  for (std::size_t k = 0; k + 1 < sb.bias_nodes.size(); ++k) {
+  for (std::size_t j = 0; j + 1 < sb.bias_nodes.size(); ++j) {
     ids.push_back(problem->AddResidualBlock(
         GaussMarkovBiasFactor::Create(DiscreteGaussMarkov(
             sigma_gm, c.imu.bias_correlation_time_s,
-            sb.node_t_s[k + 1] - sb.node_t_s[k])),
-        nullptr, sb.bias_nodes[k].data(), sb.bias_nodes[k + 1].data(),
+            sb.node_t_s[j + 1] - sb.node_t_s[j])),
+        nullptr, sb.bias_nodes[j].data(), sb.bias_nodes[j + 1].data(),
         sb.bias.data()));
   }
 }
@@ -290,12 +294,13 @@ void AddBiasResiduals(const CampaignData& c, ceres::Problem* problem,
 // Gyro residuals of the pre-integrated intervals (static chunks and ride
 // intervals) and the levelling residual of each rest.
 void AddImuResiduals(const CampaignData& c, const BatchOptions& opt,
-                     ceres::Problem* problem, SetBlocks* sbp,
-                     Adjustment* adj) {
+                     const Spec& spec, ceres::Problem* problem,
+                     SetBlocks* sbp, Adjustment* adj) {
   SetBlocks& sb = *sbp;
   const SetData& s = *sb.data;
   auto& ids = adj->residual_ids;
   const double arw =
+      spec.ImuSigmaScale() *
       ArwDegPerHPerSqrtHzToRadPerSqrtS(c.imu.arw_deg_per_h_per_sqrt_hz);
   const double accel_noise =
       MgToMPerS2(c.imu.accel_noise_mg_per_sqrt_hz > 0
@@ -325,6 +330,7 @@ void AddImuResiduals(const CampaignData& c, const BatchOptions& opt,
     const Eigen::Vector3d f = MeanAccel(s, sp);
     const double T = static_cast<double>(sp.end - sp.begin) / s.rate_hz;
     const double sigma_tilt =
+        spec.ImuSigmaScale() *
         std::sqrt(accel_noise * accel_noise / T + accel_bias * accel_bias) /
         f.norm();
     ids.push_back(
@@ -352,8 +358,11 @@ void AddAcResiduals(const CampaignData& c, const BatchOptions& opt,
     ref.index = static_cast<int>(k);
     ref.orientation = o;
     ref.station = a.station;
+    const double sigma_scale = spec.AcSigmaScale(a.station);
+    adj->ac_sigma_scale[a.station] = sigma_scale;
     ref.id = problem->AddResidualBlock(
-        AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad), loss,
+        AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad * sigma_scale),
+        loss,
         sb.q[sb.ac_state[k]].data(), &adj->delta, &adj->epsilon, o);
     adj->residual_ids.push_back(ref.id);
     adj->ac.push_back(ref);
@@ -380,8 +389,8 @@ void AddResidualBlocks(const CampaignData& c, const BatchOptions& opt,
                        Adjustment* adj) {
   AddCalibrationPriors(spec, problem, adj);
   for (auto& sbp : adj->sets) {
-    AddBiasResiduals(c, problem, sbp.get(), adj);
-    AddImuResiduals(c, opt, problem, sbp.get(), adj);
+    AddBiasResiduals(c, spec, problem, sbp.get(), adj);
+    AddImuResiduals(c, opt, spec, problem, sbp.get(), adj);
     AddAcResiduals(c, opt, spec, problem, sbp.get(), adj);
   }
 }
