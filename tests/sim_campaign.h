@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "estimator/set_data.h"
 #include "sim/scenario.h"
@@ -22,6 +24,36 @@ namespace test {
 inline Scenario ExampleScenario(const std::string& name) {
   return LoadScenario(std::string(AZT_SOURCE_DIR) + "/examples/scenarios/" +
                       name);
+}
+
+// `sets` sets of `s` simulated with `seed`, in memory (no files, samples
+// kept for SimulationToCampaign).
+inline SimulationResult SimulateInMemory(const Scenario& s, int sets,
+                                         std::uint64_t seed) {
+  SimulationOptions options;
+  options.write_files = false;
+  options.keep_samples = true;
+  options.sets = sets;
+  options.seed = seed;
+  return Simulate(s, options);
+}
+
+// Sample mean, sample standard deviation (n - 1) and root mean square.
+inline double Mean(const std::vector<double>& v) {
+  double m = 0.0;
+  for (double x : v) m += x / v.size();
+  return m;
+}
+inline double Sd(const std::vector<double>& v) {
+  const double m = Mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+inline double Rms(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x / v.size();
+  return std::sqrt(s);
 }
 
 // Moves the samples out of `r`. The campaign's sigma_AC is the scenario's.

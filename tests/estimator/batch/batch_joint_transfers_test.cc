@@ -41,12 +41,7 @@ SimRun SimulateAndAdjust(const std::string& scenario, std::uint64_t seed,
                       int sets, double scale_ppm) {
   Scenario sc = ExampleScenario(scenario);
   sc.imu.model.gyro_scale_ppm = scale_ppm;
-  SimulationOptions so;
-  so.write_files = false;
-  so.keep_samples = true;
-  so.sets = sets;
-  so.seed = seed;
-  SimulationResult sim = Simulate(sc, so);
+  SimulationResult sim = test::SimulateInMemory(sc, sets, seed);
   const std::vector<TrueTransfer> truth = sim.transfers;
   CampaignData cd = test::SimulationToCampaign(sc, &sim);
   if (!(cd.ac_sigma_rad > 0.0)) cd.ac_sigma_rad = MgonToRad(0.5);
@@ -109,22 +104,9 @@ TEST(BatchJointTransfers, WithoutScaleTheSetsAreNearlyIndependent) {
   EXPECT_LT(run.sigma_mgon[0], 3.0);
 }
 
-double Mean(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m += x / v.size();
-  return m;
-}
-double Sd(const std::vector<double>& v) {
-  const double m = Mean(v);
-  double s = 0.0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / (v.size() - 1));
-}
-double Rms(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x * x / v.size();
-  return std::sqrt(s);
-}
+using test::Mean;
+using test::Rms;
+using test::Sd;
 
 // SD of the errors against the RMS of the predicted sigma. The band: three
 // relative SDs of a sample SD, 3 / sqrt(2 (n - 1)), with n the number of
@@ -177,12 +159,7 @@ batch::BatchResult ShaftWithVce(double ac_factor, std::uint64_t seed,
   Scenario sc = test::ExampleScenario("vertical_shaft.yaml");
   const double declared = sc.ac_sigma_rad;
   sc.ac_sigma_rad = ac_factor * declared;
-  SimulationOptions so;
-  so.write_files = false;
-  so.keep_samples = true;
-  so.sets = sets;
-  so.seed = seed;
-  SimulationResult sim = Simulate(sc, so);
+  SimulationResult sim = test::SimulateInMemory(sc, sets, seed);
   CampaignData cd = test::SimulationToCampaign(sc, &sim);
   cd.ac_sigma_rad = declared;
   batch::BatchOptions bo;

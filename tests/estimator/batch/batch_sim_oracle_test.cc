@@ -68,22 +68,9 @@ void SimulateRun(const Scenario& s, std::uint64_t seed, int sets,
   }
 }
 
-double Mean(const std::vector<double>& v) {
-  double m = 0.0;
-  for (double x : v) m += x / v.size();
-  return m;
-}
-double Sd(const std::vector<double>& v) {
-  const double m = Mean(v);
-  double s = 0.0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / (v.size() - 1));
-}
-double Rms(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x * x / v.size();
-  return std::sqrt(s);
-}
+using test::Mean;
+using test::Rms;
+using test::Sd;
 
 TEST(BatchSimOracle, VerticalShaftNoiseFree) {
   RunErrors e;

@@ -296,12 +296,7 @@ CampaignData SimulateScenario(const std::string& name, int sets,
   Scenario sc = test::ExampleScenario(name);
   const double arw_campaign = sc.imu.model.arw_deg_per_h_per_sqrt_hz;
   if (arw_true > 0.0) sc.imu.model.arw_deg_per_h_per_sqrt_hz = arw_true;
-  SimulationOptions opt;
-  opt.write_files = false;
-  opt.keep_samples = true;
-  opt.sets = sets;
-  opt.seed = seed;
-  SimulationResult r = Simulate(sc, opt);
+  SimulationResult r = test::SimulateInMemory(sc, sets, seed);
   CampaignData c = test::SimulationToCampaign(sc, &r);
   c.imu.arw_deg_per_h_per_sqrt_hz = arw_campaign;
   return c;
