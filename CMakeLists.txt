@@ -17,6 +17,11 @@ option(AZT_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # selection needs by name (scripts/test-targets.cmake). The CI script uses
 # it to build each test executable only in the build that runs it.
 option(AZT_TESTS_IN_ALL "Build the test executables with the default target" ON)
+# ON: the test sources share one precompiled header (gtest, Eigen, common
+# standard headers); it saves about 2 s of compile per test source. OFF by
+# default because ccache does not cache precompiled-header compiles unless
+# told to (sloppiness pch_defines,time_macros).
+option(AZT_TEST_PCH "Compile the tests with a shared precompiled header" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
      "/usr/share/cmake/geographiclib")

@@ -72,7 +72,8 @@ echo "== optimised build (-O2, warnings as errors) =="
 normal_select=()
 if [ "$sanitizers" = "1" ]; then normal_select=(-L "long|gama"); fi
 configure build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAZT_WERROR=ON \
-  -DAZT_TESTS_IN_ALL=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+  -DAZT_TESTS_IN_ALL=OFF -DAZT_TEST_PCH=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
 build_tests build "${normal_select[@]}"
 wait_for_chromium
 (cd build && ctest -j "$jobs" --timeout 900 "${normal_select[@]}")
@@ -120,6 +121,7 @@ if [ "$sanitizers" = "1" ]; then
   # third-party tool, tested in the optimised build only.
   configure build-asan -DCMAKE_BUILD_TYPE=Debug -DAZT_WERROR=ON \
     -DAZT_SANITIZE=ON -DAZT_BUILD_BENCHMARKS=OFF -DAZT_TESTS_IN_ALL=OFF \
+    -DAZT_TEST_PCH=ON \
     "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1"
   build_tests build-asan -LE long
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
