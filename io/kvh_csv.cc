@@ -179,6 +179,103 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   return q;
 }
 
+inline std::uint64_t Load8(const char* p) {
+  std::uint64_t x;
+  std::memcpy(&x, p, 8);
+  return x;
+}
+
+// The fast path below works on y = x ^ 0x30..30, in which a digit byte is
+// its value 0..9 and any other byte is 10 or more.
+constexpr std::uint64_t kAsciiZeros = 0x3030303030303030ull;
+
+// Bytes of y that are not digit values: bit 7 of a byte of the result is
+// set exactly where y is 10 or more (y + 0x76 reaches 0x80, or y has bit 7
+// itself). A carry out of a non-digit byte can only change higher bytes,
+// so the lowest set byte is the first non-digit.
+inline std::uint64_t NonDigitValueBytes(std::uint64_t y) {
+  return ((y + 0x7676767676767676ull) | y) & 0x8080808080808080ull;
+}
+
+// The value of 8 digit values (the first, most significant, in the low
+// byte), as EightDigitsValue without its masking.
+inline std::uint32_t EightDigitValues(std::uint64_t y) {
+  y = (y * (1 + (10ull << 8))) >> 8;
+  y = ((y & 0x00FF00FF00FF00FFull) * (1 + (100ull << 16))) >> 16;
+  return static_cast<std::uint32_t>(
+      ((y & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
+}
+
+// The value of the k (1..8) leading digit values of y: shifted up, the
+// bytes below them become zero digits.
+inline std::uint32_t LeadingDigitValues(std::uint64_t y, int k) {
+  return EightDigitValues(y << (8 * (8 - k)));
+}
+
+// Bytes a field may read beyond its start in FastDecimal (the caller
+// makes sure that many are readable; they may lie past the line end).
+constexpr std::ptrdiff_t kFastReadBytes = 40;
+
+// The common decimal "[+-]I.F[e[+-]X]" with 1 to 7 integer digits I, 15
+// significant digits at most, and 1 or 2 exponent digits X, converted
+// without a loop (a logger writes every row of a column alike, so the
+// branches are predicted): the point is taken out of the first word (its
+// integer digits, then the bytes after the point shifted down by one), so
+// that "-1.320000000e-03" is two conversions of up to eight digits, then
+// Clinger's fast path as in ParseNumber (the same mantissa, below 10^15 <
+// 2^53, and power of ten: the same value). nullptr for anything else,
+// which ParseNumber then reads: other forms, more digits, a number that
+// would end after e (the bytes up to p + kFastReadBytes must be readable).
+__attribute__((always_inline)) inline const char* FastDecimal(const char* p,
+                                                              const char* e,
+                                                              double* v) {
+  const char c0 = *p;
+  const bool negative = c0 == '-';
+  p += (c0 == '-') | (c0 == '+');
+  const std::uint64_t a = Load8(p) ^ kAsciiZeros;
+  const std::uint64_t non_digits_a = NonDigitValueBytes(a);
+  if (non_digits_a == 0) return nullptr;  // 8 or more integer digits
+  const int n_int = __builtin_ctzll(non_digits_a) >> 3;
+  if (n_int == 0 || p[n_int] != '.') return nullptr;
+  const std::uint64_t int_bytes = (std::uint64_t{1} << (8 * n_int)) - 1;
+  const std::uint64_t w =
+      (a & int_bytes) | ((Load8(p + 1) ^ kAsciiZeros) & ~int_bytes);
+  const std::uint64_t non_digits_w = NonDigitValueBytes(w);
+  std::uint64_t mantissa;
+  int n_digits;
+  if (non_digits_w != 0) {
+    n_digits = __builtin_ctzll(non_digits_w) >> 3;  // >= n_int
+    mantissa = LeadingDigitValues(w, n_digits);
+  } else {
+    const std::uint64_t x = Load8(p + 9) ^ kAsciiZeros;
+    const std::uint64_t non_digits_x = NonDigitValueBytes(x);
+    if (non_digits_x == 0) return nullptr;  // 16 or more digits
+    const int k = __builtin_ctzll(non_digits_x) >> 3;
+    mantissa = EightDigitValues(w);
+    if (k > 0) mantissa = mantissa * kPow10Int[k] + LeadingDigitValues(x, k);
+    n_digits = 8 + k;
+  }
+  const char* q = p + n_digits + 1;
+  int power10 = n_int - n_digits;
+  if ((*q | 0x20) == 'e') {
+    const char s = q[1];
+    const char* x = q + 1 + ((s == '-') | (s == '+'));
+    const unsigned d0 = static_cast<unsigned>(x[0] - '0');
+    const unsigned d1 = static_cast<unsigned>(x[1] - '0');
+    const unsigned d2 = static_cast<unsigned>(x[2] - '0');
+    if (d0 > 9u || (d1 <= 9u && d2 <= 9u)) return nullptr;
+    const bool two = d1 <= 9u;
+    const int exponent = static_cast<int>(two ? 10 * d0 + d1 : d0);
+    power10 += s == '-' ? -exponent : exponent;
+    q = x + 1 + two;
+  }
+  if (q > e || power10 < -22 || power10 > 22) return nullptr;
+  const double m = static_cast<double>(mantissa);
+  const double y = power10 < 0 ? m / kPow10[-power10] : m * kPow10[power10];
+  *v = negative ? -y : y;
+  return q;
+}
+
 // Returns the end of the number, or nullptr when there is none; *finite is
 // false for nan and inf (only the general path can produce them).
 __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
@@ -249,8 +346,14 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
 
 // A double field: optional blanks around the number, then the separator
 // or the end of the line. nullptr when it is not one.
+// readable_end: the end of the bytes that may be read (past the line end).
 __attribute__((always_inline)) inline const char* ParseDoubleField(
-    const char* p, const char* e, double* v, bool* finite, char sep) {
+    const char* p, const char* e, const char* readable_end, double* v,
+    bool* finite, char sep) {
+  if (readable_end - p >= kFastReadBytes) {
+    const char* q = FastDecimal(p, e, v);
+    if (q != nullptr && (q == e || *q == sep)) return q;
+  }
   if (p < e && (*p == ' ' || *p == '\t')) p = SkipBlanks(p, e, sep);
   const char* q = ParseNumber(p, e, v, finite);
   if (q == nullptr) return nullptr;
@@ -260,8 +363,17 @@ __attribute__((always_inline)) inline const char* ParseDoubleField(
 
 // A non-negative integer field (decimal, or hex with 0x), blanks allowed
 // around it; nullptr when it is not one.
-inline const char* ParseIntField(const char* p, const char* e, long* v,
-                                 char sep) {
+inline const char* ParseIntField(const char* p, const char* e,
+                                 const char* readable_end, long* v, char sep) {
+  if (readable_end - p >= 8) {
+    // 1 to 7 digits and the separator or the line end: one conversion.
+    const std::uint64_t y = Load8(p) ^ kAsciiZeros;
+    const int k = __builtin_ctzll(NonDigitValueBytes(y) | (1ull << 63)) >> 3;
+    if (k > 0 && k < 8 && p + k <= e && (p + k == e || p[k] == sep)) {
+      *v = static_cast<long>(LeadingDigitValues(y, k));
+      return p + k;
+    }
+  }
   p = SkipBlanks(p, e, sep);
   const char* q = p;
   if (e - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
@@ -743,6 +855,8 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
   long status = -1;
 
   // Fast paths inline, error paths out of line (FailField, FailCount).
+  const char* const readable_end =
+      map_ != nullptr ? map_ + map_bytes_ : buffer_.data() + buffer_.size();
   const char* p = b;
   for (int c = 0; c < n_columns_; ++c) {
     if (c > 0) {
@@ -753,7 +867,7 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
     if (role == kSequence || role == kStatus) {
       long* v = role == kSequence ? &sequence : &status;
       const long hi = role == kSequence ? 127 : 255;
-      const char* q = ParseIntField(p, e, v, sep_);
+      const char* q = ParseIntField(p, e, readable_end, v, sep_);
       if (__builtin_expect(q == nullptr || *v > hi, 0)) {
         FailField(b, p, e, c,
                   role == kSequence ? "an integer in 0..127"
@@ -767,7 +881,8 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
                                     : &temperature;
       if (role == kTime) time_field = p;
       bool finite = true;
-      const char* q = ParseDoubleField(p, e, v, &finite, sep_);
+      const char* q =
+          ParseDoubleField(p, e, readable_end, v, &finite, sep_);
       if (__builtin_expect(q == nullptr, 0)) FailField(b, p, e, c, "a number");
       if (__builtin_expect(!finite, 0)) {
         FailField(b, p, e, c, "a finite number");

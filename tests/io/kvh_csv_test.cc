@@ -705,6 +705,100 @@ TEST(KvhCsv, TrickyNumbersBitIdenticalToStrtod) {
   EXPECT_TRUE(std::signbit(log.samples[3].omega_ib_c_rad_s.x()));
 }
 
+// The loop-free path for "[+-]I.F[e[+-]X]" (io/kvh_csv.cc, FastDecimal)
+// and its edges: 0 to 17 decimals, 1 to 11 integer digits, 0 to 3 exponent
+// digits, every column including the last, fields just before the line
+// end (LF and CRLF), the file's last row without a line end, and reads in
+// 4 MiB blocks, whose bytes past the last line are those of the block
+// before (digits there must not be taken for the number's). Every value
+// bit for bit that of strtod.
+TEST(KvhCsv, FastPathFormsBitIdenticalToStrtod) {
+  const std::string path = test::TempDir() + "/fast_forms.csv";
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::string> texts;
+  char buf[96];
+  for (int i = 0; i < 60000; ++i) {
+    const double v = u(rng) * std::pow(10.0, static_cast<int>(rng() % 15) - 7);
+    const int decimals = static_cast<int>(rng() % 18);
+    switch (i % 5) {
+      case 0:
+      case 1:
+        std::snprintf(buf, sizeof(buf), "%.*e", decimals, v);
+        break;
+      case 2:
+        std::snprintf(buf, sizeof(buf), "%+.*E", decimals % 12,
+                      v * (i % 2 ? 1e25 : 1e120));
+        break;
+      case 3:
+        std::snprintf(buf, sizeof(buf), "%.*f", decimals, v * 1e3);
+        break;
+      default:
+        std::snprintf(buf, sizeof(buf), "%.*fe%d", decimals % 9, v,
+                      static_cast<int>(rng() % 7) - 3);
+    }
+    texts.push_back(buf);
+  }
+  const std::string header =
+      "Time (s),Gyro X (rad/s),Gyro Y (rad/s),Gyro Z "
+      "(rad/s),Accel X (m/s^2),Accel Y (m/s^2),Accel Z (m/s^2)";
+  for (const char* eol : {"\n", "\r\n"}) {
+    std::string file = header + eol;
+    // Six values a row, the last right before the line end.
+    for (size_t i = 0; i < texts.size(); ++i) {
+      file += std::to_string(i) + ".25";
+      for (size_t k = 0; k < 6; ++k) {
+        file += "," + texts[(i + 9973 * k) % texts.size()];
+      }
+      if (i + 1 < texts.size()) file += eol;  // the last row has none
+    }
+    std::ofstream(path, std::ios::binary) << file;
+    ImuReadOptions blocks;
+    blocks.map_file = false;
+    for (const ImuReadOptions& o : {ImuReadOptions(), blocks}) {
+      const ImuLog log = OnePass(path, o);
+      ASSERT_EQ(log.samples.size(), texts.size());
+      for (size_t i = 0; i < texts.size(); ++i) {
+        const ImuSample& s = log.samples[i];
+        const double got[6] = {s.omega_ib_c_rad_s.x(), s.omega_ib_c_rad_s.y(),
+                               s.omega_ib_c_rad_s.z(), s.f_ib_c_m_s2.x(),
+                               s.f_ib_c_m_s2.y(),      s.f_ib_c_m_s2.z()};
+        for (size_t k = 0; k < 6; ++k) {
+          const std::string& t = texts[(i + 9973 * k) % texts.size()];
+          ASSERT_TRUE(SameBits(got[k], std::strtod(t.c_str(), nullptr)))
+              << t << " row " << i << " column " << k << " map "
+              << o.map_file;
+        }
+        ASSERT_EQ(s.time_s, static_cast<double>(i) + 0.25);
+      }
+    }
+  }
+  // Rows alike, the last one shorter and without a line end, a preamble
+  // line that makes the rows start at a multiple of their length: in the
+  // block buffer the stale bytes after the last row are then those of a
+  // row of the first block at the same place: "8901," follows the last
+  // row's "7.5" and must not become part of it.
+  const size_t row_bytes = 49;
+  const size_t pad = row_bytes - (header.size() + 2) % row_bytes;
+  std::string file = std::string(pad, 'x') + "\n" + header + "\n";
+  const long rows = 100000;  // 4.9 MB: two blocks
+  for (long i = 0; i < rows; ++i) {
+    std::snprintf(buf, sizeof(buf), "%010.4f", 0.001 * static_cast<double>(i));
+    file += buf;
+    file += i + 1 < rows ? ",1.25,1.25,1.25,1.25,1.2345678901,1.25\n"
+                         : ",1.25,1.25,1.25,1.25,1.25,7.5";
+  }
+  std::ofstream(path, std::ios::binary) << file;
+  ImuReadOptions blocks;
+  blocks.map_file = false;
+  for (const ImuReadOptions& o : {ImuReadOptions(), blocks}) {
+    const ImuLog log = OnePass(path, o);
+    ASSERT_EQ(log.samples.size(), static_cast<size_t>(rows));
+    EXPECT_EQ(log.samples.back().f_ib_c_m_s2.z(), 7.5) << o.map_file;
+    EXPECT_EQ(log.samples[rows - 2].f_ib_c_m_s2.y(), 1.2345678901);
+  }
+}
+
 // A log with gaps, bad status, temperatures: two parts split at many
 // places (inside a row, at a row start, next to a gap) give the one-pass
 // log field for field.
