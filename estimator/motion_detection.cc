@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <thread>
 
 #include "estimator/stats/chi_square.h"
 #include "models/earth.h"
@@ -24,13 +25,29 @@ constexpr double kGravityMS2 = 9.81;
 // Prefix sums of rate and specific force for O(1) window means.
 struct Sums {
   std::vector<Eigen::Vector3d> w, f;
-  explicit Sums(const std::vector<ImuSample>& s)
-      : w(s.size() + 1, Eigen::Vector3d::Zero()),
-        f(s.size() + 1, Eigen::Vector3d::Zero()) {
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      w[k + 1] = w[k] + s[k].omega_ib_c_rad_s;
-      f[k + 1] = f[k] + s[k].f_ib_c_m_s2;
+  explicit Sums(const std::vector<ImuSample>& s) {
+    // The two sums are independent: on a long log the specific force's is
+    // built on a second thread (each the same additions in the same order
+    // as on one, so the same bits). Reserved here, so that no push_back
+    // allocates (or throws) on the thread.
+    w.reserve(s.size() + 1);
+    f.reserve(s.size() + 1);
+    constexpr std::size_t kThreadedSamples = 1u << 17;
+    if (s.size() >= kThreadedSamples &&
+        std::thread::hardware_concurrency() >= 2) {
+      std::thread second([&]() { Prefix(s, &ImuSample::f_ib_c_m_s2, &f); });
+      Prefix(s, &ImuSample::omega_ib_c_rad_s, &w);
+      second.join();
+    } else {
+      Prefix(s, &ImuSample::omega_ib_c_rad_s, &w);
+      Prefix(s, &ImuSample::f_ib_c_m_s2, &f);
     }
+  }
+  static void Prefix(const std::vector<ImuSample>& s,
+                     Eigen::Vector3d ImuSample::*member,
+                     std::vector<Eigen::Vector3d>* sum) {
+    sum->push_back(Eigen::Vector3d::Zero());
+    for (const ImuSample& x : s) sum->push_back(sum->back() + x.*member);
   }
   Eigen::Vector3d W(std::size_t a, std::size_t b) const {
     return (w[b] - w[a]) / static_cast<double>(b - a);
@@ -39,6 +56,10 @@ struct Sums {
     return (f[b] - f[a]) / static_cast<double>(b - a);
   }
 };
+
+// EstimateImuNoise on the prefix sums of the log.
+ImuNoiseEstimate NoiseFromSums(const Sums& sums, double rate_hz,
+                               double window_s);
 
 // Everything the three stages share.
 struct Context {
@@ -65,7 +86,7 @@ struct Context {
     double nw = opt.gyro_noise_rad_per_sqrt_s;
     double nf = opt.accel_noise_m_s2_per_sqrt_s;
     if (!(nw > 0.0) || !(nf > 0.0)) {
-      const ImuNoiseEstimate e = EstimateImuNoise(s, rate, opt.window_s);
+      const ImuNoiseEstimate e = NoiseFromSums(sums, rate, opt.window_s);
       if (!(nw > 0.0)) nw = e.gyro_rad_per_sqrt_s;
       if (!(nf > 0.0)) nf = e.accel_m_s2_per_sqrt_s;
     }
@@ -460,12 +481,21 @@ MotionDetectionOptions MotionOptionsForImu(const MotionDetectionOptions& base,
 
 ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
                                   double rate_hz, double window_s) {
+  const std::size_t m = static_cast<std::size_t>(
+      std::max(2.0, std::round(window_s * rate_hz)));
+  if (samples.size() / m < 8 || !(rate_hz > 0.0)) return ImuNoiseEstimate();
+  return NoiseFromSums(Sums(samples), rate_hz, window_s);
+}
+
+namespace {
+
+ImuNoiseEstimate NoiseFromSums(const Sums& sums, double rate_hz,
+                               double window_s) {
   ImuNoiseEstimate out;
   const std::size_t m = static_cast<std::size_t>(
       std::max(2.0, std::round(window_s * rate_hz)));
-  const std::size_t windows = samples.size() / m;
+  const std::size_t windows = (sums.w.size() - 1) / m;
   if (windows < 8 || !(rate_hz > 0.0)) return out;
-  const Sums sums(samples);
   std::vector<double> dw, df;
   for (std::size_t i = 0; i + 1 < windows; ++i) {
     const std::size_t a = i * m, b = a + m, e = b + m;
@@ -484,6 +514,8 @@ ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
   out.accel_m_s2_per_sqrt_s = density(df);
   return out;
 }
+
+}  // namespace
 
 std::vector<StaticPeriod> DetectStaticPeriods(
     const std::vector<ImuSample>& samples, double rate_hz,

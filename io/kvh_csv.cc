@@ -216,8 +216,8 @@ inline std::uint32_t LeadingDigitValues(std::uint64_t y, int k) {
 // makes sure that many are readable; they may lie past the line end).
 constexpr std::ptrdiff_t kFastReadBytes = 40;
 
-// The common decimal "[+-]I.F[e[+-]X]" with 1 to 7 integer digits I, 15
-// significant digits at most, and 1 or 2 exponent digits X, converted
+// The common decimal "[+-]I.F[e[+-]XX]" with 1 to 7 integer digits I, 15
+// significant digits at most, and a signed two-digit exponent, converted
 // without a loop (a logger writes every row of a column alike, so the
 // branches are predicted): the point is taken out of the first word (its
 // integer digits, then the bytes after the point shifted down by one), so
@@ -258,16 +258,20 @@ __attribute__((always_inline)) inline const char* FastDecimal(const char* p,
   const char* q = p + n_digits + 1;
   int power10 = n_int - n_digits;
   if ((*q | 0x20) == 'e') {
-    const char s = q[1];
-    const char* x = q + 1 + ((s == '-') | (s == '+'));
-    const unsigned d0 = static_cast<unsigned>(x[0] - '0');
-    const unsigned d1 = static_cast<unsigned>(x[1] - '0');
-    const unsigned d2 = static_cast<unsigned>(x[2] - '0');
-    if (d0 > 9u || (d1 <= 9u && d2 <= 9u)) return nullptr;
-    const bool two = d1 <= 9u;
-    const int exponent = static_cast<int>(two ? 10 * d0 + d1 : d0);
-    power10 += s == '-' ? -exponent : exponent;
-    q = x + 1 + two;
+    // "e-03" as printf writes it: a sign and exactly two digits (others
+    // go to ParseNumber). In z = the bytes after the sign as values, bytes
+    // 0 and 1 must be digits and byte 2 not.
+    const std::uint64_t y = Load8(q);
+    const unsigned sign = static_cast<unsigned>(y >> 8) & 0xFFu;
+    const std::uint64_t z = (y >> 16) ^ kAsciiZeros;
+    if ((sign != '-' && sign != '+') ||
+        (NonDigitValueBytes(z) & 0x808080u) != 0x800000u) {
+      return nullptr;
+    }
+    const int exponent =
+        static_cast<int>(10 * (z & 0xFFu) + ((z >> 8) & 0xFFu));
+    power10 += sign == '-' ? -exponent : exponent;
+    q += 4;
   }
   if (q > e || power10 < -22 || power10 > 22) return nullptr;
   const double m = static_cast<double>(mantissa);
@@ -847,12 +851,15 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
 }
 
 bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
-  double gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0};
-  double time_value = 0.0;
-  const char* time_field = b;
-  long sequence = -1;
-  double temperature = std::numeric_limits<double>::quiet_NaN();
-  long status = -1;
+  // The fields by role: numbers, integers and where each began.
+  double values[kStatus + 1] = {};
+  values[kTemperature] = std::numeric_limits<double>::quiet_NaN();
+  long integers[kStatus + 1];
+  integers[kSequence] = -1;
+  integers[kStatus] = -1;
+  const char* starts[kStatus + 1];
+  starts[kTime] = b;
+  constexpr unsigned kIntegerRoles = (1u << kSequence) | (1u << kStatus);
 
   // Fast paths inline, error paths out of line (FailField, FailCount).
   const char* const readable_end =
@@ -864,8 +871,9 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       ++p;  // the comma
     }
     const int role = role_[c];
-    if (role == kSequence || role == kStatus) {
-      long* v = role == kSequence ? &sequence : &status;
+    starts[role] = p;
+    if ((kIntegerRoles >> role) & 1u) {
+      long* v = &integers[role];
       const long hi = role == kSequence ? 127 : 255;
       const char* q = ParseIntField(p, e, readable_end, v, sep_);
       if (__builtin_expect(q == nullptr || *v > hi, 0)) {
@@ -875,14 +883,9 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       }
       p = q;
     } else if (role != kIgnore) {
-      double* v = role == kTime     ? &time_value
-                  : role <= kGyroZ  ? &gyro[role - kGyroX]
-                  : role <= kAccelZ ? &accel[role - kAccelX]
-                                    : &temperature;
-      if (role == kTime) time_field = p;
       bool finite = true;
       const char* q =
-          ParseDoubleField(p, e, readable_end, v, &finite, sep_);
+          ParseDoubleField(p, e, readable_end, &values[role], &finite, sep_);
       if (__builtin_expect(q == nullptr, 0)) FailField(b, p, e, c, "a number");
       if (__builtin_expect(!finite, 0)) {
         FailField(b, p, e, c, "a finite number");
@@ -892,6 +895,13 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       p = FieldEnd(p, e, sep_);
     }
   }
+  const double time_value = values[kTime];
+  const char* const time_field = starts[kTime];
+  const long sequence = integers[kSequence];
+  const long status = integers[kStatus];
+  const double temperature = values[kTemperature];
+  const double* const gyro = &values[kGyroX];
+  const double* const accel = &values[kAccelX];
   if (p != e) FailCount(b, e);
 
   const bool first = stats_.samples() == 0;
