@@ -1119,6 +1119,27 @@ void ReadRows(KvhCsvReader* reader, std::vector<ImuSample>* samples) {
   }
 }
 
+// Faults in the pages of up to `rows` samples past the end of *samples
+// (within its capacity) without writing them (Linux 5.14 and later; a
+// no-op elsewhere or where the kernel does not know the advice).
+void PrefaultTail(std::vector<ImuSample>* samples, size_t rows) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  constexpr std::uintptr_t kPage = 4096;
+  rows = std::min(rows, samples->capacity() - samples->size());
+  const auto b = reinterpret_cast<std::uintptr_t>(samples->data() +
+                                                  samples->size());
+  const std::uintptr_t e = b + rows * sizeof(ImuSample);
+  const std::uintptr_t ab = (b + kPage - 1) & ~(kPage - 1);
+  if (e > ab + kPage) {
+    ::madvise(reinterpret_cast<void*>(ab), (e - ab) & ~(kPage - 1),
+              MADV_POPULATE_WRITE);
+  }
+#else
+  (void)samples;
+  (void)rows;
+#endif
+}
+
 // File offset of the first line start at or after `target` (a line ends
 // just before it); -1 when there is none before the end of the file.
 long LineStartAtOrAfter(const std::string& path, long target) {
@@ -1220,12 +1241,12 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   second.OpenPart(first, split);
   std::vector<ImuSample> second_samples;
   std::exception_ptr second_error;
+  const double second_share = static_cast<double>(file_bytes - split) /
+                              static_cast<double>(file_bytes - data_begin);
   std::thread worker([&]() {
     try {
-      const double share = static_cast<double>(file_bytes - split) /
-                           static_cast<double>(file_bytes - data_begin);
       second_samples.reserve(
-          static_cast<size_t>(share * first.EstimatedRows()) + 1024);
+          static_cast<size_t>(second_share * first.EstimatedRows()) + 1024);
       AdviseHugePages(&second_samples);
       ReadRows(&second, &second_samples);
     } catch (...) {
@@ -1234,6 +1255,10 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   });
   try {
     ReadRows(&first, &samples);
+    // While the second part may still be parsed: the pages its samples
+    // will be copied to, faulted in now rather than during the copy.
+    PrefaultTail(&samples, static_cast<size_t>(second_share *
+                                               first.EstimatedRows()));
   } catch (const InputError&) {
     worker.join();
     // The first part's error is the earlier one; only when nothing but
