@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -327,16 +328,23 @@ double CumulativeSumSeries::SumSquaredSecondDifferences(
 
 std::vector<double> CumulativeSumSeries::SumSquaredSecondDifferencesAll(
     const std::vector<std::int64_t>& ms) const {
+  return SumSquaredSecondDifferencesAll(ms, 0, ms.size());
+}
+
+std::vector<double> CumulativeSumSeries::SumSquaredSecondDifferencesAll(
+    const std::vector<std::int64_t>& ms, std::size_t i_begin,
+    std::size_t i_end) const {
   // 4096 terms per block: ~10 live regions of 32 KiB stay in L2.
   constexpr std::int64_t kBlock = 4096;
   std::vector<double> sums(ms.size(), 0.0);
   std::int64_t max_terms = 0;
-  for (std::int64_t m : ms) {
+  for (std::size_t i = i_begin; i < i_end; ++i) {
+    const std::int64_t m = ms[i];
     CHECK(m >= 1 && 2 * m < stored_);
     max_terms = std::max(max_terms, stored_ - 2 * m);
   }
   for (std::int64_t k0 = 0; k0 < max_terms; k0 += kBlock) {
-    for (std::size_t i = 0; i < ms.size(); ++i) {
+    for (std::size_t i = i_begin; i < i_end; ++i) {
       const std::int64_t terms = stored_ - 2 * ms[i];
       if (k0 >= terms) continue;
       sums[i] +=
@@ -721,6 +729,46 @@ std::size_t AllanAccumulator::MemoryBytes() const {
   return b;
 }
 
+std::vector<std::vector<double>> AllanAccumulator::AxisSums(
+    const std::vector<std::int64_t>& ms) const {
+  std::vector<std::vector<double>> sums(series_.size());
+  const std::int64_t n = samples();
+  constexpr std::int64_t kThreadedSamples = std::int64_t{1} << 18;
+  if (n < kThreadedSamples || ms.size() < 2 ||
+      std::thread::hardware_concurrency() < 2) {
+    for (std::size_t a = 0; a < series_.size(); ++a) {
+      sums[a] = series_[a].SumSquaredSecondDifferencesAll(ms);
+    }
+    return sums;
+  }
+  // Two threads, each over a contiguous part of the taus for every axis
+  // (neighbouring taus share regions of S), split where the terms, the
+  // work, are halved. Each tau's sum is the one of a single pass.
+  std::int64_t total = 0;
+  for (std::int64_t m : ms) total += n + 1 - 2 * m;
+  std::size_t split = 0;
+  for (std::int64_t done = 0; split + 1 < ms.size() && 2 * done < total;
+       ++split) {
+    done += n + 1 - 2 * ms[split];
+  }
+  split = std::max<std::size_t>(split, 1);
+  std::vector<std::vector<double>> upper(series_.size());
+  std::thread second([&]() {
+    for (std::size_t a = 0; a < series_.size(); ++a) {
+      upper[a] = series_[a].SumSquaredSecondDifferencesAll(ms, split,
+                                                           ms.size());
+    }
+  });
+  for (std::size_t a = 0; a < series_.size(); ++a) {
+    sums[a] = series_[a].SumSquaredSecondDifferencesAll(ms, 0, split);
+  }
+  second.join();
+  for (std::size_t a = 0; a < series_.size(); ++a) {
+    for (std::size_t i = split; i < ms.size(); ++i) sums[a][i] = upper[a][i];
+  }
+  return sums;
+}
+
 AllanResult AllanAccumulator::Compute(double sample_interval_s,
                                       const AllanOptions& o) const {
   const std::string err = o.Validate();
@@ -734,9 +782,11 @@ AllanResult AllanAccumulator::Compute(double sample_interval_s,
       result.samples, sample_interval_s, o, &result.dropped_taus_s);
   const double p_low = 0.5 * (1.0 - o.confidence_level);
   const double p_high = 0.5 * (1.0 + o.confidence_level);
-  for (const CumulativeSumSeries& s : series_) {
+  const std::vector<std::vector<double>> axis_sums = AxisSums(ms);
+  for (std::size_t a = 0; a < series_.size(); ++a) {
+    const CumulativeSumSeries& s = series_[a];
+    const std::vector<double>& sums = axis_sums[a];
     AllanAxisResult axis;
-    const std::vector<double> sums = s.SumSquaredSecondDifferencesAll(ms);
     for (std::size_t i = 0; i < ms.size(); ++i) {
       const std::int64_t m = ms[i];
       AllanPoint q;

@@ -233,6 +233,11 @@ class CumulativeSumSeries {
   // memory about once per distinct offset instead of three times per tau.
   std::vector<double> SumSquaredSecondDifferencesAll(
       const std::vector<std::int64_t>& ms) const;
+  // The same for ms[i], i in [i_begin, i_end) (each sum bit for bit as in
+  // the pass over all: its blocks are added in the same order).
+  std::vector<double> SumSquaredSecondDifferencesAll(
+      const std::vector<std::int64_t>& ms, std::size_t i_begin,
+      std::size_t i_end) const;
   std::size_t MemoryBytes() const;
 
  private:
@@ -278,6 +283,10 @@ class AllanAccumulator {
   // block is part of the accumulator's value: the sums with the block
   // appended hold the same samples.
   void Flush() const;
+  // SumSquaredSecondDifferencesAll of every axis (on two threads for long
+  // logs, the same bits).
+  std::vector<std::vector<double>> AxisSums(
+      const std::vector<std::int64_t>& ms) const;
   mutable std::vector<CumulativeSumSeries> series_;
   mutable std::vector<double> pending_;  // kPending per axis
   mutable int pending_count_ = 0;

@@ -155,6 +155,8 @@ TEST(Allan, ChunkBoundariesDoNotMatter) {
 // the stream; and both agree with long double sums to 1e-12 relative on a
 // log with a large constant rate (0.01 rad/s, 2000 deg/h: earth rate plus
 // a bias), which the compensated summation keeps from costing digits.
+// Also: the deviations of Compute, which for 2^18 samples or more sums
+// the taus on two threads, equal those of one pass bit for bit.
 TEST(Allan, BlockAccumulationEqualsOneByOneAndLongDouble) {
   const std::int64_t n = CumulativeSumSeries::kChunkSize + 4321;
   std::mt19937_64 rng(21);
@@ -189,6 +191,19 @@ TEST(Allan, BlockAccumulationEqualsOneByOneAndLongDouble) {
   for (int a = 0; a < 3; ++a) {
     const std::vector<double> sums =
         one_by_one[a].SumSquaredSecondDifferencesAll(ms);
+    // Any contiguous range of the taus gives each tau's sum bit for bit as
+    // the pass over all (Compute, above, splits them over two threads for
+    // this many samples; its deviations are compared with sums below).
+    for (const std::size_t split : {std::size_t{1}, ms.size() / 2,
+                                    ms.size() - 1}) {
+      const std::vector<double> low =
+          one_by_one[a].SumSquaredSecondDifferencesAll(ms, 0, split);
+      const std::vector<double> high =
+          one_by_one[a].SumSquaredSecondDifferencesAll(ms, split, ms.size());
+      for (std::size_t i = 0; i < ms.size(); ++i) {
+        EXPECT_EQ(i < split ? low[i] : high[i], sums[i]) << i;
+      }
+    }
     // Long double reference of the cumulative sums, no compensation; the
     // first rate subtracted (it cancels in every second difference).
     std::vector<long double> S(static_cast<std::size_t>(n + 1), 0.0L);
