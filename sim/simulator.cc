@@ -323,9 +323,10 @@ std::unique_ptr<KvhCsvWriter> SimulateImuSamples(const Scenario& s, const Simula
   ImuSample sample;
   sample.temperature_c = kSimulatedTemperatureC;
   sample.status = kKvhStatusValid;
+  TrajectorySampler sampler(traj);  // traj.At, bit for bit, faster
   for (std::size_t k = 0; k < n; ++k) {
     const double t_s = traj.SampleTime(k);
-    const TrajectoryState x = traj.At(t_s);
+    const TrajectoryState x = sampler.At(t_s);
     const bool moving =
         !x.v_n_m_s.isZero(0.0) || !x.euler_rate_rad_s.isZero(0.0);
     errors.Apply(x.omega_ib_c_rad_s, x.f_ib_c_m_s2, moving,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "models/conventions.h"
 
@@ -35,18 +36,37 @@ Trajectory::Trajectory(const Scenario& scenario)
       0.0, cl, sl;
 }
 
-std::size_t Trajectory::Segment(double t_s) const {
+std::size_t Trajectory::UpperIndex(double t_s, std::size_t* hint) const {
+  if (hint == nullptr) {
+    return static_cast<std::size_t>(
+        std::upper_bound(t_s_.begin(), t_s_.end(), t_s) - t_s_.begin());
+  }
+  // The same index found by walking from the previous one (times of a
+  // sampler move by a fraction of a segment from call to call).
+  const std::size_t n = t_s_.size();
+  std::size_t j = std::min(*hint, n);
+  while (j < n && t_s_[j] <= t_s) ++j;
+  while (j > 0 && t_s_[j - 1] > t_s) --j;
+  *hint = j;
+  return j;
+}
+
+std::size_t Trajectory::Segment(double t_s, std::size_t* hint) const {
   // Largest i with t_i <= t, clamped to [0, n - 2].
-  const auto it = std::upper_bound(t_s_.begin(), t_s_.end(), t_s);
-  std::size_t i =
-      it == t_s_.begin() ? 0 : static_cast<std::size_t>(it - t_s_.begin()) - 1;
+  const std::size_t j = UpperIndex(t_s, hint);
+  const std::size_t i = j == 0 ? 0 : j - 1;
   return std::min(i, t_s_.size() - 2);
 }
 
 TrajectoryCoordinates Trajectory::Interpolated(double t_s) const {
+  return Interpolated(t_s, nullptr);
+}
+
+TrajectoryCoordinates Trajectory::Interpolated(double t_s,
+                                               std::size_t* hint) const {
   if (t_s <= t_s_.front()) return y_.front();
   if (t_s >= t_s_.back()) return y_.back();
-  const std::size_t i = Segment(t_s);
+  const std::size_t i = Segment(t_s, hint);
   const double u = (t_s - t_s_[i]) / (t_s_[i + 1] - t_s_[i]);
   TrajectoryCoordinates y;
   for (int c = 0; c < 6; ++c) {
@@ -57,7 +77,8 @@ TrajectoryCoordinates Trajectory::Interpolated(double t_s) const {
   return y;
 }
 
-TrajectoryCoordinates Trajectory::Integral(double a_s, double b_s) const {
+TrajectoryCoordinates Trajectory::Integral(double a_s, double b_s,
+                                           std::size_t* hint) const {
   TrajectoryCoordinates sum = TrajectoryCoordinates::Zero();
   double a = a_s;
   if (a < t_s_.front()) {
@@ -66,11 +87,15 @@ TrajectoryCoordinates Trajectory::Integral(double a_s, double b_s) const {
     a = e;
   }
   if (a >= b_s) return sum;
-  std::size_t i = Segment(a);
+  std::size_t i = Segment(a, hint);
+  std::size_t segment_hint = i;  // the ends lie in segment i or later
   while (i + 1 < t_s_.size() && t_s_[i] < b_s) {
     const double lo = std::max(a, t_s_[i]);
     const double hi = std::min(b_s, t_s_[i + 1]);
-    if (hi > lo) sum += 0.5 * (hi - lo) * (Interpolated(lo) + Interpolated(hi));
+    if (hi > lo) {
+      sum += 0.5 * (hi - lo) *
+             (Interpolated(lo, &segment_hint) + Interpolated(hi, &segment_hint));
+    }
     ++i;
   }
   if (b_s > t_s_.back()) sum += (b_s - std::max(a, t_s_.back())) * y_.back();
@@ -78,20 +103,32 @@ TrajectoryCoordinates Trajectory::Integral(double a_s, double b_s) const {
 }
 
 TrajectoryCoordinates Trajectory::Smoothed(double t_s) const {
-  if (!(window_s_ > 0.0)) return Interpolated(t_s);
+  return Smoothed(t_s, nullptr);
+}
+
+TrajectoryCoordinates Trajectory::Smoothed(double t_s,
+                                           SmoothingHints* hints) const {
+  std::size_t* const hint_a = hints != nullptr ? &hints->a : nullptr;
+  std::size_t* const hint_b = hints != nullptr ? &hints->b : nullptr;
+  if (!(window_s_ > 0.0)) return Interpolated(t_s, hint_a);
   const double a = t_s - 0.5 * window_s_, b = t_s + 0.5 * window_s_;
-  TrajectoryCoordinates s = Integral(a, b) / window_s_;
   // Coordinates constant over the window return the constant exactly.
-  const TrajectoryCoordinates ya = Interpolated(a), yb = Interpolated(b);
+  const TrajectoryCoordinates ya = Interpolated(a, hint_a),
+                              yb = Interpolated(b, hint_b);
   TrajectoryCoordinates constant = (ya.array() == yb.array()).cast<double>();
-  const auto first = std::upper_bound(t_s_.begin(), t_s_.end(), a);
-  const auto last = std::lower_bound(first, t_s_.end(), b);
-  for (auto it = first; it != last; ++it) {
-    const std::size_t i = static_cast<std::size_t>(it - t_s_.begin());
+  // The support points in (a, b): from the first t_i > a to the first
+  // t_i >= b.
+  const std::size_t first = UpperIndex(a, hint_a);
+  std::size_t last = first;
+  while (last < t_s_.size() && t_s_[last] < b) ++last;
+  for (std::size_t i = first; i < last; ++i) {
     for (int c = 0; c < 6; ++c) {
       if (y_[i][c] != ya[c]) constant[c] = 0.0;
     }
   }
+  // All constant (a rest): the integral would be overwritten everywhere.
+  if ((constant.array() != 0.0).all()) return ya;
+  TrajectoryCoordinates s = Integral(a, b, hint_a) / window_s_;
   for (int c = 0; c < 6; ++c) {
     if (constant[c] != 0.0) s[c] = ya[c];
   }
@@ -128,15 +165,27 @@ double Trajectory::SettleYawRad(double t_s) const {
 }
 
 TrajectoryState Trajectory::At(double t_s) const {
+  return At(t_s, nullptr);
+}
+
+TrajectoryState Trajectory::At(double t_s, SmoothingHints* hints) const {
   const double h = 1.0 / rate_hz_;
-  TrajectoryCoordinates s0 = Smoothed(t_s);
-  TrajectoryCoordinates sp = Smoothed(t_s + h);
-  TrajectoryCoordinates sm = Smoothed(t_s - h);
+  TrajectoryCoordinates s0 = Smoothed(t_s, hints);
+  TrajectoryCoordinates sp = Smoothed(t_s + h, hints);
+  TrajectoryCoordinates sm = Smoothed(t_s - h, hints);
   if (!settles_.empty()) {
     s0[5] += SettleYawRad(t_s);
     sp[5] += SettleYawRad(t_s + h);
     sm[5] += SettleYawRad(t_s - h);
   }
+  return StateFrom(t_s, s0, sp, sm);
+}
+
+TrajectoryState Trajectory::StateFrom(double t_s,
+                                      const TrajectoryCoordinates& s0,
+                                      const TrajectoryCoordinates& sp,
+                                      const TrajectoryCoordinates& sm) const {
+  const double h = 1.0 / rate_hz_;
   const TrajectoryCoordinates ds = (sp - sm) / (2.0 * h);
   const TrajectoryCoordinates dds = (sp - 2.0 * s0 + sm) / (h * h);
 
@@ -172,6 +221,42 @@ TrajectoryState Trajectory::At(double t_s) const {
   const Eigen::Matrix3d C_c_b = CaseToBody();
   x.omega_ib_c_rad_s = C_c_b * x.omega_ib_b_rad_s;
   x.f_ib_c_m_s2 = C_c_b * x.f_ib_b_m_s2;
+  return x;
+}
+
+}  // namespace azt
+
+namespace azt {
+
+namespace {
+bool SameBits(const TrajectoryCoordinates& x, const TrajectoryCoordinates& y) {
+  return std::memcmp(x.data(), y.data(), sizeof(double) * 6) == 0;
+}
+}  // namespace
+
+TrajectoryState TrajectorySampler::At(double t_s) {
+  const double h = 1.0 / traj_.rate_hz_;
+  TrajectoryCoordinates s0 = traj_.Smoothed(t_s, &hints_);
+  TrajectoryCoordinates sp = traj_.Smoothed(t_s + h, &hints_);
+  TrajectoryCoordinates sm = traj_.Smoothed(t_s - h, &hints_);
+  if (!traj_.settles_.empty()) {
+    s0[5] += traj_.SettleYawRad(t_s);
+    sp[5] += traj_.SettleYawRad(t_s + h);
+    sm[5] += traj_.SettleYawRad(t_s - h);
+  }
+  // At rest the three evaluations are equal, the differences zero, and the
+  // state is that of the last sample at the same rest (a function of s0).
+  const bool rest = SameBits(s0, sp) && SameBits(s0, sm);
+  if (rest && have_rest_ && SameBits(s0, rest_s_)) {
+    rest_state_.t_s = t_s;
+    return rest_state_;
+  }
+  TrajectoryState x = traj_.StateFrom(t_s, s0, sp, sm);
+  if (rest) {
+    have_rest_ = true;
+    rest_s_ = s0;
+    rest_state_ = x;
+  }
   return x;
 }
 

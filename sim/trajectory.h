@@ -78,6 +78,8 @@ struct SettleEvent {
 // Six smoothed coordinates: east, north, up (m), roll, pitch, yaw (rad).
 using TrajectoryCoordinates = Eigen::Matrix<double, 6, 1>;
 
+class TrajectorySampler;
+
 class Trajectory {
  public:
   // Uses the scenario's support points, smoothing window, site and rate.
@@ -111,10 +113,26 @@ class Trajectory {
   double rate_hz() const { return rate_hz_; }
 
  private:
+  friend class TrajectorySampler;
+  // Where the last searches of the support points ended (a sampler's
+  // walk from them gives the binary search's index; nullptr: search).
+  struct SmoothingHints {
+    std::size_t a = 0, b = 0;
+  };
+  // Number of support times <= t (std::upper_bound).
+  std::size_t UpperIndex(double t_s, std::size_t* hint) const;
   // Index i of the segment [t_i, t_{i+1}] containing t (clamped).
-  std::size_t Segment(double t_s) const;
+  std::size_t Segment(double t_s, std::size_t* hint) const;
+  TrajectoryCoordinates Interpolated(double t_s, std::size_t* hint) const;
   // Integral of the interpolant over [a, b] for all coordinates.
-  TrajectoryCoordinates Integral(double a_s, double b_s) const;
+  TrajectoryCoordinates Integral(double a_s, double b_s,
+                                 std::size_t* hint) const;
+  TrajectoryCoordinates Smoothed(double t_s, SmoothingHints* hints) const;
+  TrajectoryState At(double t_s, SmoothingHints* hints) const;
+  // The state from the smoothed coordinates at t and t +- h.
+  TrajectoryState StateFrom(double t_s, const TrajectoryCoordinates& s0,
+                            const TrajectoryCoordinates& sp,
+                            const TrajectoryCoordinates& sm) const;
 
   std::vector<double> t_s_;
   std::vector<TrajectoryCoordinates> y_;
@@ -125,6 +143,26 @@ class Trajectory {
   GeodeticPosition site_;
   Eigen::Vector3d site_ecef_m_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d C_e_l_ = Eigen::Matrix3d::Identity();  // ENU -> ECEF
+};
+
+// Trajectory::At for the samples of a set in time order, bit for bit the
+// same states, faster: the support points are found by walking from the
+// previous sample's instead of by binary search, a window that is at rest
+// in every coordinate skips the integral (its value would be replaced by
+// the constant), and at rest (the three evaluations equal) the state of
+// the previous sample at the same rest is reused, t_s apart. Any order of
+// times works; increasing times are the fast case. One per thread.
+class TrajectorySampler {
+ public:
+  explicit TrajectorySampler(const Trajectory& traj) : traj_(traj) {}
+  TrajectoryState At(double t_s);
+
+ private:
+  const Trajectory& traj_;
+  Trajectory::SmoothingHints hints_;
+  bool have_rest_ = false;
+  TrajectoryCoordinates rest_s_ = TrajectoryCoordinates::Zero();
+  TrajectoryState rest_state_;
 };
 
 }  // namespace azt

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "models/angle.h"
 #include "models/conventions.h"
@@ -164,6 +166,79 @@ TEST(Trajectory, BodyRatesReintegrateToTheTrueAttitude) {
   for (double t1 : {13.0, 17.3, 25.0, 30.0}) {
     const Eigen::Matrix3d C_int = Reintegrate(traj, 0.0, t1, 1e-3);
     EXPECT_LT(AngleBetween(C_int, traj.At(t1).C_n_b), tol_rad) << "t1 = " << t1;
+  }
+}
+
+bool SameState(const TrajectoryState& a, const TrajectoryState& b) {
+  // Bit for bit: every field of both (the struct holds doubles only, in
+  // Eigen objects and EulerZyx / GeodeticPosition).
+  auto same = [](const double* x, const double* y, int n) {
+    return std::memcmp(x, y, sizeof(double) * static_cast<std::size_t>(n)) ==
+           0;
+  };
+  return a.t_s == b.t_s && same(a.p_l_m.data(), b.p_l_m.data(), 3) &&
+         same(a.v_n_m_s.data(), b.v_n_m_s.data(), 3) &&
+         same(a.a_n_m_s2.data(), b.a_n_m_s2.data(), 3) &&
+         same(&a.position.latitude_rad, &b.position.latitude_rad, 1) &&
+         same(&a.position.longitude_rad, &b.position.longitude_rad, 1) &&
+         same(&a.position.height_m, &b.position.height_m, 1) &&
+         same(&a.attitude.roll_rad, &b.attitude.roll_rad, 1) &&
+         same(&a.attitude.pitch_rad, &b.attitude.pitch_rad, 1) &&
+         same(&a.attitude.yaw_rad, &b.attitude.yaw_rad, 1) &&
+         same(a.euler_rate_rad_s.data(), b.euler_rate_rad_s.data(), 3) &&
+         same(a.C_n_b.data(), b.C_n_b.data(), 9) &&
+         same(a.omega_nb_b_rad_s.data(), b.omega_nb_b_rad_s.data(), 3) &&
+         same(a.omega_ie_n_rad_s.data(), b.omega_ie_n_rad_s.data(), 3) &&
+         same(a.omega_en_n_rad_s.data(), b.omega_en_n_rad_s.data(), 3) &&
+         same(a.omega_ib_b_rad_s.data(), b.omega_ib_b_rad_s.data(), 3) &&
+         same(a.g_n_m_s2.data(), b.g_n_m_s2.data(), 3) &&
+         same(a.f_ib_b_m_s2.data(), b.f_ib_b_m_s2.data(), 3) &&
+         same(a.omega_ib_c_rad_s.data(), b.omega_ib_c_rad_s.data(), 3) &&
+         same(a.f_ib_c_m_s2.data(), b.f_ib_c_m_s2.data(), 3);
+}
+
+// The simulator's sampler (walks instead of binary searches, no integral
+// over a window at rest, the state of a rest reused) gives Trajectory::At
+// bit for bit: every sample of a trajectory with rests, rides, tumbling,
+// support points closer than the window, settles (one still decaying at
+// the end), in sample order and then at random times.
+TEST(Trajectory, SamplerGivesAtBitForBit) {
+  const Scenario s =
+      ParseScenario(test::ScenarioText("    - [0, 0, 0, 0, 0, 0, 90]\n"
+                                       "    - [10, 0, 0, 0, 0, 0, 90]\n"
+                                       "    - [12, 1, 0.5, 0.4, 3, -2, 92]\n"
+                                       "    - [12.3, 1, 0.5, 0.4, 3, -2, 92]\n"
+                                       "    - [14, 3, 1.0, 0.3, -2.5, 3, 88]\n"
+                                       "    - [16, 5, 1.5, 0.5, 2, -3, 91]\n"
+                                       "    - [20, 5, 1.5, 0.5, -1, 2, 271]\n"
+                                       "    - [20.2, 5, 1.5, 0.5, -1, 2, 271]\n"
+                                       "    - [22, 3, 1.0, 0.4, 3, -2.5, 268]\n"
+                                       "    - [24, 0, 0, 0, 0, 0, 270]\n"
+                                       "    - [30, 0, 0, 0, 0, 0, 270]\n"
+                                       "    - [32, 0, 0, 2, 0, 0, 270]\n"
+                                       "    - [40, 0, 0, 2, 0, 0, 270]\n",
+                                       "  - [0, 9]\n  - [25, 29]\n",
+                                       test::kAllErrorsOff, "", 1.0),
+                    "sampler.yaml");
+  Trajectory traj(s);
+  // The first settle is over (exactly) by 26.4 s, the second still decays.
+  traj.SetSettles({{24.5, 1e-4, 0.05}, {38.0, -2e-5, 3.0}});
+  TrajectorySampler sampler(traj);
+  long rest_samples = 0;
+  for (std::size_t k = 0; k < traj.num_samples(); ++k) {
+    const double t = traj.SampleTime(k);
+    const TrajectoryState want = traj.At(t);
+    ASSERT_TRUE(SameState(sampler.At(t), want)) << "sample " << k;
+    if (want.v_n_m_s.isZero(0.0) && want.euler_rate_rad_s.isZero(0.0)) {
+      ++rest_samples;
+    }
+  }
+  EXPECT_GT(rest_samples, 4000);  // three rests were sampled, and reused
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 41.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double t = u(rng);
+    ASSERT_TRUE(SameState(sampler.At(t), traj.At(t))) << t;
   }
 }
 
