@@ -24,46 +24,84 @@ constexpr char kDigitPairs[201] =
 constexpr double kPow10[10] = {1e0, 1e1, 1e2, 1e3, 1e4,
                                1e5, 1e6, 1e7, 1e8, 1e9};
 
-// The fixed-point text of |value| * 10^decimals rounded to an integer, or
-// nullptr when the rounding cannot be decided from the double product (see
-// AppendFixedDecimal). Writes into buf (>= 32 bytes), returns the end.
-char* FormatFixedFast(char* buf, double value, int decimals) {
-  const double a = std::fabs(value);
-  const double p = a * kPow10[decimals];
-  // p < 2^52: p - floor(p) is exact and the integer fits.
-  if (!(p < 4.0e15)) return nullptr;  // also NaN
-  const double whole = std::floor(p);
-  const double fraction = p - whole;
-  // The product is off the exact a * 10^decimals by at most half an ulp of
-  // p (2^-53 p; 10^decimals is exact); a fraction that far from 1/2 rounds
-  // the same way for both. Closer to a tie: to_chars decides exactly.
-  const double margin = p * 0x1p-52 + 0x1p-1074;
-  if (std::fabs(fraction - 0.5) <= margin) return nullptr;
-  std::uint64_t q =
-      static_cast<std::uint64_t>(whole) + (fraction > 0.5 ? 1u : 0u);
+constexpr std::uint64_t kPow10Int[10] = {
+    1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+
+// The 8 decimal digits of x < 10^8 as ASCII, the most significant in the
+// low byte (the order in memory): 4-digit halves in 32-bit lanes, then
+// 2-digit quarters in 16-bit lanes, then digits in bytes, each split by a
+// multiply-and-shift division (n / 100 = n * 10486 >> 20 for n < 10^4,
+// n / 10 = n * 103 >> 10 for n < 100; the masks drop the neighbouring
+// lane's bits).
+inline std::uint64_t EightDigitsAscii(std::uint32_t x) {
+  std::uint64_t w = (x / 10000) | (std::uint64_t{x % 10000} << 32);
+  const std::uint64_t hundreds = ((w * 10486) >> 20) & 0x0000007F0000007Full;
+  w = hundreds | ((w - hundreds * 100) << 16);
+  const std::uint64_t tens = ((w * 103) >> 10) & 0x000F000F000F000Full;
+  w = tens | ((w - tens * 10) << 8);
+  return w + 0x3030303030303030ull;
+}
+
+// The integer part: digits without leading zeros ("0" for 0).
+inline char* WriteWhole(char* out, std::uint64_t whole) {
+  if (whole < 10) {
+    *out++ = static_cast<char>('0' + whole);
+    return out;
+  }
   char digits[24];
   char* d = digits + sizeof(digits);
-  while (q >= 100) {
+  while (whole >= 100) {
     d -= 2;
-    std::memcpy(d, kDigitPairs + 2 * (q % 100), 2);
-    q /= 100;
+    std::memcpy(d, kDigitPairs + 2 * (whole % 100), 2);
+    whole /= 100;
   }
-  if (q >= 10) {
+  if (whole >= 10) {
     d -= 2;
-    std::memcpy(d, kDigitPairs + 2 * q, 2);
+    std::memcpy(d, kDigitPairs + 2 * whole, 2);
   } else {
-    *--d = static_cast<char>('0' + q);
+    *--d = static_cast<char>('0' + whole);
   }
-  while (digits + sizeof(digits) - d < decimals + 1) *--d = '0';
-  const long n = digits + sizeof(digits) - d;
+  const std::size_t n = static_cast<std::size_t>(digits + sizeof(digits) - d);
+  std::memcpy(out, d, n);
+  return out + n;
+}
+
+// The fixed-point text of |value| * 10^D rounded to an integer, or nullptr
+// when the rounding cannot be decided from the double product (see
+// AppendFixedDecimal). Writes into buf (>= 40 bytes), returns the end.
+template <int D>
+char* FormatFixedFast(char* buf, double value) {
+  const double a = std::fabs(value);
+  const double p = a * kPow10[D];
+  // p < 2^52: p - floor(p) is exact and the integer fits.
+  if (!(p < 4.0e15)) return nullptr;  // also NaN
+  // floor(p) (p >= 0): the truncation to an integer, exact below 2^52.
+  const std::uint64_t whole_int = static_cast<std::uint64_t>(p);
+  const double whole = static_cast<double>(whole_int);
+  const double fraction = p - whole;
+  // The product is off the exact a * 10^D by at most half an ulp of p
+  // (2^-53 p; 10^D is exact); a fraction that far from 1/2 rounds the
+  // same way for both. Closer to a tie: to_chars decides exactly.
+  const double margin = p * 0x1p-52 + 0x1p-1074;
+  if (std::fabs(fraction - 0.5) <= margin) return nullptr;
+  const std::uint64_t q = whole_int + (fraction > 0.5 ? 1u : 0u);
   char* out = buf;
   if (std::signbit(value)) *out++ = '-';
-  std::memcpy(out, d, static_cast<std::size_t>(n - decimals));
-  out += n - decimals;
-  if (decimals > 0) {
+  out = WriteWhole(out, q / kPow10Int[D]);
+  if (D > 0) {
+    // The D decimals, zeros in front: the last D of eight digits (and the
+    // ninth before them); eight bytes are written, D of them kept.
+    std::uint64_t decimals = q % kPow10Int[D];
     *out++ = '.';
-    std::memcpy(out, d + n - decimals, static_cast<std::size_t>(decimals));
-    out += decimals;
+    if (D == 9) {
+      *out++ = static_cast<char>('0' + decimals / 100000000);
+      decimals %= 100000000;
+    }
+    constexpr int kShift = D >= 8 ? 0 : 8 * (8 - D);
+    const std::uint64_t text =
+        EightDigitsAscii(static_cast<std::uint32_t>(decimals)) >> kShift;
+    std::memcpy(out, &text, 8);
+    out += D >= 8 ? 8 : D;
   }
   return out;
 }
@@ -71,9 +109,20 @@ char* FormatFixedFast(char* buf, double value, int decimals) {
 // Writes value with `decimals` decimals at p (room for 512 bytes); returns
 // the end. The bytes of std::to_chars (see AppendFixedDecimal).
 char* WriteFixed(char* p, double value, int decimals) {
-  char* end = decimals >= 0 && decimals <= 9
-                  ? FormatFixedFast(p, value, decimals)
-                  : nullptr;
+  char* end = nullptr;
+  switch (decimals) {
+    case 0: end = FormatFixedFast<0>(p, value); break;
+    case 1: end = FormatFixedFast<1>(p, value); break;
+    case 2: end = FormatFixedFast<2>(p, value); break;
+    case 3: end = FormatFixedFast<3>(p, value); break;
+    case 4: end = FormatFixedFast<4>(p, value); break;
+    case 5: end = FormatFixedFast<5>(p, value); break;
+    case 6: end = FormatFixedFast<6>(p, value); break;
+    case 7: end = FormatFixedFast<7>(p, value); break;
+    case 8: end = FormatFixedFast<8>(p, value); break;
+    case 9: end = FormatFixedFast<9>(p, value); break;
+    default: break;
+  }
   if (end == nullptr) {
     end = std::to_chars(p, p + 512, value, std::chars_format::fixed,
                         decimals)

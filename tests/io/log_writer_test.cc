@@ -77,7 +77,7 @@ TEST(LogWriter, FixedDecimalsAsToChars) {
   }
   long compared = 0;
   for (const double v : values) {
-    for (const int decimals : {0, 1, 2, 6, 9}) {
+    for (const int decimals : {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}) {
       char buf[400];
       const auto r = std::to_chars(buf, buf + sizeof(buf), v,
                                    std::chars_format::fixed, decimals);
@@ -87,7 +87,7 @@ TEST(LogWriter, FixedDecimalsAsToChars) {
       ++compared;
     }
   }
-  EXPECT_GT(compared, 2000000);
+  EXPECT_GT(compared, 4000000);
 }
 
 TEST(LogWriter, UncommittedLeavesNothing) {
