@@ -216,6 +216,44 @@ inline std::uint32_t LeadingDigitValues(std::uint64_t y, int k) {
 // makes sure that many are readable; they may lie past the line end).
 constexpr std::ptrdiff_t kFastReadBytes = 40;
 
+// "d.ddddddddde-dd" after the sign, the layout of printf's %.9e in which
+// KVH loggers write gyro and accelerometer values, recognised and converted
+// as a whole: a = the first eight bytes as values (Load8(p) ^ '0's), the
+// byte after the number e or a separator. The same mantissa and power of
+// ten as ParseNumber, so the same value; nullptr for any other layout.
+__attribute__((always_inline)) inline const char* PrintfE9(
+    const char* p, const char* e, std::uint64_t a, bool negative, double* v) {
+  const std::uint64_t b = Load8(p + 8) ^ kAsciiZeros;
+  // Digits at bytes 0, 2-7 of a and 0-2, 5-6 of b ('.', 'e', the sign and
+  // the byte after masked to 0); then the point, the e and the sign.
+  const std::uint64_t digits_a = a & 0xFFFFFFFFFFFF00FFull;
+  const std::uint64_t digits_b = b & 0x00FFFF0000FFFFFFull;
+  const unsigned point = static_cast<unsigned>(a >> 8) & 0xFFu;
+  const unsigned exp_letter = static_cast<unsigned>(b >> 24) & 0xFFu;
+  const unsigned sign = static_cast<unsigned>(b >> 32) & 0xFFu;
+  const unsigned after = static_cast<unsigned>(b >> 56);
+  if ((NonDigitValueBytes(digits_a) | NonDigitValueBytes(digits_b)) != 0 ||
+      point != ('.' ^ 0x30) ||
+      (exp_letter | 0x20) != (('e' ^ 0x30) | 0x20) ||
+      (sign != ('-' ^ 0x30) && sign != ('+' ^ 0x30)) || after <= 9 ||
+      p + 15 > e) {
+    return nullptr;
+  }
+  // The ten mantissa digits: byte 0 and bytes 2-7 of a, byte 0 of b as
+  // eight, then bytes 1 and 2 of b.
+  const std::uint64_t eight = (digits_a & 0xFF) | (digits_a >> 8) | (b << 56);
+  const std::uint64_t mantissa = std::uint64_t{EightDigitValues(eight)} * 100 +
+                                 ((b >> 8) & 0xFF) * 10 + ((b >> 16) & 0xFF);
+  const int exponent =
+      static_cast<int>(((b >> 40) & 0xFF) * 10 + ((b >> 48) & 0xFF));
+  const int power10 = (sign == ('-' ^ 0x30) ? -exponent : exponent) - 9;
+  if (power10 < -22 || power10 > 22) return nullptr;
+  const double m = static_cast<double>(mantissa);
+  const double y = power10 < 0 ? m / kPow10[-power10] : m * kPow10[power10];
+  *v = negative ? -y : y;
+  return p + 15;
+}
+
 // The common decimal "[+-]I.F[e[+-]XX]" with 1 to 7 integer digits I, 15
 // significant digits at most, and a signed two-digit exponent, converted
 // without a loop (a logger writes every row of a column alike, so the
@@ -233,6 +271,7 @@ __attribute__((always_inline)) inline const char* FastDecimal(const char* p,
   const bool negative = c0 == '-';
   p += (c0 == '-') | (c0 == '+');
   const std::uint64_t a = Load8(p) ^ kAsciiZeros;
+  if (const char* q = PrintfE9(p, e, a, negative, v)) return q;
   const std::uint64_t non_digits_a = NonDigitValueBytes(a);
   if (non_digits_a == 0) return nullptr;  // 8 or more integer digits
   const int n_int = __builtin_ctzll(non_digits_a) >> 3;
