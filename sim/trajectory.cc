@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "models/conventions.h"
 
@@ -234,11 +235,40 @@ bool SameBits(const TrajectoryCoordinates& x, const TrajectoryCoordinates& y) {
 }
 }  // namespace
 
+TrajectorySampler::TrajectorySampler(const Trajectory& traj) : traj_(traj) {
+  const std::vector<double>& t = traj.t_s_;
+  const std::size_t n = t.size();
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j + 1 < n && SameBits(traj.y_[j + 1], traj.y_[i])) ++j;
+    if (j > i || i == 0 || i + 1 == n) {
+      const double inf = std::numeric_limits<double>::infinity();
+      rests_.push_back({i == 0 ? -inf : t[i], j + 1 == n ? inf : t[j],
+                        traj.y_[i]});
+    }
+    i = j + 1;
+  }
+}
+
+TrajectoryCoordinates TrajectorySampler::Smoothed(double t_s) {
+  if (!(traj_.window_s_ > 0.0)) return traj_.Smoothed(t_s, &hints_);
+  // The window's ends as Trajectory::Smoothed computes them.
+  const double a = t_s - 0.5 * traj_.window_s_;
+  const double b = t_s + 0.5 * traj_.window_s_;
+  std::size_t& r = rest_hint_;
+  while (r + 1 < rests_.size() && rests_[r].hi_s < a) ++r;
+  while (r > 0 && rests_[r].lo_s > a) --r;
+  if (!rests_.empty() && rests_[r].lo_s <= a && b <= rests_[r].hi_s) {
+    return rests_[r].y;
+  }
+  return traj_.Smoothed(t_s, &hints_);
+}
+
 TrajectoryState TrajectorySampler::At(double t_s) {
   const double h = 1.0 / traj_.rate_hz_;
-  TrajectoryCoordinates s0 = traj_.Smoothed(t_s, &hints_);
-  TrajectoryCoordinates sp = traj_.Smoothed(t_s + h, &hints_);
-  TrajectoryCoordinates sm = traj_.Smoothed(t_s - h, &hints_);
+  TrajectoryCoordinates s0 = Smoothed(t_s);
+  TrajectoryCoordinates sp = Smoothed(t_s + h);
+  TrajectoryCoordinates sm = Smoothed(t_s - h);
   if (!traj_.settles_.empty()) {
     s0[5] += traj_.SettleYawRad(t_s);
     sp[5] += traj_.SettleYawRad(t_s + h);

@@ -149,15 +149,29 @@ class Trajectory {
 // same states, faster: the support points are found by walking from the
 // previous sample's instead of by binary search, a window that is at rest
 // in every coordinate skips the integral (its value would be replaced by
-// the constant), and at rest (the three evaluations equal) the state of
-// the previous sample at the same rest is reused, t_s apart. Any order of
-// times works; increasing times are the fast case. One per thread.
+// the constant), a window inside a run of equal support points gives that
+// point's coordinates without any search, and at rest (the three
+// evaluations equal) the state of the previous sample at the same rest is
+// reused, t_s apart. Any order of times works; increasing times are the
+// fast case. One per thread.
 class TrajectorySampler {
  public:
-  explicit TrajectorySampler(const Trajectory& traj) : traj_(traj) {}
+  explicit TrajectorySampler(const Trajectory& traj);
   TrajectoryState At(double t_s);
 
  private:
+  // Trajectory::Smoothed: the constant itself where the window lies in a
+  // run of support points with the same bits in all six coordinates.
+  TrajectoryCoordinates Smoothed(double t_s);
+  // Runs of support points equal bit for bit: [lo, hi] (infinite where a
+  // run holds the first or last point: the interpolant is held there).
+  struct Rest {
+    double lo_s, hi_s;
+    TrajectoryCoordinates y;
+  };
+  std::vector<Rest> rests_;
+  std::size_t rest_hint_ = 0;
+
   const Trajectory& traj_;
   Trajectory::SmoothingHints hints_;
   bool have_rest_ = false;
