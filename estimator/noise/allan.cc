@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -753,16 +754,27 @@ std::vector<std::vector<double>> AllanAccumulator::AxisSums(
   }
   split = std::max<std::size_t>(split, 1);
   std::vector<std::vector<double>> upper(series_.size());
+  std::exception_ptr error;  // e.g. bad_alloc, rethrown here
   std::thread second([&]() {
-    for (std::size_t a = 0; a < series_.size(); ++a) {
-      upper[a] = series_[a].SumSquaredSecondDifferencesAll(ms, split,
-                                                           ms.size());
+    try {
+      for (std::size_t a = 0; a < series_.size(); ++a) {
+        upper[a] = series_[a].SumSquaredSecondDifferencesAll(ms, split,
+                                                             ms.size());
+      }
+    } catch (...) {
+      error = std::current_exception();
     }
   });
-  for (std::size_t a = 0; a < series_.size(); ++a) {
-    sums[a] = series_[a].SumSquaredSecondDifferencesAll(ms, 0, split);
+  try {
+    for (std::size_t a = 0; a < series_.size(); ++a) {
+      sums[a] = series_[a].SumSquaredSecondDifferencesAll(ms, 0, split);
+    }
+  } catch (...) {
+    second.join();
+    throw;
   }
   second.join();
+  if (error) std::rethrow_exception(error);
   for (std::size_t a = 0; a < series_.size(); ++a) {
     for (std::size_t i = split; i < ms.size(); ++i) sums[a][i] = upper[a][i];
   }
