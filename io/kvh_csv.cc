@@ -179,6 +179,146 @@ inline const char* AccumulateDigits(const char* q, const char* e,
   return q;
 }
 
+inline std::uint64_t Load8(const char* p) {
+  std::uint64_t x;
+  std::memcpy(&x, p, 8);
+  return x;
+}
+
+// The fast path below works on y = x ^ 0x30..30, in which a digit byte is
+// its value 0..9 and any other byte is 10 or more.
+constexpr std::uint64_t kAsciiZeros = 0x3030303030303030ull;
+
+// Bytes of y that are not digit values: bit 7 of a byte of the result is
+// set exactly where y is 10 or more (y + 0x76 reaches 0x80, or y has bit 7
+// itself). A carry out of a non-digit byte can only change higher bytes,
+// so the lowest set byte is the first non-digit.
+inline std::uint64_t NonDigitValueBytes(std::uint64_t y) {
+  return ((y + 0x7676767676767676ull) | y) & 0x8080808080808080ull;
+}
+
+// The value of 8 digit values (the first, most significant, in the low
+// byte), as EightDigitsValue without its masking.
+inline std::uint32_t EightDigitValues(std::uint64_t y) {
+  y = (y * (1 + (10ull << 8))) >> 8;
+  y = ((y & 0x00FF00FF00FF00FFull) * (1 + (100ull << 16))) >> 16;
+  return static_cast<std::uint32_t>(
+      ((y & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
+}
+
+// The value of the k (1..8) leading digit values of y: shifted up, the
+// bytes below them become zero digits.
+inline std::uint32_t LeadingDigitValues(std::uint64_t y, int k) {
+  return EightDigitValues(y << (8 * (8 - k)));
+}
+
+// Bytes a field may read beyond its start in FastDecimal (the caller
+// makes sure that many are readable; they may lie past the line end).
+constexpr std::ptrdiff_t kFastReadBytes = 40;
+
+// "d.ddddddddde-dd" after the sign, the layout of printf's %.9e in which
+// KVH loggers write gyro and accelerometer values, recognised and converted
+// as a whole: a = the first eight bytes as values (Load8(p) ^ '0's), the
+// byte after the number e or a separator. The same mantissa and power of
+// ten as ParseNumber, so the same value; nullptr for any other layout.
+__attribute__((always_inline)) inline const char* PrintfE9(
+    const char* p, const char* e, std::uint64_t a, bool negative, double* v) {
+  const std::uint64_t b = Load8(p + 8) ^ kAsciiZeros;
+  // Digits at bytes 0, 2-7 of a and 0-2, 5-6 of b ('.', 'e', the sign and
+  // the byte after masked to 0); then the point, the e and the sign.
+  const std::uint64_t digits_a = a & 0xFFFFFFFFFFFF00FFull;
+  const std::uint64_t digits_b = b & 0x00FFFF0000FFFFFFull;
+  const unsigned point = static_cast<unsigned>(a >> 8) & 0xFFu;
+  const unsigned exp_letter = static_cast<unsigned>(b >> 24) & 0xFFu;
+  const unsigned sign = static_cast<unsigned>(b >> 32) & 0xFFu;
+  const unsigned after = static_cast<unsigned>(b >> 56);
+  if ((NonDigitValueBytes(digits_a) | NonDigitValueBytes(digits_b)) != 0 ||
+      point != ('.' ^ 0x30) ||
+      (exp_letter | 0x20) != (('e' ^ 0x30) | 0x20) ||
+      (sign != ('-' ^ 0x30) && sign != ('+' ^ 0x30)) || after <= 9 ||
+      p + 15 > e) {
+    return nullptr;
+  }
+  // The ten mantissa digits: byte 0 and bytes 2-7 of a, byte 0 of b as
+  // eight, then bytes 1 and 2 of b.
+  const std::uint64_t eight = (digits_a & 0xFF) | (digits_a >> 8) | (b << 56);
+  const std::uint64_t mantissa = std::uint64_t{EightDigitValues(eight)} * 100 +
+                                 ((b >> 8) & 0xFF) * 10 + ((b >> 16) & 0xFF);
+  const int exponent =
+      static_cast<int>(((b >> 40) & 0xFF) * 10 + ((b >> 48) & 0xFF));
+  const int power10 = (sign == ('-' ^ 0x30) ? -exponent : exponent) - 9;
+  if (power10 < -22 || power10 > 22) return nullptr;
+  const double m = static_cast<double>(mantissa);
+  const double y = power10 < 0 ? m / kPow10[-power10] : m * kPow10[power10];
+  *v = negative ? -y : y;
+  return p + 15;
+}
+
+// The common decimal "[+-]I.F[e[+-]XX]" with 1 to 7 integer digits I, 15
+// significant digits at most, and a signed two-digit exponent, converted
+// without a loop (a logger writes every row of a column alike, so the
+// branches are predicted): the point is taken out of the first word (its
+// integer digits, then the bytes after the point shifted down by one), so
+// that "-1.320000000e-03" is two conversions of up to eight digits, then
+// Clinger's fast path as in ParseNumber (the same mantissa, below 10^15 <
+// 2^53, and power of ten: the same value). nullptr for anything else,
+// which ParseNumber then reads: other forms, more digits, a number that
+// would end after e (the bytes up to p + kFastReadBytes must be readable).
+__attribute__((always_inline)) inline const char* FastDecimal(const char* p,
+                                                              const char* e,
+                                                              double* v) {
+  const char c0 = *p;
+  const bool negative = c0 == '-';
+  p += (c0 == '-') | (c0 == '+');
+  const std::uint64_t a = Load8(p) ^ kAsciiZeros;
+  if (const char* q = PrintfE9(p, e, a, negative, v)) return q;
+  const std::uint64_t non_digits_a = NonDigitValueBytes(a);
+  if (non_digits_a == 0) return nullptr;  // 8 or more integer digits
+  const int n_int = __builtin_ctzll(non_digits_a) >> 3;
+  if (n_int == 0 || p[n_int] != '.') return nullptr;
+  const std::uint64_t int_bytes = (std::uint64_t{1} << (8 * n_int)) - 1;
+  const std::uint64_t w =
+      (a & int_bytes) | ((Load8(p + 1) ^ kAsciiZeros) & ~int_bytes);
+  const std::uint64_t non_digits_w = NonDigitValueBytes(w);
+  std::uint64_t mantissa;
+  int n_digits;
+  if (non_digits_w != 0) {
+    n_digits = __builtin_ctzll(non_digits_w) >> 3;  // >= n_int
+    mantissa = LeadingDigitValues(w, n_digits);
+  } else {
+    const std::uint64_t x = Load8(p + 9) ^ kAsciiZeros;
+    const std::uint64_t non_digits_x = NonDigitValueBytes(x);
+    if (non_digits_x == 0) return nullptr;  // 16 or more digits
+    const int k = __builtin_ctzll(non_digits_x) >> 3;
+    mantissa = EightDigitValues(w);
+    if (k > 0) mantissa = mantissa * kPow10Int[k] + LeadingDigitValues(x, k);
+    n_digits = 8 + k;
+  }
+  const char* q = p + n_digits + 1;
+  int power10 = n_int - n_digits;
+  if ((*q | 0x20) == 'e') {
+    // "e-03" as printf writes it: a sign and exactly two digits (others
+    // go to ParseNumber). In z = the bytes after the sign as values, bytes
+    // 0 and 1 must be digits and byte 2 not.
+    const std::uint64_t y = Load8(q);
+    const unsigned sign = static_cast<unsigned>(y >> 8) & 0xFFu;
+    const std::uint64_t z = (y >> 16) ^ kAsciiZeros;
+    if ((sign != '-' && sign != '+') ||
+        (NonDigitValueBytes(z) & 0x808080u) != 0x800000u) {
+      return nullptr;
+    }
+    const int exponent =
+        static_cast<int>(10 * (z & 0xFFu) + ((z >> 8) & 0xFFu));
+    power10 += sign == '-' ? -exponent : exponent;
+    q += 4;
+  }
+  if (q > e || power10 < -22 || power10 > 22) return nullptr;
+  const double m = static_cast<double>(mantissa);
+  const double y = power10 < 0 ? m / kPow10[-power10] : m * kPow10[power10];
+  *v = negative ? -y : y;
+  return q;
+}
+
 // Returns the end of the number, or nullptr when there is none; *finite is
 // false for nan and inf (only the general path can produce them).
 __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
@@ -249,8 +389,14 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
 
 // A double field: optional blanks around the number, then the separator
 // or the end of the line. nullptr when it is not one.
+// readable_end: the end of the bytes that may be read (past the line end).
 __attribute__((always_inline)) inline const char* ParseDoubleField(
-    const char* p, const char* e, double* v, bool* finite, char sep) {
+    const char* p, const char* e, const char* readable_end, double* v,
+    bool* finite, char sep) {
+  if (readable_end - p >= kFastReadBytes) {
+    const char* q = FastDecimal(p, e, v);
+    if (q != nullptr && (q == e || *q == sep)) return q;
+  }
   if (p < e && (*p == ' ' || *p == '\t')) p = SkipBlanks(p, e, sep);
   const char* q = ParseNumber(p, e, v, finite);
   if (q == nullptr) return nullptr;
@@ -260,8 +406,17 @@ __attribute__((always_inline)) inline const char* ParseDoubleField(
 
 // A non-negative integer field (decimal, or hex with 0x), blanks allowed
 // around it; nullptr when it is not one.
-inline const char* ParseIntField(const char* p, const char* e, long* v,
-                                 char sep) {
+inline const char* ParseIntField(const char* p, const char* e,
+                                 const char* readable_end, long* v, char sep) {
+  if (readable_end - p >= 8) {
+    // 1 to 7 digits and the separator or the line end: one conversion.
+    const std::uint64_t y = Load8(p) ^ kAsciiZeros;
+    const int k = __builtin_ctzll(NonDigitValueBytes(y) | (1ull << 63)) >> 3;
+    if (k > 0 && k < 8 && p + k <= e && (p + k == e || p[k] == sep)) {
+      *v = static_cast<long>(LeadingDigitValues(y, k));
+      return p + k;
+    }
+  }
   p = SkipBlanks(p, e, sep);
   const char* q = p;
   if (e - q > 2 && q[0] == '0' && (q[1] == 'x' || q[1] == 'X')) {
@@ -735,14 +890,19 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
 }
 
 bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
-  double gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0};
-  double time_value = 0.0;
-  const char* time_field = b;
-  long sequence = -1;
-  double temperature = std::numeric_limits<double>::quiet_NaN();
-  long status = -1;
+  // The fields by role: numbers, integers and where each began.
+  double values[kStatus + 1] = {};
+  values[kTemperature] = std::numeric_limits<double>::quiet_NaN();
+  long integers[kStatus + 1];
+  integers[kSequence] = -1;
+  integers[kStatus] = -1;
+  const char* starts[kStatus + 1];
+  starts[kTime] = b;
+  constexpr unsigned kIntegerRoles = (1u << kSequence) | (1u << kStatus);
 
   // Fast paths inline, error paths out of line (FailField, FailCount).
+  const char* const readable_end =
+      map_ != nullptr ? map_ + map_bytes_ : buffer_.data() + buffer_.size();
   const char* p = b;
   for (int c = 0; c < n_columns_; ++c) {
     if (c > 0) {
@@ -750,10 +910,11 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       ++p;  // the comma
     }
     const int role = role_[c];
-    if (role == kSequence || role == kStatus) {
-      long* v = role == kSequence ? &sequence : &status;
+    starts[role] = p;
+    if ((kIntegerRoles >> role) & 1u) {
+      long* v = &integers[role];
       const long hi = role == kSequence ? 127 : 255;
-      const char* q = ParseIntField(p, e, v, sep_);
+      const char* q = ParseIntField(p, e, readable_end, v, sep_);
       if (__builtin_expect(q == nullptr || *v > hi, 0)) {
         FailField(b, p, e, c,
                   role == kSequence ? "an integer in 0..127"
@@ -761,13 +922,9 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       }
       p = q;
     } else if (role != kIgnore) {
-      double* v = role == kTime     ? &time_value
-                  : role <= kGyroZ  ? &gyro[role - kGyroX]
-                  : role <= kAccelZ ? &accel[role - kAccelX]
-                                    : &temperature;
-      if (role == kTime) time_field = p;
       bool finite = true;
-      const char* q = ParseDoubleField(p, e, v, &finite, sep_);
+      const char* q =
+          ParseDoubleField(p, e, readable_end, &values[role], &finite, sep_);
       if (__builtin_expect(q == nullptr, 0)) FailField(b, p, e, c, "a number");
       if (__builtin_expect(!finite, 0)) {
         FailField(b, p, e, c, "a finite number");
@@ -777,6 +934,13 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       p = FieldEnd(p, e, sep_);
     }
   }
+  const double time_value = values[kTime];
+  const char* const time_field = starts[kTime];
+  const long sequence = integers[kSequence];
+  const long status = integers[kStatus];
+  const double temperature = values[kTemperature];
+  const double* const gyro = &values[kGyroX];
+  const double* const accel = &values[kAccelX];
   if (p != e) FailCount(b, e);
 
   const bool first = stats_.samples() == 0;
@@ -994,6 +1158,27 @@ void ReadRows(KvhCsvReader* reader, std::vector<ImuSample>* samples) {
   }
 }
 
+// Faults in the pages of up to `rows` samples past the end of *samples
+// (within its capacity) without writing them (Linux 5.14 and later; a
+// no-op elsewhere or where the kernel does not know the advice).
+void PrefaultTail(std::vector<ImuSample>* samples, size_t rows) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  constexpr std::uintptr_t kPage = 4096;
+  rows = std::min(rows, samples->capacity() - samples->size());
+  const auto b = reinterpret_cast<std::uintptr_t>(samples->data() +
+                                                  samples->size());
+  const std::uintptr_t e = b + rows * sizeof(ImuSample);
+  const std::uintptr_t ab = (b + kPage - 1) & ~(kPage - 1);
+  if (e > ab + kPage) {
+    ::madvise(reinterpret_cast<void*>(ab), (e - ab) & ~(kPage - 1),
+              MADV_POPULATE_WRITE);
+  }
+#else
+  (void)samples;
+  (void)rows;
+#endif
+}
+
 // File offset of the first line start at or after `target` (a line ends
 // just before it); -1 when there is none before the end of the file.
 long LineStartAtOrAfter(const std::string& path, long target) {
@@ -1095,12 +1280,12 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   second.OpenPart(first, split);
   std::vector<ImuSample> second_samples;
   std::exception_ptr second_error;
+  const double second_share = static_cast<double>(file_bytes - split) /
+                              static_cast<double>(file_bytes - data_begin);
   std::thread worker([&]() {
     try {
-      const double share = static_cast<double>(file_bytes - split) /
-                           static_cast<double>(file_bytes - data_begin);
       second_samples.reserve(
-          static_cast<size_t>(share * first.EstimatedRows()) + 1024);
+          static_cast<size_t>(second_share * first.EstimatedRows()) + 1024);
       AdviseHugePages(&second_samples);
       ReadRows(&second, &second_samples);
     } catch (...) {
@@ -1109,6 +1294,10 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   });
   try {
     ReadRows(&first, &samples);
+    // While the second part may still be parsed: the pages its samples
+    // will be copied to, faulted in now rather than during the copy.
+    PrefaultTail(&samples, static_cast<size_t>(second_share *
+                                               first.EstimatedRows()));
   } catch (const InputError&) {
     worker.join();
     // The first part's error is the earlier one; only when nothing but
