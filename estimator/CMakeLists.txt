@@ -31,6 +31,7 @@ azt_library(estimator
     batch/results.cc
     batch/snooping.cc
     batch/variance_components.cc
+    batch/settle.cc
     batch/solve.cc
     batch/states.cc
     noise/allan.cc
@@ -49,4 +50,5 @@ azt_library(estimator
     batch/factors
     batch/adjustment.h
     batch/parameters.h
+    batch/settle.h
   DEPS azt::io azt::models Ceres::ceres glog::glog)

@@ -733,6 +733,7 @@ ProcessResult RunMethod(const LoadedCampaign& loaded,
   auto batch_result =
       std::make_shared<batch::BatchResult>(batch::RunBatch(*data, bo));
   ApplyKnotMoves(batch_result->knots, data);
+  ApplySettles(batch_result->settles, data);
   processed = batch::BatchToProcessResult(*data, *batch_result);
   AddKnotFindings(*data, batch_result->knots, &processed.findings);
   processed.batch = batch_result;

@@ -178,9 +178,72 @@ constexpr double kMinFitSpanS = 1.0;
 constexpr double kMinTauS = 0.2;
 constexpr double kMaxTauS = 20.0;
 
-std::size_t FittedSettleStart(const Context& c, std::size_t from,
-                              std::size_t pass, std::size_t e) {
-  if (pass < from + 2 * c.m || e <= pass + c.m) return pass;
+// The fitted settle, for the batch's settle model (StaticPeriod::settle_*).
+struct SettleFit {
+  std::size_t start = 0;         // the rest's start (the trade above)
+  std::size_t model_begin = 0;   // where the batch may begin the rest
+  double tau_s = 0.0;            // 0: no first-order decay fitted
+};
+
+// Where the batch may begin a rest whose start holds the fitted decay
+// r(t) = exp(ln_r_pass + slope t) (t from the pass, s), with the settle
+// modelled (docs/rests.md, "The settle in the batch"). It must be
+//  * where the fit was tested: from the first window in the fit (k_first),
+//    the decay is first-order at alpha_settle;
+//  * where the platform no longer accelerates: the specific force of every
+//    window from there to the pass equals the rest's (the change test's
+//    quantile on the accelerometers alone), so the levelling holds;
+//  * where the angle still to come, R(t) = r(t) tau, is small enough for
+//    tau to be held at the fit's value: the batch's theta, fitted to the
+//    rate with a tau off by d tau, is off by R d tau / (2 tau) (least
+//    squares of the model's shape against the true one), which shall stay
+//    below kTauErrorShare of its own sigma N_g sqrt(2 tau) (adding <= 9 %
+//    to its variance): R <= 2 kTauErrorShare N_g sqrt(2 tau) tau / sigma_tau,
+//    sigma_tau = tau^2 sigma_slope from the fit's own covariance.
+// Returns the pass when no sample qualifies.
+constexpr double kTauErrorShare = 0.3;
+
+std::size_t SettleModelBegin(const Context& c, std::size_t k_first,
+                             std::size_t pass, std::size_t e,
+                             double ln_r_pass, double slope,
+                             double sigma_slope) {
+  const double tau_s = -1.0 / slope;
+  const double noise = std::sqrt(c.var_w / c.rate_hz);  // N_g, rad/sqrt(s)
+  const double sigma_tau_s = tau_s * tau_s * sigma_slope;
+  std::size_t begin = k_first;
+  if (sigma_tau_s > 0.0) {
+    const double r_max_rad = 2.0 * kTauErrorShare * noise *
+                             std::sqrt(2.0 * tau_s) * tau_s / sigma_tau_s;
+    // R(t) = r_max  <=>  t = (ln(r_max / tau) - ln r_pass) / slope.
+    const double t_s = (std::log(r_max_rad / tau_s) - ln_r_pass) / slope;
+    const double k = static_cast<double>(pass) + t_s * c.rate_hz;
+    if (k >= static_cast<double>(pass)) return pass;
+    if (k > static_cast<double>(begin)) {
+      begin = static_cast<std::size_t>(std::ceil(k));
+    }
+  }
+  // The specific force steady from `begin` to the pass.
+  const double q = ChiSquareQuantile(1.0 - c.o.alpha_change, 3.0);
+  const Eigen::Vector3d f_rest = c.sums.F(pass, e);
+  const double inv_n = 1.0 / static_cast<double>(c.m) +
+                       1.0 / static_cast<double>(e - pass);
+  std::size_t steady_from = pass;
+  for (std::size_t k = pass; k >= begin + c.step && k >= c.step;) {
+    k -= c.step;
+    const double chi_f =
+        (c.sums.F(k, k + c.m) - f_rest).squaredNorm() / (c.var_f * inv_n);
+    if (chi_f > q) break;
+    steady_from = k;
+  }
+  return std::max(begin, steady_from);
+}
+
+SettleFit FittedSettle(const Context& c, std::size_t from, std::size_t pass,
+                       std::size_t e) {
+  SettleFit fit;
+  fit.start = pass;
+  fit.model_begin = pass;
+  if (pass < from + 2 * c.m || e <= pass + c.m) return fit;
   const Eigen::Vector3d rest = c.sums.W(pass, e);
   std::size_t peak = from;
   double peak_norm = 0.0;
@@ -191,11 +254,12 @@ std::size_t FittedSettleStart(const Context& c, std::size_t from,
       peak = k;
     }
   }
-  if (!(peak_norm > 0.0)) return pass;
+  if (!(peak_norm > 0.0)) return fit;
   const Eigen::Vector3d u = (c.sums.W(peak, peak + c.m) - rest) / peak_norm;
   const double sigma_win = std::sqrt(c.var_w / static_cast<double>(c.m));
   double sw = 0, st = 0, sy = 0, stt = 0, sty = 0, t_first = 0, t_last = 0;
   int points = 0;
+  std::size_t k_first = pass;
   std::vector<double> fit_t, fit_y;
   for (std::size_t k = peak + c.m; k + c.m <= pass + c.m; k += c.step) {
     const double y = u.dot(c.sums.W(k, k + c.m) - rest);
@@ -205,7 +269,10 @@ std::size_t FittedSettleStart(const Context& c, std::size_t from,
         (static_cast<double>(k) + 0.5 * static_cast<double>(c.m) -
          static_cast<double>(pass)) /
         c.rate_hz;
-    if (points == 0) t_first = t;
+    if (points == 0) {
+      t_first = t;
+      k_first = k;
+    }
     t_last = t;
     const double w = y * y, ly = std::log(y);
     sw += w;
@@ -219,11 +286,11 @@ std::size_t FittedSettleStart(const Context& c, std::size_t from,
   }
   const double det = sw * stt - st * st;
   if (points < 3 || t_last - t_first < kMinFitSpanS || !(det > 0.0)) {
-    return pass;
+    return fit;
   }
   const double slope = (sw * sty - st * sy) / det;  // -1 / tau
   const double ln_r_pass = (sy - slope * st) / sw;
-  if (!(slope < 0.0)) return pass;
+  if (!(slope < 0.0)) return fit;
   // Is it a first-order decay? The windows overlap (m / step of them per
   // independent one), so the weighted residual sum over them, divided by
   // m / step, is about chi-square with (independent windows - 2) dof.
@@ -238,26 +305,37 @@ std::size_t FittedSettleStart(const Context& c, std::size_t from,
       std::max(3.0, static_cast<double>(points) / overlap);
   if (chi2 / overlap >
       ChiSquareQuantile(1.0 - c.o.alpha_settle, independent - 2.0)) {
-    return pass;
+    return fit;
   }
   const double tau_s = -1.0 / slope;
-  if (tau_s < kMinTauS || tau_s > kMaxTauS) return pass;
+  if (tau_s < kMinTauS || tau_s > kMaxTauS) return fit;
   // Seen over two time constants at least (the rate falling by e^2 = 7.4
   // within the fit): the smoothed end of a ride's turn is no settle.
-  if (t_last - t_first < 2.0 * tau_s) return pass;
+  if (t_last - t_first < 2.0 * tau_s) return fit;
   const double noise = std::sqrt(c.var_w / c.rate_hz);  // N_g, rad/sqrt(s)
   const double left_rad = noise * std::sqrt(0.5 * tau_s);
   // r(t) tau = left  <=>  t = (ln(left / tau) - ln r_pass) / slope.
   const double t_s = (std::log(left_rad / tau_s) - ln_r_pass) / slope;
-  if (!(t_s > 0.0)) return pass;
-  return std::min(
+  if (!(t_s > 0.0)) return fit;
+  fit.start = std::min(
       e, pass + static_cast<std::size_t>(std::lround(t_s * c.rate_hz)));
+  // The fit's covariance: the weights y^2 are sigma_win^2 / var(ln y), so
+  // var(slope) = sigma_win^2 sw / det, times the windows' overlap.
+  const double sigma_slope =
+      sigma_win * std::sqrt(overlap * sw / det);
+  fit.model_begin = SettleModelBegin(c, k_first, pass, e, ln_r_pass, slope,
+                                     sigma_slope);
+  if (fit.model_begin < fit.start) fit.tau_s = tau_s;
+  return fit;
 }
 
 // Stage 3 on [b, e): start, end, start again (the first start is tested
 // against a mean that may still hold an unsettled end). false when
-// nothing settled is left.
-bool Settle(const Context& c, std::size_t* b, std::size_t* e) {
+// nothing settled is left. settle (when given): the fitted decay at the
+// start for the batch's settle model (tau 0: none).
+bool Settle(const Context& c, std::size_t* b, std::size_t* e,
+            SettleFit* settle = nullptr) {
+  if (settle != nullptr) *settle = SettleFit();
   const double q = ChiSquareQuantile(1.0 - c.o.alpha_settle, 3.0);
   std::size_t bb = *b, ee = *e;
   bb = SettledStart(c, bb, ee, q);
@@ -273,7 +351,7 @@ bool Settle(const Context& c, std::size_t* b, std::size_t* e) {
   // and the angle still to come at the pass (~1.7 mgon for the KVH 1750
   // and tau = 2 s) falls by exp(-1.3) = 0.27 over one more Delta. At a
   // rest's start (after a ride) the decay fitted where the gyro sees it
-  // well decides the start instead (FittedSettleStart: what is left is
+  // well decides the start instead (FittedSettle: what is left is
   // independent of how early the noise let the edge test pass); where
   // there is nothing to fit, the margin Delta is added. On a clean rest
   // Delta is 0 and nothing changes.
@@ -284,9 +362,10 @@ bool Settle(const Context& c, std::size_t* b, std::size_t* e) {
   // (Not at the log's own ends: no ride before or after them.)
   if (*b > 0) {
     const std::size_t from = *b > lookback ? *b - lookback : 0;
-    const std::size_t fitted = FittedSettleStart(c, from, bb, ee);
-    if (fitted > bb) {
-      bb = fitted;
+    const SettleFit fit = FittedSettle(c, from, bb, ee);
+    if (fit.start > bb) {
+      bb = fit.start;
+      if (settle != nullptr) *settle = fit;
     } else if (delta_b > trigger) {
       bb += delta_b;
     }
@@ -533,7 +612,8 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       continue;  // too short to be a rest; a cruise integrates through it
     }
     std::size_t b = b0, e = e0;
-    if (!Settle(c, &b, &e) || e - b < min_samples) continue;
+    SettleFit fit;
+    if (!Settle(c, &b, &e, &fit) || e - b < min_samples) continue;
     bool rest;
     if (!dr) {
       rest = c.sums.W(b, e).norm() - kEarthRateRadPerS <=
@@ -547,8 +627,10 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       // A short unsteady gap (a false alarm of the change test, or a jolt
       // that came back) after which the platform is where and as it was,
       // within the angle noise of the gap: one rest.
-      const StaticPeriod& last_p = periods.back();
-      periods.back() = MakePeriod(samples, last_p.begin, e);
+      StaticPeriod& last_p = periods.back();
+      const StaticPeriod merged = MakePeriod(samples, last_p.begin, e);
+      last_p.end = merged.end;  // (its start and settle stay)
+      last_p.t1_s = merged.t1_s;
       dr = std::make_unique<DeadReckoning>(c, last_p.begin, e);
       if (steady != nullptr) {
         steady->back() = MakePeriod(samples, steady->back().begin, e0);
@@ -556,6 +638,10 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       continue;
     }
     periods.push_back(MakePeriod(samples, b, e));
+    if (fit.tau_s > 0.0 && fit.model_begin < b) {
+      periods.back().settle_begin = fit.model_begin;
+      periods.back().settle_tau_s = fit.tau_s;
+    }
     if (steady != nullptr) steady->push_back(MakePeriod(samples, b0, e0));
     dr = std::make_unique<DeadReckoning>(c, b, e);
   }

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "estimator/stats/chi_square.h"
+#include "models/conventions.h"
 
 namespace azt {
 namespace {
@@ -57,14 +58,48 @@ Finding SpanFinding(FindingSeverity severity, const char* check,
   return f;
 }
 
+// The samples with the batch's settle model taken out of the rate of
+// each modelled rest (the model's mean body rate over [t_i, t_i + dt_i],
+// in case axes); the others as they are.
+std::vector<ImuSample> WithoutSettleRates(const SetData& set) {
+  std::vector<ImuSample> out = set.samples;
+  const double dt_nominal = 1.0 / set.rate_hz;
+  for (const StaticPeriod& q : set.static_periods) {
+    if (!q.settle_modelled || !(q.settle_tau_s > 0.0)) continue;
+    const Eigen::Vector3d theta_c = CaseToBody().transpose() *
+                                    q.settle_theta_b_rad;
+    const double t0 = set.samples[q.begin].time_s;
+    const std::size_t e = std::min(q.end, out.size());
+    for (std::size_t i = q.begin; i < e; ++i) {
+      const double dt = i + 1 < set.samples.size()
+                            ? set.samples[i + 1].time_s - set.samples[i].time_s
+                            : dt_nominal;
+      if (!(dt > 0.0)) continue;
+      const double ta = set.samples[i].time_s - t0;
+      const double ga = std::exp(-ta / q.settle_tau_s);
+      const double gb = std::exp(-(ta + dt) / q.settle_tau_s);
+      out[i].omega_ib_c_rad_s -= theta_c * ((gb - ga) / dt);
+    }
+  }
+  return out;
+}
+
+bool AnySettleModelled(const SetData& set) {
+  for (const StaticPeriod& q : set.static_periods)
+    if (q.settle_modelled) return true;
+  return false;
+}
+
 }  // namespace
 
 std::vector<RestCheckResult> CheckRests(const SetData& set,
                                         const MotionDetectionOptions& motion,
                                         const RestCheckOptions& options) {
   std::vector<RestCheckResult> out;
-  const auto& s = set.samples;
-  if (s.size() < 2 || !(set.rate_hz > 0.0)) return out;
+  if (set.samples.size() < 2 || !(set.rate_hz > 0.0)) return out;
+  std::vector<ImuSample> corrected;
+  if (AnySettleModelled(set)) corrected = WithoutSettleRates(set);
+  const auto& s = corrected.empty() ? set.samples : corrected;
   const double var_w = GyroSampleVariance(set, motion, options.chunk_s);
   if (!(var_w > 0.0)) return out;  // a log too short to know its noise
   const double var_bias = 4.0 * motion.gyro_bias_instability_rad_s *
@@ -264,6 +299,30 @@ void AddKnotFindings(const CampaignData& data,
       f.message += " (" + std::to_string(readings) + " reading(s))";
     }
     findings->push_back(std::move(f));
+  }
+}
+
+}  // namespace azt
+
+namespace azt {
+
+void ApplySettles(const std::vector<RestSettle>& settles, CampaignData* data) {
+  for (const RestSettle& r : settles) {
+    if (r.set_index < 0 ||
+        r.set_index >= static_cast<int>(data->sets.size()))
+      continue;
+    SetData& set = data->sets[static_cast<std::size_t>(r.set_index)];
+    if (r.period < 0 ||
+        r.period >= static_cast<int>(set.static_periods.size()))
+      continue;
+    StaticPeriod& q = set.static_periods[static_cast<std::size_t>(r.period)];
+    if (r.begin >= q.end || r.begin >= set.samples.size()) continue;
+    q.begin = r.begin;
+    q.t0_s = set.samples[r.begin].time_s;
+    q.settle_begin = r.begin;
+    q.settle_tau_s = r.tau_s;
+    q.settle_modelled = true;
+    q.settle_theta_b_rad = r.theta_b_rad;
   }
 }
 

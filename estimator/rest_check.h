@@ -39,7 +39,10 @@ struct RestCheckResult {
   double threshold = 0.0;  // its quantile
 };
 
-// The rests of one set that still turn (empty: all pass).
+// The rests of one set that still turn (empty: all pass). A rest with the
+// batch's settle model (StaticPeriod::settle_modelled) is tested on the
+// rate less the model's: per sample -theta_b (g(t_i) - g(t_i + dt_i)) / dt_i
+// (the model's mean rate over the sample's interval, case axes).
 std::vector<RestCheckResult> CheckRests(const SetData& set,
                                         const MotionDetectionOptions& motion,
                                         const RestCheckOptions& options);
@@ -83,6 +86,27 @@ std::vector<KnotMove> MoveTurningEdges(CampaignData* data,
 
 // The static periods after the knot chain: data's, shortened by moves.
 void ApplyKnotMoves(const std::vector<KnotMove>& moves, CampaignData* data);
+
+// The batch's settle model of a rest (docs/rests.md, "The settle in the
+// batch"): where the detection fitted a first-order settle at the rest's
+// start, the batch begins the rest at the settle's start and models the
+// decay, attitude C_n_b_rest Exp(theta_b exp(-(t - t0_s) / tau_s)).
+struct RestSettle {
+  std::string set;
+  int set_index = -1;      // into CampaignData::sets
+  int period = -1;         // the rest, index into the set's static_periods
+  std::size_t begin = 0;   // the rest's first sample (the settle's start)
+  double t0_s = 0.0;       // its time
+  double detected_t0_s = 0.0;  // where the detection began the rest
+  double tau_s = 0.0;
+  Eigen::Vector3d theta_b_rad = Eigen::Vector3d::Zero();  // estimated
+  Eigen::Vector3d theta_sigma_b_rad = Eigen::Vector3d::Zero();  // its sigma
+};
+
+// The static periods as the batch used them: the settled rests begin at
+// their settle's start and carry its estimate (StaticPeriod::settle_*), so
+// that CheckRests tests the rate with the model taken out.
+void ApplySettles(const std::vector<RestSettle>& settles, CampaignData* data);
 
 // One kNote per moved span (check "rest_knots": set, rest, seconds, where
 // the rest now begins or ends) and a kWarning when a reading lies in a

@@ -25,6 +25,18 @@ struct StaticPeriod {
   double t1_s = 0.0;
   std::size_t begin = 0;  // first sample index
   std::size_t end = 0;    // one past the last sample index
+  // A first-order settle the motion detection fitted at this rest's start
+  // (docs/rests.md, "The settle in the batch"): the decay is first-order
+  // from sample settle_begin (< begin) on, with time constant settle_tau_s;
+  // 0: none. Every method models the rest from `begin`; the batch may
+  // begin it at settle_begin with the decay modelled.
+  std::size_t settle_begin = 0;
+  double settle_tau_s = 0.0;
+  // The batch's settle model of this rest: begin is then settle_begin and
+  // the attitude is C_n_b_rest Exp(theta_b exp(-(t - t0_s) / tau)), so the
+  // body rate is -(theta_b / tau) exp(-(t - t0_s) / tau) (rad, body axes).
+  bool settle_modelled = false;
+  Eigen::Vector3d settle_theta_b_rad = Eigen::Vector3d::Zero();
 };
 
 // One AC reading, face I, tied to a static period of its set.

@@ -108,6 +108,14 @@ struct SetBlocks {
   std::deque<std::array<double, 3>> bias_nodes;
   std::vector<double> node_t_s;
   std::vector<int> pre_node;
+  // Settle model (settle.h): per static period its settle block (-1:
+  // none); each block's theta_b (rad, body), t0 (s) and tau (s).
+  std::vector<int> period_settle;
+  std::deque<std::array<double, 3>> settle_theta;
+  std::vector<double> settle_t0_s, settle_tau_s;
+  double SettleG(int block, double t_s) const {
+    return std::exp(-(t_s - settle_t0_s[block]) / settle_tau_s[block]);
+  }
   double* BiasOf(std::size_t k) {
     return pre_node.empty() ? bias.data() : bias_nodes[pre_node[k]].data();
   }

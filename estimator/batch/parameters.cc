@@ -15,6 +15,7 @@ const char* ParameterUnit(ParameterKind kind) {
     case ParameterKind::kStation:
     case ParameterKind::kOccupation:
     case ParameterKind::kAttitude:
+    case ParameterKind::kSettle:
       return "rad";
   }
   return "rad";

@@ -25,6 +25,7 @@ enum class ParameterKind {
   kGyroBias,     // switch-on gyro bias of a set, case frame (rad/s)
   kBiasDrift,    // Gauss-Markov bias of one segment of a set (rad/s)
   kAttitude,     // q_n_b of a rest or a knot (tangent: NED rad)
+  kSettle,       // settle angle theta_b of a rest (rad, body; settle.h)
 };
 
 // SI unit of a kind's values: "rad", "rad/s" or "1".
@@ -36,7 +37,8 @@ struct ParameterTag {
   int set = -1;          // campaign set index (bias, drift, attitude, occupation)
   std::string station;   // kStation, kOccupation
   int period = -1;       // kOccupation: static period (0-based)
-  int index = -1;        // kAttitude: state of the set; kBiasDrift: segment
+  int index = -1;        // kAttitude: state of the set; kBiasDrift: segment;
+                         // kSettle: period
 };
 
 // The variable blocks of one adjustment in column order (the order of the

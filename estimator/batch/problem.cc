@@ -9,11 +9,13 @@
 
 #include "estimator/batch/adjustment.h"
 #include "estimator/batch/factors/bias_drift_factor.h"
+#include "estimator/batch/settle.h"
 #include "estimator/stats/baarda.h"
 #include "estimator/stats/chi_square.h"
 #include "estimator/motion_detection.h"
 #include "estimator/rest_check.h"
 #include "io/errors.h"
+#include "models/angle.h"
 #include "models/imu_noise.h"
 
 namespace azt {
@@ -218,6 +220,7 @@ BatchResult RunBatchOnRests(const CampaignData& c, const BatchOptions& opt) {
 
   // Joint results, model tests (groups, lost occupations), transfers.
   detail::ExtractJointResults(c, opt, *adj, &res);
+  res.settles = detail::ExtractSettles(*adj);
   res.w_critical = k_crit;
   const std::map<std::string, double> per_group =
       detail::RunJointModelTests(c, opt, joint, *adj, &res);
@@ -289,19 +292,39 @@ double BiasDriftSegmentS(const ImuErrorModel& imu, const BatchOptions& opt) {
 }
 
 BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
-  if (!opt.knot_chain) return RunBatchOnRests(c, opt);
+  if (!opt.knot_chain && !opt.settle_model) return RunBatchOnRests(c, opt);
   // The knot chain (docs/rests.md): the rest check's chunk test on the
   // rests' edges. Its statistic is that of the static gyro residuals
   // (rate - bias - earth rate, chunk against the rest of the rest: bias
   // and earth rate cancel), so it does not depend on the solve and the
   // adjustment is solved once, on the shortened rests.
   CampaignData knotted = c;
-  RestCheckOptions edge;
-  edge.alpha = opt.knot_chain_alpha;
-  edge.chunk_s = opt.static_chunk_s;
-  const std::vector<KnotMove> moves = MoveTurningEdges(
-      &knotted, MotionOptionsForImu(MotionDetectionOptions(), c.imu), edge);
-  BatchResult res = RunBatchOnRests(moves.empty() ? c : knotted, opt);
+  std::vector<KnotMove> moves;
+  if (opt.knot_chain) {
+    RestCheckOptions edge;
+    edge.alpha = opt.knot_chain_alpha;
+    edge.chunk_s = opt.static_chunk_s;
+    moves = MoveTurningEdges(
+        &knotted, MotionOptionsForImu(MotionDetectionOptions(), c.imu), edge);
+  }
+  // The settle model (settle.h): the rests with a fitted settle begin at
+  // its start (after the knot chain, which tests the detected rests).
+  const std::vector<RestSettle> planned =
+      opt.settle_model ? detail::PlanSettles(moves, &knotted)
+                       : std::vector<RestSettle>();
+  BatchResult res =
+      RunBatchOnRests(moves.empty() && planned.empty() ? c : knotted, opt);
+  for (RestSettle& r : res.settles) {
+    for (const RestSettle& p : planned)
+      if (p.set_index == r.set_index && p.period == r.period)
+        r.detected_t0_s = p.detected_t0_s;
+    std::ostringstream m;
+    m << "settle model: set " << r.set << ", rest " << r.period + 1
+      << " begins at t = " << r.t0_s << " s (" << r.detected_t0_s - r.t0_s
+      << " s before the detected start), tau " << r.tau_s
+      << " s, settle angle " << RadToMgon(r.theta_b_rad.norm()) << " mgon";
+    res.messages.push_back(m.str());
+  }
   for (const KnotMove& k : moves) {
     std::ostringstream m;
     m << "knot chain: set " << k.set << ", rest " << k.period + 1 << ": "

@@ -202,6 +202,10 @@ struct BatchOptions {
   // MoveTurningEdges; alpha for the whole campaign).
   bool knot_chain = true;
   double knot_chain_alpha = 1e-3;
+  // Settle model (docs/rests.md, "The settle in the batch"; settle.h):
+  // where the detection fitted a first-order settle at a rest's start,
+  // the rest begins at the settle's start with the decay modelled.
+  bool settle_model = true;
   // Variance component estimation (campaign `processing:
   // variance_components: true`; docs/results.md): the variance factors of
   // the AC readings per station and of the IMU rows estimated by
@@ -334,6 +338,9 @@ struct BatchResult {
   // Rest edges moved into the ride by the knot chain (set, rest, span);
   // the adjustment used the rests shortened by them (ApplyKnotMoves).
   std::vector<KnotMove> knots;
+  // Rests whose settle was modelled (BatchOptions::settle_model): where
+  // they begin now, tau and the estimated settle angle (ApplySettles).
+  std::vector<RestSettle> settles;
   // Variance components (BatchOptions::variance_components): empty when
   // not asked; the iterations done and whether the ratios converged.
   std::vector<VarianceComponent> variance_components;

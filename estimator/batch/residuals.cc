@@ -14,6 +14,7 @@
 #include "estimator/batch/factors/prior_factor.h"
 #include "estimator/batch/factors/so3_manifold.h"
 #include "estimator/batch/factors/static_accel_factor.h"
+#include "estimator/batch/settle.h"
 #include "io/errors.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
@@ -215,6 +216,13 @@ void AddSetBlocks(BlockAdder* add, SetBlocks* sbp) {
              is_static[k], false, &so3, si,
              Tag(ParameterKind::kAttitude, si, static_cast<int>(k)));
   }
+  for (std::size_t p = 0; p < sb.period_settle.size(); ++p) {
+    const int block = sb.period_settle[p];
+    if (block < 0) continue;
+    add->Add(sb.settle_theta[block].data(), 3,
+             "settle_" + sn + "#" + std::to_string(p + 1), true, false,
+             nullptr, si, Tag(ParameterKind::kSettle, si, static_cast<int>(p)));
+  }
 }
 
 // Priors of the calibration: delta, epsilon around the campaign's values,
@@ -314,7 +322,10 @@ void AddImuResiduals(const CampaignData& c, const BatchOptions& opt,
     const double sigma = arw * std::sqrt(pre->dt_s);
     const auto [from, to] = sb.pre_states[k];
     const Eigen::Vector3d& omega_in_n = sb.pre_omega_in_n[k];
-    if (from == to) {
+    if (ceres::ResidualBlockId settled = AddSettleGyro(
+            &sb, k, sigma, adj->scale.data(), problem)) {
+      ids.push_back(settled);  // a settled rest (settle.h)
+    } else if (from == to) {
       ids.push_back(problem->AddResidualBlock(
           GyroStaticFactor::Create(pre, omega_in_n, sigma), nullptr,
           sb.q[from].data(), sb.BiasOf(k), adj->scale.data()));
@@ -333,9 +344,13 @@ void AddImuResiduals(const CampaignData& c, const BatchOptions& opt,
         spec.ImuSigmaScale() *
         std::sqrt(accel_noise * accel_noise / T + accel_bias * accel_bias) /
         f.norm();
-    ids.push_back(
-        problem->AddResidualBlock(StaticAccelFactor::Create(f, sigma_tilt),
-                                  nullptr, sb.q[sb.period_state[p]].data()));
+    ceres::ResidualBlockId id = AddSettleLevelling(
+        &sb, static_cast<int>(p), f, sigma_tilt, problem);
+    if (id == nullptr) {
+      id = problem->AddResidualBlock(StaticAccelFactor::Create(f, sigma_tilt),
+                                     nullptr, sb.q[sb.period_state[p]].data());
+    }
+    ids.push_back(id);
   }
 }
 
@@ -360,10 +375,13 @@ void AddAcResiduals(const CampaignData& c, const BatchOptions& opt,
     ref.station = a.station;
     const double sigma_scale = spec.AcSigmaScale(a.station);
     adj->ac_sigma_scale[a.station] = sigma_scale;
-    ref.id = problem->AddResidualBlock(
-        AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad * sigma_scale),
-        loss,
-        sb.q[sb.ac_state[k]].data(), &adj->delta, &adj->epsilon, o);
+    ref.id = AddSettleAc(&sb, k, c.ac_sigma_rad * sigma_scale, &adj->delta,
+                         &adj->epsilon, o, loss, problem);
+    if (ref.id == nullptr) {
+      ref.id = problem->AddResidualBlock(
+          AcFactor::Create(a.hz_rad, a.v_rad, c.ac_sigma_rad * sigma_scale),
+          loss, sb.q[sb.ac_state[k]].data(), &adj->delta, &adj->epsilon, o);
+    }
     adj->residual_ids.push_back(ref.id);
     adj->ac.push_back(ref);
   }

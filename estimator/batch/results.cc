@@ -85,7 +85,10 @@ void ExtractCovarianceReport(const Adjustment& adj, BatchResult* res) {
   for (int b = 0; b < adj.params.size(); ++b) {
     const ParameterBlockInfo& blk = adj.params.info(b);
     const ParameterKind kind = adj.params.tag(b).kind;
-    if (!blk.selected || kind == ParameterKind::kAttitude) continue;
+    // (Attitudes and settle angles are reported per rest, not here.)
+    if (!blk.selected || kind == ParameterKind::kAttitude ||
+        kind == ParameterKind::kSettle)
+      continue;
     const int off = adj.cov.SelectedOffset(b);
     for (int k = 0; k < blk.tangent_size; ++k) {
       std::string name = blk.name;

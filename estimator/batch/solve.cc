@@ -104,6 +104,7 @@ double MeaningfulSigma(ParameterKind kind) {
     case ParameterKind::kEpsilon:
     case ParameterKind::kStation:
     case ParameterKind::kOccupation:
+    case ParameterKind::kSettle:
       return kMeaningfulAngleSigmaRad;
   }
   return kMeaningfulAngleSigmaRad;
@@ -331,6 +332,12 @@ std::string DescribeBlock(const CampaignData& c, const Adjustment& adj,
       return "the IMU-to-GAP1 offset delta. Likely cause: no known station is "
              "read; give a known station's orientation_gon, or "
              "imu_to_gap1_offset_gon as a number";
+    case ParameterKind::kSettle:
+      return "the settle of rest " + std::to_string(tag.index + 1) +
+             " of set " + c.sets[tag.set].name +
+             " (docs/rests.md). Likely cause: the rest is too short after "
+             "its settle; give it longer rests, or hand-given "
+             "static_intervals";
     case ParameterKind::kEpsilon:
     case ParameterKind::kGyroScale:
       break;

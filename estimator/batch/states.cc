@@ -9,6 +9,7 @@
 
 #include "estimator/batch/adjustment.h"
 #include "estimator/batch/platform_track.h"
+#include "estimator/batch/settle.h"
 #include "io/errors.h"
 #include "models/conventions.h"
 #include "models/earth.h"
@@ -139,6 +140,7 @@ class SetStateBuilder {
     StatesAndIntervals();
     ResolveNextStaticLinks();
     ReadingStates();
+    BuildSettleBlocks(sb_.get());
     if (drift) BiasSegments(drift_segment_s);
     return std::move(sb_);
   }

@@ -40,6 +40,10 @@ set_tests_properties(estimator.model_tests_long PROPERTIES LABELS long)
 # The batch's knot chain: turning rest edges moved into the ride, readings
 # in them tied to their own epoch (docs/rests.md).
 azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
+# The settle modelled in the batch (docs/rests.md): factors against
+# numerical derivatives, one settling set (theta, transfer sigma), the rest
+# check on the model.
+azt_test(estimator settle_model DEPS azt::estimator azt::sim)
 
 # The longest tests first (ctest starts them in descending COST, seconds
 # measured on 2 cores).

@@ -1,0 +1,293 @@
+// The batch's settle model (docs/rests.md, "The settle in the batch";
+// estimator/batch/settle.h, factors/settle_factor.h): the factors'
+// derivatives against numerical ones and against the exact rate of the
+// model, the settle recovered on a simulated settling set with a smaller
+// transfer sigma than the ride carrying the settle, clean rests untouched,
+// and the rest check on the new model both ways.
+#include <ceres/numeric_diff_cost_function.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimator/batch/factors/settle_factor.h"
+#include "estimator/batch/preintegration.h"
+#include "estimator/batch/problem.h"
+#include "estimator/motion_detection.h"
+#include "estimator/rest_check.h"
+#include "models/angle.h"
+#include "models/conventions.h"
+#include "models/imu_noise.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
+#include "sim/trajectory.h"
+#include "tests/sim_campaign.h"
+
+namespace azt {
+namespace batch {
+namespace {
+
+// Evaluates a cost function's residuals and Jacobians (ambient).
+void Evaluate(const ceres::CostFunction& f, const std::vector<double*>& p,
+              std::vector<double>* r, std::vector<std::vector<double>>* J) {
+  r->assign(f.num_residuals(), 0.0);
+  J->clear();
+  std::vector<double*> jp;
+  for (int size : f.parameter_block_sizes()) {
+    J->emplace_back(static_cast<std::size_t>(size * f.num_residuals()), 0.0);
+    jp.push_back(J->back().data());
+  }
+  ASSERT_TRUE(f.Evaluate(p.data(), r->data(), jp.data()));
+}
+
+void ExpectSameJacobians(const ceres::CostFunction& autodiff,
+                         const ceres::CostFunction& numeric,
+                         const std::vector<double*>& p) {
+  std::vector<double> ra, rn;
+  std::vector<std::vector<double>> Ja, Jn;
+  Evaluate(autodiff, p, &ra, &Ja);
+  Evaluate(numeric, p, &rn, &Jn);
+  ASSERT_EQ(Ja.size(), Jn.size());
+  for (std::size_t i = 0; i < ra.size(); ++i) EXPECT_NEAR(ra[i], rn[i], 1e-9);
+  for (std::size_t b = 0; b < Ja.size(); ++b) {
+    double scale = 1.0;
+    for (double v : Ja[b]) scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < Ja[b].size(); ++i) {
+      EXPECT_NEAR(Ja[b][i], Jn[b][i], 1e-6 * scale) << "block " << b << " " << i;
+    }
+  }
+}
+
+// 1 s of samples at 250 Hz of a rest at C_n_b_rest Exp(theta_b g(t)):
+// body rate -(theta_b / tau) g(t) (the interval's exact mean) plus the
+// earth rate, no noise.
+std::vector<ImuSample> SettleSamples(const Eigen::Quaterniond& q_rest,
+                                     const Eigen::Vector3d& theta_b,
+                                     double tau_s, double t_from_s,
+                                     const Eigen::Vector3d& omega_ie_n) {
+  const double rate_hz = 250.0, dt = 1.0 / rate_hz;
+  std::vector<ImuSample> s;
+  for (int i = 0; i <= 250; ++i) {
+    const double t = t_from_s + i * dt;
+    const double ga = std::exp(-t / tau_s), gb = std::exp(-(t + dt) / tau_s);
+    const Eigen::Matrix3d C = (q_rest * ExpQuaternion(Eigen::Vector3d(
+                                            theta_b * ga))).toRotationMatrix();
+    ImuSample x;
+    x.time_s = t;
+    const Eigen::Vector3d w_b = theta_b * ((gb - ga) / dt) +
+                                C.transpose() * omega_ie_n;
+    x.omega_ib_c_rad_s = CaseToBody().transpose() * w_b;
+    s.push_back(x);
+  }
+  return s;
+}
+
+TEST(SettleModel, FactorJacobiansMatchNumerical) {
+  const Eigen::Vector3d omega_ie_n(5e-5, 0.0, -5e-5);
+  Eigen::Quaterniond q_rest =
+      ExpQuaternion(Eigen::Vector3d(0.01, -0.02, 1.3));
+  const Eigen::Vector3d theta_b(1e-4, -2e-4, 3e-3);
+  const std::vector<ImuSample> s =
+      SettleSamples(q_rest, theta_b, 2.0, 0.5, omega_ie_n);
+  const PreintegratedRotation pre =
+      Preintegrate(s, 0, s.size() - 1, 250.0, Eigen::Vector3d::Zero(),
+                   Eigen::Vector3d::Zero());
+  const double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
+  double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
+  double q_k[4] = {0.01, 0.02, 0.6, 0.8};
+  double th[3] = {theta_b.x() * 1.1, theta_b.y(), theta_b.z() * 0.9};
+  double bias[3] = {1e-6, -2e-6, 3e-6}, scale[3] = {1e-4, 0.0, -1e-4};
+  double delta = 0.01, eps = 0.002, o = 0.7;
+  using ceres::RIDDERS;
+  using ceres::NumericDiffCostFunction;
+  {
+    std::unique_ptr<ceres::CostFunction> a(GyroSettleStaticFactor::Create(
+        &pre, omega_ie_n, 1e-5, g_a, g_b));
+    NumericDiffCostFunction<GyroSettleStaticFactor, RIDDERS, 3, 4, 3, 3, 3> n(
+        new GyroSettleStaticFactor(&pre, omega_ie_n, 1e-5, g_a, g_b));
+    ExpectSameJacobians(*a, n, {q, th, bias, scale});
+  }
+  {
+    std::unique_ptr<ceres::CostFunction> a(
+        GyroIntoSettleFactor::Create(&pre, omega_ie_n, 1e-5, 1.0));
+    NumericDiffCostFunction<GyroIntoSettleFactor, RIDDERS, 3, 4, 4, 3, 3, 3> n(
+        new GyroIntoSettleFactor(&pre, omega_ie_n, 1e-5, 1.0));
+    ExpectSameJacobians(*a, n, {q_k, q, th, bias, scale});
+  }
+  {
+    const Eigen::Vector3d f(0.1, 0.2, 9.8);
+    std::unique_ptr<ceres::CostFunction> a(
+        StaticAccelSettleFactor::Create(f, 1e-4, 0.3));
+    NumericDiffCostFunction<StaticAccelSettleFactor, RIDDERS, 2, 4, 3> n(
+        new StaticAccelSettleFactor(f, 1e-4, 0.3));
+    ExpectSameJacobians(*a, n, {q, th});
+  }
+  {
+    std::unique_ptr<ceres::CostFunction> a(
+        AcSettleFactor::Create(0.4, DegToRad(90.0), 1e-5, 0.2));
+    NumericDiffCostFunction<AcSettleFactor, RIDDERS, 1, 4, 3, 1, 1, 1> n(
+        new AcSettleFactor(0.4, DegToRad(90.0), 1e-5, 0.2));
+    ExpectSameJacobians(*a, n, {q, th, &delta, &eps, &o});
+  }
+}
+
+TEST(SettleModel, StaticResidualVanishesOnTheModelsOwnRate) {
+  // The chunk [0.5, 1.5] s of a settle of 3 mrad (tau 2 s): zero residual
+  // at the true theta, one of ~ the settle's turn over the chunk (in
+  // units of a 1e-7 rad sigma) when the model is left out.
+  const Eigen::Vector3d omega_ie_n(5e-5, 0.0, -5e-5);
+  const Eigen::Quaterniond q_rest =
+      ExpQuaternion(Eigen::Vector3d(0.01, -0.02, 1.3));
+  const Eigen::Vector3d theta_b(1e-4, -2e-4, 3e-3);
+  const std::vector<ImuSample> s =
+      SettleSamples(q_rest, theta_b, 2.0, 0.5, omega_ie_n);
+  const PreintegratedRotation pre =
+      Preintegrate(s, 0, s.size() - 1, 250.0, Eigen::Vector3d::Zero(),
+                   Eigen::Vector3d::Zero());
+  const double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
+  const double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
+  const double zero[3] = {0, 0, 0};
+  const double th[3] = {theta_b.x(), theta_b.y(), theta_b.z()};
+  double r[3];
+  GyroSettleStaticFactor(&pre, omega_ie_n, 1e-7, g_a, g_b)(q, th, zero, zero,
+                                                           r);
+  EXPECT_LT(Eigen::Vector3d(r[0], r[1], r[2]).norm(), 0.02);
+  GyroSettleStaticFactor(&pre, omega_ie_n, 1e-7, g_a, g_b)(q, zero, zero,
+                                                           zero, r);
+  const double turn_rad = theta_b.norm() * (g_a - g_b);
+  EXPECT_NEAR(Eigen::Vector3d(r[0], r[1], r[2]).norm(), turn_rad / 1e-7,
+              0.01 * turn_rad / 1e-7);
+}
+
+// One set of the settling shaft (tau 2 s, 0.5 .. 1.5 deg of random sign)
+// with the detected rests, every reading tied to the rest that holds it.
+struct SettleSet {
+  Scenario s;
+  CampaignData c;
+  std::vector<TrueTransfer> truth;
+  Trajectory traj;
+  double origin_s = 0.0;
+};
+
+SettleSet MakeSettleSet(std::uint64_t seed) {
+  SettleSet out{test::ExampleScenario("vertical_shaft_settle.yaml"), {}, {},
+                Trajectory(test::ExampleScenario("vertical_shaft.yaml")),
+                0.0};
+  SimulationResult r = test::SimulateInMemory(out.s, 1, seed);
+  out.truth = r.transfers;
+  out.origin_s = r.sets[0].time_origin_s;
+  out.traj = SetTrajectory(out.s, seed, 0);
+  out.c = test::SimulationToCampaign(out.s, &r);
+  const MotionDetectionOptions motion =
+      MotionOptionsForImu(MotionDetectionOptions(), out.s.imu.model);
+  for (SetData& d : out.c.sets) {
+    std::vector<StaticPeriod> steady;
+    d.static_periods =
+        DetectStaticPeriods(d.samples, d.rate_hz, motion, &steady);
+    // As the loader: a reading in the steady run a rest was cut from (the
+    // settle) belongs to that rest.
+    for (AcObservation& a : d.ac) {
+      a.period = -1;
+      for (std::size_t p = 0; p < steady.size(); ++p) {
+        if (a.time_s >= steady[p].t0_s && a.time_s <= steady[p].t1_s)
+          a.period = static_cast<int>(p);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(SettleModel, RecoversTheSettleAndShrinksTheTransferSigma) {
+  SettleSet set = MakeSettleSet(6001);
+  const SetData& d = set.c.sets[0];
+  ASSERT_EQ(d.static_periods.size(), 3u);
+  EXPECT_EQ(d.static_periods[0].settle_tau_s, 0.0);  // no ride before it
+  for (int p = 1; p < 3; ++p) {
+    EXPECT_NEAR(d.static_periods[p].settle_tau_s, 2.0, 0.05) << p;
+    // The model begins well before the detection's start.
+    EXPECT_LT(d.static_periods[p].settle_begin + 5 * 250,
+              d.static_periods[p].begin) << p;
+  }
+  BatchOptions with, without;
+  without.settle_model = false;
+  const BatchResult a = RunBatch(set.c, with);
+  const BatchResult b = RunBatch(set.c, without);
+  ASSERT_EQ(a.settles.size(), 2u);
+  EXPECT_TRUE(b.settles.empty());
+  // theta against the true yaw still to come at the settle's start (the
+  // attitude goes from C_rest Exp(theta) at t0 to C_rest: the yaw to come
+  // is -theta_z for the level car); its sigma N_g sqrt(2 tau) from the
+  // rest's gyro (docs/rests.md), which the adjustment's covariance gives.
+  const double n_g =
+      ArwDegPerHPerSqrtHzToRadPerSqrtS(set.s.imu.model.arw_deg_per_h_per_sqrt_hz);
+  for (const RestSettle& r : a.settles) {
+    const double t_end = d.static_periods[r.period].t1_s - set.origin_s;
+    const double to_come_rad = set.traj.At(t_end).attitude.yaw_rad -
+                               set.traj.At(r.t0_s - set.origin_s).attitude.yaw_rad;
+    const double sigma_rad = n_g * std::sqrt(2.0 * r.tau_s);
+    std::printf("rest %d: -theta_z %.3f mgon, true %.3f mgon (sigma %.3f, "
+                "adjustment's %.3f), %.1f s before the detected start\n",
+                r.period + 1, RadToMgon(-r.theta_b_rad.z()),
+                RadToMgon(to_come_rad), RadToMgon(sigma_rad),
+                RadToMgon(r.theta_sigma_b_rad.z()), r.detected_t0_s - r.t0_s);
+    EXPECT_GT(std::abs(to_come_rad), 20.0 * sigma_rad);  // a real settle
+    EXPECT_NEAR(-r.theta_b_rad.z(), to_come_rad, 4.0 * sigma_rad);
+    EXPECT_NEAR(r.theta_sigma_b_rad.z(), sigma_rad, 0.25 * sigma_rad);
+    EXPECT_GT(r.detected_t0_s - r.t0_s, 5.0);
+  }
+  ASSERT_EQ(a.transfers.size(), set.truth.size());
+  ASSERT_EQ(b.transfers.size(), set.truth.size());
+  for (std::size_t k = 0; k < set.truth.size(); ++k) {
+    const double err_a = AngleDifferenceRad(a.transfers[k].orientation_offset_rad,
+                                            set.truth[k].orientation_offset_rad);
+    const double err_b = AngleDifferenceRad(b.transfers[k].orientation_offset_rad,
+                                            set.truth[k].orientation_offset_rad);
+    std::printf("transfer %zu: error %.3f mgon (sigma %.3f) with the settle "
+                "model, %.3f (sigma %.3f) without\n",
+                k, RadToMgon(err_a), RadToMgon(a.transfers[k].sigma_rad),
+                RadToMgon(err_b), RadToMgon(b.transfers[k].sigma_rad));
+    EXPECT_LT(std::abs(err_a), 4.0 * a.transfers[k].sigma_rad);
+    // The ride no longer carries ~17 s of settle: sigma 1.43 -> ~1.2 mgon.
+    EXPECT_LT(a.transfers[k].sigma_rad, 0.92 * b.transfers[k].sigma_rad);
+  }
+}
+
+TEST(SettleModel, RestCheckRunsOnTheModel) {
+  // The batch's rests after ApplySettles pass the 1 s chunk test with
+  // the model's rate taken out; the same extended rests without the
+  // model's rate (theta 0) still turn and are rejected.
+  SettleSet set = MakeSettleSet(6003);
+  const BatchResult a = RunBatch(set.c, BatchOptions());
+  ASSERT_EQ(a.settles.size(), 2u);
+  CampaignData used = set.c;
+  ApplySettles(a.settles, &used);
+  const MotionDetectionOptions motion =
+      MotionOptionsForImu(MotionDetectionOptions(), set.s.imu.model);
+  EXPECT_TRUE(CheckRests(used.sets[0], motion, RestCheckOptions()).empty());
+  for (StaticPeriod& q : used.sets[0].static_periods)
+    q.settle_theta_b_rad.setZero();
+  EXPECT_EQ(CheckRests(used.sets[0], motion, RestCheckOptions()).size(), 2u);
+}
+
+TEST(SettleModel, CleanRestsHaveNoSettle) {
+  const Scenario s = test::ExampleScenario("vertical_shaft.yaml");
+  SimulationResult r = test::SimulateInMemory(s, 2, 7001);
+  CampaignData c = test::SimulationToCampaign(s, &r);
+  const MotionDetectionOptions motion =
+      MotionOptionsForImu(MotionDetectionOptions(), s.imu.model);
+  for (SetData& d : c.sets) {
+    d.static_periods = DetectStaticPeriods(d.samples, d.rate_hz, motion);
+    ASSERT_EQ(d.static_periods.size(), 3u);
+    for (const StaticPeriod& q : d.static_periods) {
+      EXPECT_EQ(q.settle_tau_s, 0.0);
+      EXPECT_FALSE(q.settle_modelled);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace batch
+}  // namespace azt
