@@ -45,7 +45,9 @@
 //     rate is fitted by a line, and the rest begins where the angle still
 //     to come is N_g sqrt(tau / 2), the best trade against the angle
 //     random walk of a longer ride. Rests shorter than min_static_s
-//     after this are dropped.
+//     after this are dropped. Where the decay was fitted, the rest also
+//     says from where the batch may model it (StaticPeriod::settle_begin,
+//     settle_tau_s; docs/rests.md "The settle in the batch").
 //
 // Noise: the options' densities (from the campaign's imu), else estimated
 // from the quietest quarter of the log (EstimateImuNoise).

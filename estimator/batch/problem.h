@@ -6,7 +6,10 @@
 //  * ONE quaternion per static period: at rest the attitude does not change
 //    relative to the earth, so the whole period is a single state and the
 //    angle random walk accumulated while aligning never enters a transfer
-//    (this is the gain over integrating through the alignments);
+//    (this is the gain over integrating through the alignments); a rest
+//    whose start holds a settle fitted by the motion detection begins at
+//    the settle's start and has a settle block theta_b besides: attitude
+//    C_n_b_rest Exp(theta_b exp(-(t - t0) / tau)) (settle.h);
 //  * a quaternion at knots during motion, on a grid of `knot_spacing_s`
 //    (default 0.1 s), with the samples between two knots pre-integrated
 //    exactly on SO(3) (preintegration.h).
