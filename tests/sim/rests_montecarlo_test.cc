@@ -48,12 +48,15 @@ void ExpectUnbiasedAndHonest(const MethodStats& s, int transfers) {
 
 // The shaft whose car settles after each ride (tau 2 s, 0.5 .. 1.5 deg of
 // random sign): every transfer found (readings in the settle are tied to
-// knots at their epochs: no set lost), batch unbiased, SD within its sigma.
+// knots at their epochs: no set lost), batch unbiased, SD within its sigma;
+// with the settle modelled in the batch (docs/rests.md) the a priori sigma
+// is ~1.26 mgon (1.43 with the ride carrying the settle).
 TEST(RestsMonteCarlo, SettlingShaftBatch) {
   const int runs = Runs(3);
   const MonteCarloResult r =
       RunRests("vertical_shaft_settle", runs, 4, {Method::kBatch});
   ExpectUnbiasedAndHonest(r.methods[0], runs * 4 * 2);
+  EXPECT_LT(r.methods[0].mean_predicted_sigma_mgon, 1.3);
   std::printf("settling shaft, batch, %d runs: mean %.3f SD %.3f mgon, "
               "sigma %.3f\n",
               runs, r.methods[0].error.mean_mgon, r.methods[0].error.sd_mgon,
