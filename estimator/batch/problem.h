@@ -6,7 +6,10 @@
 //  * ONE quaternion per static period: at rest the attitude does not change
 //    relative to the earth, so the whole period is a single state and the
 //    angle random walk accumulated while aligning never enters a transfer
-//    (this is the gain over integrating through the alignments);
+//    (this is the gain over integrating through the alignments); a rest
+//    whose start holds a settle fitted by the motion detection begins at
+//    the settle's start and has a settle block theta_b besides: attitude
+//    C_n_b_rest Exp(theta_b exp(-(t - t0) / tau)) (settle.h);
 //  * a quaternion at knots during motion, on a grid of `knot_spacing_s`
 //    (default 0.1 s), with the samples between two knots pre-integrated
 //    exactly on SO(3) (preintegration.h).
@@ -202,6 +205,10 @@ struct BatchOptions {
   // MoveTurningEdges; alpha for the whole campaign).
   bool knot_chain = true;
   double knot_chain_alpha = 1e-3;
+  // Settle model (docs/rests.md, "The settle in the batch"; settle.h):
+  // where the detection fitted a first-order settle at a rest's start,
+  // the rest begins at the settle's start with the decay modelled.
+  bool settle_model = true;
   // Variance component estimation (campaign `processing:
   // variance_components: true`; docs/results.md): the variance factors of
   // the AC readings per station and of the IMU rows estimated by
@@ -334,6 +341,9 @@ struct BatchResult {
   // Rest edges moved into the ride by the knot chain (set, rest, span);
   // the adjustment used the rests shortened by them (ApplyKnotMoves).
   std::vector<KnotMove> knots;
+  // Rests whose settle was modelled (BatchOptions::settle_model): where
+  // they begin now, tau and the estimated settle angle (ApplySettles).
+  std::vector<RestSettle> settles;
   // Variance components (BatchOptions::variance_components): empty when
   // not asked; the iterations done and whether the ratios converged.
   std::vector<VarianceComponent> variance_components;
