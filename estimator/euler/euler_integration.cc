@@ -55,7 +55,8 @@ EulerZyx HeadingTrack::AttitudeAt(double t_s) const {
 
 HeadingTrack IntegrateHeading1d(const std::vector<ImuSample>& samples,
                                 std::size_t begin, double bias_z_c_rad_s,
-                                double heading0_rad) {
+                                double heading0_rad,
+                                const NavigationRateFn& nav_rate) {
   HeadingTrack track;
   if (begin >= samples.size()) return track;
   const std::size_t n = samples.size() - begin;
@@ -64,13 +65,19 @@ HeadingTrack IntegrateHeading1d(const std::vector<ImuSample>& samples,
   track.roll_rad.assign(n, 0.0);
   track.pitch_rad.assign(n, 0.0);
   double heading = heading0_rad;
+  const double t_begin_s = samples[begin].time_s;
+  const double w_down0_rad_s =
+      nav_rate ? nav_rate(t_begin_s, t_begin_s).z() : 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const ImuSample& s = samples[begin + j];
     track.time_s[j] = s.time_s;
     track.heading_rad[j] = heading;
     if (j + 1 < n) {
-      const double dt = samples[begin + j + 1].time_s - s.time_s;
-      heading -= (s.omega_ib_c_rad_s.z() - bias_z_c_rad_s) * dt;
+      const double t1_s = samples[begin + j + 1].time_s;
+      const double dt = t1_s - s.time_s;
+      const double frame_rad_s =
+          nav_rate ? nav_rate(s.time_s, t1_s).z() - w_down0_rad_s : 0.0;
+      heading -= (s.omega_ib_c_rad_s.z() - bias_z_c_rad_s + frame_rad_s) * dt;
     }
   }
   return track;
@@ -93,6 +100,17 @@ HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
                                  const Eigen::Vector3d& gyro_bias_b_rad_s,
                                  const EulerZyx& attitude0,
                                  double latitude_rad) {
+  const Eigen::Vector3d omega_ie_n = EarthRateNed(latitude_rad);
+  return IntegrateAttitude3d(
+      samples, begin, gyro_bias_b_rad_s, attitude0,
+      [&omega_ie_n](double, double) { return omega_ie_n; });
+}
+
+HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
+                                 std::size_t begin,
+                                 const Eigen::Vector3d& gyro_bias_b_rad_s,
+                                 const EulerZyx& attitude0,
+                                 const NavigationRateFn& nav_rate) {
   HeadingTrack track;
   if (begin >= samples.size()) return track;
   const std::size_t n = samples.size() - begin;
@@ -100,7 +118,6 @@ HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
   track.heading_rad.resize(n);
   track.roll_rad.resize(n);
   track.pitch_rad.resize(n);
-  const Eigen::Vector3d omega_ie_n = EarthRateNed(latitude_rad);
   const Eigen::Matrix3d C_b_c = CaseToBody();
   Eigen::Vector3d angles(attitude0.roll_rad, attitude0.pitch_rad,
                          attitude0.yaw_rad);
@@ -111,12 +128,14 @@ HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
     track.pitch_rad[j] = angles(1);
     track.heading_rad[j] = angles(2);
     if (j + 1 < n) {
-      const double dt = samples[begin + j + 1].time_s - s.time_s;
+      const double t1_s = samples[begin + j + 1].time_s;
+      const double dt = t1_s - s.time_s;
       const Eigen::Matrix3d C_n_b =
           EulerToRotation(angles(0), angles(1), angles(2));
+      const Eigen::Vector3d omega_in_n = nav_rate(s.time_s, t1_s);
       const Eigen::Vector3d omega_nb_b = C_b_c * s.omega_ib_c_rad_s -
                                          gyro_bias_b_rad_s -
-                                         C_n_b.transpose() * omega_ie_n;
+                                         C_n_b.transpose() * omega_in_n;
       angles += EulerRateMatrix(angles(0), angles(1)) * omega_nb_b * dt;
     }
   }

@@ -9,14 +9,29 @@
 // 3D: Euler-angle kinematics of paper eq. (1) (Jekeli 2001, p. 112, with
 // the (3,3) entry cos(eta) sec(chi)):
 //   d/dt (eta, chi, alpha) = E(eta, chi) omega_nb_b,
-//   omega_nb_b = C_b_c omega_ib_c - b_b - C_b_n omega_ie_n,
-// C_b_n from the current angles, omega_ie_n at the site latitude (the
-// transport rate of a platform moving metres in a minute, < 1e-9 rad/s, is
-// neglected). Angles are not wrapped, so the yaw track is continuous.
+//   omega_nb_b = C_b_c omega_ib_c - b_b - C_b_n omega_in_n,
+// C_b_n from the current angles. omega_in_n = omega_ie_n + omega_en_n is
+// the rate of the local-level (NED) frame at the platform's current
+// position: the earth rate at its latitude plus the transport rate of its
+// ride (estimator/batch/platform_track.h, the same track as the batch
+// adjustment's). Over a ride only the integral of omega_en_n matters; its
+// down component -dlambda sin(phi) is the meridian convergence (500 m
+// east-west at 47 deg: 5.3 mgon of heading), so the heading at every rest
+// refers to the local north of that rest's position, as the batch's and
+// the simulator's do. A platform that moves metres in a minute has
+// omega_en < 1e-9 rad/s, and where the rests' positions are not known (a
+// fixed site) omega_in_n is the site's earth rate, as before.
+//
+// 1D with the frame's rate: the z-gyro bias b_z of the alignment holds the
+// vertical earth rate at the alignment's position, so the level heading
+// rate is psi_dot = -(omega_z - b_z + w_D(t) - w_D(0)), w_D the down
+// component of omega_in_n now and at the alignment (zero on a fixed site).
+// Angles are not wrapped, so the yaw track is continuous.
 #ifndef AZT_ESTIMATOR_EULER_EULER_INTEGRATION_H_
 #define AZT_ESTIMATOR_EULER_EULER_INTEGRATION_H_
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,11 +54,18 @@ struct HeadingTrack {
   EulerZyx AttitudeAt(double t_s) const;
 };
 
+// The mean rate of the navigation frame, omega_in_n (rad/s, NED), over
+// [t0_s, t1_s] (batch::PlatformTrack::MeanOmegaInNed).
+using NavigationRateFn =
+    std::function<Eigen::Vector3d(double t0_s, double t1_s)>;
+
 // 1D: integrates the case z rate minus bias_z from sample begin on, heading
-// starting at heading0_rad.
+// starting at heading0_rad. With nav_rate, the down component of the
+// frame's rate less its value at sample begin is taken off too (header).
 HeadingTrack IntegrateHeading1d(const std::vector<ImuSample>& samples,
                                 std::size_t begin, double bias_z_c_rad_s,
-                                double heading0_rad);
+                                double heading0_rad,
+                                const NavigationRateFn& nav_rate = {});
 
 // 1D angle (rad) of each case axis from sample begin to sample end (the
 // per-axis Euler integral of omega - bias).
@@ -51,12 +73,19 @@ Eigen::Vector3d IntegrateAxes1d(const std::vector<ImuSample>& samples,
                                 std::size_t begin, std::size_t end,
                                 const Eigen::Vector3d& bias_c_rad_s);
 
-// 3D: integrates eq. (1) from sample begin on, starting at attitude0.
+// 3D: integrates eq. (1) from sample begin on, starting at attitude0, on a
+// fixed site (the earth rate at latitude_rad).
 HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
                                  std::size_t begin,
                                  const Eigen::Vector3d& gyro_bias_b_rad_s,
                                  const EulerZyx& attitude0,
                                  double latitude_rad);
+// The same with the navigation frame's rate omega_in_n of each step.
+HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
+                                 std::size_t begin,
+                                 const Eigen::Vector3d& gyro_bias_b_rad_s,
+                                 const EulerZyx& attitude0,
+                                 const NavigationRateFn& nav_rate);
 
 }  // namespace azt
 

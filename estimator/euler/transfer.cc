@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "estimator/batch/platform_track.h"
 #include "estimator/euler/alignment.h"
 #include "estimator/euler/euler_integration.h"
 #include "io/errors.h"
@@ -263,20 +264,29 @@ std::vector<StaticPeriodReport> StaticPeriodReports(
 // integration of the whole set: 1-D from the z-gyro bias, 3-D from the
 // alignment (heading by the external azimuth of the first occupation when
 // it is there at a known station with delta known, else gyrocompassing).
+// Both in the local-level frame of the platform's current position (the
+// batch adjustment's track of the rests' positions, euler_integration.h),
+// so every occupation's orientation refers to the local north of its own
+// station.
 HeadingTrack AlignAndIntegrate(const CampaignData& campaign,
                                const SetData& set,
                                const std::vector<Occupation>& occ,
                                Method method, const PeriodMeans& al,
                                AlignmentReport* alignment) {
   const StaticPeriod& first = set.static_periods.front();
-  const double lat = campaign.site.latitude_rad;
+  const batch::PlatformTrack platform(
+      set, batch::StaticPeriodPositions(campaign, set));
+  const NavigationRateFn nav_rate = [&platform](double t0_s, double t1_s) {
+    return platform.MeanOmegaInNed(t0_s, t1_s);
+  };
+  const double lat = platform.StaticPosition(0).latitude_rad;
   alignment->period = 0;
   alignment->duration_s = al.duration_s;
   if (method == Method::kEuler1d) {
     const double bz = AlignZBias(al);
     alignment->gyro_bias_c_rad_s = Eigen::Vector3d(0.0, 0.0, bz);
     // 1D has no absolute heading; it starts at 0 and only differences count.
-    return IntegrateHeading1d(set.samples, first.begin, bz, 0.0);
+    return IntegrateHeading1d(set.samples, first.begin, bz, 0.0, nav_rate);
   }
   std::optional<double> heading;
   const Occupation& o0 = occ.front();
@@ -304,7 +314,7 @@ HeadingTrack AlignAndIntegrate(const CampaignData& campaign,
   alignment->heading_rad = WrapRad0To2Pi(a3.attitude.yaw_rad);
   alignment->gyro_bias_c_rad_s = CaseToBody() * a3.gyro_bias_b_rad_s;
   return IntegrateAttitude3d(set.samples, first.begin, a3.gyro_bias_b_rad_s,
-                             a3.attitude, lat);
+                             a3.attitude, nav_rate);
 }
 
 // Readings of one occupation must agree (model test, issue 11): each o_i

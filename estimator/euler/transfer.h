@@ -14,6 +14,12 @@
 // delta cancels in o_B - o_A (it is 0 in 1D when the campaign says
 // 'estimate').
 //
+// The heading is integrated in the local-level frame of the platform's
+// current position (euler_integration.h; the rests at their stations'
+// positions, as in the batch adjustment), so o_j refers to the local north
+// of station j and a transfer over 500 m east-west holds the meridian
+// convergence, as the batch's and the simulator's do.
+//
 // Orientation offset of a transfer A -> B: o_B - o_A = (heading_B -
 // heading_A) - (Hz_B - Hz_A), wrapped to (-pi, pi].
 //

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "estimator/pipeline.h"
 #include "estimator/set_data.h"
@@ -22,8 +25,11 @@ namespace {
 
 using test::ExampleScenario;
 
+// positions: the stations' rest positions go into the campaign, as
+// `azt simulate` writes them into campaign.yaml (else a fixed site).
 ProcessResult SimulateAndProcess(const Scenario& s, Method m, int sets,
-                                 bool noise_free) {
+                                 bool noise_free, bool positions = false,
+                                 std::uint64_t seed = 0) {
   Scenario sc = s;
   if (noise_free) {
     sc.imu.errors = ImuErrorSwitches{false, false, false, false,
@@ -34,12 +40,17 @@ ProcessResult SimulateAndProcess(const Scenario& s, Method m, int sets,
   opt.write_files = false;
   opt.keep_samples = true;
   opt.sets = sets;
+  if (seed != 0) opt.seed = seed;
   SimulationResult r = Simulate(sc, opt);
   const std::vector<TrueTransfer> truth = r.transfers;
   ProcessOptions popt;
   popt.method = m;
-  ProcessResult pr =
-      ProcessCampaignData(test::SimulationToCampaign(sc, &r), popt);
+  CampaignData c = test::SimulationToCampaign(sc, &r);
+  if (positions) {
+    for (const auto& [station, enu] : r.station_enu_m)
+      c.station_positions[station] = LocalEnuToGeodetic(sc.site, enu);
+  }
+  ProcessResult pr = ProcessCampaignData(c, popt);
   EXPECT_TRUE(pr.AllSetsOk());
   EXPECT_EQ(pr.transfers.size(), truth.size());
   for (std::size_t k = 0; k < std::min(truth.size(), pr.transfers.size());
@@ -130,6 +141,80 @@ TEST(EulerOracle, VerticalShaftTransfersWithinTheirSigma) {
   EXPECT_LT(rms, 2.0 * predicted);
   EXPECT_GT(rms, 0.4 * predicted);
   EXPECT_LT(std::fabs(sum / n), 4.0 * predicted / std::sqrt(n / 2.0));
+}
+
+// Errors (mgon) and sigmas of a result from SimulateAndProcess, per
+// direction "FROM->TO".
+struct DirectionErrors {
+  std::vector<double> error_mgon, sigma_mgon;
+};
+std::map<std::string, DirectionErrors> ByDirection(const ProcessResult& p) {
+  std::map<std::string, DirectionErrors> out;
+  for (const TransferResult& t : p.transfers) {
+    DirectionErrors& d = out[t.from + "->" + t.to];
+    d.error_mgon.push_back(RadToMgon(t.orientation_offset_rad));
+    d.sigma_mgon.push_back(RadToMgon(t.sigma_rad));
+  }
+  return out;
+}
+
+// 500 m east-west at 47 deg latitude (tunnel_portal.yaml): the local north
+// at INSIDE is turned against PORTAL's by the meridian convergence
+// dlambda sin(phi) = 5.34 mgon. The Euler methods integrate in the local
+// level frame of the platform's position (the batch's platform track), so
+// with the stations' positions their transfers refer to each station's own
+// north, as the simulator's truth and the batch's do. Noise free they are
+// exact to the numerics; on a fixed site (no positions: the frame does not
+// turn) they miss by the convergence, + out and - back.
+TEST(EulerOracle, TunnelPortalTransfersInEachStationsOwnNorth) {
+  const Scenario s = ExampleScenario("tunnel_portal.yaml");
+  const double dlambda_rad =
+      500.0 / (PrimeVerticalRadiusM(s.site.latitude_rad) *
+               std::cos(s.site.latitude_rad));
+  const double convergence_mgon =
+      RadToMgon(dlambda_rad * std::sin(s.site.latitude_rad));
+  for (Method m : {Method::kEuler1d, Method::kEuler3d}) {
+    const auto with = ByDirection(SimulateAndProcess(s, m, 1, true, true));
+    const auto without = ByDirection(SimulateAndProcess(s, m, 1, true, false));
+    ASSERT_EQ(with.size(), 2u);
+    ASSERT_EQ(without.size(), 2u);
+    for (const auto& [dir, e] : with) {
+      ASSERT_EQ(e.error_mgon.size(), 1u);
+      const double fixed_site_mgon = without.at(dir).error_mgon[0];
+      std::printf("tunnel portal, noise free, %s %s: error %.4f mgon with "
+                  "positions, %.4f on a fixed site (convergence %.3f)\n",
+                  MethodName(m), dir.c_str(), e.error_mgon[0],
+                  fixed_site_mgon, convergence_mgon);
+      EXPECT_LT(std::fabs(e.error_mgon[0]), 0.05) << dir;
+      // INSIDE lies west: its north is turned by -convergence.
+      const double sign = dir == "PORTAL->INSIDE" ? 1.0 : -1.0;
+      EXPECT_NEAR(fixed_site_mgon, sign * convergence_mgon, 0.1) << dir;
+    }
+  }
+}
+
+// The same with noise, 6 sets (6 transfers per direction): the mean error
+// of each direction within 3 sigma / sqrt(n) of zero (4.4 and 5.4 mgon;
+// six sets cannot see the 5.3 mgon of convergence against the noise: the
+// noise-free test above does, this one checks the noisy path).
+TEST(EulerOracle, TunnelPortalNoBiasPerDirection) {
+  const Scenario s = ExampleScenario("tunnel_portal.yaml");
+  for (Method m : {Method::kEuler1d, Method::kEuler3d}) {
+    const auto by_dir =
+        ByDirection(SimulateAndProcess(s, m, 6, false, true, 11));
+    ASSERT_EQ(by_dir.size(), 2u);
+    for (const auto& [dir, e] : by_dir) {
+      const double n = static_cast<double>(e.error_mgon.size());
+      const double sigma = test::Rms(e.sigma_mgon);
+      const double mean = test::Mean(e.error_mgon);
+      std::printf("tunnel portal, 6 sets, %s %s: n %.0f, mean %.2f, SD "
+                  "%.2f, sigma %.2f mgon\n",
+                  MethodName(m), dir.c_str(), n, mean,
+                  test::Sd(e.error_mgon), sigma);
+      EXPECT_EQ(n, 6.0);
+      EXPECT_LT(std::fabs(mean), 3.0 * sigma / std::sqrt(n)) << dir;
+    }
+  }
 }
 
 }  // namespace

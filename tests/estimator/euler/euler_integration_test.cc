@@ -1,6 +1,7 @@
 // The Euler integration against synthetic logs built from the models.
 #include "estimator/euler/euler_integration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -8,6 +9,7 @@
 
 #include "estimator/euler/alignment.h"
 #include "models/angle.h"
+#include "models/earth.h"
 #include "tests/estimator/synthetic.h"
 #include "tests/test_util.h"
 
@@ -149,6 +151,47 @@ TEST(EulerIntegration, EarthRotationTest1dErrorFollowsFormula) {
                                               kLatitudeRad);
   EXPECT_NEAR(RadToMgon(h3.HeadingAt(t_end) - h3.HeadingAt(60.0)), 0.0,
               test::kAzimuthTolMgon);
+}
+
+TEST(EulerIntegration, TurningNavigationFrameEntersTheHeading) {
+  // The platform stays inertially where it is (earth rate only, level, at
+  // rest) while the navigation frame turns about its down axis by an
+  // extra w_D for 100 s (a transport rate; 1e-6 rad/s: 6.4 mgon). The
+  // heading against that frame changes by -int w_D dt in 1D and 3D; with
+  // the earth rate alone (w_D = 0) it does not change.
+  const double w_down_rad_s = 1e-6;
+  EulerZyx att;
+  att.yaw_rad = GonToRad(70.0);
+  const test::SyntheticLog log =
+      test::MakeLog(att, {test::Rest(300)}, kRateHz, kLatitudeRad);
+  const Eigen::Vector3d omega_ie_n = EarthRateNed(kLatitudeRad);
+  const NavigationRateFn nav_rate = [&](double t0_s, double t1_s) {
+    const double overlap =
+        std::max(0.0, std::min(t1_s, 200.0) - std::max(t0_s, 100.0));
+    const double len = t1_s - t0_s;
+    const double share = len > 0.0 ? overlap / len : 0.0;
+    return Eigen::Vector3d(omega_ie_n + Eigen::Vector3d(0, 0, w_down_rad_s) *
+                                            share);
+  };
+  StaticPeriod first;
+  first.end = 60 * 250;
+  const PeriodMeans m = ComputePeriodMeans(log.samples, first);
+  const double expected_mgon = RadToMgon(-w_down_rad_s * 100.0);
+  const HeadingTrack h1 =
+      IntegrateHeading1d(log.samples, 0, AlignZBias(m), 0.0, nav_rate);
+  EXPECT_NEAR(RadToMgon(h1.HeadingAt(250.0) - h1.HeadingAt(50.0)),
+              expected_mgon, 1e-6);
+  EXPECT_NEAR(RadToMgon(h1.HeadingAt(90.0) - h1.HeadingAt(10.0)), 0.0, 1e-6);
+  const Alignment3d a = Align3d(m, kLatitudeRad, att.yaw_rad);
+  const HeadingTrack h3 = IntegrateAttitude3d(
+      log.samples, 0, a.gyro_bias_b_rad_s, a.attitude, nav_rate);
+  EXPECT_NEAR(RadToMgon(h3.HeadingAt(250.0) - h3.HeadingAt(50.0)),
+              expected_mgon, test::kAzimuthTolMgon);
+  // The fixed-site overload is the constant earth rate.
+  const HeadingTrack h3_fixed = IntegrateAttitude3d(
+      log.samples, 0, a.gyro_bias_b_rad_s, a.attitude, kLatitudeRad);
+  EXPECT_NEAR(RadToMgon(h3_fixed.HeadingAt(250.0) - h3_fixed.HeadingAt(50.0)),
+              0.0, test::kAzimuthTolMgon);
 }
 
 TEST(EulerIntegration, AxesIntegrateTheirOwnRate) {
