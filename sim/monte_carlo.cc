@@ -36,7 +36,10 @@ struct RunOutcome {
     bool warnings = false;        // a warning, no rejection
     std::string first_rejection;
     std::set<std::string> checks;  // of its findings, any severity
+    int sets_processed = 0;
+    int sets_matched = 0;
   };
+  int sets_simulated = 0;
   std::vector<PerMethod> methods;
 };
 
@@ -84,6 +87,7 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
   sim.out_dir = dir.string();
   sim.random_gross_error_rad = options.gross_error_rad;
   const SimulationResult truth = Simulate(scenario, sim);
+  out.sets_simulated = static_cast<int>(truth.sets.size());
   std::map<std::string, std::vector<const TrueTransfer*>> true_by_set;
   for (const TrueTransfer& t : truth.transfers) {
     const std::string& name = truth.sets.at(t.set - 1).name;
@@ -125,6 +129,7 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
                               s.name + ": " + s.error);
         continue;
       }
+      ++pm.sets_processed;
       const auto it = true_by_set.find(s.name);
       const std::size_t n_true = it == true_by_set.end() ? 0 : it->second.size();
       if (n_true != s.transfers.size()) {
@@ -135,6 +140,7 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
                               " simulated");
         continue;
       }
+      bool matched = true;
       for (std::size_t k = 0; k < n_true; ++k) {
         const TrueTransfer& tt = *it->second[k];
         const TransferResult& te = s.transfers[k];
@@ -143,6 +149,7 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
                                 s.name + ": transfer " + te.from + "->" +
                                 te.to + " where " + tt.from + "->" + tt.to +
                                 " was simulated");
+          matched = false;
           continue;
         }
         pm.errors_mgon.push_back(RadToMgon(AngleDifferenceRad(
@@ -150,6 +157,7 @@ RunOutcome RunOne(const Scenario& scenario, const MonteCarloOptions& options,
         pm.directions.emplace_back(te.from, te.to);
         pm.sigma_mgon.push_back(RadToMgon(te.sigma_rad));
       }
+      if (matched) ++pm.sets_matched;
     }
   }
   return out;
@@ -270,6 +278,7 @@ MethodStats SummariseMethod(const std::vector<RunOutcome>& outcomes,
   ms.method = method;
   std::vector<std::pair<std::string, std::string>> order;
   std::map<std::pair<std::string, std::string>, std::vector<double>> by_dir;
+  std::map<std::pair<std::string, std::string>, double> sigma_by_dir;
   double sigma_sum = 0.0;
   for (const RunOutcome& o : outcomes) {
     const RunOutcome::PerMethod& pm = o.methods[m];
@@ -279,8 +288,12 @@ MethodStats SummariseMethod(const std::vector<RunOutcome>& outcomes,
       auto& v = by_dir[pm.directions[k]];
       if (v.empty()) order.push_back(pm.directions[k]);
       v.push_back(pm.errors_mgon[k]);
+      sigma_by_dir[pm.directions[k]] += pm.sigma_mgon[k];
     }
     ms.failed_sets += static_cast<int>(pm.failures.size());
+    ms.sets_simulated += o.sets_simulated;
+    ms.sets_processed += pm.sets_processed;
+    ms.sets_matched += pm.sets_matched;
     if (pm.processed) {
       ++ms.runs_processed;
       for (const std::string& check : pm.checks) ++ms.runs_with_check[check];
@@ -306,6 +319,8 @@ MethodStats SummariseMethod(const std::vector<RunOutcome>& outcomes,
     ds.from = d.first;
     ds.to = d.second;
     ds.error = ComputeErrorStats(by_dir[d]);
+    ds.mean_predicted_sigma_mgon =
+        sigma_by_dir[d] / static_cast<double>(by_dir[d].size());
     ms.by_transfer.push_back(ds);
   }
   return ms;

@@ -52,6 +52,7 @@ struct ErrorStats {
 struct DirectionErrorStats {
   std::string from, to;
   ErrorStats error;
+  double mean_predicted_sigma_mgon = 0.0;  // mean a priori sigma
 };
 
 // Data snooping of one run (Method::kBatch only): the gross errors the
@@ -72,6 +73,13 @@ struct MethodStats {
   std::vector<DirectionErrorStats> by_transfer;
   double mean_predicted_sigma_mgon = 0.0;   // mean a priori sigma
   int failed_sets = 0;                      // over all runs
+  // Sets over all runs: simulated, processed (loaded, rests found and
+  // the method run), and with every simulated transfer found (the rests
+  // that hold readings found as simulated). A run whose processing
+  // failed as a whole processes none of its sets.
+  int sets_simulated = 0;
+  int sets_processed = 0;
+  int sets_matched = 0;
   std::vector<std::string> failures;        // the first few reasons
   std::vector<double> errors_mgon;          // run-major, transfer order
   // Model tests (docs/model-tests.md), per run: processed, rejected (a

@@ -103,14 +103,16 @@ nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
                       {"count", m.error.count}};
   nlohmann::json bt = nlohmann::json::array();
   for (const DirectionErrorStats& d : m.by_transfer) {
-    out << StrPrintf("           %s -> %s: n %d, mean %9.3f, SD %7.3f\n",
-                     d.from.c_str(), d.to.c_str(), d.error.count,
-                     d.error.mean_mgon, d.error.sd_mgon);
+    out << StrPrintf(
+        "           %s -> %s: n %d, mean %9.3f, SD %7.3f  (sigma %.3f)\n",
+        d.from.c_str(), d.to.c_str(), d.error.count, d.error.mean_mgon,
+        d.error.sd_mgon, d.mean_predicted_sigma_mgon);
     bt.push_back({{"from", d.from},
                   {"to", d.to},
                   {"mean", d.error.mean_mgon},
                   {"sd", d.error.sd_mgon},
-                  {"count", d.error.count}});
+                  {"count", d.error.count},
+                  {"apriori_sigma_mgon", d.mean_predicted_sigma_mgon}});
   }
   jm["by_transfer"] = bt;
   jm["apriori_sigma_mgon"] = m.mean_predicted_sigma_mgon;
@@ -148,6 +150,13 @@ nlohmann::json MethodSummary(const MethodStats& m, std::ostream& out) {
                        {"runs_with_warnings", m.runs_with_warnings},
                        {"runs_with_check", m.runs_with_check},
                        {"rejections", m.rejections}};
+  out << StrPrintf(
+      "           sets: %d simulated, %d processed, %d with every "
+      "simulated transfer\n",
+      m.sets_simulated, m.sets_processed, m.sets_matched);
+  jm["sets"] = {{"simulated", m.sets_simulated},
+                {"processed", m.sets_processed},
+                {"matched", m.sets_matched}};
   jm["failed_sets"] = m.failed_sets;
   jm["failures"] = m.failures;
   if (m.failed_sets > 0) {

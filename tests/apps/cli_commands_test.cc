@@ -418,9 +418,14 @@ TEST(Apps, montecarlo_small) {
   EXPECT_NE(FindKey(j, "error_mgon"), nullptr);
   EXPECT_NE(FindKey(j, "by_transfer"), nullptr);
   EXPECT_NE(FindKey(j, "euler1d"), nullptr);
+  EXPECT_EQ(j["methods"]["euler1d"]["sets"]["matched"], 2);
+  EXPECT_GT(j["methods"]["euler1d"]["by_transfer"][0]["apriori_sigma_mgon"],
+            0.0);
   EXPECT_TRUE(ContainsEre(r.out,
                           "2 runs, seeds 5\\.\\.6.*euler1d +pooled: n 2.*TS "
-                          "-> TS2: n 2.*euler3d"))
+                          "-> TS2: n 2.*\\(sigma [0-9.]+\\).*sets: 2 "
+                          "simulated, 2 processed, 2 with every simulated "
+                          "transfer.*euler3d"))
       << r.out;
 }
 

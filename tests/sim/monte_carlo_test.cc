@@ -55,7 +55,17 @@ TEST(MonteCarlo, VerticalShaftMatchesAPrioriSigma) {
   for (Method m : {Method::kEuler1d, Method::kEuler3d}) {
     const MethodStats& s = Stats(r, m);
     EXPECT_EQ(s.failed_sets, 0) << (s.failures.empty() ? "" : s.failures[0]);
+    EXPECT_EQ(s.sets_simulated, 20);
+    EXPECT_EQ(s.sets_processed, 20);
+    EXPECT_EQ(s.sets_matched, 20);
     ASSERT_EQ(s.error.count, 40);
+    // Per direction: its own mean a priori sigma; the two directions
+    // together make the pooled mean.
+    ASSERT_EQ(s.by_transfer.size(), 2u);
+    EXPECT_NEAR(0.5 * (s.by_transfer[0].mean_predicted_sigma_mgon +
+                       s.by_transfer[1].mean_predicted_sigma_mgon),
+                s.mean_predicted_sigma_mgon, 1e-9);
+    EXPECT_GT(s.by_transfer[0].mean_predicted_sigma_mgon, 0.5);
     EXPECT_LT(std::abs(s.error.mean_mgon),
               4.0 * s.error.sd_mgon / std::sqrt(s.error.count));
     ExpectSdMatchesSigma(s.error, s.mean_predicted_sigma_mgon);
