@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "models/angle.h"
 #include "models/conventions.h"
 #include "models/earth.h"
 
@@ -128,15 +129,20 @@ HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
     track.pitch_rad[j] = angles(1);
     track.heading_rad[j] = angles(2);
     if (j + 1 < n) {
+      // One sample's step, exact for rates held over [t_k, t_k+1) (header).
       const double t1_s = samples[begin + j + 1].time_s;
       const double dt = t1_s - s.time_s;
-      const Eigen::Matrix3d C_n_b =
-          EulerToRotation(angles(0), angles(1), angles(2));
       const Eigen::Vector3d omega_in_n = nav_rate(s.time_s, t1_s);
-      const Eigen::Vector3d omega_nb_b = C_b_c * s.omega_ib_c_rad_s -
-                                         gyro_bias_b_rad_s -
-                                         C_n_b.transpose() * omega_in_n;
-      angles += EulerRateMatrix(angles(0), angles(1)) * omega_nb_b * dt;
+      const Eigen::Vector3d omega_ib_b =
+          C_b_c * s.omega_ib_c_rad_s - gyro_bias_b_rad_s;
+      const Eigen::Matrix3d C_n_b =
+          ExpSO3(Eigen::Vector3d(-omega_in_n * dt)) *
+          EulerToRotation(angles(0), angles(1), angles(2)) *
+          ExpSO3(Eigen::Vector3d(omega_ib_b * dt));
+      const EulerZyx e = RotationToEuler(C_n_b);
+      angles(0) = e.roll_rad;
+      angles(1) = e.pitch_rad;
+      angles(2) += WrapRadSymmetric(e.yaw_rad - angles(2));  // continuous
     }
   }
   return track;

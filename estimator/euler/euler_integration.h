@@ -6,11 +6,25 @@
 // (clockwise, about the down axis) is minus the angle about the case z (up)
 // axis: heading = heading_0 - theta_z.
 //
-// 3D: Euler-angle kinematics of paper eq. (1) (Jekeli 2001, p. 112, with
+// 3D: the attitude kinematics of paper eq. (1) (Jekeli 2001, p. 112, with
 // the (3,3) entry cos(eta) sec(chi)):
 //   d/dt (eta, chi, alpha) = E(eta, chi) omega_nb_b,
 //   omega_nb_b = C_b_c omega_ib_c - b_b - C_b_n omega_in_n,
-// C_b_n from the current angles. omega_in_n = omega_ie_n + omega_en_n is
+// integrated per sample on the rotation itself rather than by an Euler
+// step of the angles: with the rate of sample k held over [t_k, t_k+1)
+// (the KVH output is the mean rate over its sample period; the batch's
+// pre-integration makes the same assumption)
+//   C_n_b(k+1) = Exp(-omega_in_n dt) C_n_b(k) Exp(omega_ib_b,k dt),
+// omega_ib_b,k = C_b_c omega_ib_c,k - b_b, and the angles taken from
+// C_n_b(k+1) (yaw kept continuous). This is exact for held rates (up to
+// the commutator of omega_in dt, < 1e-13 rad per step). The Euler step of
+// the angles, angles += E omega_nb_b dt, has a first-order error wherever
+// roll, pitch and yaw change together: on the hand-held scenario's wobble
+// (a few degrees of roll and pitch at 0.5 Hz, a 180 deg turn) noise free
+// 1.88, 0.94 and 0.47 mgon at 125, 250 and 500 Hz (test
+// EulerOracle.Handheld1dErrorIsTheTiltProjection); the exact step leaves
+// < 0.01 mgon. On a level platform the two agree: the bundled shaft
+// example moves by < 1e-6 mgon. omega_in_n = omega_ie_n + omega_en_n is
 // the rate of the local-level (NED) frame at the platform's current
 // position: the earth rate at its latitude plus the transport rate of its
 // ride (estimator/batch/platform_track.h, the same track as the batch

@@ -17,6 +17,7 @@
 #include "models/rotation.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
+#include "sim/trajectory.h"
 #include "tests/sim_campaign.h"
 #include "tests/test_util.h"
 
@@ -215,6 +216,77 @@ TEST(EulerOracle, TunnelPortalNoBiasPerDirection) {
       EXPECT_LT(std::fabs(mean), 3.0 * sigma / std::sqrt(n)) << dir;
     }
   }
+}
+
+// The error of a 1D integration (paper 2.3.3 and 3.3.2, figure 10: the
+// case z gyro sees the projection of the actual rotation on the tilted z
+// axis) between two rests, from the scenario's true trajectory. The 1D
+// heading rate is the body z rate less the alignment's (earth rate
+// included), so with the z-y-x Euler rates (roll eta, pitch chi, yaw psi)
+//   omega_ib_b,z = -sin(eta) chi_dot + cos(eta) cos(chi) psi_dot
+//                  + (C_b_n omega_in_n)_z
+// the error against the true heading change is
+//   e_1D = int (cos(eta) cos(chi) - 1) psi_dot dt     (yaw on a tilt)
+//        - int sin(eta) chi_dot dt                    (pitch under roll)
+//        + int ((C_b_n omega_in_n)_z - w_z,al) dt     (earth rate, paper 3.4)
+// (w_z,al the alignment's share of the earth rate). Midpoint quadrature at
+// the log's rate over [t_a, t_b].
+struct OneDError {
+  double yaw_on_tilt_rad = 0.0, pitch_under_roll_rad = 0.0, earth_rad = 0.0;
+  double Total() const {
+    return yaw_on_tilt_rad + pitch_under_roll_rad + earth_rad;
+  }
+};
+OneDError Predicted1dError(const Scenario& s, double t_align_s, double t_a_s,
+                           double t_b_s) {
+  const Trajectory traj(s);
+  const auto earth_z = [](const TrajectoryState& x) {
+    return (x.C_n_b.transpose() * (x.omega_ie_n_rad_s + x.omega_en_n_rad_s))
+        .z();
+  };
+  const double w_z_al = earth_z(traj.At(t_align_s));
+  const double h = 1.0 / s.rate_hz;
+  OneDError e;
+  for (double t = t_a_s + 0.5 * h; t < t_b_s; t += h) {
+    const TrajectoryState x = traj.At(t);
+    const double eta = x.attitude.roll_rad, chi = x.attitude.pitch_rad;
+    e.yaw_on_tilt_rad +=
+        (std::cos(eta) * std::cos(chi) - 1.0) * x.euler_rate_rad_s(2) * h;
+    e.pitch_under_roll_rad += -std::sin(eta) * x.euler_rate_rad_s(1) * h;
+    e.earth_rad += (earth_z(x) - w_z_al) * h;
+  }
+  return e;
+}
+
+// Hand held (paper 3.2.2): the platform wobbles by a few degrees of roll and
+// pitch while carried and turns 180 deg at the far end while tilting. The
+// 1D error is the formula above (noise free; the paper measured -0.96 gon
+// with an SD of 4.8 gon by hand, its 3D 21 mgon). 3D has none: its exact
+// per-sample step leaves < 0.05 mgon (an Euler step of the angles left
+// 0.94 mgon at 250 Hz, first order in the sample spacing).
+TEST(EulerOracle, Handheld1dErrorIsTheTiltProjection) {
+  const Scenario s = ExampleScenario("handheld.yaml");
+  const ProcessResult p1 = SimulateAndProcess(s, Method::kEuler1d, 1, true);
+  const ProcessResult p3 = SimulateAndProcess(s, Method::kEuler3d, 1, true);
+  ASSERT_EQ(p1.transfers.size(), 1u);
+  ASSERT_EQ(p3.transfers.size(), 1u);
+  const ScenarioStaticPeriod& a = s.static_periods.front();
+  const ScenarioStaticPeriod& b = s.static_periods.back();
+  const OneDError e = Predicted1dError(s, 0.5 * (a.t0_s + a.t1_s),
+                                       0.5 * (a.t0_s + a.t1_s),
+                                       0.5 * (b.t0_s + b.t1_s));
+  const double err1_mgon = RadToMgon(p1.transfers[0].orientation_offset_rad);
+  const double err3_mgon = RadToMgon(p3.transfers[0].orientation_offset_rad);
+  std::printf(
+      "hand held, noise free: euler1d error %.2f mgon, predicted %.2f "
+      "(yaw on tilt %.2f, pitch under roll %.2f, earth rate %.2f); euler3d "
+      "error %.3f mgon\n",
+      err1_mgon, RadToMgon(e.Total()), RadToMgon(e.yaw_on_tilt_rad),
+      RadToMgon(e.pitch_under_roll_rad), RadToMgon(e.earth_rad), err3_mgon);
+  EXPECT_GT(std::fabs(RadToMgon(e.Total())), 10.0);
+  EXPECT_NEAR(err1_mgon, RadToMgon(e.Total()),
+              0.02 * std::fabs(RadToMgon(e.Total())) + 0.2);
+  EXPECT_LT(std::fabs(err3_mgon), 0.05);
 }
 
 }  // namespace
