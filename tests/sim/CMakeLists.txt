@@ -4,6 +4,12 @@ azt_test(sim scenario DEPS azt::sim)
 azt_test(sim simulator DEPS azt::sim)
 azt_test(sim io_roundtrip DEPS azt::sim)
 azt_test(sim euler_oracle DEPS azt::sim)
+set_tests_properties(sim.euler_oracle PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-EulerOracleScenarios.*")
+# The 1D error of every bundled scenario against the tilt-projection
+# formula, noise free (one set each).
+add_test(NAME sim.euler_oracle_scenarios COMMAND sim_euler_oracle_test
+         --gtest_filter=EulerOracleScenarios.*)
 azt_test(sim campaign_roundtrip DEPS azt::sim)
 
 # The command line: azt simulate writes the files; bad input exits 1, a

@@ -228,8 +228,10 @@ TEST(EulerOracle, TunnelPortalNoBiasPerDirection) {
 // the error against the true heading change is
 //   e_1D = int (cos(eta) cos(chi) - 1) psi_dot dt     (yaw on a tilt)
 //        - int sin(eta) chi_dot dt                    (pitch under roll)
-//        + int ((C_b_n omega_in_n)_z - w_z,al) dt     (earth rate, paper 3.4)
-// (w_z,al the alignment's share of the earth rate). Midpoint quadrature at
+//        + int (w_z(t) - w_z(t_al)) dt                (earth rate, paper 3.4)
+// with w_z = (C_b_n omega_in_n)_z - omega_in_n,D: the share of the
+// navigation frame's rate the tilted z gyro sees beyond the frame's own
+// down rate, which the 1D integration takes off (euler_integration.h). Midpoint quadrature at
 // the log's rate over [t_a, t_b].
 struct OneDError {
   double yaw_on_tilt_rad = 0.0, pitch_under_roll_rad = 0.0, earth_rad = 0.0;
@@ -240,9 +242,12 @@ struct OneDError {
 OneDError Predicted1dError(const Scenario& s, double t_align_s, double t_a_s,
                            double t_b_s) {
   const Trajectory traj(s);
+  // What the z gyro sees of the navigation frame's rate, less the down
+  // rate of the frame itself, which the 1D integration takes off
+  // (euler_integration.h): zero on a level platform.
   const auto earth_z = [](const TrajectoryState& x) {
-    return (x.C_n_b.transpose() * (x.omega_ie_n_rad_s + x.omega_en_n_rad_s))
-        .z();
+    const Eigen::Vector3d omega_in_n = x.omega_ie_n_rad_s + x.omega_en_n_rad_s;
+    return (x.C_n_b.transpose() * omega_in_n).z() - omega_in_n.z();
   };
   const double w_z_al = earth_z(traj.At(t_align_s));
   const double h = 1.0 / s.rate_hz;
@@ -258,35 +263,61 @@ OneDError Predicted1dError(const Scenario& s, double t_align_s, double t_a_s,
   return e;
 }
 
-// Hand held (paper 3.2.2): the platform wobbles by a few degrees of roll and
-// pitch while carried and turns 180 deg at the far end while tilting. The
-// 1D error is the formula above (noise free; the paper measured -0.96 gon
-// with an SD of 4.8 gon by hand, its 3D 21 mgon). 3D has none: its exact
-// per-sample step leaves < 0.05 mgon (an Euler step of the angles left
-// 0.94 mgon at 250 Hz, first order in the sample spacing).
-TEST(EulerOracle, Handheld1dErrorIsTheTiltProjection) {
-  const Scenario s = ExampleScenario("handheld.yaml");
-  const ProcessResult p1 = SimulateAndProcess(s, Method::kEuler1d, 1, true);
-  const ProcessResult p3 = SimulateAndProcess(s, Method::kEuler3d, 1, true);
-  ASSERT_EQ(p1.transfers.size(), 1u);
-  ASSERT_EQ(p3.transfers.size(), 1u);
-  const ScenarioStaticPeriod& a = s.static_periods.front();
-  const ScenarioStaticPeriod& b = s.static_periods.back();
-  const OneDError e = Predicted1dError(s, 0.5 * (a.t0_s + a.t1_s),
-                                       0.5 * (a.t0_s + a.t1_s),
-                                       0.5 * (b.t0_s + b.t1_s));
-  const double err1_mgon = RadToMgon(p1.transfers[0].orientation_offset_rad);
-  const double err3_mgon = RadToMgon(p3.transfers[0].orientation_offset_rad);
-  std::printf(
-      "hand held, noise free: euler1d error %.2f mgon, predicted %.2f "
-      "(yaw on tilt %.2f, pitch under roll %.2f, earth rate %.2f); euler3d "
-      "error %.3f mgon\n",
-      err1_mgon, RadToMgon(e.Total()), RadToMgon(e.yaw_on_tilt_rad),
-      RadToMgon(e.pitch_under_roll_rad), RadToMgon(e.earth_rad), err3_mgon);
-  EXPECT_GT(std::fabs(RadToMgon(e.Total())), 10.0);
-  EXPECT_NEAR(err1_mgon, RadToMgon(e.Total()),
-              0.02 * std::fabs(RadToMgon(e.Total())) + 0.2);
-  EXPECT_LT(std::fabs(err3_mgon), 0.05);
+// Every bundled scenario with one set, noise free: the 1D error of each
+// transfer is the formula above, evaluated on the scenario's trajectory
+// between the readings' mean epochs (the paper's figure 10 projection and
+// its earth-rate effect: hand held, paper 3.2.2, a few degrees of roll
+// and pitch wobble and a 180 deg turn; the tilted turning table, 3.3.2;
+// the earth-rotation test, 3.4), and 3D has no error: its exact per-sample step leaves < 0.05
+// mgon (an Euler step of the angles left 0.94 mgon on the hand-held
+// wobble at 250 Hz, first order in the sample spacing). Level scenarios
+// (trolley, tunnel portal, level turning table) predict and give ~0.
+TEST(EulerOracleScenarios, OneDErrorIsTheTiltProjection) {
+  for (const char* name :
+       {"handheld.yaml", "trolley.yaml", "tunnel_portal.yaml",
+        "turning_table_level.yaml", "turning_table_tilted.yaml",
+        "earth_rotation.yaml"}) {
+    const Scenario s = ExampleScenario(name);
+    const ProcessResult p1 =
+        SimulateAndProcess(s, Method::kEuler1d, 1, true, true);
+    const ProcessResult p3 =
+        SimulateAndProcess(s, Method::kEuler3d, 1, true, true);
+    SimulationOptions opt;
+    opt.write_files = false;
+    opt.sets = 1;
+    const SimulationResult truth = Simulate(s, opt);
+    ASSERT_EQ(p1.transfers.size(), truth.transfers.size()) << name;
+    ASSERT_EQ(p3.transfers.size(), truth.transfers.size()) << name;
+    const auto mean_epoch = [&](int period_1based) {
+      const ScenarioStaticPeriod& p = s.static_periods.at(period_1based - 1);
+      double t = 0.0;
+      for (const PlannedReading& r : p.readings) t += r.time_s;
+      return t / static_cast<double>(p.readings.size());
+    };
+    const ScenarioStaticPeriod& al = s.static_periods.front();
+    for (std::size_t k = 0; k < truth.transfers.size(); ++k) {
+      const TrueTransfer& tt = truth.transfers[k];
+      const OneDError e = Predicted1dError(s, 0.5 * (al.t0_s + al.t1_s),
+                                           mean_epoch(tt.from_period),
+                                           mean_epoch(tt.to_period));
+      const double pred_mgon = RadToMgon(e.Total());
+      const double err1_mgon =
+          RadToMgon(p1.transfers[k].orientation_offset_rad);
+      const double err3_mgon =
+          RadToMgon(p3.transfers[k].orientation_offset_rad);
+      std::printf(
+          "%s %s->%s (rests %d->%d), noise free: euler1d error %.3f mgon, "
+          "predicted %.3f (yaw on tilt %.3f, pitch under roll %.3f, earth "
+          "rate %.3f); euler3d error %.4f mgon\n",
+          name, tt.from.c_str(), tt.to.c_str(), tt.from_period, tt.to_period,
+          err1_mgon, pred_mgon, RadToMgon(e.yaw_on_tilt_rad),
+          RadToMgon(e.pitch_under_roll_rad), RadToMgon(e.earth_rad),
+          err3_mgon);
+      EXPECT_NEAR(err1_mgon, pred_mgon, 0.005 * std::fabs(pred_mgon) + 0.1)
+          << name << " transfer " << k;
+      EXPECT_LT(std::fabs(err3_mgon), 0.05) << name << " transfer " << k;
+    }
+  }
 }
 
 }  // namespace
