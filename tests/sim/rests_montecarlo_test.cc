@@ -69,5 +69,52 @@ TEST(RestsMonteCarlo, TrolleyAllMethods) {
   for (const MethodStats& s : r.methods) ExpectUnbiasedAndHonest(s, runs * 5);
 }
 
+// The tunnel portal (500 m east-west): every method unbiased per direction
+// (the Euler methods were off by the meridian convergence, +5.3 mgon out
+// and -5.3 back, before they worked in each station's own north), SD
+// within its sigma per direction.
+TEST(RestsMonteCarlo, TunnelPortalAllMethodsPerDirection) {
+  const int runs = Runs(2);
+  const MonteCarloResult r = RunRests(
+      "tunnel_portal", runs, 5,
+      {Method::kEuler1d, Method::kEuler3d, Method::kBatch});
+  for (const MethodStats& s : r.methods) {
+    SCOPED_TRACE(MethodName(s.method));
+    EXPECT_EQ(s.sets_matched, runs * 5);
+    ASSERT_EQ(s.by_transfer.size(), 2u);
+    for (const DirectionErrorStats& d : s.by_transfer) {
+      std::printf("tunnel portal %s %s->%s, %d runs: mean %.3f SD %.3f "
+                  "mgon, sigma %.3f\n",
+                  MethodName(s.method), d.from.c_str(), d.to.c_str(), runs,
+                  d.error.mean_mgon, d.error.sd_mgon,
+                  d.mean_predicted_sigma_mgon);
+      ASSERT_EQ(d.error.count, runs * 5);
+      EXPECT_LT(std::abs(d.error.mean_mgon),
+                4.0 * d.error.sd_mgon / std::sqrt(d.error.count));
+      const double band = 3.3 / std::sqrt(2.0 * (d.error.count - 1));
+      EXPECT_LT(d.error.sd_mgon, d.mean_predicted_sigma_mgon * (1.0 + band));
+    }
+  }
+}
+
+// Hand held: euler3d and batch unbiased; euler1d off by the tilt
+// projection the paper predicts (67.78 mgon on this trajectory, test
+// EulerOracleScenarios.OneDErrorIsTheTiltProjection) and rejected by the
+// 1-D model test in every run.
+TEST(RestsMonteCarlo, HandheldAllMethods) {
+  const int runs = Runs(2);
+  const MonteCarloResult r = RunRests(
+      "handheld", runs, 6,
+      {Method::kEuler1d, Method::kEuler3d, Method::kBatch});
+  const MethodStats& e1 = r.methods[0];
+  ASSERT_EQ(e1.error.count, runs * 6);
+  EXPECT_NEAR(e1.error.mean_mgon, 67.78,
+              4.0 * e1.error.sd_mgon / std::sqrt(e1.error.count));
+  EXPECT_EQ(e1.runs_model_rejected, runs);
+  EXPECT_EQ(e1.runs_with_check.count("euler1d_model"), 1u);
+  ExpectUnbiasedAndHonest(r.methods[1], runs * 6);
+  ExpectUnbiasedAndHonest(r.methods[2], runs * 6);
+}
+
 }  // namespace
 }  // namespace azt
