@@ -176,6 +176,15 @@ Eigen::MatrixXd TransferCovarianceRad2(
   return c;
 }
 
+double GaussMarkovDoubleIntegral(double tau_s, double a_s, double b_s,
+                                 double c_s, double d_s) {
+  const auto g = [tau_s](double u) {
+    return tau_s * tau_s * std::exp(-std::abs(u) / tau_s) +
+           tau_s * std::abs(u);
+  };
+  return g(b_s - c_s) - g(a_s - c_s) - g(b_s - d_s) + g(a_s - d_s);
+}
+
 TransferNoise TransferNoiseOf(const CampaignData& campaign) {
   TransferNoise n;
   n.arw_deg_per_h_per_sqrt_hz = campaign.imu.arw_deg_per_h_per_sqrt_hz;
@@ -207,23 +216,32 @@ Eigen::MatrixXd TransferCovarianceRad2(
     const double bi = DegPerHToRadPerS(noise.bias_instability_deg_per_h);
     const double tau = noise.bias_correlation_time_s;
     const double sigma = tau > 0.0 ? bi * 0.664 / 0.6166 : bi * 0.664;
-    const double t0 = 0.5 * (alignment_t0_s + alignment_t1_s);
-    const auto rho = [&](double dt) {
-      if (tau > 0.0) return std::exp(-std::abs(dt) / tau);
-      return std::abs(dt) < 1e-9 ? 1.0 : 0.0;
-    };
-    std::vector<double> len(n), mid(n);
-    for (std::size_t k = 0; k < n; ++k) {
+    const double t_al = alignment_t1_s - alignment_t0_s;
+    std::vector<double> len(n);
+    for (std::size_t k = 0; k < n; ++k)
       len[k] = transfers[k].t_to_s - transfers[k].t_from_s;
-      mid[k] = 0.5 * (transfers[k].t_to_s + transfers[k].t_from_s);
-    }
     for (std::size_t k = 0; k < n; ++k) {
       for (std::size_t m = 0; m < n; ++m) {
-        const double cv =
-            tau > 0.0 ? 1.0 + rho(mid[k] - mid[m]) - rho(mid[k] - t0) -
-                            rho(mid[m] - t0)
-                      : (k == m ? 2.0 : 1.0);
-        c(k, m) += len[k] * len[m] * sigma * sigma * cv;
+        double v;
+        if (tau > 0.0 && t_al > 0.0) {
+          const TransferResult& a = transfers[k];
+          const TransferResult& b = transfers[m];
+          v = GaussMarkovDoubleIntegral(tau, a.t_from_s, a.t_to_s,
+                                        b.t_from_s, b.t_to_s) -
+              len[m] / t_al *
+                  GaussMarkovDoubleIntegral(tau, a.t_from_s, a.t_to_s,
+                                            alignment_t0_s, alignment_t1_s) -
+              len[k] / t_al *
+                  GaussMarkovDoubleIntegral(tau, b.t_from_s, b.t_to_s,
+                                            alignment_t0_s, alignment_t1_s) +
+              len[k] * len[m] / (t_al * t_al) *
+                  GaussMarkovDoubleIntegral(tau, alignment_t0_s,
+                                            alignment_t1_s, alignment_t0_s,
+                                            alignment_t1_s);
+        } else {
+          v = len[k] * len[m] * (k == m ? 2.0 : 1.0);
+        }
+        c(k, m) += sigma * sigma * v;
       }
     }
   }

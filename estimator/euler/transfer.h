@@ -40,18 +40,29 @@
 //      C_km += sigma_s^2 dh_k dh_m
 //    for every pair of transfers, also across sets (rotation about the one
 //    sensitive axis that carries it; a 360 deg turn at 50 ppm: 20 mgon);
-//  * bias instability: the bias at the transfer is not the alignment's.
-//    With x(t) the bias drift and t0 the alignment's mid epoch, the error
-//    is T_k (x(m_k) - x(t0)), m_k the mid epoch of the transfer; for a
-//    Gauss-Markov drift (sigma_GM = BI 0.664 / 0.6166, tau_c)
-//      C_km += T_k T_m sigma_GM^2 (1 + e^{-|m_k - m_m| / tau_c}
-//                                   - e^{-|m_k - t0| / tau_c}
-//                                   - e^{-|m_m - t0| / tau_c}),
-//    and for flicker bias (no tau_c) the lag-independent bound
-//    sigma_b = 0.664 BI (the Allan floor): var 2 sigma_b^2 per transfer,
-//    sigma_b^2 between two (the shared alignment value). KVH 1750, BI
-//    0.025 deg/h, tau_c 1000 s, a transfer of 100 s whose mid epoch is
-//    150 s after the alignment's: 0.44 mgon (the shaft: 0.26 mgon).
+//  * bias instability: the bias during the transfer is not the
+//    alignment's. With x(t) the bias drift, the error of transfer k over
+//    I_k = [t_from, t_to] (T_k = t_to - t_from) is
+//      e_k = int_{I_k} x dt - T_k b^,  b^ = (1/T_al) int_{al} x dt
+//    (b^ the alignment's mean). For a Gauss-Markov drift (sigma_GM = BI
+//    0.664 / 0.6166, correlation e^{-|s - t| / tau_c}) exactly
+//      C_km += sigma_GM^2 (J(I_k, I_m) - (T_m / T_al) J(I_k, al)
+//                          - (T_k / T_al) J(I_m, al)
+//                          + (T_k T_m / T_al^2) J(al, al)),
+//    J(A, B) = int_A int_B e^{-|s - t| / tau_c} ds dt, in closed form with
+//    G(u) = tau^2 e^{-|u| / tau} + tau |u| (G'' = the kernel):
+//      J([a, b], [c, d]) = G(b - c) - G(a - c) - G(b - d) + G(a - d)
+//    (signed by the direction of each interval). The bias at the transfer's
+//    mid epoch against the alignment's mid epoch, T_k T_m sigma_GM^2 (1 +
+//    e^{-|m_k - m_m|/tau} - e^{-|m_k - t0|/tau} - e^{-|m_m - t0|/tau}),
+//    overstates it where tau_c is not long against the transfer and the
+//    alignment: on gauss_markov_drift.yaml (BI 0.5 deg/h, tau_c 300 s,
+//    200 s alignment) 31.2 against 17.6 mgon for the first transfer, the
+//    Monte Carlo SD 0.59 to 0.78 of that sigma. For flicker bias (no
+//    tau_c) the lag-independent bound sigma_b = 0.664 BI (the Allan
+//    floor): var 2 sigma_b^2 T_k^2 per transfer, sigma_b^2 T_k T_m between
+//    two (the shared alignment value). KVH 1750, BI 0.025 deg/h, tau_c
+//    1000 s: the shaft's 0.26 mgon.
 //
 // Covariance of two transfers k, m of one set (same model): the gyro parts
 // share the alignment bias and overlap in time only where their intervals
@@ -111,6 +122,10 @@ TransferNoise TransferNoiseOf(const CampaignData& campaign);
 Eigen::MatrixXd TransferCovarianceRad2(
     const TransferNoise& noise, double alignment_t0_s, double alignment_t1_s,
     const std::vector<TransferResult>& transfers);
+// J([a, b], [c, d]) = int_a^b int_c^d e^{-|s - t| / tau} dt ds (header),
+// signed: swapping a bound changes the sign.
+double GaussMarkovDoubleIntegral(double tau_s, double a_s, double b_s,
+                                 double c_s, double d_s);
 // The scale-factor term sigma_s^2 dh_k dh_m between two transfers (of any
 // sets).
 double TransferScaleCovarianceRad2(const TransferNoise& noise,

@@ -367,6 +367,75 @@ TEST(TransferCovariance, MatchesMonteCarloOfItsErrorModel) {
   EXPECT_NEAR(emp(0, 1) / scale, c(0, 1) / scale, 0.05);
 }
 
+// The closed form of J against a midpoint quadrature: overlapping,
+// disjoint, nested and reversed intervals.
+TEST(TransferCovariance, GaussMarkovDoubleIntegralClosedForm) {
+  const double tau = 300.0;
+  const auto quad = [&](double a, double b, double c, double d) {
+    const int n = 400;
+    const double ha = (b - a) / n, hc = (d - c) / n;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        sum += std::exp(-std::abs((a + (i + 0.5) * ha) - (c + (j + 0.5) * hc)) /
+                        tau);
+    return sum * ha * hc;
+  };
+  const double cases[][4] = {{0, 200, 0, 200},  {100, 343, 0, 200},
+                             {343, 583, 0, 200}, {100, 343, 343, 583},
+                             {50, 60, 0, 200},   {343, 100, 0, 200}};
+  for (const auto& q : cases) {
+    const double j = GaussMarkovDoubleIntegral(tau, q[0], q[1], q[2], q[3]);
+    EXPECT_NEAR(j, quad(q[0], q[1], q[2], q[3]), 1e-4 * std::abs(j))
+        << q[0] << " " << q[1] << " " << q[2] << " " << q[3];
+  }
+}
+
+// The bias-instability term against a Monte Carlo of its error model: a
+// Gauss-Markov bias x (sigma_GM, tau_c 300 s, as gauss_markov_drift.yaml),
+// the alignment's mean over [0, 200] s removed, integrated over two
+// transfers. The mid-epoch model of before gave 33.0 mgon for the first
+// (this: 19.66).
+TEST(TransferCovariance, GaussMarkovTermMatchesMonteCarloOfItsModel) {
+  TransferNoise noise;
+  noise.bias_instability_deg_per_h = 0.5;
+  noise.bias_correlation_time_s = 300.0;
+  std::vector<TransferResult> t(2);
+  t[0].t_from_s = 100.0;
+  t[0].t_to_s = 343.0;
+  t[1].t_from_s = 343.0;
+  t[1].t_to_s = 583.0;
+  const Eigen::MatrixXd c = TransferCovarianceRad2(noise, 0.0, 200.0, t);
+  EXPECT_NEAR(RadToMgon(std::sqrt(c(0, 0))), 19.66, 0.01);
+  const double sigma = DegPerHToRadPerS(0.5) * 0.664 / 0.6166;
+  const double dt = 0.5, phi = std::exp(-dt / 300.0);
+  const double drive = sigma * std::sqrt(1.0 - phi * phi);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  const int runs = 4000, steps = static_cast<int>(583.0 / dt);
+  Eigen::MatrixXd emp = Eigen::MatrixXd::Zero(2, 2);
+  for (int r = 0; r < runs; ++r) {
+    double x = sigma * n01(rng);
+    std::vector<double> area(steps + 1, 0.0);  // int_0^t x
+    for (int i = 0; i < steps; ++i) {
+      area[i + 1] = area[i] + x * dt;
+      x = phi * x + drive * n01(rng);
+    }
+    const auto a = [&](double ts) { return area[static_cast<int>(ts / dt)]; };
+    const double b = a(200.0) / 200.0;
+    Eigen::Vector2d e;
+    e(0) = a(343.0) - a(100.0) - 243.0 * b;
+    e(1) = a(583.0) - a(343.0) - 240.0 * b;
+    emp += e * e.transpose();
+  }
+  emp /= runs;
+  // 4000 runs: relative SE of a variance 2.2 %; 4 SE.
+  EXPECT_NEAR(emp(0, 0) / c(0, 0), 1.0, 0.09);
+  EXPECT_NEAR(emp(1, 1) / c(1, 1), 1.0, 0.09);
+  const double scale = std::sqrt(c(0, 0) * c(1, 1));
+  EXPECT_NEAR(emp(0, 1) / scale, c(0, 1) / scale, 0.09);
+}
+
 TEST(CombineStations, CorrelatedRidesOfOneSet) {
   std::vector<StationPrior> st(2);
   st[0].name = "T";
