@@ -275,13 +275,27 @@ TEST(TransferNoise, CompletedSigmaAddsDriftAndScale) {
   full.bias_correlation_time_s = 1000.0;
   const double v0 = TransferCovarianceRad2(white, 0.0, 120.0, t)(0, 0);
   const double v1 = TransferCovarianceRad2(full, 0.0, 120.0, t)(0, 0);
-  // Scale: (50e-6 * 2 pi)^2; drift: T^2 sigma_GM^2 2 (1 - e^{-50/1000}),
-  // mid epoch 110 s, alignment mid 60 s.
+  // Scale: (50e-6 * 2 pi)^2; drift: the variance of int_60^160 x dt - 100
+  // mean_[0,120] x for the Gauss-Markov x (estimator/euler/transfer.h),
+  // here by a midpoint quadrature of its covariance.
   const double s = 50e-6 * 2.0 * M_PI;
   const double sgm = DegToRad(0.025 / 3600.0) * 0.664 / 0.6166;
+  const auto quad = [](double a, double b, double c, double d) {
+    const int n = 300;
+    const double ha = (b - a) / n, hc = (d - c) / n;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        sum += std::exp(
+            -std::abs((a + (i + 0.5) * ha) - (c + (j + 0.5) * hc)) / 1000.0);
+    return sum * ha * hc;
+  };
   const double drift =
-      100.0 * 100.0 * sgm * sgm * 2.0 * (1.0 - std::exp(-50.0 / 1000.0));
-  EXPECT_NEAR(v1 - v0, s * s + drift, 1e-6 * (s * s + drift));
+      sgm * sgm *
+      (quad(60, 160, 60, 160) - 2.0 * 100.0 / 120.0 * quad(60, 160, 0, 120) +
+       100.0 * 100.0 / (120.0 * 120.0) * quad(0, 120, 0, 120));
+  EXPECT_NEAR(v1 - v0, s * s + drift, 1e-4 * (s * s + drift));
+  EXPECT_GT(drift, 0.0);
   // Same as the old white-only sigma without the extra terms.
   EXPECT_NEAR(std::sqrt(v0),
               TransferSigmaRad(0.55, 60.0, 160.0, 0.0, 120.0, MgonToRad(0.5),
