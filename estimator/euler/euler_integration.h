@@ -16,13 +16,15 @@
 // pre-integration makes the same assumption)
 //   C_n_b(k+1) = Exp(-omega_in_n dt) C_n_b(k) Exp(omega_ib_b,k dt),
 // omega_ib_b,k = C_b_c omega_ib_c,k - b_b, and the angles taken from
-// C_n_b(k+1) (yaw kept continuous). This is exact for held rates (up to
-// the commutator of omega_in dt, < 1e-13 rad per step). The Euler step of
+// C_n_b(k+1) (yaw kept continuous). This is exact for rates held over the
+// step: dC/dt = C [omega_ib_b x] - [omega_in_n x] C, the frame's rotation
+// multiplies from the left and the body's from the right, and the two
+// commute (platform_track.h). The Euler step of
 // the angles, angles += E omega_nb_b dt, has a first-order error wherever
 // roll, pitch and yaw change together: on the hand-held scenario's wobble
 // (a few degrees of roll and pitch at 0.5 Hz, a 180 deg turn) noise free
 // 1.88, 0.94 and 0.47 mgon at 125, 250 and 500 Hz (test
-// EulerOracle.Handheld1dErrorIsTheTiltProjection); the exact step leaves
+// EulerOracleScenarios.OneDErrorIsTheTiltProjection); the exact step leaves
 // < 0.01 mgon. On a level platform the two agree: the bundled shaft
 // example moves by < 1e-6 mgon. omega_in_n = omega_ie_n + omega_en_n is
 // the rate of the local-level (NED) frame at the platform's current
