@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "estimator/batch/platform_track.h"
 #include "estimator/euler/alignment.h"
 #include "estimator/euler/euler_integration.h"
 #include "io/errors.h"
@@ -175,6 +176,15 @@ Eigen::MatrixXd TransferCovarianceRad2(
   return c;
 }
 
+double GaussMarkovDoubleIntegral(double tau_s, double a_s, double b_s,
+                                 double c_s, double d_s) {
+  const auto g = [tau_s](double u) {
+    return tau_s * tau_s * std::exp(-std::abs(u) / tau_s) +
+           tau_s * std::abs(u);
+  };
+  return g(b_s - c_s) - g(a_s - c_s) - g(b_s - d_s) + g(a_s - d_s);
+}
+
 TransferNoise TransferNoiseOf(const CampaignData& campaign) {
   TransferNoise n;
   n.arw_deg_per_h_per_sqrt_hz = campaign.imu.arw_deg_per_h_per_sqrt_hz;
@@ -206,23 +216,32 @@ Eigen::MatrixXd TransferCovarianceRad2(
     const double bi = DegPerHToRadPerS(noise.bias_instability_deg_per_h);
     const double tau = noise.bias_correlation_time_s;
     const double sigma = tau > 0.0 ? bi * 0.664 / 0.6166 : bi * 0.664;
-    const double t0 = 0.5 * (alignment_t0_s + alignment_t1_s);
-    const auto rho = [&](double dt) {
-      if (tau > 0.0) return std::exp(-std::abs(dt) / tau);
-      return std::abs(dt) < 1e-9 ? 1.0 : 0.0;
-    };
-    std::vector<double> len(n), mid(n);
-    for (std::size_t k = 0; k < n; ++k) {
+    const double t_al = alignment_t1_s - alignment_t0_s;
+    std::vector<double> len(n);
+    for (std::size_t k = 0; k < n; ++k)
       len[k] = transfers[k].t_to_s - transfers[k].t_from_s;
-      mid[k] = 0.5 * (transfers[k].t_to_s + transfers[k].t_from_s);
-    }
     for (std::size_t k = 0; k < n; ++k) {
       for (std::size_t m = 0; m < n; ++m) {
-        const double cv =
-            tau > 0.0 ? 1.0 + rho(mid[k] - mid[m]) - rho(mid[k] - t0) -
-                            rho(mid[m] - t0)
-                      : (k == m ? 2.0 : 1.0);
-        c(k, m) += len[k] * len[m] * sigma * sigma * cv;
+        double v;
+        if (tau > 0.0 && t_al > 0.0) {
+          const TransferResult& a = transfers[k];
+          const TransferResult& b = transfers[m];
+          v = GaussMarkovDoubleIntegral(tau, a.t_from_s, a.t_to_s,
+                                        b.t_from_s, b.t_to_s) -
+              len[m] / t_al *
+                  GaussMarkovDoubleIntegral(tau, a.t_from_s, a.t_to_s,
+                                            alignment_t0_s, alignment_t1_s) -
+              len[k] / t_al *
+                  GaussMarkovDoubleIntegral(tau, b.t_from_s, b.t_to_s,
+                                            alignment_t0_s, alignment_t1_s) +
+              len[k] * len[m] / (t_al * t_al) *
+                  GaussMarkovDoubleIntegral(tau, alignment_t0_s,
+                                            alignment_t1_s, alignment_t0_s,
+                                            alignment_t1_s);
+        } else {
+          v = len[k] * len[m] * (k == m ? 2.0 : 1.0);
+        }
+        c(k, m) += sigma * sigma * v;
       }
     }
   }
@@ -263,20 +282,29 @@ std::vector<StaticPeriodReport> StaticPeriodReports(
 // integration of the whole set: 1-D from the z-gyro bias, 3-D from the
 // alignment (heading by the external azimuth of the first occupation when
 // it is there at a known station with delta known, else gyrocompassing).
+// Both in the local-level frame of the platform's current position (the
+// batch adjustment's track of the rests' positions, euler_integration.h),
+// so every occupation's orientation refers to the local north of its own
+// station.
 HeadingTrack AlignAndIntegrate(const CampaignData& campaign,
                                const SetData& set,
                                const std::vector<Occupation>& occ,
                                Method method, const PeriodMeans& al,
                                AlignmentReport* alignment) {
   const StaticPeriod& first = set.static_periods.front();
-  const double lat = campaign.site.latitude_rad;
+  const batch::PlatformTrack platform(
+      set, batch::StaticPeriodPositions(campaign, set));
+  const NavigationRateFn nav_rate = [&platform](double t0_s, double t1_s) {
+    return platform.MeanOmegaInNed(t0_s, t1_s);
+  };
+  const double lat = platform.StaticPosition(0).latitude_rad;
   alignment->period = 0;
   alignment->duration_s = al.duration_s;
   if (method == Method::kEuler1d) {
     const double bz = AlignZBias(al);
     alignment->gyro_bias_c_rad_s = Eigen::Vector3d(0.0, 0.0, bz);
     // 1D has no absolute heading; it starts at 0 and only differences count.
-    return IntegrateHeading1d(set.samples, first.begin, bz, 0.0);
+    return IntegrateHeading1d(set.samples, first.begin, bz, 0.0, nav_rate);
   }
   std::optional<double> heading;
   const Occupation& o0 = occ.front();
@@ -304,7 +332,7 @@ HeadingTrack AlignAndIntegrate(const CampaignData& campaign,
   alignment->heading_rad = WrapRad0To2Pi(a3.attitude.yaw_rad);
   alignment->gyro_bias_c_rad_s = CaseToBody() * a3.gyro_bias_b_rad_s;
   return IntegrateAttitude3d(set.samples, first.begin, a3.gyro_bias_b_rad_s,
-                             a3.attitude, lat);
+                             a3.attitude, nav_rate);
 }
 
 // Readings of one occupation must agree (model test, issue 11): each o_i
