@@ -50,7 +50,11 @@ function(azt_reuse_test_pch dir pch pch_o1 o1_targets)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(target ${targets})
     get_target_property(type ${target} TYPE)
-    if(type STREQUAL "EXECUTABLE")
+    get_target_property(libs ${target} LINK_LIBRARIES)
+    string(FIND "${libs}" "GTest::" uses_gtest)
+    # Only the test executables: a tool such as make_test_files, built
+    # without gtest's compile definitions, cannot use the header.
+    if(type STREQUAL "EXECUTABLE" AND uses_gtest GREATER -1)
       if(target IN_LIST o1_targets)
         target_precompile_headers(${target} REUSE_FROM ${pch_o1})
       else()
