@@ -394,6 +394,11 @@ bool Settle(const Context& c, std::size_t* b, std::size_t* e,
   if (delta_e > trigger && *e < c.samples.size()) {
     ee = ee > delta_e ? ee - delta_e : 0;
   }
+  // The edge guard (MotionDetectionOptions::edge_guard_s).
+  const std::size_t guard = static_cast<std::size_t>(
+      std::max(0.0, std::round(c.o.edge_guard_s * c.rate_hz)));
+  if (*b > 0) bb += guard;
+  if (*e < c.samples.size()) ee = ee > guard ? ee - guard : 0;
   if (ee <= bb) return false;
   *b = bb;
   *e = ee;
@@ -689,7 +694,10 @@ SettleCheck CheckSettled(const std::vector<ImuSample>& samples,
       !(rate_hz > 0.0)) {
     return out;
   }
-  const Context c(samples, rate_hz, options);
+  // The interval is tested for motion: the edge guard is none.
+  MotionDetectionOptions unguarded = options;
+  unguarded.edge_guard_s = 0.0;
+  const Context c(samples, rate_hz, unguarded);
   if (period.end - period.begin < 2 * c.m) return out;  // too short to test
   std::size_t b = period.begin, e = period.end;
   if (!Settle(c, &b, &e)) {

@@ -95,6 +95,16 @@ MotionDetectionOptions MotionOptionsForImu(const MotionDetectionOptions& base,
   double window_s = 1.0;  // T: 1 s, the shortest mean in which 1 mg or
                           // 0.01 deg/s stand 8 sigma above the noise
   double step_s = 0.1;    // grid of the tests (edge resolution)
+  // A rest begins this far after the grid point at which its start passed
+  // the edge test, and ends this far before its settled end (not at the
+  // log's own ends). The test resolves an edge to one grid step only, and
+  // the samples at the very edge still carry the last of the motion: a
+  // gyro rate is the mean over a sample period that straddles the edge.
+  // A rotation far below the noise of any test there (on the hand-held
+  // scenario 0.33 mgon in the first sample of the rest, 1/2 sigma of one
+  // sample's rate) is nevertheless in the batch's rest attitude, whole.
+  // One grid step costs 0.2 s of a rest.
+  double edge_guard_s = 0.1;
   // Cruise: a steady candidate entered faster than this (plus the bound
   // of the dead reckoning) is a ride at constant velocity. 5 cm/s: far
   // below any lift, trolley or car, far above the 4 sigma velocity noise

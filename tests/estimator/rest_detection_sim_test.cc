@@ -53,10 +53,17 @@ void ExpectRestsFound(const std::string& file, int sets, std::uint64_t seed) {
     const std::vector<StaticPeriod> p =
         DetectStaticPeriods(set.samples, s.rate_hz, opt);
     ASSERT_FALSE(p.empty());
+    // Every sample of a rest is at rest: its rate is the central difference
+    // over +- one sample period h (sim/trajectory.h), so the trajectory must
+    // rest from h before the first sample to h after the last. (Without the
+    // edge guard the hand-held rest after the put-down began at the exact
+    // end of the motion, 181.4 s, whose first sample carried 0.33 mgon of
+    // it: +0.39 mgon in the batch's mean over 100 runs.)
+    const double h = 1.0 / s.rate_hz;
     for (const StaticPeriod& q : p) {
       double moving_at = 0.0;
-      EXPECT_TRUE(traj.IsAtRest(q.t0_s - set.time_origin_s,
-                                q.t1_s - set.time_origin_s, &moving_at))
+      EXPECT_TRUE(traj.IsAtRest(q.t0_s - set.time_origin_s - h,
+                                q.t1_s - set.time_origin_s + h, &moving_at))
           << "detected rest [" << q.t0_s << ", " << q.t1_s
           << "] moves at " << moving_at;
     }
@@ -92,6 +99,40 @@ TEST(RestDetectionSim, TurningTables) {
 TEST(RestDetectionSim, EarthRotationAndDrift) {
   ExpectRestsFound("earth_rotation.yaml", 1, 17);
   ExpectRestsFound("gauss_markov_drift.yaml", 1, 18);
+}
+
+// The edge guard both ways: without it (edge_guard_s = 0) the hand-held
+// rest after the put-down begins at the grid point where the motion ends,
+// and its first sample still carries the last of the turn (the central
+// difference over +- h); with it no rest holds a moving sample.
+TEST(RestDetectionSim, EdgeGuardKeepsTheMotionsLastSampleOutOfTheRest) {
+  const Scenario s = test::ExampleScenario("handheld.yaml");
+  const SimulationResult r = SimulateSets(s, 3, 13);
+  const Trajectory traj(s);
+  const double h = 1.0 / s.rate_hz;
+  for (const double guard_s : {0.0, 0.1}) {
+    SCOPED_TRACE(guard_s);
+    MotionDetectionOptions opt =
+        MotionOptionsForImu(MotionDetectionOptions(), s.imu.model);
+    opt.edge_guard_s = guard_s;
+    int moving_first_samples = 0, rests = 0;
+    for (const SimulatedSet& set : r.sets) {
+      for (const StaticPeriod& q :
+           DetectStaticPeriods(set.samples, s.rate_hz, opt)) {
+        const double t0 = q.t0_s - set.time_origin_s;
+        ++rests;
+        double moving_at = 0.0;
+        if (t0 > 0.0 && !traj.IsAtRest(t0 - h, t0 + h, &moving_at))
+          ++moving_first_samples;
+      }
+    }
+    EXPECT_EQ(rests, 6);
+    if (guard_s == 0.0) {
+      EXPECT_GE(moving_first_samples, 1);
+    } else {
+      EXPECT_EQ(moving_first_samples, 0);
+    }
+  }
 }
 
 // The shaft with this settle: the yaw creeps on after each ride
