@@ -207,7 +207,8 @@ void AddManualRestFindings(const SetData& d,
 }
 
 // A reading outside every detected rest but in the steady run a rest was
-// cut from (the platform still settles there, docs/rests.md) is tied to
+// cut from (the platform still settles there, docs/rests.md; or a piece
+// of that run split off by a false alarm of the change test) is tied to
 // that rest; the batch ties it to the attitude at its own epoch (knot
 // chain). A note says so.
 void TieToSettlingRest(const SetData& d,
@@ -229,7 +230,8 @@ void TieToSettlingRest(const SetData& d,
                 (a->time_s < p.t0_s ? "before" : "after") + " rest " +
                 std::to_string(q + 1) + " [" + StrPrintf("%.2f", p.t0_s) +
                 ", " + StrPrintf("%.2f", p.t1_s) +
-                "] s (the platform still turns there): tied to the attitude "
+                "] s (left out of the rest by the detection: the platform may "
+                "still turn there): tied to the attitude "
                 "at its own epoch (batch knot chain, docs/rests.md)";
     out->findings.push_back(std::move(f));
     return;

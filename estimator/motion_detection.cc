@@ -644,13 +644,38 @@ std::vector<StaticPeriod> DetectStaticPeriods(
   // Stage 2 and 3.
   std::vector<StaticPeriod> periods;
   std::unique_ptr<DeadReckoning> dr;
+  // A steady candidate that gives no rest but touches the next one (a
+  // false alarm of the change test, or a short jolt, split one steady
+  // run, and the piece before the split still held the settle) joins that
+  // rest's steady run: a reading in it is at the rest's station, in the
+  // settle, and is tied to the attitude at its own epoch. Likewise a
+  // piece right after a rest joins the rest's run.
+  std::size_t pending_b0 = n;  // n: none
+  std::size_t pending_e0 = 0;
+  auto drop = [&](std::size_t b0, std::size_t e0) {
+    if (steady != nullptr && !steady->empty() && b0 <= steady->back().end) {
+      steady->back() = MakePeriod(samples, steady->back().begin,
+                                  std::max(e0, steady->back().end));
+      return;
+    }
+    if (pending_b0 < n && b0 <= pending_e0) {
+      pending_e0 = std::max(pending_e0, e0);  // (pending_b0 stays)
+    } else {
+      pending_b0 = b0;
+      pending_e0 = e0;
+    }
+  };
   for (const auto& [b0, e0] : candidates) {
     if (e0 <= b0 || e0 - b0 < min_samples) {
+      drop(b0, e0);
       continue;  // too short to be a rest; a cruise integrates through it
     }
     std::size_t b = b0, e = e0;
     SettleFit fit;
-    if (!Settle(c, &b, &e, &fit) || e - b < min_samples) continue;
+    if (!Settle(c, &b, &e, &fit) || e - b < min_samples) {
+      drop(b0, e0);
+      continue;
+    }
     bool rest;
     if (!dr) {
       rest = c.sums.W(b, e).norm() - kEarthRateRadPerS <=
@@ -659,7 +684,10 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       dr->Advance(b);
       rest = dr->IsRest(b, e);
     }
-    if (!rest) continue;
+    if (!rest) {
+      pending_b0 = n;  // a cruise: nothing before it belongs to a rest
+      continue;
+    }
     if (dr && !periods.empty() && dr->SameAttitude(b)) {
       // A short unsteady gap (a false alarm of the change test, or a jolt
       // that came back) after which the platform is where and as it was,
@@ -672,6 +700,7 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       if (steady != nullptr) {
         steady->back() = MakePeriod(samples, steady->back().begin, e0);
       }
+      pending_b0 = n;
       continue;
     }
     periods.push_back(MakePeriod(samples, b, e));
@@ -679,7 +708,11 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       periods.back().settle_begin = fit.model_begin;
       periods.back().settle_tau_s = fit.tau_s;
     }
-    if (steady != nullptr) steady->push_back(MakePeriod(samples, b0, e0));
+    if (steady != nullptr) {
+      const bool joins = pending_b0 < n && pending_e0 >= b0;
+      steady->push_back(MakePeriod(samples, joins ? pending_b0 : b0, e0));
+    }
+    pending_b0 = n;
     dr = std::make_unique<DeadReckoning>(c, b, e);
   }
   return periods;

@@ -139,7 +139,10 @@ ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
 // Static periods of a log (time order, non-overlapping, sample indices
 // [begin, end)). rate_hz is the log's rate; it sizes the windows. steady
 // (when given): for each rest the steady run of stage 1 it was cut from
-// by stage 3. Between the two the platform still settles: that span
+// by stage 3, with a steady piece next to it that gave no rest of its own
+// (split off by a false alarm of the change test or a short jolt: too
+// short, or still settling throughout). Between the two the platform
+// still settles, or may: that span
 // belongs to the ride, but a reading in it is at its station and can be
 // tied to the attitude at its own epoch (the batch's knot chain,
 // docs/rests.md).

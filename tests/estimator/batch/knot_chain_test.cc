@@ -212,5 +212,39 @@ TEST(KnotChain, HandGivenIntervalWithSettleThroughTheFiles) {
   EXPECT_EQ(rejected, 0);
 }
 
+// A false alarm of the change test that splits a rest's steady run just
+// after the settle (seed 6290, set03: the runs [216.9, 230.5] and
+// [230.5, 276] s) leaves the piece before the split too short for a rest;
+// the first reading of rest 3 (t = 229 s) lay in that piece, outside every
+// rest and every steady run, and the whole campaign failed ("lies outside
+// every static period"; 2 of 4000 sets in the settle Monte Carlo). The
+// piece now joins the next rest's steady run: the reading is tied to the
+// attitude at its own epoch, with a note.
+TEST(KnotChain, ReadingInAPieceSplitOffBeforeTheRestIsTied) {
+  const Scenario s = test::ExampleScenario("vertical_shaft_settle.yaml");
+  SimulationOptions o;
+  o.out_dir = test::TempDir() + "/knots_split_piece";
+  o.sets = 3;
+  o.seed = 6290;
+  Simulate(s, o);
+  const ProcessResult r = ProcessCampaignFile(o.out_dir + "/campaign.yaml", {});
+  ASSERT_TRUE(r.failed_sets.empty());
+  int tied = 0, rejected = 0;
+  auto check = [&](const Finding& f) {
+    if (f.check == "reading_in_settle" && f.set == "set03" &&
+        f.where.find("set03_tps.txt:10") != std::string::npos) {
+      ++tied;
+      EXPECT_NE(f.message.find("t = 229.00 s"), std::string::npos)
+          << f.message;
+    }
+    rejected += f.severity == FindingSeverity::kModelRejected;
+  };
+  for (const Finding& f : r.findings) check(f);
+  for (const SetResult& sr : r.sets)
+    for (const Finding& f : sr.findings) check(f);
+  EXPECT_EQ(tied, 1);
+  EXPECT_EQ(rejected, 0);
+}
+
 }  // namespace
 }  // namespace azt
