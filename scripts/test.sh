@@ -42,6 +42,9 @@ if [ "${AZT_SKIP_SANITIZERS:-0}" = "1" ]; then sanitizers=0; fi
 # configure BUILD_DIR CMAKE_ARGS...: Ninja for a new build tree (it
 # compiles a target's sources while the libraries it links are still being
 # built, where make waits), the existing generator otherwise.
+# With LLVM's linker (Debian package lld) where it is installed: the ~100
+# test executables link against the static azt libraries, which takes GNU
+# ld about 3 s each under the sanitizers and lld about 1 s.
 configure() {
   local dir="$1"
   shift
@@ -49,7 +52,11 @@ configure() {
   if [ ! -f "$dir/CMakeCache.txt" ] && command -v ninja >/dev/null 2>&1; then
     generator=(-G Ninja)
   fi
-  cmake -S . -B "$dir" "${generator[@]}" "$@" >/dev/null
+  local linker=()
+  if command -v ld.lld >/dev/null 2>&1; then
+    linker=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld)
+  fi
+  cmake -S . -B "$dir" "${generator[@]}" "${linker[@]}" "$@" >/dev/null
 }
 
 # build_tests BUILD_DIR CTEST_SELECTION...: builds `all` (libraries, azt,
