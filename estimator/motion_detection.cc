@@ -394,11 +394,6 @@ bool Settle(const Context& c, std::size_t* b, std::size_t* e,
   if (delta_e > trigger && *e < c.samples.size()) {
     ee = ee > delta_e ? ee - delta_e : 0;
   }
-  // The edge guard (MotionDetectionOptions::edge_guard_s).
-  const std::size_t guard = static_cast<std::size_t>(
-      std::max(0.0, std::round(c.o.edge_guard_s * c.rate_hz)));
-  if (*b > 0) bb += guard;
-  if (*e < c.samples.size()) ee = ee > guard ? ee - guard : 0;
   if (ee <= bb) return false;
   *b = bb;
   *e = ee;
@@ -613,6 +608,8 @@ std::vector<StaticPeriod> DetectStaticPeriods(
   if (n < 2 * m) return {};
   const std::size_t min_samples = static_cast<std::size_t>(
       std::max(1.0, std::ceil(options.min_static_s * rate_hz)));
+  const std::size_t guard = static_cast<std::size_t>(
+      std::max(0.0, std::round(options.edge_guard_s * rate_hz)));
 
   // Stage 1: steady grid points, and their runs as sample ranges: a run of
   // steady points k_a .. k_b covers [k_a - m, k_b + m).
@@ -672,7 +669,12 @@ std::vector<StaticPeriod> DetectStaticPeriods(
     }
     std::size_t b = b0, e = e0;
     SettleFit fit;
-    if (!Settle(c, &b, &e, &fit) || e - b < min_samples) {
+    const bool settled = Settle(c, &b, &e, &fit);
+    // The edge guard (MotionDetectionOptions::edge_guard_s), not at the
+    // log's own ends.
+    if (settled && b0 > 0) b += guard;
+    if (settled && e0 < n) e = e > guard ? e - guard : 0;
+    if (!settled || e <= b || e - b < min_samples) {
       drop(b0, e0);
       continue;
     }
@@ -727,10 +729,7 @@ SettleCheck CheckSettled(const std::vector<ImuSample>& samples,
       !(rate_hz > 0.0)) {
     return out;
   }
-  // The interval is tested for motion: the edge guard is none.
-  MotionDetectionOptions unguarded = options;
-  unguarded.edge_guard_s = 0.0;
-  const Context c(samples, rate_hz, unguarded);
+  const Context c(samples, rate_hz, options);
   if (period.end - period.begin < 2 * c.m) return out;  // too short to test
   std::size_t b = period.begin, e = period.end;
   if (!Settle(c, &b, &e)) {

@@ -85,17 +85,28 @@ std::vector<ImuSample> SettleSamples(const Eigen::Quaterniond& q_rest,
   return s;
 }
 
-TEST(SettleModel, FactorJacobiansMatchNumerical) {
-  const Eigen::Vector3d omega_ie_n(5e-5, 0.0, -5e-5);
-  Eigen::Quaterniond q_rest =
-      ExpQuaternion(Eigen::Vector3d(0.01, -0.02, 1.3));
-  const Eigen::Vector3d theta_b(1e-4, -2e-4, 3e-3);
-  const std::vector<ImuSample> s =
-      SettleSamples(q_rest, theta_b, 2.0, 0.5, omega_ie_n);
-  const PreintegratedRotation pre =
+// The chunk [0.5, 1.5] s of a settle of 3 mrad (tau 2 s) from a rest at
+// q_rest, pre-integrated without bias and scale; g_a, g_b the settle's
+// shape g at the chunk's ends.
+struct SettleChunk {
+  Eigen::Vector3d omega_ie_n{5e-5, 0.0, -5e-5};
+  Eigen::Quaterniond q_rest = ExpQuaternion(Eigen::Vector3d(0.01, -0.02, 1.3));
+  Eigen::Vector3d theta_b{1e-4, -2e-4, 3e-3};
+  std::vector<ImuSample> s = SettleSamples(q_rest, theta_b, 2.0, 0.5,
+                                           omega_ie_n);
+  PreintegratedRotation pre =
       Preintegrate(s, 0, s.size() - 1, 250.0, Eigen::Vector3d::Zero(),
                    Eigen::Vector3d::Zero());
-  const double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
+  double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
+};
+
+TEST(SettleModel, FactorJacobiansMatchNumerical) {
+  const SettleChunk k;
+  const Eigen::Vector3d& omega_ie_n = k.omega_ie_n;
+  const Eigen::Quaterniond& q_rest = k.q_rest;
+  const Eigen::Vector3d& theta_b = k.theta_b;
+  const PreintegratedRotation& pre = k.pre;
+  const double g_a = k.g_a, g_b = k.g_b;
   double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
   double q_k[4] = {0.01, 0.02, 0.6, 0.8};
   double th[3] = {theta_b.x() * 1.1, theta_b.y(), theta_b.z() * 0.9};
@@ -138,16 +149,12 @@ TEST(SettleModel, StaticResidualVanishesOnTheModelsOwnRate) {
   // The chunk [0.5, 1.5] s of a settle of 3 mrad (tau 2 s): zero residual
   // at the true theta, one of ~ the settle's turn over the chunk (in
   // units of a 1e-7 rad sigma) when the model is left out.
-  const Eigen::Vector3d omega_ie_n(5e-5, 0.0, -5e-5);
-  const Eigen::Quaterniond q_rest =
-      ExpQuaternion(Eigen::Vector3d(0.01, -0.02, 1.3));
-  const Eigen::Vector3d theta_b(1e-4, -2e-4, 3e-3);
-  const std::vector<ImuSample> s =
-      SettleSamples(q_rest, theta_b, 2.0, 0.5, omega_ie_n);
-  const PreintegratedRotation pre =
-      Preintegrate(s, 0, s.size() - 1, 250.0, Eigen::Vector3d::Zero(),
-                   Eigen::Vector3d::Zero());
-  const double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
+  const SettleChunk k;
+  const Eigen::Vector3d& omega_ie_n = k.omega_ie_n;
+  const Eigen::Quaterniond& q_rest = k.q_rest;
+  const Eigen::Vector3d& theta_b = k.theta_b;
+  const PreintegratedRotation& pre = k.pre;
+  const double g_a = k.g_a, g_b = k.g_b;
   const double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
   const double zero[3] = {0, 0, 0};
   const double th[3] = {theta_b.x(), theta_b.y(), theta_b.z()};
