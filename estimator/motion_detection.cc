@@ -207,42 +207,18 @@ struct SettleFit {
 };
 
 // Where the batch may begin a rest whose start holds the fitted decay
-// r(t) = exp(ln_r_pass + slope t) (t from the pass, s), with the settle
-// modelled (docs/rests.md, "The settle in the batch"). It must be
+// (docs/rests.md, "The settle in the batch"; the batch estimates the
+// decay's angle and time constant, so the fit only has to say where the
+// model holds). It must be
 //  * where the fit was tested: from the first window in the fit (k_first),
 //    the decay is first-order at alpha_settle;
 //  * where the platform no longer accelerates: the specific force of every
 //    window from there to the pass equals the rest's (the change test's
-//    quantile on the accelerometers alone), so the levelling holds;
-//  * where the angle still to come, R(t) = r(t) tau, is small enough for
-//    tau to be held at the fit's value: the batch's theta, fitted to the
-//    rate with a tau off by d tau, is off by R d tau / (2 tau) (least
-//    squares of the model's shape against the true one), which shall stay
-//    below kTauErrorShare of its own sigma N_g sqrt(2 tau) (adding <= 9 %
-//    to its variance): R <= 2 kTauErrorShare N_g sqrt(2 tau) tau / sigma_tau,
-//    sigma_tau = tau^2 sigma_slope from the fit's own covariance.
+//    quantile on the accelerometers alone), so the levelling holds.
 // Returns the pass when no sample qualifies.
-constexpr double kTauErrorShare = 0.3;
-
 std::size_t SettleModelBegin(const Context& c, std::size_t k_first,
-                             std::size_t pass, std::size_t e,
-                             double ln_r_pass, double slope,
-                             double sigma_slope) {
-  const double tau_s = -1.0 / slope;
-  const double noise = std::sqrt(c.var_w / c.rate_hz);  // N_g, rad/sqrt(s)
-  const double sigma_tau_s = tau_s * tau_s * sigma_slope;
-  std::size_t begin = k_first;
-  if (sigma_tau_s > 0.0) {
-    const double r_max_rad = 2.0 * kTauErrorShare * noise *
-                             std::sqrt(2.0 * tau_s) * tau_s / sigma_tau_s;
-    // R(t) = r_max  <=>  t = (ln(r_max / tau) - ln r_pass) / slope.
-    const double t_s = (std::log(r_max_rad / tau_s) - ln_r_pass) / slope;
-    const double k = static_cast<double>(pass) + t_s * c.rate_hz;
-    if (k >= static_cast<double>(pass)) return pass;
-    if (k > static_cast<double>(begin)) {
-      begin = static_cast<std::size_t>(std::ceil(k));
-    }
-  }
+                             std::size_t pass, std::size_t e) {
+  const std::size_t begin = std::min(k_first, pass);
   // The specific force steady from `begin` to the pass.
   const double q = ChiSquareQuantile(1.0 - c.o.alpha_change, 3.0);
   const Eigen::Vector3d f_rest = c.sums.F(pass, e);
@@ -340,12 +316,7 @@ SettleFit FittedSettle(const Context& c, std::size_t from, std::size_t pass,
   if (!(t_s > 0.0)) return fit;
   fit.start = std::min(
       e, pass + static_cast<std::size_t>(std::lround(t_s * c.rate_hz)));
-  // The fit's covariance: the weights y^2 are sigma_win^2 / var(ln y), so
-  // var(slope) = sigma_win^2 sw / det, times the windows' overlap.
-  const double sigma_slope =
-      sigma_win * std::sqrt(overlap * sw / det);
-  fit.model_begin = SettleModelBegin(c, k_first, pass, e, ln_r_pass, slope,
-                                     sigma_slope);
+  fit.model_begin = SettleModelBegin(c, k_first, pass, e);
   if (fit.model_begin < fit.start) fit.tau_s = tau_s;
   return fit;
 }

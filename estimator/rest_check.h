@@ -98,7 +98,9 @@ struct RestSettle {
   std::size_t begin = 0;   // the rest's first sample (the settle's start)
   double t0_s = 0.0;       // its time
   double detected_t0_s = 0.0;  // where the detection began the rest
-  double tau_s = 0.0;
+  double tau_s = 0.0;        // estimated with theta (the detection's fit
+                            // where not yet adjusted)
+  double tau_sigma_s = 0.0;  // its sigma
   Eigen::Vector3d theta_b_rad = Eigen::Vector3d::Zero();  // estimated
   Eigen::Vector3d theta_sigma_b_rad = Eigen::Vector3d::Zero();  // its sigma
 };

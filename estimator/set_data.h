@@ -27,8 +27,9 @@ struct StaticPeriod {
   std::size_t end = 0;    // one past the last sample index
   // A first-order settle the motion detection fitted at this rest's start
   // (docs/rests.md, "The settle in the batch"): the decay is first-order
-  // from sample settle_begin (< begin) on, with time constant settle_tau_s;
-  // 0: none. Every method models the rest from `begin`; the batch may
+  // from sample settle_begin (< begin) on, with time constant settle_tau_s
+  // (the detection's fit; the batch's estimate once it modelled the
+  // settle); 0: none. Every method models the rest from `begin`; the batch may
   // begin it at settle_begin with the decay modelled.
   std::size_t settle_begin = 0;
   double settle_tau_s = 0.0;

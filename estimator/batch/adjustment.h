@@ -109,10 +109,12 @@ struct SetBlocks {
   std::vector<double> node_t_s;
   std::vector<int> pre_node;
   // Settle model (settle.h): per static period its settle block (-1:
-  // none); each block's theta_b (rad, body), t0 (s) and tau (s).
+  // none); each block's theta_b (rad, body), t0 (s) and tau (s), the last
+  // estimated with theta (its start: the detection's fit).
   std::vector<int> period_settle;
   std::deque<std::array<double, 3>> settle_theta;
-  std::vector<double> settle_t0_s, settle_tau_s;
+  std::vector<double> settle_t0_s;
+  std::deque<double> settle_tau_s;
   double SettleG(int block, double t_s) const {
     return std::exp(-(t_s - settle_t0_s[block]) / settle_tau_s[block]);
   }
@@ -169,10 +171,13 @@ struct Adjustment {
 
 // Sigmas beyond which an estimate carries no information: an angle known to
 // worse than 0.5 rad (32 gon), a scale factor to worse than 1 %, a bias to
-// worse than 1e-3 rad/s (206 deg/h, beyond any FOG's switch-on range).
+// worse than 1e-3 rad/s (206 deg/h, beyond any FOG's switch-on range), a
+// settle's time constant to worse than 20 s (the longest the detection
+// fits).
 constexpr double kMeaningfulAngleSigmaRad = 0.5;
 constexpr double kMeaningfulScaleSigma = 0.01;
 constexpr double kMeaningfulBiasSigmaRadPerS = 1e-3;
+constexpr double kMeaningfulSettleTauSigmaS = 20.0;
 
 // Thrown by Solve when the normal matrix is rank-deficient.
 struct RankDeficiency {

@@ -17,6 +17,8 @@ const char* ParameterUnit(ParameterKind kind) {
     case ParameterKind::kAttitude:
     case ParameterKind::kSettle:
       return "rad";
+    case ParameterKind::kSettleTau:
+      return "s";
   }
   return "rad";
 }

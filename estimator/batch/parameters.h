@@ -26,9 +26,10 @@ enum class ParameterKind {
   kBiasDrift,    // Gauss-Markov bias of one segment of a set (rad/s)
   kAttitude,     // q_n_b of a rest or a knot (tangent: NED rad)
   kSettle,       // settle angle theta_b of a rest (rad, body; settle.h)
+  kSettleTau,    // settle time constant tau of a rest (s; settle.h)
 };
 
-// SI unit of a kind's values: "rad", "rad/s" or "1".
+// SI unit of a kind's values: "rad", "rad/s", "s" or "1".
 const char* ParameterUnit(ParameterKind kind);
 
 // What a block is, beyond its kind.
@@ -38,7 +39,7 @@ struct ParameterTag {
   std::string station;   // kStation, kOccupation
   int period = -1;       // kOccupation: static period (0-based)
   int index = -1;        // kAttitude: state of the set; kBiasDrift: segment;
-                         // kSettle: period
+                         // kSettle, kSettleTau: period
 };
 
 // The variable blocks of one adjustment in column order (the order of the

@@ -119,6 +119,11 @@ class BlockAdder {
                       selected, group},
                      tag);
   }
+  // Bounds on component k of a variable block.
+  void Bound(double* v, int k, double lower, double upper) {
+    problem_->SetParameterLowerBound(v, k, lower);
+    problem_->SetParameterUpperBound(v, k, upper);
+  }
 
  private:
   ceres::Problem* problem_;
@@ -222,6 +227,13 @@ void AddSetBlocks(BlockAdder* add, SetBlocks* sbp) {
     add->Add(sb.settle_theta[block].data(), 3,
              "settle_" + sn + "#" + std::to_string(p + 1), true, false,
              nullptr, si, Tag(ParameterKind::kSettle, si, static_cast<int>(p)));
+    add->Add(&sb.settle_tau_s[block], 1,
+             "settle_tau_" + sn + "#" + std::to_string(p + 1), true, false,
+             nullptr, si,
+             Tag(ParameterKind::kSettleTau, si, static_cast<int>(p)));
+    // tau within the range the detection fits (a step in theta, tau -> 0,
+    // or a drift, tau -> infinity, is no settle).
+    add->Bound(&sb.settle_tau_s[block], 0, kSettleTauMinS, kSettleTauMaxS);
   }
 }
 

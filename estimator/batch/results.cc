@@ -87,7 +87,7 @@ void ExtractCovarianceReport(const Adjustment& adj, BatchResult* res) {
     const ParameterKind kind = adj.params.tag(b).kind;
     // (Attitudes and settle angles are reported per rest, not here.)
     if (!blk.selected || kind == ParameterKind::kAttitude ||
-        kind == ParameterKind::kSettle)
+        kind == ParameterKind::kSettle || kind == ParameterKind::kSettleTau)
       continue;
     const int off = adj.cov.SelectedOffset(b);
     for (int k = 0; k < blk.tangent_size; ++k) {

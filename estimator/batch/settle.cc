@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "estimator/batch/factors/settle_factor.h"
+#include "estimator/batch/preintegration.h"
+#include "models/conventions.h"
 
 namespace azt {
 namespace batch {
@@ -29,6 +31,26 @@ int SettleOfState(const SetBlocks& sb, int state) {
     }
   }
   return -1;
+}
+
+// The settle angle to start the solve from (the pair theta, tau is
+// nonlinear; from theta = 0 the derivative in tau vanishes): minus the
+// rate integrated over the rest from its start, less the mean rate of its
+// second half, where the settle has died out (bias and earth rate), in
+// body axes. Its error, the angle random walk over the rest (a few mgon),
+// is well inside the solve's range.
+Eigen::Vector3d StartingSettleAngle(const SetData& set,
+                                    const StaticPeriod& q) {
+  const std::size_t mid = q.begin + (q.end - q.begin) / 2;
+  Eigen::Vector3d late_c = Eigen::Vector3d::Zero();
+  for (std::size_t i = mid; i < q.end; ++i)
+    late_c += set.samples[i].omega_ib_c_rad_s;
+  late_c /= static_cast<double>(q.end - mid);
+  Eigen::Vector3d turned_c = Eigen::Vector3d::Zero();
+  for (std::size_t i = q.begin; i < q.end; ++i)
+    turned_c += (set.samples[i].omega_ib_c_rad_s - late_c) *
+                SampleDtS(set.samples, i, set.rate_hz);
+  return -(CaseToBody() * turned_c);
 }
 
 }  // namespace
@@ -62,7 +84,7 @@ std::vector<RestSettle> PlanSettles(const std::vector<KnotMove>& moves,
       q.begin = q.settle_begin;
       q.t0_s = t0;
       q.settle_modelled = true;
-      q.settle_theta_b_rad.setZero();
+      q.settle_theta_b_rad = StartingSettleAngle(set, q);
     }
   }
   return out;
@@ -93,20 +115,21 @@ ceres::ResidualBlockId AddSettleGyro(SetBlocks* sbp, std::size_t k,
   const int block = SettleOfState(sb, to);
   if (block < 0) return nullptr;
   const double t_a = sb.data->samples[pre->begin].time_s;
-  const double g_a = sb.SettleG(block, t_a);
-  const double g_b = sb.SettleG(block, t_a + pre->dt_s);
+  const double s_a = std::max(0.0, t_a - sb.settle_t0_s[block]);
+  const double s_b = std::max(0.0, t_a + pre->dt_s - sb.settle_t0_s[block]);
   double* theta = sb.settle_theta[block].data();
+  double* tau = &sb.settle_tau_s[block];
   if (from == to) {
-    if (g_a < kSettleNegligibleG) return nullptr;
+    if (sb.SettleG(block, t_a) < kSettleNegligibleG) return nullptr;
     return problem->AddResidualBlock(
         GyroSettleStaticFactor::Create(pre, sb.pre_omega_in_n[k], sigma_rad,
-                                       g_a, g_b),
-        nullptr, sb.q[from].data(), theta, sb.BiasOf(k), scale);
+                                       s_a, s_b),
+        nullptr, sb.q[from].data(), theta, tau, sb.BiasOf(k), scale);
   }
-  // The ride's interval into the settled rest (it ends at t0: g_b = 1).
+  // The ride's interval into the settled rest (it ends at t0: s_b = 0).
   return problem->AddResidualBlock(
-      GyroIntoSettleFactor::Create(pre, sb.pre_omega_in_n[k], sigma_rad, g_b),
-      nullptr, sb.q[from].data(), sb.q[to].data(), theta, sb.BiasOf(k),
+      GyroIntoSettleFactor::Create(pre, sb.pre_omega_in_n[k], sigma_rad, s_b),
+      nullptr, sb.q[from].data(), sb.q[to].data(), theta, tau, sb.BiasOf(k),
       scale);
 }
 
@@ -139,12 +162,12 @@ ceres::ResidualBlockId AddSettleAc(SetBlocks* sbp, std::size_t k,
   if (sb.period_settle.empty() || a.period < 0) return nullptr;
   const int block = sb.period_settle[a.period];
   if (block < 0 || sb.ac_state[k] != sb.period_state[a.period]) return nullptr;
-  const double g = sb.SettleG(block, a.time_s);
-  if (g < kSettleNegligibleG) return nullptr;
+  if (sb.SettleG(block, a.time_s) < kSettleNegligibleG) return nullptr;
+  const double s_r = std::max(0.0, a.time_s - sb.settle_t0_s[block]);
   return problem->AddResidualBlock(
-      AcSettleFactor::Create(a.hz_rad, a.v_rad, sigma_rad, std::min(g, 1.0)),
-      loss, sb.q[sb.ac_state[k]].data(), sb.settle_theta[block].data(), delta,
-      epsilon, orientation);
+      AcSettleFactor::Create(a.hz_rad, a.v_rad, sigma_rad, s_r), loss,
+      sb.q[sb.ac_state[k]].data(), sb.settle_theta[block].data(),
+      &sb.settle_tau_s[block], delta, epsilon, orientation);
 }
 
 std::vector<RestSettle> ExtractSettles(const Adjustment& adj) {
@@ -162,6 +185,7 @@ std::vector<RestSettle> ExtractSettles(const Adjustment& adj) {
       r.begin = q.begin;
       r.t0_s = sbp->settle_t0_s[block];
       r.tau_s = sbp->settle_tau_s[block];
+      r.tau_sigma_s = adj.SigmaOf(&sbp->settle_tau_s[block], 0);
       const auto& th = sbp->settle_theta[block];
       r.theta_b_rad = Eigen::Vector3d(th[0], th[1], th[2]);
       for (int i = 0; i < 3; ++i)

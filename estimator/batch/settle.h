@@ -3,22 +3,24 @@
 // factors/settle_factor.h).
 //
 // Where the motion detection fitted a first-order settle at a rest's start
-// (StaticPeriod::settle_begin, settle_tau_s), the batch begins the rest at
-// the settle's start t0 and gives it a settle block theta_b: attitude
+// (StaticPeriod::settle_begin, settle_tau_s), the batch begins the rest
+// where the fit shows the decay first-order and the accelerometers steady
+// (about one window after the settle's onset) and gives it a settle block
+// theta_b and a time constant tau: attitude
 // C_n_b_rest Exp(theta_b exp(-(t - t0) / tau)). The ride's pre-integration
 // then ends at t0 instead of some 15 s later, where the settle has died
 // out to the detection's 0.17 mgon: the angle random walk of those
-// seconds (N_g sqrt(M), ~0.6 mgon) is replaced by the settle angle's own
-// sigma from the rest's gyro, N_g sqrt(2 tau) (Fisher information
-// int g'(t)^2 dt / N_g^2 = 1 / (2 tau N_g^2); 0.34 mgon at tau = 2 s).
+// seconds (N_g sqrt(M), ~0.7 mgon) is replaced by the settle angle's own
+// sigma from the rest's gyro.
 //
-// tau is held at the detection's fit (one per rest): the fit saw the decay
-// where it stands far above the noise, which is where the batch would see
-// it too, so estimating it again adds a parameter (and, with theta, a
-// nonlinear pair; the sigma of theta would grow to N_g sqrt(4 tau)) but
-// no information the start of the rest (motion_detection.cc,
-// SettleModelBegin) does not already account for: the rest begins where
-// the fit's tau error moves theta by <= 0.3 of its sigma.
+// tau is estimated with theta (one per rest, from the detection's fit; a
+// nonlinear pair, solved from theta's integral over the rest): the Fisher
+// information of the pair over the decay gives sigma_theta = N_g
+// sqrt(4 tau) (0.48 mgon at tau = 2 s; N_g sqrt(2 tau) = 0.34 with tau
+// known) and sigma_tau = N_g sqrt(8 tau^3) / |theta|. Holding tau at the
+// fit instead would leave the fit's tau error out of every sigma (on the
+// settle case the spread then exceeded sigma by 3 %) and would have to
+// begin the rest where that error no longer matters, ~4 s later.
 #ifndef AZT_ESTIMATOR_BATCH_SETTLE_H_
 #define AZT_ESTIMATOR_BATCH_SETTLE_H_
 
@@ -38,17 +40,22 @@ namespace detail {
 // ride that leaves it then starts from the rest's attitude).
 constexpr double kSettleGoneG = 1e-6;
 
+// The range of tau in the adjustment: the one the detection fits
+// (motion_detection.cc, kMinTauS, kMaxTauS).
+constexpr double kSettleTauMinS = 0.2;
+constexpr double kSettleTauMaxS = 20.0;
+
 // The rests whose settle the batch models: a fitted settle (tau > 0)
 // whose start lies after the previous rest's end, no knot-chain move at
 // the rest's start (the detection's start still turned: the fit is in
 // doubt) and g <= kSettleGoneG at the rest's end. Begins each of them at
-// its settle's start (settle_modelled, theta 0) in *data and returns
-// them (theta 0).
+// its settle's start (settle_modelled, theta from the rest's integrated
+// rate) in *data and returns them.
 std::vector<RestSettle> PlanSettles(const std::vector<KnotMove>& moves,
                                     CampaignData* data);
 
 // The settle blocks of set `sb` (one per modelled rest, theta from the
-// period's settle_theta_b_rad) with their t0 and tau.
+// period's settle_theta_b_rad, tau from its settle_tau_s) with their t0.
 void BuildSettleBlocks(SetBlocks* sb);
 
 // The residuals of a settled rest, or nullptr where the plain ones apply

@@ -106,6 +106,8 @@ double MeaningfulSigma(ParameterKind kind) {
     case ParameterKind::kOccupation:
     case ParameterKind::kSettle:
       return kMeaningfulAngleSigmaRad;
+    case ParameterKind::kSettleTau:
+      return kMeaningfulSettleTauSigmaS;
   }
   return kMeaningfulAngleSigmaRad;
 }
@@ -333,6 +335,7 @@ std::string DescribeBlock(const CampaignData& c, const Adjustment& adj,
              "read; give a known station's orientation_gon, or "
              "imu_to_gap1_offset_gon as a number";
     case ParameterKind::kSettle:
+    case ParameterKind::kSettleTau:
       return "the settle of rest " + std::to_string(tag.index + 1) +
              " of set " + c.sets[tag.set].name +
              " (docs/rests.md). Likely cause: the rest is too short after "

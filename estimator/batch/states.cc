@@ -225,6 +225,9 @@ class SetStateBuilder {
         EulerZyx e = LevelFromAccel(MeanAccel(s_, sp));
         e.yaw_rad = HeadingRad(C_);
         C_ = EulerToRotation(e);
+        // A modelled settle: C_ is the attitude at its start, t0; the
+        // rest's state is C_n_b(t0) Exp(-theta_b) (settle.h).
+        if (sp.settle_modelled) C_ = C_ * ExpSO3(Eigen::Vector3d(-sp.settle_theta_b_rad));
       }
       sb_->period_state[p] = PushState();
       // Static chunks over samples [begin, end - 1).

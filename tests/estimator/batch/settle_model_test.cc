@@ -86,8 +86,8 @@ std::vector<ImuSample> SettleSamples(const Eigen::Quaterniond& q_rest,
 }
 
 // The chunk [0.5, 1.5] s of a settle of 3 mrad (tau 2 s) from a rest at
-// q_rest, pre-integrated without bias and scale; g_a, g_b the settle's
-// shape g at the chunk's ends.
+// q_rest, pre-integrated without bias and scale; s_a, s_b its ends in
+// seconds after the settle's start, g_a, g_b the settle's shape there.
 struct SettleChunk {
   Eigen::Vector3d omega_ie_n{5e-5, 0.0, -5e-5};
   Eigen::Quaterniond q_rest = ExpQuaternion(Eigen::Vector3d(0.01, -0.02, 1.3));
@@ -97,6 +97,7 @@ struct SettleChunk {
   PreintegratedRotation pre =
       Preintegrate(s, 0, s.size() - 1, 250.0, Eigen::Vector3d::Zero(),
                    Eigen::Vector3d::Zero());
+  double s_a = 0.5, s_b = 1.5;
   double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
 };
 
@@ -106,27 +107,38 @@ TEST(SettleModel, FactorJacobiansMatchNumerical) {
   const Eigen::Quaterniond& q_rest = k.q_rest;
   const Eigen::Vector3d& theta_b = k.theta_b;
   const PreintegratedRotation& pre = k.pre;
-  const double g_a = k.g_a, g_b = k.g_b;
+  const double s_a = k.s_a, s_b = k.s_b;
   double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
   double q_k[4] = {0.01, 0.02, 0.6, 0.8};
   double th[3] = {theta_b.x() * 1.1, theta_b.y(), theta_b.z() * 0.9};
+  double tau = 2.3;  // off the true 2 s: the derivative in tau is not 0
+  // Ridders' default first step, 1 % of tau, is too long for the
+  // extrapolation to reach 1e-6 in tau (8e-5 left; a central difference
+  // agrees with the automatic derivative to 1e-9 at steps of 1e-3 s).
+  ceres::NumericDiffOptions small_step;
+  small_step.ridders_relative_initial_step_size = 1e-3;
   double bias[3] = {1e-6, -2e-6, 3e-6}, scale[3] = {1e-4, 0.0, -1e-4};
   double delta = 0.01, eps = 0.002, o = 0.7;
   using ceres::RIDDERS;
   using ceres::NumericDiffCostFunction;
   {
     std::unique_ptr<ceres::CostFunction> a(GyroSettleStaticFactor::Create(
-        &pre, omega_ie_n, 1e-5, g_a, g_b));
-    NumericDiffCostFunction<GyroSettleStaticFactor, RIDDERS, 3, 4, 3, 3, 3> n(
-        new GyroSettleStaticFactor(&pre, omega_ie_n, 1e-5, g_a, g_b));
-    ExpectSameJacobians(*a, n, {q, th, bias, scale});
+        &pre, omega_ie_n, 1e-5, s_a, s_b));
+    NumericDiffCostFunction<GyroSettleStaticFactor, RIDDERS, 3, 4, 3, 1, 3, 3>
+        n(new GyroSettleStaticFactor(&pre, omega_ie_n, 1e-5, s_a, s_b),
+          ceres::TAKE_OWNERSHIP, 3, small_step);
+    ExpectSameJacobians(*a, n, {q, th, &tau, bias, scale});
   }
   {
+    // The ride's last interval ending 0.4 s after the settle's start (a
+    // rest that begins later than the settle).
     std::unique_ptr<ceres::CostFunction> a(
-        GyroIntoSettleFactor::Create(&pre, omega_ie_n, 1e-5, 1.0));
-    NumericDiffCostFunction<GyroIntoSettleFactor, RIDDERS, 3, 4, 4, 3, 3, 3> n(
-        new GyroIntoSettleFactor(&pre, omega_ie_n, 1e-5, 1.0));
-    ExpectSameJacobians(*a, n, {q_k, q, th, bias, scale});
+        GyroIntoSettleFactor::Create(&pre, omega_ie_n, 1e-5, 0.4));
+    NumericDiffCostFunction<GyroIntoSettleFactor, RIDDERS, 3, 4, 4, 3, 1, 3,
+                            3>
+        n(new GyroIntoSettleFactor(&pre, omega_ie_n, 1e-5, 0.4),
+          ceres::TAKE_OWNERSHIP, 3, small_step);
+    ExpectSameJacobians(*a, n, {q_k, q, th, &tau, bias, scale});
   }
   {
     const Eigen::Vector3d f(0.1, 0.2, 9.8);
@@ -138,10 +150,19 @@ TEST(SettleModel, FactorJacobiansMatchNumerical) {
   }
   {
     std::unique_ptr<ceres::CostFunction> a(
-        AcSettleFactor::Create(0.4, DegToRad(90.0), 1e-5, 0.2));
-    NumericDiffCostFunction<AcSettleFactor, RIDDERS, 1, 4, 3, 1, 1, 1> n(
-        new AcSettleFactor(0.4, DegToRad(90.0), 1e-5, 0.2));
-    ExpectSameJacobians(*a, n, {q, th, &delta, &eps, &o});
+        AcSettleFactor::Create(0.4, DegToRad(90.0), 1e-5, 3.2));
+    NumericDiffCostFunction<AcSettleFactor, RIDDERS, 1, 4, 3, 1, 1, 1, 1> n(
+        new AcSettleFactor(0.4, DegToRad(90.0), 1e-5, 3.2),
+        ceres::TAKE_OWNERSHIP, 1, small_step);
+    ExpectSameJacobians(*a, n, {q, th, &tau, &delta, &eps, &o});
+  }
+  {
+    // tau <= 0: no residual (the solver refuses the step).
+    std::unique_ptr<ceres::CostFunction> a(GyroSettleStaticFactor::Create(
+        &pre, omega_ie_n, 1e-5, s_a, s_b));
+    double bad_tau = 0.0, r[3];
+    const double* p[] = {q, th, &bad_tau, bias, scale};
+    EXPECT_FALSE(a->Evaluate(p, r, nullptr));
   }
 }
 
@@ -158,12 +179,22 @@ TEST(SettleModel, StaticResidualVanishesOnTheModelsOwnRate) {
   const double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
   const double zero[3] = {0, 0, 0};
   const double th[3] = {theta_b.x(), theta_b.y(), theta_b.z()};
+  const double tau = 2.0;
   double r[3];
-  GyroSettleStaticFactor(&pre, omega_ie_n, 1e-7, g_a, g_b)(q, th, zero, zero,
-                                                           r);
+  const GyroSettleStaticFactor f(&pre, omega_ie_n, 1e-7, k.s_a, k.s_b);
+  ASSERT_TRUE(f(q, th, &tau, zero, zero, r));
   EXPECT_LT(Eigen::Vector3d(r[0], r[1], r[2]).norm(), 0.02);
-  GyroSettleStaticFactor(&pre, omega_ie_n, 1e-7, g_a, g_b)(q, zero, zero,
-                                                           zero, r);
+  // A wrong tau leaves the share of the turn it misplaces: g_a - g_b at
+  // 2.2 s instead of 2 s.
+  const double tau_off = 2.2;
+  ASSERT_TRUE(f(q, th, &tau_off, zero, zero, r));
+  const double misplaced_rad =
+      theta_b.norm() * std::abs((std::exp(-k.s_a / tau_off) -
+                                 std::exp(-k.s_b / tau_off)) -
+                                (g_a - g_b));
+  EXPECT_NEAR(Eigen::Vector3d(r[0], r[1], r[2]).norm(), misplaced_rad / 1e-7,
+              0.01 * misplaced_rad / 1e-7);
+  ASSERT_TRUE(f(q, zero, &tau, zero, zero, r));
   const double turn_rad = theta_b.norm() * (g_a - g_b);
   EXPECT_NEAR(Eigen::Vector3d(r[0], r[1], r[2]).norm(), turn_rad / 1e-7,
               0.01 * turn_rad / 1e-7);
@@ -226,23 +257,31 @@ TEST(SettleModel, RecoversTheSettleAndShrinksTheTransferSigma) {
   EXPECT_TRUE(b.settles.empty());
   // theta against the true yaw still to come at the settle's start (the
   // attitude goes from C_rest Exp(theta) at t0 to C_rest: the yaw to come
-  // is -theta_z for the level car); its sigma N_g sqrt(2 tau) from the
-  // rest's gyro (docs/rests.md), which the adjustment's covariance gives.
+  // is -theta_z for the level car), tau against the simulated 2 s; their
+  // sigmas from the Fisher information of the pair over the decay,
+  // N_g sqrt(4 tau) and N_g sqrt(8 tau^3) / |theta| (docs/rests.md), which
+  // the adjustment's covariance gives.
   const double n_g =
       ArwDegPerHPerSqrtHzToRadPerSqrtS(set.s.imu.model.arw_deg_per_h_per_sqrt_hz);
   for (const RestSettle& r : a.settles) {
     const double t_end = d.static_periods[r.period].t1_s - set.origin_s;
     const double to_come_rad = set.traj.At(t_end).attitude.yaw_rad -
                                set.traj.At(r.t0_s - set.origin_s).attitude.yaw_rad;
-    const double sigma_rad = n_g * std::sqrt(2.0 * r.tau_s);
+    const double sigma_rad = n_g * std::sqrt(4.0 * r.tau_s);
+    const double sigma_tau_s =
+        n_g * std::sqrt(8.0 * std::pow(r.tau_s, 3)) / r.theta_b_rad.norm();
     std::printf("rest %d: -theta_z %.3f mgon, true %.3f mgon (sigma %.3f, "
-                "adjustment's %.3f), %.1f s before the detected start\n",
+                "adjustment's %.3f); tau %.5f s (sigma %.5f, adjustment's "
+                "%.5f); %.1f s before the detected start\n",
                 r.period + 1, RadToMgon(-r.theta_b_rad.z()),
                 RadToMgon(to_come_rad), RadToMgon(sigma_rad),
-                RadToMgon(r.theta_sigma_b_rad.z()), r.detected_t0_s - r.t0_s);
+                RadToMgon(r.theta_sigma_b_rad.z()), r.tau_s, sigma_tau_s,
+                r.tau_sigma_s, r.detected_t0_s - r.t0_s);
     EXPECT_GT(std::abs(to_come_rad), 20.0 * sigma_rad);  // a real settle
     EXPECT_NEAR(-r.theta_b_rad.z(), to_come_rad, 4.0 * sigma_rad);
     EXPECT_NEAR(r.theta_sigma_b_rad.z(), sigma_rad, 0.25 * sigma_rad);
+    EXPECT_NEAR(r.tau_s, 2.0, 4.0 * sigma_tau_s);
+    EXPECT_NEAR(r.tau_sigma_s, sigma_tau_s, 0.25 * sigma_tau_s);
     EXPECT_GT(r.detected_t0_s - r.t0_s, 5.0);
   }
   ASSERT_EQ(a.transfers.size(), set.truth.size());
