@@ -178,7 +178,9 @@ std::size_t SettledEnd(const Context& c, std::size_t b, std::size_t e,
 // From the rest's settled start `pass` (the edge test's), the window
 // means of the rate in the lookback [from, pass), less the rest's mean
 // rate over [pass, e), are projected on the direction u of the largest of
-// them (its window: the peak, where the settle began). After the peak,
+// them that the decay reaches walking back from the pass (its window: the
+// peak, where the settle began; the ride before it, whose rates may be
+// far larger, is where the windows stop growing along u). After the peak,
 // where u . r stands above 6 sigma of a window mean, ln(u . r) is fitted
 // by a straight line in time, weights (u . r)^2 (its variance is
 // sigma^2 / (u . r)^2): r(t) = r_pass exp(-(t - pass) / tau). The angle
@@ -242,18 +244,39 @@ SettleFit FittedSettle(const Context& c, std::size_t from, std::size_t pass,
   fit.model_begin = pass;
   if (pass < from + 2 * c.m || e <= pass + c.m) return fit;
   const Eigen::Vector3d rest = c.sums.W(pass, e);
-  std::size_t peak = from;
+  const double sigma_win = std::sqrt(c.var_w / static_cast<double>(c.m));
+  // The peak, walking back from the pass: the first window whose rate
+  // (less the rest's) stands above 6 sigma gives the direction u; further
+  // back, while the decay lasts, the windows grow along u (u follows the
+  // largest). The walk stops where a window falls 6 sigma below the
+  // largest along u or leaves u's line by 6 sigma: there the ride ended
+  // or turned about another axis (a turn that stopped, a tilt), and the
+  // ride's own, larger rates do not count as the settle.
+  std::size_t peak = pass;
   double peak_norm = 0.0;
-  for (std::size_t k = from; k + c.m <= pass; k += c.step) {
-    const double n = (c.sums.W(k, k + c.m) - rest).norm();
-    if (n > peak_norm) {
-      peak_norm = n;
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  for (std::size_t k = pass + c.step; k >= from + c.step;) {
+    k -= c.step;
+    const Eigen::Vector3d w = c.sums.W(k, k + c.m) - rest;
+    if (peak_norm == 0.0) {
+      if (w.norm() > 6.0 * sigma_win) {
+        peak = k;
+        peak_norm = w.norm();
+        u = w / peak_norm;
+      }
+      continue;
+    }
+    const double along = u.dot(w);
+    if (along < peak_norm - 6.0 * sigma_win ||
+        (w - along * u).norm() > 6.0 * sigma_win)
+      break;
+    if (along > peak_norm) {
       peak = k;
+      peak_norm = w.norm();
+      u = w / peak_norm;
     }
   }
-  if (!(peak_norm > 0.0)) return fit;
-  const Eigen::Vector3d u = (c.sums.W(peak, peak + c.m) - rest) / peak_norm;
-  const double sigma_win = std::sqrt(c.var_w / static_cast<double>(c.m));
+  if (!(peak_norm > 0.0) || peak + c.m > pass) return fit;
   double sw = 0, st = 0, sy = 0, stt = 0, sty = 0, t_first = 0, t_last = 0;
   int points = 0;
   std::size_t k_first = pass;
@@ -682,8 +705,13 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       periods.back().settle_tau_s = fit.tau_s;
     }
     if (steady != nullptr) {
+      // From the fitted settle's model begin on, where that is earlier:
+      // the platform turns there as the first-order decay the fit tested.
       const bool joins = pending_b0 < n && pending_e0 >= b0;
-      steady->push_back(MakePeriod(samples, joins ? pending_b0 : b0, e0));
+      std::size_t from = joins ? pending_b0 : b0;
+      if (periods.back().settle_tau_s > 0.0)
+        from = std::min(from, periods.back().settle_begin);
+      steady->push_back(MakePeriod(samples, from, e0));
     }
     pending_b0 = n;
     dr = std::make_unique<DeadReckoning>(c, b, e);

@@ -141,7 +141,8 @@ ImuNoiseEstimate EstimateImuNoise(const std::vector<ImuSample>& samples,
 // (when given): for each rest the steady run of stage 1 it was cut from
 // by stage 3, with a steady piece next to it that gave no rest of its own
 // (split off by a false alarm of the change test or a short jolt: too
-// short, or still settling throughout). Between the two the platform
+// short, or still settling throughout), and from the fitted settle's
+// model begin (settle_begin) where that lies earlier. Between the two the platform
 // still settles, or may: that span
 // belongs to the ride, but a reading in it is at its station and can be
 // tied to the attitude at its own epoch (the batch's knot chain,

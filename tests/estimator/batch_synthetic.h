@@ -7,6 +7,7 @@
 #ifndef AZT_TESTS_ESTIMATOR_BATCH_SYNTHETIC_H_
 #define AZT_TESTS_ESTIMATOR_BATCH_SYNTHETIC_H_
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -46,8 +47,21 @@ struct SyntheticConfig {
   bool gyro_noise = true;
   bool accel_noise = true;
   bool ac_noise = true;
+  // A first-order settle in yaw after ride k (k = 0: into BOTTOM, 1: into
+  // TOP2): from the ride's end t_k on, yaw += A_k (1 - exp(-(t - t_k) /
+  // tau_k)), the rate jumping to A_k / tau_k (signed degrees; 0: none).
+  double settle_deg[2] = {0.0, 0.0};
+  double settle_tau_s[2] = {2.0, 2.0};
   unsigned seed = 1;
 };
+
+// The yaw the settle after ride k has added by time t (rad).
+inline double SyntheticSettleRad(const SyntheticConfig& c, int k,
+                                 double t_end_s, double t) {
+  if (c.settle_deg[k] == 0.0 || t <= t_end_s) return 0.0;
+  return DegToRad(c.settle_deg[k]) *
+         (1.0 - std::exp(-(t - t_end_s) / c.settle_tau_s[k]));
+}
 
 // Attitude of the synthetic trajectory at time t.
 inline Eigen::Matrix3d SyntheticAttitude(const SyntheticConfig& c, double t) {
@@ -62,14 +76,19 @@ inline Eigen::Matrix3d SyntheticAttitude(const SyntheticConfig& c, double t) {
   if (t <= s) return EulerToRotation(c.top);
   if (t < s + r)
     return blend(c.top, c.bottom, (t - s) / r, c.ride_roll_bump_rad);
-  if (!c.back_to_top || t <= 2 * s + r) return EulerToRotation(c.bottom);
+  // Yaw about the vertical of the navigation frame: a rotation about a
+  // fixed body axis while roll and pitch stay.
+  EulerZyx bottom = c.bottom;
+  bottom.yaw_rad += SyntheticSettleRad(c, 0, s + r, std::min(t, 2 * s + r));
+  if (!c.back_to_top || t <= 2 * s + r) return EulerToRotation(bottom);
   if (t < 2 * s + 2 * r) {
     EulerZyx top2 = c.top;
     top2.yaw_rad += 2.0 * kPi;  // keep turning the same way
-    EulerZyx from = c.bottom;
-    return blend(from, top2, (t - 2 * s - r) / r, -c.ride_roll_bump_rad);
+    return blend(bottom, top2, (t - 2 * s - r) / r, -c.ride_roll_bump_rad);
   }
-  return EulerToRotation(c.top);
+  EulerZyx top2 = c.top;
+  top2.yaw_rad += SyntheticSettleRad(c, 1, 2 * s + 2 * r, t);
+  return EulerToRotation(top2);
 }
 
 inline double SyntheticDurationS(const SyntheticConfig& c) {

@@ -44,6 +44,13 @@ azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
 # numerical derivatives, one settling set (theta, transfer sigma), the rest
 # check on the model.
 azt_test(estimator settle_model DEPS azt::estimator azt::sim)
+set_tests_properties(estimator.settle_model PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-SettleModelLong.*")
+# The settle model's sigma on the batch tests' own synthetic generator (not
+# the simulator): 40 runs, AZT_SETTLE_MC_RUNS for more; labelled long.
+add_test(NAME estimator.settle_model_long COMMAND estimator_settle_model_test
+         --gtest_filter=SettleModelLong.*)
+set_tests_properties(estimator.settle_model_long PROPERTIES LABELS long)
 
 # The longest tests first (ctest starts them in descending COST, seconds
 # measured on 2 cores).

@@ -8,7 +8,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -24,6 +26,7 @@
 #include "sim/scenario.h"
 #include "sim/simulator.h"
 #include "sim/trajectory.h"
+#include "tests/estimator/batch_synthetic.h"
 #include "tests/sim_campaign.h"
 
 namespace azt {
@@ -332,6 +335,87 @@ TEST(SettleModel, CleanRestsHaveNoSettle) {
       EXPECT_FALSE(q.settle_modelled);
     }
   }
+}
+
+
+// The settle model's sigma on data from another generator than the
+// simulator the model was built against: the batch tests' synthetic shaft
+// (tests/estimator/batch_synthetic.h: exact body increments of an attitude
+// history, 100 Hz, a cosine-blended ride that turns 200 gon and tilts)
+// with a settle after each ride whose time constant differs from run to
+// run (1.5 to 3 s) and from the simulator's 2 s, and whose ride ends in a
+// stop of its roll rate. Rests detected as in azt process (a reading in
+// the fitted decay tied to its rest); every run must give both transfers,
+// nearly every settle must be modelled, the transfers' spread must match
+// their sigma and the estimated tau's errors their sigma_tau.
+// AZT_SETTLE_MC_RUNS for the big count (docs/rests.md).
+TEST(SettleModelLong, HonestOnAnIndependentGenerator) {
+  const char* env = std::getenv("AZT_SETTLE_MC_RUNS");
+  const int runs = env != nullptr && std::atoi(env) > 0 ? std::atoi(env) : 40;
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> amplitude(0.5, 1.5), tau(1.5, 3.0);
+  std::bernoulli_distribution sign(0.5);
+  std::vector<double> err, sig, tau_z;
+  int settles = 0;
+  for (int run = 0; run < runs; ++run) {
+    test::SyntheticConfig c;
+    c.back_to_top = true;
+    c.seed = 500 + run;
+    for (int k = 0; k < 2; ++k) {
+      c.settle_deg[k] = (sign(rng) ? 1.0 : -1.0) * amplitude(rng);
+      c.settle_tau_s[k] = tau(rng);
+    }
+    CampaignData cd = test::MakeSyntheticCampaign(c);
+    const MotionDetectionOptions motion =
+        MotionOptionsForImu(MotionDetectionOptions(), cd.imu);
+    for (SetData& d : cd.sets) {
+      std::vector<StaticPeriod> steady;
+      d.static_periods =
+          DetectStaticPeriods(d.samples, d.rate_hz, motion, &steady);
+      ASSERT_EQ(d.static_periods.size(), 3u) << "run " << run;
+      for (AcObservation& a : d.ac) {
+        a.period = -1;
+        for (std::size_t p = 0; p < steady.size(); ++p) {
+          if (a.time_s >= steady[p].t0_s && a.time_s <= steady[p].t1_s)
+            a.period = static_cast<int>(p);
+        }
+      }
+    }
+    const BatchResult r = RunBatch(cd, BatchOptions());
+    ASSERT_EQ(r.transfers.size(), 2u) << "run " << run;
+    const double truth[2] = {GonToRad(c.o_bottom_gon - c.o_top_gon),
+                             GonToRad(c.o_top_gon - c.o_bottom_gon)};
+    for (int k = 0; k < 2; ++k) {
+      err.push_back(RadToMgon(AngleDifferenceRad(
+          r.transfers[k].orientation_offset_rad, truth[k])));
+      sig.push_back(RadToMgon(r.transfers[k].sigma_rad));
+    }
+    for (const RestSettle& s : r.settles) {
+      ++settles;
+      const double tau_true = c.settle_tau_s[s.period - 1];
+      tau_z.push_back((s.tau_s - tau_true) / s.tau_sigma_s);
+    }
+  }
+  // Nearly every settle modelled (300 runs: 597 of 600; where the fit
+  // fails the ride carries the settle, honestly).
+  EXPECT_GE(settles, 0.95 * 2 * runs);
+  const int n = static_cast<int>(err.size());
+  double mean = 0.0, sd = 0.0, pred = 0.0, z2 = 0.0;
+  for (double e : err) mean += e / n;
+  for (double e : err) sd += (e - mean) * (e - mean) / (n - 1);
+  sd = std::sqrt(sd);
+  for (double s : sig) pred += s / n;
+  for (double z : tau_z) z2 += z * z / static_cast<double>(tau_z.size());
+  std::printf("independent generator, %d runs: %d transfers, mean %.3f SD "
+              "%.3f mgon, mean sigma %.3f (SD/sigma %.3f); %zu settles, "
+              "mean ((tau - true) / sigma_tau)^2 %.3f\n",
+              runs, n, mean, sd, pred, sd / pred, tau_z.size(), z2);
+  EXPECT_LT(std::abs(mean), 4.0 * sd / std::sqrt(n));
+  // The sample SD's relative SD is 1 / sqrt(2 (n - 1)); 3.3 of those.
+  const double band = 3.3 / std::sqrt(2.0 * (n - 1));
+  EXPECT_NEAR(sd / pred, 1.0, band);
+  // The mean of m squared z-scores: 1 +- 3.3 sqrt(2 / m).
+  EXPECT_NEAR(z2, 1.0, 3.3 * std::sqrt(2.0 / tau_z.size()));
 }
 
 }  // namespace
