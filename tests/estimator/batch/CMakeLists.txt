@@ -43,13 +43,18 @@ azt_test(estimator knot_chain DEPS azt::estimator azt::sim)
 # The settle modelled in the batch (docs/rests.md): factors against
 # numerical derivatives, one settling set (theta, transfer sigma), the rest
 # check on the model.
+# The factors and the clean rests run everywhere; the adjustments of a
+# whole settling set (a second here, 100 s under the sanitizers, whose
+# settle path the knot chain tests cover) and the settle model's sigma on
+# the batch tests' own synthetic generator (not the simulator: 40 runs,
+# AZT_SETTLE_MC_RUNS for more) in the optimised build, labelled long.
 azt_test(estimator settle_model DEPS azt::estimator azt::sim)
+set(settle_model_long_tests
+    "SettleModelLong.*:SettleModel.RecoversTheSettleAndShrinksTheTransferSigma:SettleModel.RestCheckRunsOnTheModel")
 set_tests_properties(estimator.settle_model PROPERTIES
-  ENVIRONMENT "GTEST_FILTER=-SettleModelLong.*")
-# The settle model's sigma on the batch tests' own synthetic generator (not
-# the simulator): 40 runs, AZT_SETTLE_MC_RUNS for more; labelled long.
+  ENVIRONMENT "GTEST_FILTER=-${settle_model_long_tests}")
 add_test(NAME estimator.settle_model_long COMMAND estimator_settle_model_test
-         --gtest_filter=SettleModelLong.*)
+         --gtest_filter=${settle_model_long_tests})
 set_tests_properties(estimator.settle_model_long PROPERTIES LABELS long)
 
 # The longest tests first (ctest starts them in descending COST, seconds
