@@ -192,14 +192,12 @@ std::size_t SettledEnd(const Context& c, std::size_t b, std::size_t e,
 // cancels from the margin, M = (tau / 2) ln(2 R^2 / (N_g^2 tau))).
 // Returns the new start (>= pass), or pass when there is no first-order
 // decay to fit: fewer than kMinFitSpanS of windows above 6 sigma, a fit
-// rejected by its chi-square at alpha_settle, tau outside [kMinTauS,
-// kMaxTauS], or a decay seen over less than two time constants (the
+// rejected by its chi-square at alpha_settle, tau outside [kSettleMinTauS,
+// kSettleMaxTauS], or a decay seen over less than two time constants (the
 // smoothed end of a ride's turn; on the bundled clean scenarios nothing
 // moves).
 constexpr double kLookbackS = 20.0;
 constexpr double kMinFitSpanS = 1.0;
-constexpr double kMinTauS = 0.2;
-constexpr double kMaxTauS = 20.0;
 
 // The fitted settle, for the batch's settle model (StaticPeriod::settle_*).
 struct SettleFit {
@@ -328,7 +326,7 @@ SettleFit FittedSettle(const Context& c, std::size_t from, std::size_t pass,
     return fit;
   }
   const double tau_s = -1.0 / slope;
-  if (tau_s < kMinTauS || tau_s > kMaxTauS) return fit;
+  if (tau_s < kSettleMinTauS || tau_s > kSettleMaxTauS) return fit;
   // Seen over two time constants at least (the rate falling by e^2 = 7.4
   // within the fit): the smoothed end of a ride's turn is no settle.
   if (t_last - t_first < 2.0 * tau_s) return fit;

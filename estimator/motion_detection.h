@@ -64,6 +64,12 @@
 
 namespace azt {
 
+// The time constants a fitted settle may have (s): the detection fits
+// within them, the batch estimates within them (shorter is a step of the
+// angle, longer a drift, neither a settle).
+constexpr double kSettleMinTauS = 0.2;
+constexpr double kSettleMaxTauS = 20.0;
+
 struct MotionDetectionOptions {
   // The options with the noise and bias bounds of a campaign's imu (ARW,
 // accelerometer noise when given; bounds: bias offset + 3 x bias

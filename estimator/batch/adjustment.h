@@ -39,6 +39,7 @@
 #include "estimator/batch/parameters.h"
 #include "estimator/batch/preintegration.h"
 #include "estimator/batch/problem.h"
+#include "estimator/motion_detection.h"
 #include "models/rotation.h"
 
 namespace azt {
@@ -172,12 +173,12 @@ struct Adjustment {
 // Sigmas beyond which an estimate carries no information: an angle known to
 // worse than 0.5 rad (32 gon), a scale factor to worse than 1 %, a bias to
 // worse than 1e-3 rad/s (206 deg/h, beyond any FOG's switch-on range), a
-// settle's time constant to worse than 20 s (the longest the detection
-// fits).
+// settle's time constant to worse than the longest one it may have
+// (motion_detection.h).
 constexpr double kMeaningfulAngleSigmaRad = 0.5;
 constexpr double kMeaningfulScaleSigma = 0.01;
 constexpr double kMeaningfulBiasSigmaRadPerS = 1e-3;
-constexpr double kMeaningfulSettleTauSigmaS = 20.0;
+constexpr double kMeaningfulSettleTauSigmaS = kSettleMaxTauS;
 
 // Thrown by Solve when the normal matrix is rank-deficient.
 struct RankDeficiency {

@@ -322,7 +322,8 @@ BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
     m << "settle model: set " << r.set << ", rest " << r.period + 1
       << " begins at t = " << r.t0_s << " s (" << r.detected_t0_s - r.t0_s
       << " s before the detected start), tau " << r.tau_s << " +- "
-      << r.tau_sigma_s << " s, settle angle " << RadToMgon(r.theta_b_rad.norm()) << " mgon";
+      << r.tau_sigma_s << " s, settle angle "
+      << RadToMgon(r.theta_b_rad.norm()) << " mgon";
     res.messages.push_back(m.str());
   }
   for (const KnotMove& k : moves) {

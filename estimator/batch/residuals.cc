@@ -15,6 +15,7 @@
 #include "estimator/batch/factors/so3_manifold.h"
 #include "estimator/batch/factors/static_accel_factor.h"
 #include "estimator/batch/settle.h"
+#include "estimator/motion_detection.h"
 #include "io/errors.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
@@ -231,9 +232,8 @@ void AddSetBlocks(BlockAdder* add, SetBlocks* sbp) {
              "settle_tau_" + sn + "#" + std::to_string(p + 1), true, false,
              nullptr, si,
              Tag(ParameterKind::kSettleTau, si, static_cast<int>(p)));
-    // tau within the range the detection fits (a step in theta, tau -> 0,
-    // or a drift, tau -> infinity, is no settle).
-    add->Bound(&sb.settle_tau_s[block], 0, kSettleTauMinS, kSettleTauMaxS);
+    // tau within the range the detection fits (motion_detection.h).
+    add->Bound(&sb.settle_tau_s[block], 0, kSettleMinTauS, kSettleMaxTauS);
   }
 }
 

@@ -40,10 +40,6 @@ namespace detail {
 // ride that leaves it then starts from the rest's attitude).
 constexpr double kSettleGoneG = 1e-6;
 
-// The range of tau in the adjustment: the one the detection fits
-// (motion_detection.cc, kMinTauS, kMaxTauS).
-constexpr double kSettleTauMinS = 0.2;
-constexpr double kSettleTauMaxS = 20.0;
 
 // The rests whose settle the batch models: a fitted settle (tau > 0)
 // whose start lies after the previous rest's end, no knot-chain move at

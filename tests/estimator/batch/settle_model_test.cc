@@ -6,6 +6,7 @@
 // and the rest check on the new model both ways.
 #include <ceres/numeric_diff_cost_function.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -102,18 +103,18 @@ struct SettleChunk {
                    Eigen::Vector3d::Zero());
   double s_a = 0.5, s_b = 1.5;
   double g_a = std::exp(-0.5 / 2.0), g_b = std::exp(-1.5 / 2.0);
+  // q_rest as raw x y z w.
+  std::array<double, 4> q_raw{q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
 };
 
 TEST(SettleModel, FactorJacobiansMatchNumerical) {
-  const SettleChunk k;
+  SettleChunk k;
   const Eigen::Vector3d& omega_ie_n = k.omega_ie_n;
-  const Eigen::Quaterniond& q_rest = k.q_rest;
-  const Eigen::Vector3d& theta_b = k.theta_b;
   const PreintegratedRotation& pre = k.pre;
   const double s_a = k.s_a, s_b = k.s_b;
-  double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
+  double* q = k.q_raw.data();
   double q_k[4] = {0.01, 0.02, 0.6, 0.8};
-  double th[3] = {theta_b.x() * 1.1, theta_b.y(), theta_b.z() * 0.9};
+  double th[3] = {k.theta_b.x() * 1.1, k.theta_b.y(), k.theta_b.z() * 0.9};
   double tau = 2.3;  // off the true 2 s: the derivative in tau is not 0
   // Ridders' default first step, 1 % of tau, is too long for the
   // extrapolation to reach 1e-6 in tau (8e-5 left; a central difference
@@ -174,17 +175,14 @@ TEST(SettleModel, StaticResidualVanishesOnTheModelsOwnRate) {
   // at the true theta, one of ~ the settle's turn over the chunk (in
   // units of a 1e-7 rad sigma) when the model is left out.
   const SettleChunk k;
-  const Eigen::Vector3d& omega_ie_n = k.omega_ie_n;
-  const Eigen::Quaterniond& q_rest = k.q_rest;
   const Eigen::Vector3d& theta_b = k.theta_b;
-  const PreintegratedRotation& pre = k.pre;
   const double g_a = k.g_a, g_b = k.g_b;
-  const double q[4] = {q_rest.x(), q_rest.y(), q_rest.z(), q_rest.w()};
+  const double* q = k.q_raw.data();
   const double zero[3] = {0, 0, 0};
   const double th[3] = {theta_b.x(), theta_b.y(), theta_b.z()};
   const double tau = 2.0;
   double r[3];
-  const GyroSettleStaticFactor f(&pre, omega_ie_n, 1e-7, k.s_a, k.s_b);
+  const GyroSettleStaticFactor f(&k.pre, k.omega_ie_n, 1e-7, k.s_a, k.s_b);
   ASSERT_TRUE(f(q, th, &tau, zero, zero, r));
   EXPECT_LT(Eigen::Vector3d(r[0], r[1], r[2]).norm(), 0.02);
   // A wrong tau leaves the share of the turn it misplaces: g_a - g_b at
