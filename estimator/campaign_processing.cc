@@ -14,6 +14,7 @@
 #include "io/file_kind.h"
 #include "io/kvh_binary.h"
 #include "io/kvh_csv.h"
+#include "io/parallel.h"
 #include "io/text_format.h"
 #include "models/angle.h"
 
@@ -681,19 +682,22 @@ LoadedCampaign LoadCampaignData(const Campaign& c,
                 x.reason;
     out.findings.push_back(f);
   }
-  for (const SetSpec& spec : c.sets) {
-    if (spec.excluded) continue;
-    LoadedSet ls;
+  // The sets, each read and checked whole on one of two threads.
+  std::vector<const SetSpec*> specs;
+  for (const SetSpec& spec : c.sets)
+    if (!spec.excluded) specs.push_back(&spec);
+  out.sets.resize(specs.size());
+  ForEachIndex(specs.size(), [&](std::size_t i) {
+    LoadedSet& ls = out.sets[i];
     try {
-      LoadSet(c, spec, options, &ls);
+      LoadSet(c, *specs[i], options, &ls);
     } catch (const InputError& e) {
       ls.ok = false;
       ls.error = e.what();
       ls.data = SetData();
-      ls.data.name = spec.name;
+      ls.data.name = specs[i]->name;
     }
-    out.sets.push_back(std::move(ls));
-  }
+  });
   return out;
 }
 
@@ -732,9 +736,8 @@ ProcessResult RunMethod(const LoadedCampaign& loaded,
     bo.bias_drift = *loaded.campaign_bias_drift;
   }
   bo.variance_components |= loaded.campaign_variance_components;
-  auto batch_result =
-      std::make_shared<batch::BatchResult>(batch::RunBatch(*data, bo));
-  ApplyKnotMoves(batch_result->knots, data);
+  auto batch_result = std::make_shared<batch::BatchResult>(
+      batch::RunBatchOnRestsMoved(data, bo));
   ApplySettles(batch_result->settles, data);
   processed = batch::BatchToProcessResult(*data, *batch_result);
   AddKnotFindings(*data, batch_result->knots, &processed.findings);

@@ -4,6 +4,11 @@
 #include <fstream>
 #include <vector>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
+
 #include "io/errors.h"
 
 namespace azt {
@@ -28,14 +33,97 @@ inline std::uint32_t RotR(std::uint32_t x, int n) {
   return (x >> n) | (x << (32 - n));
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define AZT_SHA256_X86 1
+
+// The compression of `count` blocks with the SHA extensions (Intel SDM,
+// SHA256RNDS2 / SHA256MSG1 / SHA256MSG2). The instructions keep the
+// working variables as two vectors, lanes from low to high (F, E, B, A)
+// and (H, G, D, C); each SHA256RNDS2 does two rounds and returns the new
+// (F, E, B, A), the old one becoming (H, G, D, C).
+__attribute__((target("sha,sse4.1,ssse3"))) void ShaExtensionBlocks(
+    std::uint32_t* h, const std::uint8_t* p, std::size_t count) {
+  // h[0..3] = (a, b, c, d), h[4..7] = (e, f, g, h) in lanes 0..3.
+  const __m128i abcd = _mm_loadu_si128(reinterpret_cast<const __m128i*>(h));
+  const __m128i efgh = _mm_loadu_si128(reinterpret_cast<const __m128i*>(h + 4));
+  const __m128i badc = _mm_shuffle_epi32(abcd, 0xB1);
+  const __m128i hgfe = _mm_shuffle_epi32(efgh, 0x1B);
+  __m128i feba = _mm_alignr_epi8(badc, hgfe, 8);
+  __m128i hgdc = _mm_blend_epi16(hgfe, badc, 0xF0);
+  // Each 32-bit word of the message is big-endian.
+  const __m128i swap =
+      _mm_set_epi64x(0x0c0d0e0f08090a0bLL, 0x0405060700010203LL);
+  for (; count > 0; --count, p += 64) {
+    const __m128i feba_in = feba, hgdc_in = hgdc;
+    __m128i w[4];  // w[g % 4]: message words 4g .. 4g + 3
+    for (int g = 0; g < 16; ++g) {
+      __m128i& m = w[g % 4];
+      if (g < 4) {
+        m = _mm_shuffle_epi8(
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * g)),
+            swap);
+      } else {
+        // W[t] = s1(W[t-2]) + W[t-7] + s0(W[t-15]) + W[t-16]: MSG1 adds
+        // s0 to W[t-16], W[t-7] is taken from words 4g-8 .. 4g-1, MSG2
+        // adds s1 of the new words' predecessors.
+        const __m128i& w4 = w[(g + 1) % 4];  // words 4g-12 .. 4g-9
+        const __m128i& w8 = w[(g + 2) % 4];  // words 4g-8 .. 4g-5
+        const __m128i& w12 = w[(g + 3) % 4];  // words 4g-4 .. 4g-1
+        m = _mm_sha256msg2_epu32(
+            _mm_add_epi32(_mm_sha256msg1_epu32(m, w4),
+                          _mm_alignr_epi8(w12, w8, 4)),
+            w12);
+      }
+      __m128i wk = _mm_add_epi32(
+          m, _mm_loadu_si128(reinterpret_cast<const __m128i*>(kRound + 4 * g)));
+      hgdc = _mm_sha256rnds2_epu32(hgdc, feba, wk);
+      wk = _mm_shuffle_epi32(wk, 0x0E);
+      feba = _mm_sha256rnds2_epu32(feba, hgdc, wk);
+    }
+    feba = _mm_add_epi32(feba, feba_in);
+    hgdc = _mm_add_epi32(hgdc, hgdc_in);
+  }
+  const __m128i abef = _mm_shuffle_epi32(feba, 0x1B);
+  const __m128i ghcd = _mm_shuffle_epi32(hgdc, 0xB1);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(h),
+                   _mm_blend_epi16(abef, ghcd, 0xF0));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(h + 4),
+                   _mm_alignr_epi8(ghcd, abef, 8));
+}
+#endif
+
 }  // namespace
 
-Sha256::Sha256()
-    // FIPS 180-4, 5.3.3: the fractional parts of the square roots of the
-    // first 8 primes.
-    : h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f,
+bool Sha256::ProcessorHasShaExtensions() {
+#ifdef AZT_SHA256_X86
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return false;
+  const bool ssse3 = (c >> 9) & 1u, sse41 = (c >> 19) & 1u;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  const bool sha = (b >> 29) & 1u;
+  return ssse3 && sse41 && sha;
+#else
+  return false;
+#endif
+}
+
+Sha256::Sha256(bool use_sha_extensions)
+    : sha_extensions_(use_sha_extensions && ProcessorHasShaExtensions()),
+      // FIPS 180-4, 5.3.3: the fractional parts of the square roots of the
+      // first 8 primes.
+      h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f,
          0x9b05688c, 0x1f83d9ab, 0x5be0cd19},
       buffer_{} {}
+
+void Sha256::Blocks(const std::uint8_t* blocks, std::size_t count) {
+#ifdef AZT_SHA256_X86
+  if (sha_extensions_) {
+    ShaExtensionBlocks(h_.data(), blocks, count);
+    return;
+  }
+#endif
+  for (; count > 0; --count, blocks += 64) Block(blocks);
+}
 
 void Sha256::Block(const std::uint8_t* p) {
   std::uint32_t w[64];
@@ -87,14 +175,13 @@ void Sha256::Update(const void* data, std::size_t size) {
       --size;
     }
     if (buffered_ < 64) return;
-    Block(buffer_.data());
+    Blocks(buffer_.data(), 1);
     buffered_ = 0;
   }
-  while (size >= 64) {
-    Block(p);
-    p += 64;
-    size -= 64;
-  }
+  const std::size_t whole = size / 64;
+  Blocks(p, whole);
+  p += 64 * whole;
+  size -= 64 * whole;
   for (; size > 0; --size) buffer_[buffered_++] = *p++;
 }
 

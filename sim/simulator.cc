@@ -3,10 +3,8 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <iterator>
 #include <map>
@@ -14,11 +12,11 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <system_error>
-#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/errors.h"
 #include "io/log_writer.h"
+#include "io/parallel.h"
 #include "io/text_format.h"
 #include "models/ac_observation.h"
 #include "models/angle.h"
@@ -523,29 +521,11 @@ SimulationResult Simulate(const Scenario& scenario,
   // up to two threads, each set whole on one, and are gathered in set
   // order, so that results and bytes are those of one thread.
   std::vector<SetOutput> outputs(static_cast<std::size_t>(num_sets));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(num_sets));
-  std::atomic<int> next_set{0};
   SetProgress progress(options.progress, total);
-  auto work = [&]() {
-    for (int i = next_set++; i < num_sets; i = next_set++) {
-      try {
-        outputs[static_cast<std::size_t>(i)] =
-            SimulateSet(s, options, r.seed, i, n, gross, &progress);
-      } catch (...) {
-        errors[static_cast<std::size_t>(i)] = std::current_exception();
-      }
-    }
-  };
-  const int threads = std::min(
-      num_sets, std::max(1, std::min(2, static_cast<int>(
-                                            std::thread::hardware_concurrency()))));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);  // the first set's error, as in order
-  }
+  ForEachIndex(outputs.size(), [&](std::size_t i) {
+    outputs[i] = SimulateSet(s, options, r.seed, static_cast<int>(i), n,
+                             gross, &progress);
+  });
   for (SetOutput& o : outputs) {
     r.transfers.insert(r.transfers.end(), o.transfers.begin(),
                        o.transfers.end());

@@ -28,6 +28,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <future>
 #include <map>
 #include <memory>
 #include <set>
@@ -91,7 +92,24 @@ struct Spec {
     return it == ac_variance_factor.end() ? 1.0 : std::sqrt(it->second);
   }
   double ImuSigmaScale() const { return std::sqrt(imu_variance_factor); }
+  // A field added here is compared in SameAdjustment.
 };
+
+// Whether two specs define the same adjustment (every field equal).
+inline bool SameAdjustment(const Spec& a, const Spec& b) {
+  return a.sets == b.sets && a.per_occupation == b.per_occupation &&
+         a.gauges == b.gauges && a.estimate_delta == b.estimate_delta &&
+         a.estimate_epsilon == b.estimate_epsilon &&
+         a.delta0_rad == b.delta0_rad && a.epsilon0_rad == b.epsilon0_rad &&
+         a.delta_prior_sigma_rad == b.delta_prior_sigma_rad &&
+         a.epsilon_prior_sigma_rad == b.epsilon_prior_sigma_rad &&
+         a.estimate_scale == b.estimate_scale && a.scale0 == b.scale0 &&
+         a.scale_prior_sigma == b.scale_prior_sigma &&
+         a.scale_fixed == b.scale_fixed && a.prior == b.prior &&
+         a.excluded == b.excluded &&
+         a.imu_variance_factor == b.imu_variance_factor &&
+         a.ac_variance_factor == b.ac_variance_factor;
+}
 
 struct SetBlocks {
   int set_index = -1;
@@ -261,15 +279,27 @@ std::map<std::string, double> RunJointModelTests(const CampaignData& c,
                                                  const Spec& joint,
                                                  const Adjustment& adj,
                                                  BatchResult* res);
-// One adjustment of all sets with one orientation per occupation (no
-// station ties, one occupation held as the gauge) and the calibration
-// treated as in the joint adjustment: the per-ride transfers
-// o_end - o_start and their full covariance (cross-set correlations
-// through the shared calibration included).
+// The per-ride adjustment: all sets with one orientation per occupation
+// (no station ties, one occupation held as the gauge) and the calibration
+// treated as in the joint adjustment `joint`, solved; with the spec it
+// solved and its observability messages.
+struct PerRideSolve {
+  Spec spec;
+  std::unique_ptr<Adjustment> adjustment;
+  std::vector<std::string> messages;
+};
+PerRideSolve SolvePerRide(const CampaignData& c, const BatchOptions& opt,
+                          const Spec& joint);
+// The per-ride transfers o_end - o_start and their full covariance
+// (cross-set correlations through the shared calibration included) from
+// the per-ride adjustment of the final joint spec. `early`, when valid,
+// is that adjustment solved beforehand (on another thread) from the spec
+// the joint adjustment started with: used when the two specs are the
+// same, else solved again; either way the same bits.
 void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
-                      const Spec& joint, const Adjustment& adj,
+                      const Spec& joint,
                       const std::map<std::string, double>& per_group,
-                      BatchResult* res);
+                      std::future<PerRideSolve>* early, BatchResult* res);
 
 }  // namespace detail
 }  // namespace batch

@@ -5,7 +5,10 @@
 #include "estimator/batch/problem.h"
 
 #include <chrono>
+#include <functional>
+#include <future>
 #include <sstream>
+#include <thread>
 
 #include "estimator/batch/adjustment.h"
 #include "estimator/batch/factors/bias_drift_factor.h"
@@ -210,6 +213,18 @@ BatchResult RunBatchOnRests(const CampaignData& c, const BatchOptions& opt) {
   for (const InconsistentOccupation& io : res.inconsistent_occupations)
     for (int k : io.excluded) joint.excluded.insert({io.set_index, k});
 
+  // The per-ride adjustment needs the joint one's spec, not its solution:
+  // on a second core it is solved beside the joint adjustment from the
+  // spec that one starts with, and again after it only where data
+  // snooping or the variance components changed that spec (two
+  // adjustments in memory at once).
+  std::future<detail::PerRideSolve> early;
+  if (opt.per_ride_transfers && opt.per_ride_beside_joint &&
+      std::thread::hardware_concurrency() >= 2) {
+    early = std::async(std::launch::async, detail::SolvePerRide, std::cref(c),
+                       std::cref(opt), joint);
+  }
+
   // Joint adjustment with iterative data snooping.
   for (const auto& s : c.sets) res.ac_readings += static_cast<int>(s.ac.size());
   const double k_crit = NormalQuantile(1.0 - 0.5 * opt.alpha0_snooping);
@@ -225,7 +240,7 @@ BatchResult RunBatchOnRests(const CampaignData& c, const BatchOptions& opt) {
   const std::map<std::string, double> per_group =
       detail::RunJointModelTests(c, opt, joint, *adj, &res);
   if (opt.per_ride_transfers)
-    detail::PerRideTransfers(c, opt, joint, *adj, per_group, &res);
+    detail::PerRideTransfers(c, opt, joint, per_group, &early, &res);
   res.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start)
           .count();
@@ -293,27 +308,30 @@ double BiasDriftSegmentS(const ImuErrorModel& imu, const BatchOptions& opt) {
 
 BatchResult RunBatch(const CampaignData& c, const BatchOptions& opt) {
   if (!opt.knot_chain && !opt.settle_model) return RunBatchOnRests(c, opt);
+  CampaignData knotted = c;
+  return RunBatchOnRestsMoved(&knotted, opt);
+}
+
+BatchResult RunBatchOnRestsMoved(CampaignData* c, const BatchOptions& opt) {
   // The knot chain (docs/rests.md): the rest check's chunk test on the
   // rests' edges. Its statistic is that of the static gyro residuals
   // (rate - bias - earth rate, chunk against the rest of the rest: bias
   // and earth rate cancel), so it does not depend on the solve and the
   // adjustment is solved once, on the shortened rests.
-  CampaignData knotted = c;
   std::vector<KnotMove> moves;
   if (opt.knot_chain) {
     RestCheckOptions edge;
     edge.alpha = opt.knot_chain_alpha;
     edge.chunk_s = opt.static_chunk_s;
     moves = MoveTurningEdges(
-        &knotted, MotionOptionsForImu(MotionDetectionOptions(), c.imu), edge);
+        c, MotionOptionsForImu(MotionDetectionOptions(), c->imu), edge);
   }
   // The settle model (settle.h): the rests with a fitted settle begin at
   // its start (after the knot chain, which tests the detected rests).
   const std::vector<RestSettle> planned =
-      opt.settle_model ? detail::PlanSettles(moves, &knotted)
+      opt.settle_model ? detail::PlanSettles(moves, c)
                        : std::vector<RestSettle>();
-  BatchResult res =
-      RunBatchOnRests(moves.empty() && planned.empty() ? c : knotted, opt);
+  BatchResult res = RunBatchOnRests(*c, opt);
   for (RestSettle& r : res.settles) {
     for (const RestSettle& p : planned)
       if (p.set_index == r.set_index && p.period == r.period)

@@ -189,6 +189,10 @@ struct BatchOptions {
   bool snooping_full_resolve = false;
   double huber_ac_k = 0.0;  // > 0: Huber loss on AC residuals (units of sigma)
   bool per_ride_transfers = true;
+  // The per-ride adjustment solved on a second thread beside the joint
+  // one (where the machine has two hardware threads); the same results
+  // either way, two adjustments in memory at once.
+  bool per_ride_beside_joint = true;
   double reintegrate_threshold_rad = 1e-6;
   double rank_tolerance = 1e-11;
   int max_iterations = 100;
@@ -363,6 +367,12 @@ double BiasDriftSegmentS(const ImuErrorModel& imu, const BatchOptions& options);
 // per-ride transfers. Throws InputError (file = campaign name) for input
 // the adjustment cannot use or parameters it cannot determine.
 BatchResult RunBatch(const CampaignData& campaign, const BatchOptions& options);
+// The same on *campaign itself, which keeps the rests as the adjustment
+// used them: the knot chain's moves and the settles' planned begins
+// applied (ApplySettles adds the estimated tau and angle). Saves RunBatch's
+// copy of the samples.
+BatchResult RunBatchOnRestsMoved(CampaignData* campaign,
+                                 const BatchOptions& options);
 
 }  // namespace batch
 }  // namespace azt

@@ -253,10 +253,18 @@ std::map<std::string, double> RunJointModelTests(const CampaignData& c,
   return per_group;
 }
 
+PerRideSolve SolvePerRide(const CampaignData& c, const BatchOptions& opt,
+                          const Spec& joint) {
+  PerRideSolve out;
+  out.spec = PerOccupationSpec(c, joint);
+  SolveWithPolicy(c, opt, out.spec, &out.adjustment, &out.messages);
+  return out;
+}
+
 void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
-                      const Spec& joint, const Adjustment& /*adj*/,
+                      const Spec& joint,
                       const std::map<std::string, double>& per_group,
-                      BatchResult* res) {
+                      std::future<PerRideSolve>* early, BatchResult* res) {
   std::vector<std::vector<std::pair<int, std::string>>> occ(c.sets.size());
   int nt = 0;
   for (int si = 0; si < static_cast<int>(c.sets.size()); ++si) {
@@ -265,9 +273,16 @@ void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
   }
   res->transfer_covariance.matrix = Eigen::MatrixXd::Zero(nt, nt);
   if (nt == 0) return;
-  std::unique_ptr<Adjustment> a1;
-  std::vector<std::string> msg;
-  SolveWithPolicy(c, opt, PerOccupationSpec(c, joint), &a1, &msg);
+  PerRideSolve solved;
+  if (early != nullptr && early->valid()) {
+    solved = early->get();  // rethrows what the solve threw
+    if (!SameAdjustment(solved.spec, PerOccupationSpec(c, joint)))
+      solved = SolvePerRide(c, opt, joint);
+  } else {
+    solved = SolvePerRide(c, opt, joint);
+  }
+  const std::unique_ptr<Adjustment>& a1 = solved.adjustment;
+  const std::vector<std::string>& msg = solved.messages;
   for (const std::string& m : msg) {
     const std::string line = "per-ride transfers: " + m;
     if (std::find(res->messages.begin(), res->messages.end(), line) ==

@@ -11,6 +11,7 @@
 #include "estimator/combination_tests.h"
 #include "estimator/euler/euler_integration.h"
 #include "estimator/pipeline.h"
+#include "io/parallel.h"
 #include "io/text_format.h"
 #include "models/angle.h"
 #include "models/conventions.h"
@@ -242,23 +243,28 @@ ProcessResult BatchToProcessResult(const CampaignData& data,
                                    const BatchResult& r) {
   ProcessResult p;
   p.method = Method::kBatch;
+  // The heading tracks integrate every sample: the sets on two threads.
+  std::vector<SetResult> tracked(data.sets.size());
+  ForEachIndex(tracked.size(), [&](std::size_t si) {
+    if (si < r.sets.size())
+      AlignmentAndTrack(data, data.sets[si], r.sets[si], &tracked[si]);
+  });
   std::size_t first_transfer = 0;
   for (std::size_t si = 0; si < data.sets.size(); ++si) {
     const SetData& s = data.sets[si];
-    SetResult sr;
+    SetResult& sr = tracked[si];
     sr.name = s.name;
     sr.ok = true;
     sr.rate_hz = s.rate_hz;
     sr.samples = s.samples.size();
     sr.static_periods = StaticPeriodReports(s);
-    if (si < r.sets.size()) AlignmentAndTrack(data, s, r.sets[si], &sr);
     const std::size_t end = SetTransfers(s, r, si, first_transfer, &sr);
     SetLoops(s, r, first_transfer, end, &sr);
     first_transfer = end;
     p.transfers.insert(p.transfers.end(), sr.transfers.begin(),
                        sr.transfers.end());
     p.loops.insert(p.loops.end(), sr.loops.begin(), sr.loops.end());
-    p.sets.push_back(sr);
+    p.sets.push_back(std::move(sr));
   }
   for (const StationEstimate& e : r.stations) {
     StationResult st;

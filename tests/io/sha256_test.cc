@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -40,6 +42,40 @@ TEST(Sha256, PaddingLengthsAroundOneBlock) {
             "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
   EXPECT_EQ(Sha256Hex(std::string(64, 'a')),
             "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
+}
+
+TEST(Sha256, ShaExtensionsGiveThePortableDigest) {
+  if (!Sha256::ProcessorHasShaExtensions()) {
+    GTEST_SKIP() << "this processor has no SHA extensions; the portable "
+                    "code is the one in use";
+  }
+  // Lengths across block and padding boundaries and many blocks at once,
+  // bytes of every value, fed whole and in uneven pieces.
+  std::string bytes(70000, '\0');
+  std::uint32_t x = 12345;
+  for (char& b : bytes) {
+    x = x * 1664525u + 1013904223u;
+    b = static_cast<char>(x >> 24);
+  }
+  for (std::size_t n : {0u, 1u, 55u, 56u, 63u, 64u, 65u, 127u, 128u, 129u,
+                        1000u, 4096u, 65537u, 70000u}) {
+    Sha256 portable(false), fast(true);
+    portable.Update(bytes.data(), n);
+    std::size_t at = 0;
+    for (std::size_t piece = 1; at < n; piece = piece * 3 + 1) {
+      const std::size_t k = std::min(piece, n - at);
+      fast.Update(bytes.data() + at, k);
+      at += k;
+    }
+    EXPECT_EQ(fast.HexDigest(), portable.HexDigest()) << n << " bytes";
+  }
+}
+
+TEST(Sha256, PortableCodeOnTheFipsExample) {
+  Sha256 h(false);
+  h.Update("abc", 3);
+  EXPECT_EQ(h.HexDigest(),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 TEST(Sha256, FileDigestAndSize) {

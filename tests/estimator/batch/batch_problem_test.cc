@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "estimator/batch/problem.h"
 #include "io/errors.h"
@@ -147,6 +148,52 @@ TEST(BatchProblem, GrossErrorIsFlaggedBySnooping) {
   double max_w = 0.0;
   for (const auto& d : r2.ac) max_w = std::max(max_w, std::abs(d.w));
   EXPECT_GT(max_w, 3.29);
+}
+
+// The per-ride adjustment solved on a second thread beside the joint one
+// gives the bits of the sequential run: on clean data (the early solve is
+// used), with a gross error that data snooping removes and with variance
+// components (the joint spec changes: solved again).
+TEST(BatchProblem, PerRideBesideJointGivesTheSequentialBits) {
+  if (std::thread::hardware_concurrency() < 2)
+    GTEST_SKIP() << "one hardware thread: the per-ride solve runs after the "
+                    "joint one either way";
+  SyntheticConfig c;
+  c.seed = 5;
+  c.back_to_top = true;
+  CampaignData clean = MakeSyntheticCampaign(c, 3);
+  CampaignData gross = clean;
+  gross.sets[1].ac[5].hz_rad += MgonToRad(15.0);
+  BatchOptions components;
+  components.variance_components = true;
+  const struct {
+    const char* name;
+    const CampaignData* data;
+    BatchOptions options;
+    std::size_t outliers;
+  } cases[] = {{"clean", &clean, BatchOptions(), 0},
+               {"gross error", &gross, BatchOptions(), 1},
+               {"variance components", &clean, components, 0}};
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.name);
+    BatchOptions beside = k.options, after = k.options;
+    beside.per_ride_beside_joint = true;
+    after.per_ride_beside_joint = false;
+    const BatchResult a = RunBatch(*k.data, beside);
+    const BatchResult b = RunBatch(*k.data, after);
+    EXPECT_EQ(a.outliers.size(), k.outliers);
+    ASSERT_EQ(a.transfers.size(), 6u);
+    ASSERT_EQ(a.transfers.size(), b.transfers.size());
+    for (std::size_t t = 0; t < a.transfers.size(); ++t) {
+      EXPECT_EQ(a.transfers[t].orientation_offset_rad,
+                b.transfers[t].orientation_offset_rad);
+      EXPECT_EQ(a.transfers[t].sigma_rad, b.transfers[t].sigma_rad);
+      EXPECT_EQ(a.transfers[t].sigma_rescaled_rad,
+                b.transfers[t].sigma_rescaled_rad);
+    }
+    EXPECT_TRUE(a.transfer_covariance.matrix == b.transfer_covariance.matrix);
+    EXPECT_EQ(a.messages, b.messages);
+  }
 }
 
 // The removal of a flagged reading by the rank-one update of the linearised
