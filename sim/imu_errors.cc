@@ -39,29 +39,7 @@ NormalRng::NormalRng(std::uint64_t seed, std::uint32_t a, std::uint32_t b,
                     b,
                     c,
                     d};
-  engine_.seed(seq);
-}
-
-double NormalRng::Uniform() {
-  // 53 random bits, centred in their cell: never 0, never 1.
-  return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
-}
-
-double NormalRng::Normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  double u, v, s;
-  do {
-    u = 2.0 * Uniform() - 1.0;
-    v = 2.0 * Uniform() - 1.0;
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double m = std::sqrt(-2.0 * std::log(s) / s);
-  spare_ = v * m;
-  has_spare_ = true;
-  return u * m;
+  engine_.Seed(seq);
 }
 
 GaussMarkov::GaussMarkov(double sigma, double tau_s, double dt_s)

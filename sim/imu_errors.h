@@ -47,10 +47,12 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include "sim/mt19937_64.h"
 #include "sim/scenario.h"
 
 namespace azt {
@@ -61,11 +63,30 @@ class NormalRng {
   // Seeded through std::seed_seq from all five words.
   NormalRng(std::uint64_t seed, std::uint32_t a, std::uint32_t b,
             std::uint32_t c, std::uint32_t d);
-  double Uniform();  // in (0, 1), 53 random bits
-  double Normal();   // N(0, 1), Marsaglia polar method
+  // In (0, 1), 53 random bits, centred in their cell: never 0, never 1.
+  double Uniform() {
+    return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
+  }
+  // N(0, 1), Marsaglia polar method.
+  double Normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * Uniform() - 1.0;
+      v = 2.0 * Uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double m = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * m;
+    has_spare_ = true;
+    return u * m;
+  }
 
  private:
-  std::mt19937_64 engine_;
+  Mt19937_64 engine_;  // the numbers of std::mt19937_64
   bool has_spare_ = false;
   double spare_ = 0.0;
 };

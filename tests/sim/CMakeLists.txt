@@ -1,5 +1,6 @@
 azt_test(sim trajectory DEPS azt::sim)
 azt_test(sim imu_errors DEPS azt::sim)
+azt_test(sim mt19937_64 DEPS azt::sim)
 azt_test(sim scenario DEPS azt::sim)
 azt_test(sim simulator DEPS azt::sim)
 azt_test(sim io_roundtrip DEPS azt::sim)
