@@ -235,6 +235,29 @@ inline void NeumaierStep(double v, double* sum, double* compensation) {
   *sum = t;
 }
 
+// NeumaierStep over a run of samples, out[j] = sum + compensation after
+// sample j. A function of its own, without calls, so that the running sum
+// and compensation stay in registers (inside AddBlock's loop, which calls
+// NewChunk, the compiler kept them in memory: a store and a load in the
+// loop-carried chain). The same operations as NeumaierStep, the same bits.
+__attribute__((noinline)) void NeumaierRun(const double* __restrict in,
+                                           std::int64_t n, double reference,
+                                           double* __restrict out,
+                                           double* sum, double* compensation) {
+  double s = *sum, c = *compensation;
+  for (std::int64_t j = 0; j < n; ++j) {
+    const double v = in[j] - reference;
+    const double t = s + v;
+    const double big_sum = (s - t) + v;
+    const double big_v = (v - t) + s;
+    c += std::fabs(s) >= std::fabs(v) ? big_sum : big_v;
+    s = t;
+    out[j] = s + c;
+  }
+  *sum = s;
+  *compensation = c;
+}
+
 }  // namespace
 
 void CumulativeSumSeries::Add(double omega_rad_s) {
@@ -260,23 +283,9 @@ void CumulativeSumSeries::AddBlock(const double* omega_rad_s,
   double sum = sum_, compensation = compensation_;
   for (std::int64_t i = 0; i < n;) {
     if ((stored_ & kMask) == 0) chunks_.push_back(NewChunk());
-    double* __restrict out = chunks_.back().get() + (stored_ & kMask);
+    double* out = chunks_.back().get() + (stored_ & kMask);
     const std::int64_t run = std::min(n - i, kChunkSize - (stored_ & kMask));
-    const double* __restrict in = omega_rad_s + i;
-    // NeumaierStep written out on locals, so that the sums stay in
-    // registers (the same operations, the same bits).
-    double s = sum, c = compensation;
-    for (std::int64_t j = 0; j < run; ++j) {
-      const double v = in[j] - reference;
-      const double t = s + v;
-      const double big_sum = (s - t) + v;
-      const double big_v = (v - t) + s;
-      c += std::fabs(s) >= std::fabs(v) ? big_sum : big_v;
-      s = t;
-      out[j] = s + c;
-    }
-    sum = s;
-    compensation = c;
+    NeumaierRun(omega_rad_s + i, run, reference, out, &sum, &compensation);
     stored_ += run;
     i += run;
   }
