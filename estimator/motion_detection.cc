@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "estimator/stats/chi_square.h"
+#include "io/huge_pages.h"
 #include "models/earth.h"
 #include "models/imu_noise.h"
 #include "models/rotation.h"
@@ -32,6 +33,8 @@ struct Sums {
     // allocates (or throws) on the thread.
     w.reserve(s.size() + 1);
     f.reserve(s.size() + 1);
+    AdviseHugePagesOfCapacity(w);
+    AdviseHugePagesOfCapacity(f);
     constexpr std::size_t kThreadedSamples = 1u << 17;
     if (s.size() >= kThreadedSamples &&
         std::thread::hardware_concurrency() >= 2) {

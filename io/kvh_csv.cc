@@ -18,6 +18,7 @@
 #endif
 
 #include "io/errors.h"
+#include "io/huge_pages.h"
 #include "models/angle.h"
 #include "models/imu_noise.h"
 
@@ -520,21 +521,7 @@ size_t PageFloor(size_t offset) {
 }  // namespace
 
 void AdviseHugePages(std::vector<ImuSample>* samples) {
-#ifdef __linux__
-  // Only a hint: on Linux with transparent huge pages in "madvise" mode the
-  // first touch of a large fresh vector costs one page fault per 2 MiB
-  // instead of per 4 KiB (measured: 190 ms -> 20 ms for 72 MB).
-  constexpr std::uintptr_t kPage = 4096;
-  const auto b = reinterpret_cast<std::uintptr_t>(samples->data());
-  const std::uintptr_t e = b + samples->capacity() * sizeof(ImuSample);
-  const std::uintptr_t ab = (b + kPage - 1) & ~(kPage - 1);
-  if (e > ab + kPage) {
-    ::madvise(reinterpret_cast<void*>(ab), (e - ab) & ~(kPage - 1),
-              MADV_HUGEPAGE);
-  }
-#else
-  (void)samples;
-#endif
+  AdviseHugePagesOfCapacity(*samples);
 }
 
 KvhCsvReader::KvhCsvReader(const ImuReadOptions& options)

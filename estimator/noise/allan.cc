@@ -11,11 +11,8 @@
 #include <sstream>
 #include <thread>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
-
 #include "estimator/stats/chi_square.h"
+#include "io/huge_pages.h"
 #include "models/imu_noise.h"
 
 namespace azt {
@@ -196,17 +193,8 @@ namespace {
 // accumulation's time (benchmarks/README.md).
 std::unique_ptr<double[]> NewChunk() {
   std::unique_ptr<double[]> chunk(new double[CumulativeSumSeries::kChunkSize]);
-#ifdef __linux__
-  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
-  const auto b = reinterpret_cast<std::uintptr_t>(chunk.get());
-  const std::uintptr_t e =
-      b + CumulativeSumSeries::kChunkSize * sizeof(double);
-  const std::uintptr_t ab = (b + kHugePage - 1) & ~(kHugePage - 1);
-  if (e > ab + kHugePage) {
-    ::madvise(reinterpret_cast<void*>(ab), (e - ab) & ~(kHugePage - 1),
-              MADV_HUGEPAGE);
-  }
-#endif
+  AdviseHugePages(chunk.get(),
+                  CumulativeSumSeries::kChunkSize * sizeof(double));
   return chunk;
 }
 
