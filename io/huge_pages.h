@@ -10,7 +10,7 @@
 
 namespace azt {
 
-// Only a hint, for the whole 4 KiB pages of [data, data + bytes); no-op
+// Only a hint, for the 4 KiB pages that hold [data, data + bytes); no-op
 // where the system has no such advice.
 void AdviseHugePages(const void* data, std::size_t bytes);
 
