@@ -1,5 +1,11 @@
 azt_test(estimator batch_factors DEPS azt::estimator)
 azt_test(estimator batch_problem DEPS azt::estimator)
+# BatchProblemLong.*: whole adjustments repeated, in the optimised build.
+set_tests_properties(estimator.batch_problem PROPERTIES
+  ENVIRONMENT "GTEST_FILTER=-BatchProblemLong.*")
+add_test(NAME estimator.batch_problem_long COMMAND estimator_batch_problem_test
+         --gtest_filter=BatchProblemLong.*)
+set_tests_properties(estimator.batch_problem_long PROPERTIES LABELS long)
 # NormalMatrixCovariance against ceres::Covariance, the rank check both ways.
 azt_test(estimator batch_covariance DEPS azt::estimator)
 azt_test(estimator batch_montecarlo DEPS azt::estimator)

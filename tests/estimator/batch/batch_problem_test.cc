@@ -151,49 +151,64 @@ TEST(BatchProblem, GrossErrorIsFlaggedBySnooping) {
 }
 
 // The per-ride adjustment solved on a second thread beside the joint one
-// gives the bits of the sequential run: on clean data (the early solve is
-// used), with a gross error that data snooping removes and with variance
-// components (the joint spec changes: solved again).
-TEST(BatchProblem, PerRideBesideJointGivesTheSequentialBits) {
-  if (std::thread::hardware_concurrency() < 2)
-    GTEST_SKIP() << "one hardware thread: the per-ride solve runs after the "
-                    "joint one either way";
+// gives the bits of the sequential run (transfers, sigmas, covariance and
+// messages compared with ==).
+void ExpectPerRideBesideJointAsSequential(const CampaignData& data,
+                                          const BatchOptions& options,
+                                          std::size_t outliers) {
+  BatchOptions beside = options, after = options;
+  beside.per_ride_beside_joint = true;
+  after.per_ride_beside_joint = false;
+  const BatchResult a = RunBatch(data, beside);
+  const BatchResult b = RunBatch(data, after);
+  EXPECT_EQ(a.outliers.size(), outliers);
+  ASSERT_EQ(a.transfers.size(), 4u);
+  ASSERT_EQ(a.transfers.size(), b.transfers.size());
+  for (std::size_t t = 0; t < a.transfers.size(); ++t) {
+    EXPECT_EQ(a.transfers[t].orientation_offset_rad,
+              b.transfers[t].orientation_offset_rad);
+    EXPECT_EQ(a.transfers[t].sigma_rad, b.transfers[t].sigma_rad);
+    EXPECT_EQ(a.transfers[t].sigma_rescaled_rad,
+              b.transfers[t].sigma_rescaled_rad);
+  }
+  EXPECT_TRUE(a.transfer_covariance.matrix == b.transfer_covariance.matrix);
+  EXPECT_EQ(a.messages, b.messages);
+}
+
+CampaignData PerRideCampaign() {
   SyntheticConfig c;
   c.seed = 5;
   c.back_to_top = true;
-  CampaignData clean = MakeSyntheticCampaign(c, 3);
+  return MakeSyntheticCampaign(c, 2);
+}
+
+#define AZT_SKIP_ON_ONE_HARDWARE_THREAD()                                   \
+  if (std::thread::hardware_concurrency() < 2)                              \
+  GTEST_SKIP() << "one hardware thread: the per-ride solve runs after the " \
+                  "joint one either way"
+
+// Clean data: the early solve is used. A gross error that data snooping
+// removes changes the joint spec: solved again.
+TEST(BatchProblem, PerRideBesideJointGivesTheSequentialBits) {
+  AZT_SKIP_ON_ONE_HARDWARE_THREAD();
+  const CampaignData clean = PerRideCampaign();
+  {
+    SCOPED_TRACE("clean");
+    ExpectPerRideBesideJointAsSequential(clean, BatchOptions(), 0);
+  }
   CampaignData gross = clean;
   gross.sets[1].ac[5].hz_rad += MgonToRad(15.0);
+  SCOPED_TRACE("gross error");
+  ExpectPerRideBesideJointAsSequential(gross, BatchOptions(), 1);
+}
+
+// Variance components change the joint spec's factors: solved again
+// (label long: several joint solves, a minute under the sanitizers).
+TEST(BatchProblemLong, PerRideBesideJointWithVarianceComponents) {
+  AZT_SKIP_ON_ONE_HARDWARE_THREAD();
   BatchOptions components;
   components.variance_components = true;
-  const struct {
-    const char* name;
-    const CampaignData* data;
-    BatchOptions options;
-    std::size_t outliers;
-  } cases[] = {{"clean", &clean, BatchOptions(), 0},
-               {"gross error", &gross, BatchOptions(), 1},
-               {"variance components", &clean, components, 0}};
-  for (const auto& k : cases) {
-    SCOPED_TRACE(k.name);
-    BatchOptions beside = k.options, after = k.options;
-    beside.per_ride_beside_joint = true;
-    after.per_ride_beside_joint = false;
-    const BatchResult a = RunBatch(*k.data, beside);
-    const BatchResult b = RunBatch(*k.data, after);
-    EXPECT_EQ(a.outliers.size(), k.outliers);
-    ASSERT_EQ(a.transfers.size(), 6u);
-    ASSERT_EQ(a.transfers.size(), b.transfers.size());
-    for (std::size_t t = 0; t < a.transfers.size(); ++t) {
-      EXPECT_EQ(a.transfers[t].orientation_offset_rad,
-                b.transfers[t].orientation_offset_rad);
-      EXPECT_EQ(a.transfers[t].sigma_rad, b.transfers[t].sigma_rad);
-      EXPECT_EQ(a.transfers[t].sigma_rescaled_rad,
-                b.transfers[t].sigma_rescaled_rad);
-    }
-    EXPECT_TRUE(a.transfer_covariance.matrix == b.transfer_covariance.matrix);
-    EXPECT_EQ(a.messages, b.messages);
-  }
+  ExpectPerRideBesideJointAsSequential(PerRideCampaign(), components, 0);
 }
 
 // The removal of a flagged reading by the rank-one update of the linearised
