@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/errors.h"
+#include "io/huge_pages.h"
 #include "io/kvh_csv.h"
 #include "models/imu_noise.h"
 
@@ -225,7 +226,7 @@ ImuLog ReadKvhBinary(const std::string& path, const ImuReadOptions& options) {
   ImuLogStatistics stats(256);
   std::vector<ImuSample> samples;
   samples.reserve(static_cast<std::size_t>(file_bytes) / kKvhFormatABytes + 16);
-  AdviseHugePages(&samples);
+  AdviseHugePagesOfCapacity(samples);
 
   const bool identity = options.C_c_sensor == Eigen::Matrix3d::Identity();
   std::size_t format_len = 0;  // fixed by the first valid message

@@ -520,9 +520,6 @@ size_t PageFloor(size_t offset) {
 
 }  // namespace
 
-void AdviseHugePages(std::vector<ImuSample>* samples) {
-  AdviseHugePagesOfCapacity(*samples);
-}
 
 KvhCsvReader::KvhCsvReader(const ImuReadOptions& options)
     : options_(options),
@@ -1135,7 +1132,7 @@ void ReadRows(KvhCsvReader* reader, std::vector<ImuSample>* samples) {
     // memory stays near the samples' own size.
     if (samples->size() == samples->capacity()) {
       samples->reserve(samples->capacity() + samples->capacity() / 8 + 1024);
-      AdviseHugePages(samples);
+      AdviseHugePagesOfCapacity(*samples);
     }
     samples->emplace_back();
     if (!reader->Next(&samples->back())) {
@@ -1244,7 +1241,7 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   first.Open(path);
   std::vector<ImuSample> samples;
   samples.reserve(first.EstimatedRows());
-  AdviseHugePages(&samples);
+  AdviseHugePagesOfCapacity(samples);
 
   const long split =
       KvhCsvSplitOffset(first, path, split_fraction, min_parallel_bytes);
@@ -1273,7 +1270,7 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
     try {
       second_samples.reserve(
           static_cast<size_t>(second_share * first.EstimatedRows()) + 1024);
-      AdviseHugePages(&second_samples);
+      AdviseHugePagesOfCapacity(second_samples);
       ReadRows(&second, &second_samples);
     } catch (...) {
       second_error = std::current_exception();

@@ -180,10 +180,6 @@ class KvhCsvReader {
   double last_time_s_ = 0.0;
 };
 
-// Hints the kernel to back a large sample vector with huge pages (Linux;
-// a no-op elsewhere); speeds up the first touch of fresh memory.
-void AdviseHugePages(std::vector<ImuSample>* samples);
-
 // Reads a whole log; throws InputError. A log with a Time column and at
 // least kKvhCsvParallelBytes of rows is parsed in two parts on two threads
 // (split at a line end near the middle, joined in order; see

@@ -274,13 +274,11 @@ void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
   res->transfer_covariance.matrix = Eigen::MatrixXd::Zero(nt, nt);
   if (nt == 0) return;
   PerRideSolve solved;
-  if (early != nullptr && early->valid()) {
+  if (early != nullptr && early->valid())
     solved = early->get();  // rethrows what the solve threw
-    if (!SameAdjustment(solved.spec, PerOccupationSpec(c, joint)))
-      solved = SolvePerRide(c, opt, joint);
-  } else {
+  if (!solved.adjustment ||
+      !SameAdjustment(solved.spec, PerOccupationSpec(c, joint)))
     solved = SolvePerRide(c, opt, joint);
-  }
   const std::unique_ptr<Adjustment>& a1 = solved.adjustment;
   const std::vector<std::string>& msg = solved.messages;
   for (const std::string& m : msg) {
