@@ -1,6 +1,7 @@
 azt_test(io log_writer DEPS azt::io)
 azt_test(io axis_remap DEPS azt::io)
 azt_test(io kvh_csv DEPS azt::io)
+azt_test(io decimal_field DEPS azt::io)
 azt_test(io kvh_binary DEPS azt::io)
 azt_test(io tps_text DEPS azt::io)
 azt_test(io leica_gsi DEPS azt::io)
