@@ -29,10 +29,12 @@ struct ImuReadOptions {
   // the messages but gives NaN times (azt inspect); when true it is an
   // error.
   bool require_time = true;
-  // CSV logs: true maps the file into memory (no copy out of the page
-  // cache; the reader falls back to blocks where mapping fails), false
-  // reads it in 4 MiB blocks. The same samples and errors either way.
-  bool map_file = true;
+  // CSV logs: false reads the file in 4 MiB blocks, true maps it into
+  // memory (no copy out of the page cache, but a page fault for every
+  // page; the reader falls back to blocks where mapping fails). The same
+  // samples and errors either way; blocks are faster where page faults
+  // are dear, as in virtual machines (benchmarks/README.md).
+  bool map_file = false;
 };
 
 // A run of missing samples, found from the sequence counter (or, without

@@ -199,7 +199,9 @@ KvhCsvReader::~KvhCsvReader() {
 bool KvhCsvReader::MapFile(long file_bytes) {
 #ifdef __linux__
   // Mapping saves the copy of every byte out of the page cache that fread
-  // makes (17 % of azt allan's CPU on a 635 MB log, benchmarks/README.md).
+  // makes, but faults in each page of the mapping instead; on the 2-core
+  // VM of benchmarks/README.md the faults cost more (inspect and allan
+  // 15-20 % more CPU mapped), so blocks are the default.
   if (!options_.map_file || file_bytes <= 0) return false;
   void* m = ::mmap(nullptr, static_cast<size_t>(file_bytes), PROT_READ,
                    MAP_PRIVATE, ::fileno(file_), 0);

@@ -753,9 +753,10 @@ TEST(KvhCsv, FastPathFormsBitIdenticalToStrtod) {
       if (i + 1 < texts.size()) file += eol;  // the last row has none
     }
     std::ofstream(path, std::ios::binary) << file;
-    ImuReadOptions blocks;
+    ImuReadOptions blocks, mapped;
     blocks.map_file = false;
-    for (const ImuReadOptions& o : {ImuReadOptions(), blocks}) {
+    mapped.map_file = true;
+    for (const ImuReadOptions& o : {mapped, blocks}) {
       const ImuLog log = OnePass(path, o);
       ASSERT_EQ(log.samples.size(), texts.size());
       for (size_t i = 0; i < texts.size(); ++i) {
@@ -789,9 +790,10 @@ TEST(KvhCsv, FastPathFormsBitIdenticalToStrtod) {
                          : ",1.25,1.25,1.25,1.25,1.25,7.5";
   }
   std::ofstream(path, std::ios::binary) << file;
-  ImuReadOptions blocks;
+  ImuReadOptions blocks, mapped;
   blocks.map_file = false;
-  for (const ImuReadOptions& o : {ImuReadOptions(), blocks}) {
+  mapped.map_file = true;
+  for (const ImuReadOptions& o : {mapped, blocks}) {
     const ImuLog log = OnePass(path, o);
     ASSERT_EQ(log.samples.size(), static_cast<size_t>(rows));
     EXPECT_EQ(log.samples.back().f_ib_c_m_s2.z(), 7.5) << o.map_file;
@@ -856,22 +858,24 @@ TEST(KvhCsv, MappedAndBlockReadsGiveTheSameLog) {
   }
   all.erase(all.begin() + 40000, all.begin() + 40010);  // a gap of 10
   WriteLog(path, all, 1000.0);
-  ImuReadOptions blocks;
+  ImuReadOptions blocks, mapped;
   blocks.map_file = false;
+  mapped.map_file = true;
   const ImuLog want = OnePass(path, blocks);
   ASSERT_EQ(want.samples.size(), all.size());
   EXPECT_EQ(want.missing_samples, 10);
+  ExpectSameLog(want, OnePass(path, mapped));
   ExpectSameLog(want, OnePass(path));
   for (const double f : {0.3, 0.5, 0.9}) {
     SCOPED_TRACE(f);
-    ExpectSameLog(want, TwoParts(path, f));
+    ExpectSameLog(want, TwoParts(path, f, mapped));
     ExpectSameLog(want, TwoParts(path, f, blocks));
   }
   std::vector<std::string> lines = Lines(path);
   const size_t bad = 50000;  // past 4 MiB (~115 bytes a row)
   lines[bad].replace(lines[bad].find(',') + 1, 1, "x");
   WriteLines(path, lines);
-  for (const ImuReadOptions& o : {ImuReadOptions(), blocks}) {
+  for (const ImuReadOptions& o : {mapped, blocks}) {
     const InputError e = ReadError(path, o);
     EXPECT_EQ(e.line(), static_cast<int>(bad + 1));
     EXPECT_EQ(e.column(), static_cast<int>(lines[bad].find(',') + 2));
