@@ -291,11 +291,26 @@ void CumulativeSumSeries::StartWithReference(double omega_rad_s) {
 void CumulativeSumSeries::Append(CumulativeSumSeries* later) {
   CHECK(stored_ > 0 && later->reference_rad_s_ == reference_rad_s_);
   const double base = sum_ + compensation_;  // S_n as stored
-  for (std::int64_t j = 1; j < later->stored_; ++j) {
-    Push(base + later->at(j));
-    if (((j + 1) & (kChunkSize - 1)) == 0) {
-      later->chunks_[j >> kChunkBits].reset();  // chunk done
+  // S_{n+j} = base + S'_j for j >= 1, a run at a time (within one chunk of
+  // each). A chunk of `later` that has been read becomes the next chunk
+  // of this one: one chunk is allocated, not one per chunk of `later`
+  // (fresh pages cost the kernel's zeroing).
+  constexpr std::int64_t kMask = kChunkSize - 1;
+  std::unique_ptr<double[]> spare;
+  std::int64_t j = 1;
+  while (j < later->stored_) {
+    if ((stored_ & kMask) == 0) {
+      chunks_.push_back(spare != nullptr ? std::move(spare) : NewChunk());
     }
+    const std::int64_t run =
+        std::min({later->stored_ - j, kChunkSize - (stored_ & kMask),
+                  kChunkSize - (j & kMask)});
+    double* out = &chunks_.back()[stored_ & kMask];
+    const double* in = &later->chunks_[j >> kChunkBits][j & kMask];
+    for (std::int64_t i = 0; i < run; ++i) out[i] = base + in[i];
+    stored_ += run;
+    j += run;
+    if ((j & kMask) == 0) spare = std::move(later->chunks_[(j - 1) >> kChunkBits]);
   }
   NeumaierStep(later->sum_, &sum_, &compensation_);
   compensation_ += later->compensation_;

@@ -278,6 +278,36 @@ TEST(Allan, PartsJoinedEqualOnePass) {
   }
 }
 
+// Append stores S_n + S'_j for every sample of the later series, bit for
+// bit, where the later series spans several chunks (which become this
+// series' chunks as they are read) and the join falls inside a chunk.
+TEST(Allan, AppendStoresTheJoinedSums) {
+  constexpr std::int64_t kChunk = CumulativeSumSeries::kChunkSize;
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> g(7e-5, 8.4e-5);
+  for (const std::int64_t n : {std::int64_t{1}, kChunk / 2 + 3, kChunk - 1}) {
+    CumulativeSumSeries first, later;
+    for (std::int64_t i = 0; i < n; ++i) first.Add(g(rng));
+    later.StartWithReference(first.reference_rad_s());
+    const std::int64_t m = 2 * kChunk + 11;
+    for (std::int64_t i = 0; i < m; ++i) later.Add(g(rng));
+    std::vector<double> before(static_cast<std::size_t>(n + 1));
+    for (std::int64_t k = 0; k <= n; ++k) before[k] = first.at(k);
+    std::vector<double> tail(static_cast<std::size_t>(m + 1));
+    for (std::int64_t j = 0; j <= m; ++j) tail[j] = later.at(j);
+    first.Append(&later);
+    ASSERT_EQ(first.samples(), n + m);
+    for (std::int64_t k = 0; k <= n; ++k) ASSERT_EQ(first.at(k), before[k]);
+    const double base = before[n];
+    for (std::int64_t j = 1; j <= m; ++j) {
+      ASSERT_EQ(first.at(n + j), base + tail[j]) << "n " << n << " j " << j;
+    }
+    // One chunk more than the samples need at most, as for one series.
+    EXPECT_LE(first.MemoryBytes(),
+              static_cast<std::size_t>((n + m + 1 + kChunk) * 8 + 4096));
+  }
+}
+
 TEST(Allan, ConstantRateGivesZero) {
   std::vector<double> w(1000, DegPerHToRadPerS(17.6));
   const AllanAxisResult r = ComputeAllan(w, 0.004, AllanOptions());
