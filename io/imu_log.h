@@ -29,7 +29,7 @@ struct ImuReadOptions {
   // the messages but gives NaN times (azt inspect); when true it is an
   // error.
   bool require_time = true;
-  // CSV logs: false reads the file in 4 MiB blocks, true maps it into
+  // CSV logs: false reads the file in blocks, true maps it into
   // memory (no copy out of the page cache, but a page fault for every
   // page; the reader falls back to blocks where mapping fails). The same
   // samples and errors either way; blocks are faster where page faults

@@ -26,7 +26,11 @@
 namespace azt {
 namespace {
 
-constexpr size_t kBlockBytes = 4u << 20;  // read size; also max line length
+constexpr size_t kBlockBytes = 4u << 20;  // the longest line
+// The block buffer's first size, doubled (up to kBlockBytes) only for a
+// line that does not fit: a reader zero-fills and faults in 256 KiB, not
+// 4 MiB (a campaign's sets are read by many short-lived readers).
+constexpr size_t kFirstBufferBytes = 256u << 10;
 constexpr int kMaxPreambleLines = 1000;
 
 enum Role : signed char {
@@ -300,8 +304,12 @@ bool KvhCsvReader::NextLine(const char** begin, const char** end) {
     pos_ = 0;
     end_ = rest;
     if (end_ == buffer_.size()) {
-      throw InputError(path_, static_cast<int>(line_ + 1),
-                       "line longer than 4 MiB; a KVH CSV row expected");
+      if (buffer_.size() >= kBlockBytes) {
+        throw InputError(path_, static_cast<int>(line_ + 1),
+                         "line longer than 4 MiB; a KVH CSV row expected");
+      }
+      buffer_.resize(std::min(2 * buffer_.size(), kBlockBytes));
+      data = buffer_.data();
     }
     const size_t n = std::fread(
         data + end_, 1, std::min(buffer_.size() - end_, bytes_left_), file_);
@@ -327,7 +335,7 @@ void KvhCsvReader::Open(const std::string& path) {
   std::fseek(file_, 0, SEEK_END);
   const long file_bytes = std::ftell(file_);
   std::fseek(file_, 0, SEEK_SET);
-  if (!MapFile(file_bytes)) buffer_.resize(kBlockBytes);
+  if (!MapFile(file_bytes)) buffer_.resize(kFirstBufferBytes);
 
   // Preamble: free text; "Data rate (Hz): N" and "Rotation format: X" are
   // read where present.
@@ -756,7 +764,7 @@ void KvhCsvReader::OpenPart(const KvhCsvReader& first, long begin_offset) {
     throw InputError(path_, 0,
                      "cannot open: " + std::string(std::strerror(errno)));
   }
-  buffer_.resize(kBlockBytes);
+  buffer_.resize(kFirstBufferBytes);
 }
 
 bool KvhCsvReader::AppendPart(const KvhCsvReader& later,

@@ -40,11 +40,12 @@
 // that row is dropped, the rows before it are used, and
 // truncation_warning() / ImuLog::truncation_warning says which line.
 //
-// Performance: the file is mapped into memory (mmap; where that fails it
-// is read in 4 MiB blocks), without a copy of the rows; lines are found
-// with memchr (vectorised in glibc), digits eight at a time (SWAR), the
-// common forms (printf's %.9e, [+-]I.F[e±XX] up to 15 digits, short
-// integers) without a loop (docs/performance.md). Decimals with up to 19 significant digits, with or without
+// Performance: the file is read in blocks (256 KiB, more for a longer
+// line) and parsed in place, or mapped into memory on request
+// (ImuReadOptions::map_file); lines are found with memchr (vectorised in
+// glibc), the common forms (printf's %.9e from one SSE2 register,
+// [+-]I.F[e±XX] up to 15 digits, short integers) converted without a loop
+// (io/decimal_field.h, docs/performance.md). Decimals with up to 19 significant digits, with or without
 // an exponent ("-0.001320000", "-1.320000000e-03"), are converted by one
 // multiplication or division by an exact power of ten (Clinger's fast
 // path), which is correctly rounded and so equal to strtod and

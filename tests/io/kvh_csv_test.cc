@@ -885,6 +885,46 @@ TEST(KvhCsv, MappedAndBlockReadsGiveTheSameLog) {
   }
 }
 
+// The block buffer starts small and grows for a long line: a row padded
+// with blanks to 1 MiB (longer than the first buffer, shorter than the
+// limit) is read as any row, in one pass and in two parts; a line of 5 MiB
+// is refused with its line number, mapped or in blocks.
+TEST(KvhCsv, LongLinesGrowTheBufferUpTo4MiB) {
+  const std::string path = test::TempDir() + "/long_lines.csv";
+  const std::string head =
+      "Time (s),Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X (g),"
+      "Accel Y (g),Accel Z (g)";
+  std::vector<std::string> lines = {"Data rate (Hz): 100", head};
+  for (int i = 0; i < 40000; ++i) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "%.2f,1.5e-3,0,0,0,0,1", i / 100.0);
+    lines.push_back(buf);
+  }
+  const size_t padded = 20002;  // line 20003
+  lines[padded].insert(lines[padded].find(',') + 1, std::string(1u << 20, ' '));
+  WriteLines(path, lines);
+  ImuReadOptions blocks, mapped;
+  blocks.map_file = false;
+  mapped.map_file = true;
+  for (const ImuReadOptions& o : {blocks, mapped}) {
+    for (const double f : {-1.0, 0.5}) {
+      const ImuLog log = f < 0 ? OnePass(path, o) : TwoParts(path, f, o);
+      ASSERT_EQ(log.samples.size(), 40000u) << o.map_file << " " << f;
+      EXPECT_EQ(log.samples[padded - 2].omega_ib_c_rad_s.x(),
+                DegToRad(1.5e-3));
+      EXPECT_EQ(log.samples[padded - 2].time_s, 200.0);
+    }
+  }
+  lines[padded + 5] += std::string(5u << 20, ' ');
+  WriteLines(path, lines);
+  for (const ImuReadOptions& o : {blocks, mapped}) {
+    const InputError e = ErrorOf([&] { OnePass(path, o); }, path);
+    EXPECT_EQ(e.line(), static_cast<int>(padded + 6)) << o.map_file;
+    EXPECT_NE(e.message().find("longer than 4 MiB"), std::string::npos)
+        << e.message();
+  }
+}
+
 // A bad row in either part, or on either side of the split, is named by
 // its line and column in the file, as in one pass.
 TEST(KvhCsv, TwoPartsNameBadRowsByLineAndColumn) {
