@@ -13,6 +13,7 @@
 
 #include "estimator/stats/chi_square.h"
 #include "io/huge_pages.h"
+#include "io/parallel.h"
 #include "models/imu_noise.h"
 
 namespace azt {
@@ -727,9 +728,13 @@ void AllanAccumulator::Append(AllanAccumulator* later) {
   Flush();
   later->Flush();
   if (later->samples() == 0) return;
-  for (std::size_t a = 0; a < series_.size(); ++a) {
-    series_[a].Append(&later->series_[a]);
-  }
+  // The axes are independent: on two threads where the parts are large
+  // (each axis's sums the same as on one).
+  constexpr std::int64_t kThreadedSamples = std::int64_t{1} << 18;
+  const int threads = later->samples() >= kThreadedSamples ? 2 : 1;
+  ForEachIndex(
+      series_.size(),
+      [&](std::size_t a) { series_[a].Append(&later->series_[a]); }, threads);
 }
 
 std::int64_t AllanAccumulator::samples() const {
