@@ -292,6 +292,90 @@ __attribute__((always_inline)) inline const char* FastDecimal(const char* p,
   return q;
 }
 
+#if defined(__SIZEOF_INT128__)
+// 5^0 .. 5^27, the powers of five below 2^63.
+constexpr std::uint64_t kPow5[28] = {
+    1ull,
+    5ull,
+    25ull,
+    125ull,
+    625ull,
+    3125ull,
+    15625ull,
+    78125ull,
+    390625ull,
+    1953125ull,
+    9765625ull,
+    48828125ull,
+    244140625ull,
+    1220703125ull,
+    6103515625ull,
+    30517578125ull,
+    152587890625ull,
+    762939453125ull,
+    3814697265625ull,
+    19073486328125ull,
+    95367431640625ull,
+    476837158203125ull,
+    2384185791015625ull,
+    11920928955078125ull,
+    59604644775390625ull,
+    298023223876953125ull,
+    1490116119384765625ull,
+    7450580596923828125ull};
+
+// 2^k as a double, for a normal result (-1022 <= k <= 1023).
+inline double PowerOfTwo(int k) {
+  const std::uint64_t bits = static_cast<std::uint64_t>(k + 1023) << 52;
+  double d;
+  std::memcpy(&d, &bits, sizeof(d));
+  return d;
+}
+
+// mantissa * 10^power10 correctly rounded (to nearest, ties to even, as
+// strtod) for any mantissa of 64 bits and |power10| <= 27: the 17-digit
+// mantissas of "%.16e" or "%.17g" (as Python and pandas write doubles),
+// beyond Clinger's 2^53. With 10^q = 5^q 2^q, the value is x 2^e2 where
+// x is the exact product mantissa * 5^q (q >= 0) or the 128-bit quotient
+// of the mantissa shifted to the top of 128 bits by 5^-q, its remainder
+// kept as a sticky bit (q < 0: the quotient has 65 bits or more, as
+// 5^27 < 2^63). x is rounded once to 53 bits; the result is a normal
+// double (|power10| <= 27: 2^-154 < 2^e2 < 2^101), so the scaling by a
+// power of two is exact.
+inline double ExactDecimal(std::uint64_t mantissa, int power10) {
+  __extension__ typedef unsigned __int128 U128;
+  if (mantissa == 0) return 0.0;
+  U128 x;
+  int e2;
+  bool sticky = false;
+  if (power10 >= 0) {
+    x = static_cast<U128>(mantissa) * kPow5[power10];
+    e2 = power10;
+  } else {
+    const int lz = __builtin_clzll(mantissa);
+    const U128 n = static_cast<U128>(mantissa << lz) << 64;
+    const std::uint64_t d = kPow5[-power10];
+    x = n / d;
+    sticky = n - x * d != 0;
+    e2 = power10 - 64 - lz;
+  }
+  const std::uint64_t x_high = static_cast<std::uint64_t>(x >> 64);
+  const int bits = x_high != 0 ? 128 - __builtin_clzll(x_high)
+                               : 64 - __builtin_clzll(static_cast<std::uint64_t>(x));
+  if (bits <= 53) {
+    return static_cast<double>(static_cast<std::uint64_t>(x)) * PowerOfTwo(e2);
+  }
+  // 54 bits kept: 53 and the rounding bit; the bits below are sticky.
+  const int shift = bits - 54;
+  std::uint64_t m = static_cast<std::uint64_t>(x >> shift);
+  sticky = sticky || (x & ((static_cast<U128>(1) << shift) - 1)) != 0;
+  const bool round_bit = (m & 1) != 0;
+  m >>= 1;
+  if (round_bit && (sticky || (m & 1) != 0)) ++m;  // 2^53 is exact too
+  return static_cast<double>(m) * PowerOfTwo(e2 + shift + 1);
+}
+#endif
+
 // Returns the end of the number, or nullptr when there is none; *finite is
 // false for nan and inf (only the general path can produce them).
 __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
@@ -351,6 +435,21 @@ __attribute__((always_inline)) inline const char* ParseNumber(const char* p,
     *v = negative ? -x : x;
     return q;
   }
+#if defined(__SIZEOF_INT128__)
+  // Up to 19 significant digits (the mantissa exact in 64 bits) beyond
+  // 2^53; leading zeros ("0.00123...", as %.20f writes) do not count.
+  int significant = digits;
+  if (digits > 19) {
+    for (const char* z = p; z < q && (*z == '0' || *z == '.'); ++z) {
+      significant -= *z == '0';
+    }
+  }
+  if (digits > 0 && significant <= 19 && power10 >= -27 && power10 <= 27) {
+    const double x = ExactDecimal(mantissa, power10);
+    *v = negative ? -x : x;
+    return q;
+  }
+#endif
   // General case.
   const char* s = start;
   if (s < e && *s == '+') ++s;

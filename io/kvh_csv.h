@@ -45,14 +45,16 @@
 // (ImuReadOptions::map_file); lines are found with memchr (vectorised in
 // glibc), the common forms (printf's %.9e from one SSE2 register,
 // [+-]I.F[e±XX] up to 15 digits, short integers) converted without a loop
-// (io/decimal_field.h, docs/performance.md). Decimals with up to 19 significant digits, with or without
-// an exponent ("-0.001320000", "-1.320000000e-03"), are converted by one
-// multiplication or division by an exact power of ten (Clinger's fast
-// path), which is correctly rounded and so equal to strtod and
-// std::from_chars (tested); anything else (long mantissas, subnormals,
-// large exponents) goes to std::from_chars. ReadKvhCsv parses a large log
+// (io/decimal_field.h, docs/performance.md). Decimals with up to 19
+// significant digits, with or without an exponent ("-0.001320000",
+// "-1.320000000e-03"), are converted by one multiplication or division by
+// an exact power of ten (Clinger's fast path) where the mantissa is below
+// 2^53, else, for powers of ten up to 10^+-27, by one 128-bit product or
+// quotient rounded once; both are correctly rounded and so equal to
+// strtod and std::from_chars (tested). Anything else (20 significant
+// digits or more, subnormals, large exponents) goes to std::from_chars. ReadKvhCsv parses a large log
 // in two parts on two threads (see there). It reserves the sample vector
-// from the file size, so memory stays near the samples' own size (72 B
+// from the file size, so memory stays near the samples' own size (64 B
 // each; 1.5 x while the second part's samples are appended). Figures:
 // benchmarks/README.md, docs/performance.md.
 #ifndef AZT_IO_KVH_CSV_H_

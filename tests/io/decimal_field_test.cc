@@ -134,6 +134,71 @@ TEST(KvhDecimalField, FastDecimalIsStrtodOnPrintfForms) {
   }
 }
 
+// ParseNumber on 16- to 19-digit mantissas (beyond Clinger's 2^53, the
+// 128-bit ExactDecimal path) with powers of ten from -27 to 27, written
+// with a point or an exponent, and ties (mantissas of 54 and 55 bits that
+// lie exactly halfway between two doubles): strtod's bits every time.
+TEST(KvhDecimalField, LongMantissasAreStrtodWithTies) {
+  std::mt19937_64 rng(1234);
+  auto expect_strtod = [](const std::string& text) {
+    std::string padded = text + ",";
+    padded.resize(text.size() + kFastReadBytes, 'z');
+    double v = -1.0;
+    bool finite = true;
+    const char* q =
+        ParseNumber(padded.data(), padded.data() + text.size(), &v, &finite);
+    ASSERT_EQ(q, padded.data() + text.size()) << text;
+    ASSERT_TRUE(finite);
+    ASSERT_TRUE(SameBits(v, std::strtod(text.c_str(), nullptr))) << text;
+  };
+  char buf[80];
+  for (int i = 0; i < 300000; ++i) {
+    const int digits = 16 + static_cast<int>(rng() % 4);
+    std::uint64_t low = 1;
+    for (int k = 1; k < digits; ++k) low *= 10;
+    const std::uint64_t w = low + rng() % (9 * low);  // `digits` digits
+    const int power10 = static_cast<int>(rng() % 55) - 27;
+    const char* sign = (rng() & 1) ? "-" : "";
+    if (i % 2 == 0) {
+      std::snprintf(buf, sizeof(buf), "%s%llue%d", sign,
+                    static_cast<unsigned long long>(w), power10);
+    } else {
+      // d.ddd...e(power10 + digits - 1), as printf's %e writes it
+      std::string s = std::to_string(w);
+      s.insert(1, ".");
+      std::snprintf(buf, sizeof(buf), "%s%se%+03d", sign, s.c_str(),
+                    power10 + digits - 1);
+    }
+    expect_strtod(buf);
+  }
+  // Fixed notation with leading zeros, up to 19 significant digits in
+  // more than 19 digits in all (%.20f of small values), and more.
+  for (int i = 0; i < 100000; ++i) {
+    const double value = std::ldexp(static_cast<double>(rng() >> 11),
+                                    -53 - static_cast<int>(rng() % 20));
+    std::snprintf(buf, sizeof(buf), i % 2 ? "%.20f" : "%.24f", value);
+    expect_strtod(buf);
+  }
+  // Ties: 2^53 + odd (halfway between two even neighbours' spacing of 2)
+  // times 10^q, and o * 5^k * 10^-k = o * 2^-k for 55-bit o.
+  for (std::uint64_t j = 0; j < 2000; ++j) {
+    const std::uint64_t w = (std::uint64_t{1} << 53) + 2 * j + 1;
+    for (const int q : {0, 1, 2, 3}) {
+      std::snprintf(buf, sizeof(buf), "%llue%d",
+                    static_cast<unsigned long long>(w), q);
+      expect_strtod(buf);
+    }
+    const std::uint64_t o = (std::uint64_t{1} << 54) + j;
+    std::uint64_t five = 1;
+    for (int k = 1; k <= 3; ++k) {
+      five *= 5;
+      std::snprintf(buf, sizeof(buf), "%llue-%d",
+                    static_cast<unsigned long long>(o * five), k);
+      expect_strtod(buf);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace detail
 }  // namespace azt
