@@ -31,8 +31,9 @@ inline const char* SkipBlanks(const char* p, const char* e, char sep = ',') {
 // |k| <= 22: mantissa and 10^k are then exact doubles as long as the
 // mantissa is below 2^53, and one IEEE multiplication or division gives the
 // correctly rounded value, the same as std::from_chars (Clinger's fast
-// path). Anything else (long mantissas, large exponents, subnormals, nan,
-// inf) goes to std::from_chars.
+// path). Mantissas of 2^53 and more with |k| <= 27 go to ExactDecimal;
+// anything else (20 significant digits or more, large exponents,
+// subnormals, nan, inf) goes to std::from_chars.
 constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
