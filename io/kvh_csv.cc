@@ -110,6 +110,44 @@ using detail::ParseDoubleField;
 using detail::ParseIntField;
 using detail::SkipBlanks;
 
+// The ten columns of KVH's own layout, in its order (the logger's and
+// azt simulate's): time, sequence, gyro x y z, accel x y z, temperature,
+// status.
+constexpr signed char kKvhOrder[10] = {kTime,   kSequence, kGyroX,  kGyroY,
+                                       kGyroZ,  kAccelX,   kAccelY, kAccelZ,
+                                       kTemperature, kStatus};
+
+// A row of KVH's layout parsed by the same field parsers as the general
+// loop in ParseRow, in the same order, unrolled (no per-column dispatch):
+// the same values. False, with nothing reported, at the first field that
+// is not a valid one (the general loop then parses the row again and
+// names the field).
+__attribute__((always_inline)) inline bool ParseKvhOrderRow(
+    const char* p, const char* e, const char* readable_end, char sep,
+    double* values, long* integers) {
+  const char* q = nullptr;
+  bool finite = true;
+  auto number = [&](int role) __attribute__((always_inline)) {
+    q = ParseDoubleField(p, e, readable_end, &values[role], &finite, sep);
+    return q != nullptr && finite;
+  };
+  auto integer = [&](int role, long hi) __attribute__((always_inline)) {
+    q = ParseIntField(p, e, readable_end, &integers[role], sep);
+    return q != nullptr && integers[role] <= hi;
+  };
+  // Each field but the last ends at a separator (not the line end).
+  auto next = [&]() __attribute__((always_inline)) {
+    if (q == e) return false;
+    p = q + 1;
+    return true;
+  };
+  return number(kTime) && next() && integer(kSequence, 127) && next() &&
+         number(kGyroX) && next() && number(kGyroY) && next() &&
+         number(kGyroZ) && next() && number(kAccelX) && next() &&
+         number(kAccelY) && next() && number(kAccelZ) && next() &&
+         number(kTemperature) && next() && integer(kStatus, 255) && q == e;
+}
+
 // Units of the header's columns (in parentheses): the factor to SI, and
 // for the gyros whether the columns hold angles per sample (delta).
 // False for a unit not accepted.
@@ -537,6 +575,8 @@ void KvhCsvReader::ParseHeader(const char* b, const char* e) {
     p = fe + 1;
   }
   n_columns_ = index;
+  kvh_order_ = role_.size() == sizeof(kKvhOrder) &&
+               std::equal(role_.begin(), role_.end(), std::begin(kKvhOrder));
   const std::string missing =
       MissingColumns(col_gyro_, col_accel_, col_time_, col_sequence_);
   if (!missing.empty()) {
@@ -562,34 +602,43 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
   const char* const readable_end =
       map_ != nullptr ? map_ + map_bytes_ : buffer_.data() + buffer_.size();
   const char* p = b;
-  for (int c = 0; c < n_columns_; ++c) {
-    if (c > 0) {
-      if (__builtin_expect(p >= e, 0)) FailCount(b, e);
-      ++p;  // the comma
-    }
-    const int role = role_[c];
-    starts[role] = p;
-    if ((kIntegerRoles >> role) & 1u) {
-      long* v = &integers[role];
-      const long hi = role == kSequence ? 127 : 255;
-      const char* q = ParseIntField(p, e, readable_end, v, sep_);
-      if (__builtin_expect(q == nullptr || *v > hi, 0)) {
-        FailField(b, p, e, c,
-                  role == kSequence ? "an integer in 0..127"
-                                    : "an integer in 0..255");
+  if (kvh_order_ &&
+      ParseKvhOrderRow(b, e, readable_end, sep_, values, integers)) {
+    p = e;  // every field read, the last one ending the line
+  } else {
+    // Any layout, and the rows of KVH's that the unrolled path left: the
+    // fields by column, a bad one named.
+    for (int c = 0; c < n_columns_; ++c) {
+      if (c > 0) {
+        if (__builtin_expect(p >= e, 0)) FailCount(b, e);
+        ++p;  // the comma
       }
-      p = q;
-    } else if (role != kIgnore) {
-      bool finite = true;
-      const char* q =
-          ParseDoubleField(p, e, readable_end, &values[role], &finite, sep_);
-      if (__builtin_expect(q == nullptr, 0)) FailField(b, p, e, c, "a number");
-      if (__builtin_expect(!finite, 0)) {
-        FailField(b, p, e, c, "a finite number");
+      const int role = role_[c];
+      starts[role] = p;
+      if ((kIntegerRoles >> role) & 1u) {
+        long* v = &integers[role];
+        const long hi = role == kSequence ? 127 : 255;
+        const char* q = ParseIntField(p, e, readable_end, v, sep_);
+        if (__builtin_expect(q == nullptr || *v > hi, 0)) {
+          FailField(b, p, e, c,
+                    role == kSequence ? "an integer in 0..127"
+                                      : "an integer in 0..255");
+        }
+        p = q;
+      } else if (role != kIgnore) {
+        bool finite = true;
+        const char* q = ParseDoubleField(p, e, readable_end, &values[role],
+                                         &finite, sep_);
+        if (__builtin_expect(q == nullptr, 0)) {
+          FailField(b, p, e, c, "a number");
+        }
+        if (__builtin_expect(!finite, 0)) {
+          FailField(b, p, e, c, "a finite number");
+        }
+        p = q;
+      } else {
+        p = FieldEnd(p, e, sep_);
       }
-      p = q;
-    } else {
-      p = FieldEnd(p, e, sep_);
     }
   }
   const double time_value = values[kTime];
@@ -743,6 +792,7 @@ void KvhCsvReader::OpenPart(const KvhCsvReader& first, long begin_offset) {
     col_accel_[k] = first.col_accel_[k];
   }
   role_ = first.role_;
+  kvh_order_ = first.kvh_order_;
   column_names_ = first.column_names_;
   time_to_s_ = first.time_to_s_;
   gyro_to_rad_ = first.gyro_to_rad_;

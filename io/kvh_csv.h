@@ -172,6 +172,7 @@ class KvhCsvReader {
   int col_gyro_[3] = {-1, -1, -1};
   int col_accel_[3] = {-1, -1, -1};
   std::vector<signed char> role_;  // per column: what it holds
+  bool kvh_order_ = false;  // the ten columns of KVH's layout, in its order
   std::vector<std::string> column_names_;
   double time_to_s_ = 1.0;
   double gyro_to_rad_ = 1.0;  // deg or rad -> rad (per s or per sample)

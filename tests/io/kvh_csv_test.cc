@@ -925,6 +925,87 @@ TEST(KvhCsv, LongLinesGrowTheBufferUpTo4MiB) {
   }
 }
 
+// Rows in KVH's own column order take an unrolled path (no per-column
+// dispatch): the same samples, bit for bit, as the same rows with one more
+// (ignored) column, which the general loop reads; numbers in every form
+// the parsers know (printf %.9e and %.16e, %.20f, fixed, signs, exponent
+// letters, blanks around a field). Broken rows in KVH's order are named
+// by line, column and field as in any other layout.
+TEST(KvhCsv, KvhOrderRowsReadAsAnyOtherLayout) {
+  const std::string dir = test::TempDir();
+  const std::string head =
+      "Time (s),Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
+      "(g),Accel Y (g),Accel Z (g),Temperature (C),Status";
+  std::mt19937_64 rng(99);
+  std::normal_distribution<double> g(0.0, 5e-3);
+  const char* forms[] = {"%.9e", "%.16e", "%.20f", "%.6f", "%+.9E", " %.9e ",
+                         "%.3g"};
+  std::vector<std::string> kvh = {"Data rate (Hz): 1000", head};
+  std::vector<std::string> other = {"Data rate (Hz): 1000", head + ",Note"};
+  for (int i = 0; i < 5000; ++i) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.6f,%d", 0.001 * i, i % 128);
+    std::string row = buf;
+    for (int k = 0; k < 6; ++k) {
+      std::snprintf(buf, sizeof(buf), forms[rng() % 7],
+                    g(rng) + (k == 5 ? 1.0 : 0.0));
+      row += std::string(",") + buf;
+    }
+    std::snprintf(buf, sizeof(buf), ",%.2f,%d", 30.0 + g(rng), 119);
+    row += buf;
+    kvh.push_back(row);
+    other.push_back(row + ",x");
+  }
+  WriteLines(dir + "/kvh_order.csv", kvh);
+  WriteLines(dir + "/other_order.csv", other);
+  for (const double f : {-1.0, 0.5}) {
+    const ImuLog a = f < 0 ? OnePass(dir + "/kvh_order.csv")
+                           : TwoParts(dir + "/kvh_order.csv", f);
+    const ImuLog b = OnePass(dir + "/other_order.csv");
+    ASSERT_EQ(a.samples.size(), 5000u);
+    ASSERT_EQ(b.samples.size(), 5000u);
+    for (size_t i = 0; i < a.samples.size(); ++i) {
+      const ImuSample& x = a.samples[i];
+      const ImuSample& y = b.samples[i];
+      ASSERT_TRUE(SameBits(x.time_s, y.time_s)) << i;
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_TRUE(SameBits(x.omega_ib_c_rad_s[k], y.omega_ib_c_rad_s[k]))
+            << kvh[i + 2];
+        ASSERT_TRUE(SameBits(x.f_ib_c_m_s2[k], y.f_ib_c_m_s2[k])) << kvh[i + 2];
+      }
+      ASSERT_EQ(x.temperature_c, y.temperature_c);
+      ASSERT_EQ(x.status, y.status);
+      ASSERT_EQ(x.sequence, y.sequence);
+    }
+  }
+  struct Case {
+    std::string row;
+    int column;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"0.01,1,0,0,0,0,0,1,31.5", 1, "row has 9 fields"},
+      {"0.01,1,0,0,0,0,0,1,31.5,119,7", 1, "row has 11 fields"},
+      {"0.01,1,0,x,0,0,0,1,31.5,119", 10, "Gyro Y (deg/s): a number expected"},
+      {"0.01,1,0,0,nan,0,0,1,31.5,119", 12, "a finite number expected"},
+      {"0.01,128,0,0,0,0,0,1,31.5,119", 6, "Sequence: an integer in 0..127"},
+      {"0.01,1,0,0,0,0,0,1,,119", 20, "Temperature (C): a number expected"},
+      {"0.01,1,0,0,0,0,0,1,31.5,256", 25, "Status: an integer in 0..255"},
+      {"0.01,1,0,0,0,0,0,1,31.5,", 25, "Status: an integer in 0..255"},
+      {"0.00,1,0,0,0,0,0,1,31.5,119", 1, "is not after the previous row"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir + "/kvh_order_bad.csv";
+    WriteLines(path, {"Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1,31.5,119",
+                      c.row, "0.02,2,0,0,0,0,0,1,31.5,119"});
+    const InputError e = ReadError(path);
+    EXPECT_EQ(e.line(), 4) << c.row;
+    EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos)
+        << c.row << ": " << e.what();
+  }
+}
+
 // A bad row in either part, or on either side of the split, is named by
 // its line and column in the file, as in one pass.
 TEST(KvhCsv, TwoPartsNameBadRowsByLineAndColumn) {
