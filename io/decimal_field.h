@@ -207,8 +207,9 @@ __attribute__((always_inline)) inline const char* PrintfE9Vector(
                                       _mm_setr_epi16(10, 1, 1, 0, 0, 10, 1, 0));
   // Once more on the eight values (each below 100): d0d2d3, d4d5d6d7,
   // d8d9d10 and the exponent x1x2.
-  const __m128i groups = _mm_madd_epi16(_mm_packs_epi32(low, high),
-                                        _mm_setr_epi16(100, 1, 100, 1, 10, 1, 1, 1));
+  const __m128i groups =
+      _mm_madd_epi16(_mm_packs_epi32(low, high),
+                     _mm_setr_epi16(100, 1, 100, 1, 10, 1, 1, 1));
   alignas(16) std::uint32_t g[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(g), groups);
   const std::uint64_t mantissa =
@@ -361,10 +362,11 @@ inline double ExactDecimal(std::uint64_t mantissa, int power10) {
     e2 = power10 - 64 - lz;
   }
   const std::uint64_t x_high = static_cast<std::uint64_t>(x >> 64);
+  const std::uint64_t x_low = static_cast<std::uint64_t>(x);
   const int bits = x_high != 0 ? 128 - __builtin_clzll(x_high)
-                               : 64 - __builtin_clzll(static_cast<std::uint64_t>(x));
+                               : 64 - __builtin_clzll(x_low);
   if (bits <= 53) {
-    return static_cast<double>(static_cast<std::uint64_t>(x)) * PowerOfTwo(e2);
+    return static_cast<double>(x_low) * PowerOfTwo(e2);
   }
   // 54 bits kept: 53 and the rounding bit; the bits below are sticky.
   const int shift = bits - 54;
@@ -479,8 +481,9 @@ __attribute__((always_inline)) inline const char* ParseDoubleField(
 
 // A non-negative integer field (decimal, or hex with 0x), blanks allowed
 // around it; nullptr when it is not one.
-__attribute__((always_inline)) inline const char* ParseIntField(const char* p, const char* e,
-                                 const char* readable_end, long* v, char sep) {
+__attribute__((always_inline)) inline const char* ParseIntField(
+    const char* p, const char* e, const char* readable_end, long* v,
+    char sep) {
   if (readable_end - p >= 8) {
     // 1 to 7 digits and the separator or the line end: one conversion.
     const std::uint64_t y = Load8(p) ^ kAsciiZeros;

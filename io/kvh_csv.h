@@ -52,11 +52,11 @@
 // 2^53, else, for powers of ten up to 10^+-27, by one 128-bit product or
 // quotient rounded once; both are correctly rounded and so equal to
 // strtod and std::from_chars (tested). Anything else (20 significant
-// digits or more, subnormals, large exponents) goes to std::from_chars. ReadKvhCsv parses a large log
-// in two parts on two threads (see there). It reserves the sample vector
-// from the file size, so memory stays near the samples' own size (64 B
-// each; 1.5 x while the second part's samples are appended). Figures:
-// benchmarks/README.md, docs/performance.md.
+// digits or more, subnormals, large exponents) goes to std::from_chars.
+// ReadKvhCsv parses a large log in two parts on two threads (see there).
+// It reserves the sample vector from the file size, so memory stays near
+// the samples' own size (64 B each; 1.5 x while the second part's samples
+// are appended). Figures: benchmarks/README.md, docs/performance.md.
 #ifndef AZT_IO_KVH_CSV_H_
 #define AZT_IO_KVH_CSV_H_
 

@@ -311,7 +311,9 @@ void CumulativeSumSeries::Append(CumulativeSumSeries* later) {
     for (std::int64_t i = 0; i < run; ++i) out[i] = base + in[i];
     stored_ += run;
     j += run;
-    if ((j & kMask) == 0) spare = std::move(later->chunks_[(j - 1) >> kChunkBits]);
+    if ((j & kMask) == 0) {
+      spare = std::move(later->chunks_[(j - 1) >> kChunkBits]);
+    }
   }
   NeumaierStep(later->sum_, &sum_, &compensation_);
   compensation_ += later->compensation_;

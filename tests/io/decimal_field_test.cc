@@ -101,8 +101,8 @@ TEST(KvhDecimalField, DamagedPrintfLayoutVectorAndScalarAgree) {
     } else {
       // Neighbours of the characters that matter: '.', 'e', '+', '-' and
       // the digits' edges ('/', ':').
-      const char near[] = {'.', ',', 'e', 'E', 'f', 'd', '+', '-', '*',
-                           '/', ':', '0', '9', ' ', 0x10, '\x80'};
+      const char near[] = {'.', ',', 'e', 'E', 'f', 'd', '+',  '-',
+                           '*', '/', ':', '0', '9', ' ', 0x10, '\x80'};
       f.bytes[rng() % 16] = near[rng() % sizeof(near)];
     }
     ExpectSamePath(f, (rng() & 1) != 0);

@@ -996,8 +996,9 @@ TEST(KvhCsv, KvhOrderRowsReadAsAnyOtherLayout) {
   };
   for (const Case& c : cases) {
     const std::string path = dir + "/kvh_order_bad.csv";
-    WriteLines(path, {"Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1,31.5,119",
-                      c.row, "0.02,2,0,0,0,0,0,1,31.5,119"});
+    WriteLines(path, {"Data rate (Hz): 100", head,
+                      "0.00,0,0,0,0,0,0,1,31.5,119", c.row,
+                      "0.02,2,0,0,0,0,0,1,31.5,119"});
     const InputError e = ReadError(path);
     EXPECT_EQ(e.line(), 4) << c.row;
     EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
