@@ -38,17 +38,21 @@ constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// The value of 8 ASCII digits loaded little-endian (first, most
+// The value of 8 digit values 0..9 loaded little-endian (first, most
 // significant digit in the low byte): neighbouring lanes are merged by
 // multiply-and-shift, the lower lane (the more significant digits) scaled:
 // 2-digit lanes 10 * low + high, then 4-digit lanes 100 * low + high, then
 // 10000 * low + high.
-inline std::uint32_t EightDigitsValue(std::uint64_t x) {
-  x &= 0x0F0F0F0F0F0F0F0Full;
-  x = (x * (1 + (10ull << 8))) >> 8;
-  x = ((x & 0x00FF00FF00FF00FFull) * (1 + (100ull << 16))) >> 16;
+inline std::uint32_t EightDigitValues(std::uint64_t y) {
+  y = (y * (1 + (10ull << 8))) >> 8;
+  y = ((y & 0x00FF00FF00FF00FFull) * (1 + (100ull << 16))) >> 16;
   return static_cast<std::uint32_t>(
-      ((x & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
+      ((y & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
+}
+
+// The same for 8 ASCII digits (their low nibbles are the values).
+inline std::uint32_t EightDigitsValue(std::uint64_t x) {
+  return EightDigitValues(x & 0x0F0F0F0F0F0F0F0Full);
 }
 
 // Bytes of x that are not ASCII digits: a byte of the result is non-zero
@@ -117,15 +121,6 @@ constexpr std::uint64_t kAsciiZeros = 0x3030303030303030ull;
 // so the lowest set byte is the first non-digit.
 inline std::uint64_t NonDigitValueBytes(std::uint64_t y) {
   return ((y + 0x7676767676767676ull) | y) & 0x8080808080808080ull;
-}
-
-// The value of 8 digit values (the first, most significant, in the low
-// byte), as EightDigitsValue without its masking.
-inline std::uint32_t EightDigitValues(std::uint64_t y) {
-  y = (y * (1 + (10ull << 8))) >> 8;
-  y = ((y & 0x00FF00FF00FF00FFull) * (1 + (100ull << 16))) >> 16;
-  return static_cast<std::uint32_t>(
-      ((y & 0x0000FFFF0000FFFFull) * (1 + (10000ull << 32))) >> 32);
 }
 
 // The value of the k (1..8) leading digit values of y: shifted up, the

@@ -110,6 +110,10 @@ using detail::ParseDoubleField;
 using detail::ParseIntField;
 using detail::SkipBlanks;
 
+// The largest value of an integer column: the sequence counter is 7 bits
+// (KVH 1750 CSV), the status a byte.
+constexpr long IntegerMax(int role) { return role == kSequence ? 127 : 255; }
+
 // The ten columns of KVH's own layout, in its order (the logger's and
 // azt simulate's): time, sequence, gyro x y z, accel x y z, temperature,
 // status.
@@ -131,9 +135,9 @@ __attribute__((always_inline)) inline bool ParseKvhOrderRow(
     q = ParseDoubleField(p, e, readable_end, &values[role], &finite, sep);
     return q != nullptr && finite;
   };
-  auto integer = [&](int role, long hi) __attribute__((always_inline)) {
+  auto integer = [&](int role) __attribute__((always_inline)) {
     q = ParseIntField(p, e, readable_end, &integers[role], sep);
-    return q != nullptr && integers[role] <= hi;
+    return q != nullptr && integers[role] <= IntegerMax(role);
   };
   // Each field but the last ends at a separator (not the line end).
   auto next = [&]() __attribute__((always_inline)) {
@@ -141,11 +145,11 @@ __attribute__((always_inline)) inline bool ParseKvhOrderRow(
     p = q + 1;
     return true;
   };
-  return number(kTime) && next() && integer(kSequence, 127) && next() &&
+  return number(kTime) && next() && integer(kSequence) && next() &&
          number(kGyroX) && next() && number(kGyroY) && next() &&
          number(kGyroZ) && next() && number(kAccelX) && next() &&
          number(kAccelY) && next() && number(kAccelZ) && next() &&
-         number(kTemperature) && next() && integer(kStatus, 255) && q == e;
+         number(kTemperature) && next() && integer(kStatus) && q == e;
 }
 
 // Units of the header's columns (in parentheses): the factor to SI, and
@@ -617,7 +621,7 @@ bool KvhCsvReader::ParseRow(const char* b, const char* e, ImuSample* sample) {
       starts[role] = p;
       if ((kIntegerRoles >> role) & 1u) {
         long* v = &integers[role];
-        const long hi = role == kSequence ? 127 : 255;
+        const long hi = IntegerMax(role);
         const char* q = ParseIntField(p, e, readable_end, v, sep_);
         if (__builtin_expect(q == nullptr || *v > hi, 0)) {
           FailField(b, p, e, c,

@@ -192,6 +192,10 @@ namespace {
 // transparent huge pages in "madvise" mode): its first touch then costs a
 // page fault per 2 MiB instead of per 4 KiB, which was most of the
 // accumulation's time (benchmarks/README.md).
+// Work on the sums of this many samples or more is split over two threads
+// (below it, a thread costs more than it saves).
+constexpr std::int64_t kThreadedSamples = std::int64_t{1} << 18;
+
 std::unique_ptr<double[]> NewChunk() {
   std::unique_ptr<double[]> chunk(new double[CumulativeSumSeries::kChunkSize]);
   AdviseHugePages(chunk.get(),
@@ -732,7 +736,6 @@ void AllanAccumulator::Append(AllanAccumulator* later) {
   if (later->samples() == 0) return;
   // The axes are independent: on two threads where the parts are large
   // (each axis's sums the same as on one).
-  constexpr std::int64_t kThreadedSamples = std::int64_t{1} << 18;
   const int threads = later->samples() >= kThreadedSamples ? 2 : 1;
   ForEachIndex(
       series_.size(),
@@ -753,7 +756,6 @@ std::vector<std::vector<double>> AllanAccumulator::AxisSums(
     const std::vector<std::int64_t>& ms) const {
   std::vector<std::vector<double>> sums(series_.size());
   const std::int64_t n = samples();
-  constexpr std::int64_t kThreadedSamples = std::int64_t{1} << 18;
   if (n < kThreadedSamples || ms.size() < 2 ||
       std::thread::hardware_concurrency() < 2) {
     for (std::size_t a = 0; a < series_.size(); ++a) {

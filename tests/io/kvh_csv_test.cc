@@ -364,18 +364,46 @@ TEST(KvhCsv, HeaderByContentColumnsByNameAnyOrder) {
   EXPECT_NEAR(log.measured_rate_hz, 250.0, 0.02);
 }
 
+// A broken row of a log, the column and the words its error must give.
+struct BrokenRow {
+  std::string row;
+  int column;
+  const char* says;
+};
+
+// Each case's row written between `before` and `after` (so that it is
+// line before.size() + 1, inside the log: only a truncated last row is
+// not an error): ReadKvhCsv names the file, that line, the column and the
+// words.
+void ExpectBrokenRowsNamed(const std::string& path,
+                           const std::vector<std::string>& before,
+                           const std::string& after,
+                           const std::vector<BrokenRow>& cases) {
+  for (const BrokenRow& c : cases) {
+    std::vector<std::string> lines = before;
+    lines.push_back(c.row);
+    lines.push_back(after);
+    WriteLines(path, lines);
+    const InputError e = ReadError(path);
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), static_cast<int>(before.size() + 1)) << c.row;
+    EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
+    EXPECT_NE(e.message().find(c.says), std::string::npos)
+        << c.row << ": " << e.what();
+  }
+}
+
 TEST(KvhCsv, BrokenRowsNameFileLineColumn) {
   const std::string dir = test::TempDir();
   const std::string head =
       "Time (s),Sequence,Gyro X (deg/s),Gyro Y (deg/s),Gyro Z (deg/s),Accel X "
       "(g),Accel Y (g),Accel Z (g)";
-  struct Case {
-    std::string row;
-    int column;
-    const char* says;
-  };
-  const Case cases[] = {
-      {"0.01,1,0,0,0,0,0", 1, "row has 7 fields"},
+  // The preamble counts: the broken row is physical line 5.
+  ExpectBrokenRowsNamed(
+      dir + "/bad.csv",
+      {"KVH 1750 IMU", "Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1"},
+      "0.02,2,0,0,0,0,0,1",
+      {{"0.01,1,0,0,0,0,0", 1, "row has 7 fields"},
       {"0.01,1,0,0,0,0,0,1,9", 1, "row has 9 fields"},
       {"0.01,1,0,x,0,0,0,1", 10, "Gyro Y (deg/s): a number expected, got 'x'"},
       {"0.01,1,0,0,nan,0,0,1", 12, "a finite number expected"},
@@ -383,20 +411,7 @@ TEST(KvhCsv, BrokenRowsNameFileLineColumn) {
       {"0.01,1,0,0,0,0,0,", 18, "Accel Z (g): a number expected"},
       {"0.00,1,0,0,0,0,0,1", 1, "is not after the previous row"},
       {"0.01,128,0,0,0,0,0,1", 6, "Sequence: an integer in 0..127"},
-      {"0.01,1,0,0,0,0,0,1.0.0", 18, "a number expected"},
-  };
-  for (const Case& c : cases) {
-    const std::string path = dir + "/bad.csv";
-    // A row after the broken one: a broken row inside the log is an
-    // error (only a truncated last row is not; see below).
-    WriteLines(path, {"KVH 1750 IMU", "Data rate (Hz): 100", head,
-                      "0.00,0,0,0,0,0,0,1", c.row, "0.02,2,0,0,0,0,0,1"});
-    const InputError e = ReadError(path);
-    EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.line(), 5) << c.row;  // physical line: preamble counted
-    EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
-    EXPECT_NE(e.message().find(c.says), std::string::npos) << e.what();
-  }
+       {"0.01,1,0,0,0,0,0,1.0.0", 18, "a number expected"}});
 }
 
 TEST(KvhCsv, SemicolonAndTabSeparatorsAndByteOrderMark) {
@@ -978,13 +993,11 @@ TEST(KvhCsv, KvhOrderRowsReadAsAnyOtherLayout) {
       ASSERT_EQ(x.sequence, y.sequence);
     }
   }
-  struct Case {
-    std::string row;
-    int column;
-    const char* says;
-  };
-  const Case cases[] = {
-      {"0.01,1,0,0,0,0,0,1,31.5", 1, "row has 9 fields"},
+  ExpectBrokenRowsNamed(
+      dir + "/kvh_order_bad.csv",
+      {"Data rate (Hz): 100", head, "0.00,0,0,0,0,0,0,1,31.5,119"},
+      "0.02,2,0,0,0,0,0,1,31.5,119",
+      {{"0.01,1,0,0,0,0,0,1,31.5", 1, "row has 9 fields"},
       {"0.01,1,0,0,0,0,0,1,31.5,119,7", 1, "row has 11 fields"},
       {"0.01,1,0,x,0,0,0,1,31.5,119", 10, "Gyro Y (deg/s): a number expected"},
       {"0.01,1,0,0,nan,0,0,1,31.5,119", 12, "a finite number expected"},
@@ -992,19 +1005,7 @@ TEST(KvhCsv, KvhOrderRowsReadAsAnyOtherLayout) {
       {"0.01,1,0,0,0,0,0,1,,119", 20, "Temperature (C): a number expected"},
       {"0.01,1,0,0,0,0,0,1,31.5,256", 25, "Status: an integer in 0..255"},
       {"0.01,1,0,0,0,0,0,1,31.5,", 25, "Status: an integer in 0..255"},
-      {"0.00,1,0,0,0,0,0,1,31.5,119", 1, "is not after the previous row"},
-  };
-  for (const Case& c : cases) {
-    const std::string path = dir + "/kvh_order_bad.csv";
-    WriteLines(path, {"Data rate (Hz): 100", head,
-                      "0.00,0,0,0,0,0,0,1,31.5,119", c.row,
-                      "0.02,2,0,0,0,0,0,1,31.5,119"});
-    const InputError e = ReadError(path);
-    EXPECT_EQ(e.line(), 4) << c.row;
-    EXPECT_EQ(e.column(), c.column) << c.row << ": " << e.what();
-    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos)
-        << c.row << ": " << e.what();
-  }
+       {"0.00,1,0,0,0,0,0,1,31.5,119", 1, "is not after the previous row"}});
 }
 
 // A bad row in either part, or on either side of the split, is named by
