@@ -23,6 +23,7 @@ azt_library(estimator
     batch/calibration.cc
     batch/covariance.cc
     batch/model_tests.cc
+    batch/normal_matrix.cc
     batch/platform_track.cc
     batch/preintegration.cc
     batch/parameters.cc
@@ -49,6 +50,7 @@ azt_library(estimator
   INTERNAL_HEADERS
     batch/factors
     batch/adjustment.h
+    batch/normal_matrix.h
     batch/parameters.h
     batch/settle.h
   DEPS azt::io azt::models Ceres::ceres glog::glog)

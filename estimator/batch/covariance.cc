@@ -11,6 +11,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "estimator/batch/normal_matrix.h"
+
 namespace azt {
 namespace batch {
 
@@ -38,9 +40,7 @@ bool JacobiScaledNormal(const Eigen::SparseMatrix<double, Eigen::RowMajor>& Jr,
                         const std::vector<ParameterBlockInfo>& blocks,
                         const std::vector<int>& column_block, Columns* cols,
                         Eigen::SparseMatrix<double>* N, Deficiency* def) {
-  const Eigen::SparseMatrix<double> J(Jr);
-  const Eigen::SparseMatrix<double> Jt = J.transpose();
-  *N = Jt * J;
+  detail::NormalMatrix(Jr, N);
   const int n = cols->n;
   cols->scale.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -54,7 +54,7 @@ bool JacobiScaledNormal(const Eigen::SparseMatrix<double, Eigen::RowMajor>& Jr,
     }
     cols->scale(i) = 1.0 / std::sqrt(d);
   }
-  *N = cols->scale.asDiagonal() * (*N) * cols->scale.asDiagonal();
+  detail::ScaleRowsAndColumns(cols->scale, N);
   return true;
 }
 
@@ -330,15 +330,7 @@ bool NormalMatrixCovariance::EvaluateJacobian(
     }
   }
   CHECK_EQ(col, n);
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(crs.values.size());
-  for (int r = 0; r < crs.num_rows; ++r) {
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
-      trip.emplace_back(r, crs.cols[k], crs.values[k]);
-    }
-  }
-  jacobian_.resize(crs.num_rows, n);
-  jacobian_.setFromTriplets(trip.begin(), trip.end());
+  detail::JacobianFromCrs(crs, &jacobian_);
   return true;
 }
 

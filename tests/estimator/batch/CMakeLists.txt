@@ -8,6 +8,8 @@ add_test(NAME estimator.batch_problem_long COMMAND estimator_batch_problem_test
 set_tests_properties(estimator.batch_problem_long PROPERTIES LABELS long)
 # NormalMatrixCovariance against ceres::Covariance, the rank check both ways.
 azt_test(estimator batch_covariance DEPS azt::estimator)
+# Its Jacobian and normal matrix: Eigen's sparse operations' bits.
+azt_test(estimator normal_matrix DEPS azt::estimator)
 azt_test(estimator batch_montecarlo DEPS azt::estimator)
 # 60 Monte Carlo runs of the synthetic set: seconds here, minutes under ASan.
 set_tests_properties(estimator.batch_montecarlo PROPERTIES LABELS long)
