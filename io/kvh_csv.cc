@@ -853,23 +853,6 @@ bool KvhCsvReader::AppendPart(const KvhCsvReader& later,
 
 namespace {
 
-// Reads all rows of `reader` into *samples (parsed in place, no copy).
-void ReadRows(KvhCsvReader* reader, std::vector<ImuSample>* samples) {
-  for (;;) {
-    // Grow by 1/8 rather than doubling when the estimate was short, so that
-    // memory stays near the samples' own size.
-    if (samples->size() == samples->capacity()) {
-      samples->reserve(samples->capacity() + samples->capacity() / 8 + 1024);
-      AdviseHugePagesOfCapacity(*samples);
-    }
-    samples->emplace_back();
-    if (!reader->Next(&samples->back())) {
-      samples->pop_back();
-      break;
-    }
-  }
-}
-
 // Faults in the pages of up to `rows` samples past the end of *samples
 // (within its capacity) without writing them (Linux 5.14 and later; a
 // no-op elsewhere or where the kernel does not know the advice).
@@ -889,6 +872,34 @@ void PrefaultTail(std::vector<ImuSample>* samples, size_t rows) {
   (void)samples;
   (void)rows;
 #endif
+}
+
+// Reads all rows of `reader` into *samples (parsed in place, no copy).
+// The pages ahead are faulted in 2 MiB at a time, one system call each,
+// rather than one fault per 4 KiB page as the rows reach them (the
+// faults were a tenth of the batch run on a virtual machine); never more
+// than that beyond the rows read, so memory follows the samples.
+void ReadRows(KvhCsvReader* reader, std::vector<ImuSample>* samples) {
+  constexpr size_t kPrefaultRows = (size_t{2} << 20) / sizeof(ImuSample);
+  size_t faulted = samples->size();  // rows below this have their pages
+  for (;;) {
+    // Grow by 1/8 rather than doubling when the estimate was short, so that
+    // memory stays near the samples' own size.
+    if (samples->size() == samples->capacity()) {
+      samples->reserve(samples->capacity() + samples->capacity() / 8 + 1024);
+      AdviseHugePagesOfCapacity(*samples);
+      faulted = samples->size();
+    }
+    if (samples->size() >= faulted) {
+      PrefaultTail(samples, kPrefaultRows);
+      faulted = samples->size() + kPrefaultRows;
+    }
+    samples->emplace_back();
+    if (!reader->Next(&samples->back())) {
+      samples->pop_back();
+      break;
+    }
+  }
 }
 
 // File offset of the first line start at or after `target` (a line ends
