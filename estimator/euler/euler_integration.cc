@@ -96,38 +96,39 @@ Eigen::Vector3d IntegrateAxes1d(const std::vector<ImuSample>& samples,
   return theta;
 }
 
-HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
-                                 std::size_t begin,
-                                 const Eigen::Vector3d& gyro_bias_b_rad_s,
-                                 const EulerZyx& attitude0,
-                                 double latitude_rad) {
-  const Eigen::Vector3d omega_ie_n = EarthRateNed(latitude_rad);
-  return IntegrateAttitude3d(
-      samples, begin, gyro_bias_b_rad_s, attitude0,
-      [&omega_ie_n](double, double) { return omega_ie_n; });
-}
+namespace {
 
-HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
-                                 std::size_t begin,
-                                 const Eigen::Vector3d& gyro_bias_b_rad_s,
-                                 const EulerZyx& attitude0,
-                                 const NavigationRateFn& nav_rate) {
+// IntegrateAttitude3d with any callable for the frame's rate (a lambda is
+// inlined; the per-sample arithmetic is the same for every caller).
+template <typename NavigationRate>
+HeadingTrack Attitude3d(const std::vector<ImuSample>& samples,
+                        std::size_t begin,
+                        const Eigen::Vector3d& gyro_bias_b_rad_s,
+                        const EulerZyx& attitude0,
+                        const NavigationRate& nav_rate,
+                        std::size_t record_step) {
   HeadingTrack track;
   if (begin >= samples.size()) return track;
   const std::size_t n = samples.size() - begin;
-  track.time_s.resize(n);
-  track.heading_rad.resize(n);
-  track.roll_rad.resize(n);
-  track.pitch_rad.resize(n);
+  const std::size_t step = std::max<std::size_t>(1, record_step);
+  const std::size_t records = (n + step - 1) / step;
+  track.time_s.resize(records);
+  track.heading_rad.resize(records);
+  track.roll_rad.resize(records);
+  track.pitch_rad.resize(records);
   const Eigen::Matrix3d C_b_c = CaseToBody();
   Eigen::Vector3d angles(attitude0.roll_rad, attitude0.pitch_rad,
                          attitude0.yaw_rad);
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = 0, next_record = 0, r = 0; j < n; ++j) {
     const ImuSample& s = samples[begin + j];
-    track.time_s[j] = s.time_s;
-    track.roll_rad[j] = angles(0);
-    track.pitch_rad[j] = angles(1);
-    track.heading_rad[j] = angles(2);
+    if (j == next_record) {
+      track.time_s[r] = s.time_s;
+      track.roll_rad[r] = angles(0);
+      track.pitch_rad[r] = angles(1);
+      track.heading_rad[r] = angles(2);
+      ++r;
+      next_record += step;
+    }
     if (j + 1 < n) {
       // One sample's step, exact for rates held over [t_k, t_k+1) (header).
       const double t1_s = samples[begin + j + 1].time_s;
@@ -146,6 +147,30 @@ HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
     }
   }
   return track;
+}
+
+}  // namespace
+
+HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
+                                 std::size_t begin,
+                                 const Eigen::Vector3d& gyro_bias_b_rad_s,
+                                 const EulerZyx& attitude0,
+                                 double latitude_rad,
+                                 std::size_t record_step) {
+  const Eigen::Vector3d omega_ie_n = EarthRateNed(latitude_rad);
+  return Attitude3d(
+      samples, begin, gyro_bias_b_rad_s, attitude0,
+      [&omega_ie_n](double, double) { return omega_ie_n; }, record_step);
+}
+
+HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
+                                 std::size_t begin,
+                                 const Eigen::Vector3d& gyro_bias_b_rad_s,
+                                 const EulerZyx& attitude0,
+                                 const NavigationRateFn& nav_rate,
+                                 std::size_t record_step) {
+  return Attitude3d(samples, begin, gyro_bias_b_rad_s, attitude0, nav_rate,
+                    record_step);
 }
 
 }  // namespace azt

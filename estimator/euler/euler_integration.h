@@ -90,18 +90,22 @@ Eigen::Vector3d IntegrateAxes1d(const std::vector<ImuSample>& samples,
                                 const Eigen::Vector3d& bias_c_rad_s);
 
 // 3D: integrates eq. (1) from sample begin on, starting at attitude0, on a
-// fixed site (the earth rate at latitude_rad).
+// fixed site (the earth rate at latitude_rad). Every sample is integrated;
+// the track holds every record_step-th of them (begin, begin + step, ...),
+// with the values the full track has there.
 HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
                                  std::size_t begin,
                                  const Eigen::Vector3d& gyro_bias_b_rad_s,
                                  const EulerZyx& attitude0,
-                                 double latitude_rad);
+                                 double latitude_rad,
+                                 std::size_t record_step = 1);
 // The same with the navigation frame's rate omega_in_n of each step.
 HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
                                  std::size_t begin,
                                  const Eigen::Vector3d& gyro_bias_b_rad_s,
                                  const EulerZyx& attitude0,
-                                 const NavigationRateFn& nav_rate);
+                                 const NavigationRateFn& nav_rate,
+                                 std::size_t record_step = 1);
 
 }  // namespace azt
 

@@ -172,15 +172,13 @@ void AlignmentAndTrack(const CampaignData& data, const SetData& s,
   // the adjusted bias (scale factors left out), decimated to ~10 Hz as
   // the Euler pipeline does. The transfers come from the adjustment.
   if (s.static_periods.empty() || e.static_attitudes.empty()) return;
-  const HeadingTrack track = IntegrateAttitude3d(
-      s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
-      e.static_attitudes[0], data.site.latitude_rad);
   const std::size_t step = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
-  for (std::size_t k = 0; k < track.time_s.size(); k += step) {
-    sr->track_time_s.push_back(track.time_s[k]);
-    sr->track_heading_rad.push_back(track.heading_rad[k]);
-  }
+  HeadingTrack track = IntegrateAttitude3d(
+      s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
+      e.static_attitudes[0], data.site.latitude_rad, step);
+  sr->track_time_s = std::move(track.time_s);
+  sr->track_heading_rad = std::move(track.heading_rad);
 }
 
 // The transfers of set s (in RunBatch order, from index `first`) with

@@ -81,6 +81,51 @@ TEST(EulerIntegration, TiltedTurn1dShowsProjectionError) {
               test::kAzimuthTolMgon);
 }
 
+TEST(EulerIntegration, RecordStepKeepsEveryStepthSampleOfTheFullTrack) {
+  // The batch report's decimated heading track: every sample integrated,
+  // every step-th recorded, bit for bit the full track's values there.
+  EulerZyx tilt;
+  tilt.roll_rad = DegToRad(-1.5);
+  tilt.pitch_rad = DegToRad(2.2);
+  const test::SyntheticLog log = test::MakeLog(
+      tilt, {test::Rest(4), test::Turn(3, {0.01, -0.02, 0.5}), test::Rest(4)},
+      kRateHz, kLatitudeRad);
+  const Eigen::Vector3d bias(1e-6, -2e-6, 3e-6);
+  const std::size_t begin = 17;
+  const HeadingTrack full =
+      IntegrateAttitude3d(log.samples, begin, bias, tilt, kLatitudeRad);
+  ASSERT_EQ(full.time_s.size(), log.samples.size() - begin);
+  for (std::size_t step : {std::size_t{0}, std::size_t{1}, std::size_t{7},
+                           std::size_t{25}, full.time_s.size() - 1,
+                           full.time_s.size() + 5}) {
+    const HeadingTrack part = IntegrateAttitude3d(log.samples, begin, bias,
+                                                  tilt, kLatitudeRad, step);
+    const std::size_t s = std::max<std::size_t>(step, 1);
+    ASSERT_EQ(part.time_s.size(), (full.time_s.size() + s - 1) / s) << step;
+    ASSERT_EQ(part.heading_rad.size(), part.time_s.size());
+    ASSERT_EQ(part.roll_rad.size(), part.time_s.size());
+    ASSERT_EQ(part.pitch_rad.size(), part.time_s.size());
+    for (std::size_t r = 0; r < part.time_s.size(); ++r) {
+      // Exact equality: the same arithmetic, only fewer values kept.
+      EXPECT_EQ(part.time_s[r], full.time_s[r * s]);
+      EXPECT_EQ(part.heading_rad[r], full.heading_rad[r * s]);
+      EXPECT_EQ(part.roll_rad[r], full.roll_rad[r * s]);
+      EXPECT_EQ(part.pitch_rad[r], full.pitch_rad[r * s]);
+    }
+  }
+  // The navigation-rate overload decimates the same way.
+  const Eigen::Vector3d w = EarthRateNed(kLatitudeRad);
+  const NavigationRateFn nav = [&w](double, double) { return w; };
+  const HeadingTrack nav_full =
+      IntegrateAttitude3d(log.samples, begin, bias, tilt, nav);
+  const HeadingTrack nav_part =
+      IntegrateAttitude3d(log.samples, begin, bias, tilt, nav, 10);
+  ASSERT_EQ(nav_part.heading_rad.size(), (nav_full.time_s.size() + 9) / 10);
+  for (std::size_t r = 0; r < nav_part.heading_rad.size(); ++r)
+    EXPECT_EQ(nav_part.heading_rad[r], nav_full.heading_rad[r * 10]);
+  EXPECT_EQ(nav_full.heading_rad, full.heading_rad);
+}
+
 TEST(EulerIntegration, EarthRateOnlyGivesNoHeadingChangeIn3d) {
   EulerZyx att;
   att.roll_rad = DegToRad(1.0);
