@@ -736,6 +736,7 @@ ProcessResult RunMethod(const LoadedCampaign& loaded,
     bo.bias_drift = *loaded.campaign_bias_drift;
   }
   bo.variance_components |= loaded.campaign_variance_components;
+  bo.heading_tracks = true;  // BatchToProcessResult's plots and heading changes
   auto batch_result = std::make_shared<batch::BatchResult>(
       batch::RunBatchOnRestsMoved(data, bo));
   ApplySettles(batch_result->settles, data);

@@ -300,6 +300,12 @@ void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
                       const Spec& joint,
                       const std::map<std::string, double>& per_group,
                       std::future<PerRideSolve>* early, BatchResult* res);
+// SetEstimate's heading tracks of res->sets (the joint results): one set
+// after another on this thread while `early` (when valid) is still being
+// solved on the other core, the rest on two threads. The same bits on any
+// threads.
+void HeadingTracks(const CampaignData& c, std::future<PerRideSolve>* early,
+                   BatchResult* res);
 
 }  // namespace detail
 }  // namespace batch

@@ -239,6 +239,7 @@ BatchResult RunBatchOnRests(const CampaignData& c, const BatchOptions& opt) {
   res.w_critical = k_crit;
   const std::map<std::string, double> per_group =
       detail::RunJointModelTests(c, opt, joint, *adj, &res);
+  if (opt.heading_tracks) detail::HeadingTracks(c, &early, &res);
   if (opt.per_ride_transfers)
     detail::PerRideTransfers(c, opt, joint, per_group, &early, &res);
   res.solve_time_s =

@@ -193,6 +193,10 @@ struct BatchOptions {
   // one (where the machine has two hardware threads); the same results
   // either way, two adjustments in memory at once.
   bool per_ride_beside_joint = true;
+  // Each set's heading track in SetEstimate (the joint solution
+  // integrated over all samples); computed while the per-ride adjustment
+  // still runs on the other core.
+  bool heading_tracks = false;
   double reintegrate_threshold_rad = 1e-6;
   double rank_tolerance = 1e-11;
   int max_iterations = 100;
@@ -309,6 +313,13 @@ struct SetEstimate {
   std::vector<Eigen::Vector3d> bias_drift_c_rad_s;
   std::vector<EulerZyx> static_attitudes;  // per static period
   std::vector<double> static_heading_sigma_rad;
+  // With BatchOptions::heading_tracks: the heading (rad, continuous) from
+  // the first static period on, eq. (1) integrated from its adjusted
+  // attitude with the adjusted bias (scale factors left out), at every
+  // round(rate / 10)-th sample (~10 Hz); empty otherwise. The report's
+  // heading plot and each transfer's heading change.
+  std::vector<double> track_time_s;
+  std::vector<double> track_heading_rad;
 };
 
 struct BatchResult {

@@ -1,12 +1,18 @@
 // BatchResult out of the adjustments (adjustment.h): the joint estimates
 // and their covariance report, the model tests, the per-ride transfers.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <future>
+#include <utility>
 
 #include "estimator/batch/adjustment.h"
+#include "estimator/euler/euler_integration.h"
 #include "estimator/stats/baarda.h"
 #include "estimator/stats/chi_square.h"
+#include "io/parallel.h"
 #include "models/angle.h"
+#include "models/conventions.h"
 
 namespace azt {
 namespace batch {
@@ -318,6 +324,30 @@ void PerRideTransfers(const CampaignData& c, const BatchOptions& opt,
     for (int i = 0; i < nt; ++i)
       res->transfers[i].sigma_rescaled_rad = std::sqrt(std::max(0.0, Vr(i, i)));
   }
+}
+
+void HeadingTracks(const CampaignData& c, std::future<PerRideSolve>* early,
+                   BatchResult* res) {
+  const std::size_t n = std::min(c.sets.size(), res->sets.size());
+  auto track = [&c, res](std::size_t si) {
+    const SetData& s = c.sets[si];
+    SetEstimate& e = res->sets[si];
+    if (s.static_periods.empty() || e.static_attitudes.empty()) return;
+    const std::size_t step = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
+    HeadingTrack t = IntegrateAttitude3d(
+        s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
+        e.static_attitudes[0], c.site.latitude_rad, step);
+    e.track_time_s = std::move(t.time_s);
+    e.track_heading_rad = std::move(t.heading_rad);
+  };
+  std::size_t next = 0;
+  while (next < n && early->valid() &&
+         early->wait_for(std::chrono::seconds(0)) !=
+             std::future_status::ready) {
+    track(next++);
+  }
+  ForEachIndex(n - next, [&](std::size_t i) { track(next + i); });
 }
 
 }  // namespace detail

@@ -172,6 +172,11 @@ void AlignmentAndTrack(const CampaignData& data, const SetData& s,
   // the adjusted bias (scale factors left out), decimated to ~10 Hz as
   // the Euler pipeline does. The transfers come from the adjustment.
   if (s.static_periods.empty() || e.static_attitudes.empty()) return;
+  if (!e.track_time_s.empty()) {  // BatchOptions::heading_tracks
+    sr->track_time_s = e.track_time_s;
+    sr->track_heading_rad = e.track_heading_rad;
+    return;
+  }
   const std::size_t step = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
   HeadingTrack track = IntegrateAttitude3d(

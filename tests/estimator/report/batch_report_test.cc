@@ -65,6 +65,50 @@ TEST(BatchReport, SpecKeysAndLoopMisclosure) {
   }
 }
 
+// BatchOptions::heading_tracks: the tracks computed in the batch (beside
+// the per-ride adjustment, or after it) are the report's own, bit for bit,
+// with the heading changes that come from them.
+TEST(BatchReport, HeadingTracksFromTheBatchAreTheReportsOwn) {
+  test::SyntheticConfig c;
+  c.seed = 9;
+  const CampaignData cd = test::MakeSyntheticCampaign(c, 2);
+  BatchOptions off;
+  const BatchResult r_off = RunBatch(cd, off);
+  for (const SetEstimate& e : r_off.sets) {
+    EXPECT_TRUE(e.track_time_s.empty());
+    EXPECT_TRUE(e.track_heading_rad.empty());
+  }
+  const ProcessResult expected = BatchToProcessResult(cd, r_off);
+  ASSERT_EQ(expected.sets.size(), cd.sets.size());
+  for (bool beside : {true, false}) {
+    BatchOptions on;
+    on.heading_tracks = true;
+    on.per_ride_beside_joint = beside;
+    const BatchResult r_on = RunBatch(cd, on);
+    ASSERT_EQ(r_on.sets.size(), cd.sets.size());
+    for (std::size_t si = 0; si < cd.sets.size(); ++si) {
+      const SetEstimate& e = r_on.sets[si];
+      const SetResult& want = expected.sets[si];
+      ASSERT_FALSE(want.track_time_s.empty());
+      // Exact: the same integration, wherever it ran.
+      EXPECT_EQ(e.track_time_s, want.track_time_s) << "beside " << beside;
+      EXPECT_EQ(e.track_heading_rad, want.track_heading_rad);
+      // ~10 Hz: every round(rate / 10)-th sample.
+      const double step_s =
+          std::lround(cd.sets[si].rate_hz / 10.0) / cd.sets[si].rate_hz;
+      EXPECT_NEAR(e.track_time_s[1] - e.track_time_s[0], step_s, 1e-6);
+    }
+    const ProcessResult got = BatchToProcessResult(cd, r_on);
+    ASSERT_EQ(got.transfers.size(), expected.transfers.size());
+    for (std::size_t k = 0; k < got.transfers.size(); ++k)
+      EXPECT_EQ(got.transfers[k].heading_change_rad,
+                expected.transfers[k].heading_change_rad);
+    for (std::size_t si = 0; si < got.sets.size(); ++si)
+      EXPECT_EQ(got.sets[si].track_heading_rad,
+                expected.sets[si].track_heading_rad);
+  }
+}
+
 }  // namespace
 }  // namespace batch
 }  // namespace azt
