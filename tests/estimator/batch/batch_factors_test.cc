@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -181,6 +183,93 @@ TEST(BatchFactors, GyroBetweenGradient) {
         QVec(q_k), QVec(q_k1), {2e-5, -1e-5, 4e-6}, {3e-4, -1e-4, 2e-4}};
     ExpectGradientsOk(f.get(), {&so3, &so3, nullptr, nullptr}, params);
   }
+}
+
+// GyroResidual as it was written with Jet constants (T(c) * x, M.cast<T>()
+// products): the reference its Jet path must equal bit for bit.
+struct ReferenceGyroBetween {
+  const PreintegratedRotation* pre;
+  Eigen::Quaterniond q_earth;
+  double sqrt_info;
+  template <typename T>
+  bool operator()(const T* q_k_raw, const T* q_k1_raw, const T* bias_raw,
+                  const T* scale_raw, T* residual) const {
+    const Eigen::Quaternion<T> q_k =
+        Eigen::Map<const Eigen::Quaternion<T>>(q_k_raw).normalized();
+    const Eigen::Quaternion<T> q_k1 =
+        Eigen::Map<const Eigen::Quaternion<T>>(q_k1_raw).normalized();
+    const Eigen::Map<const Vector3<T>> bias_c(bias_raw), scale(scale_raw);
+    const Vector3<T> correction =
+        pre->d_bias.cast<T>() * (bias_c - pre->bias_lin_c_rad_s.cast<T>()) +
+        pre->d_scale.cast<T>() * (scale - pre->scale_lin.cast<T>());
+    const Eigen::Quaternion<T> q_meas =
+        pre->delta_q_b.cast<T>() * ExpQuaternion(correction);
+    const Eigen::Quaternion<T> q_pred =
+        q_k.conjugate() * q_earth.cast<T>() * q_k1;
+    const Vector3<T> r =
+        LogQuaternion(Eigen::Quaternion<T>(q_meas.conjugate() * q_pred));
+    for (int i = 0; i < 3; ++i) residual[i] = T(sqrt_info) * r(i);
+    return true;
+  }
+};
+
+TEST(BatchFactors, GyroResidualKeepsTheBitsOfJetConstants) {
+  // Residuals and Jacobians of GyroBetweenFactor, as Ceres evaluates them,
+  // against the reference: every bit, the signs of zero derivatives too
+  // (d_scale zero, as when the scale is not estimated, and exact zeros in
+  // d_bias and in the parameters).
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, 9);
+  int compared = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    PreintegratedRotation pre;
+    pre.dt_s = 0.1 + std::abs(u(rng));
+    pre.delta_q_b = RandomAttitude(&rng);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        pre.d_bias(i, j) = pick(rng) == 0 ? 0.0 : u(rng) * pre.dt_s;
+        pre.d_scale(i, j) = trial % 3 == 0 ? 0.0 : u(rng) * 1e-2;
+      }
+      pre.bias_lin_c_rad_s(i) = u(rng) * 1e-4;
+      pre.scale_lin(i) = trial % 3 == 0 ? 0.0 : u(rng) * 1e-4;
+    }
+    const Eigen::Vector3d omega(u(rng) * 1e-4, u(rng) * 1e-4, u(rng) * 1e-4);
+    const double sigma = 1e-6 * (1.0 + std::abs(u(rng)));
+    std::unique_ptr<ceres::CostFunction> fast(
+        GyroBetweenFactor::Create(&pre, omega, sigma));
+    ceres::AutoDiffCostFunction<ReferenceGyroBetween, 3, 4, 4, 3, 3> reference(
+        new ReferenceGyroBetween{
+            &pre, ExpQuaternion(Eigen::Vector3d(omega * pre.dt_s)),
+            1.0 / sigma});
+    // Parameters near the measurement (small residuals) or anywhere.
+    const Eigen::Quaterniond qa = RandomAttitude(&rng);
+    const Eigen::Quaterniond qb =
+        trial % 2 == 0 ? Eigen::Quaterniond(qa * pre.delta_q_b)
+                       : RandomAttitude(&rng);
+    double q_k[4] = {qa.x(), qa.y(), qa.z(), qa.w()};
+    double q_k1[4] = {qb.x() * 1.3, qb.y() * 1.3, qb.z() * 1.3, qb.w() * 1.3};
+    double bias[3], scale[3];
+    for (int i = 0; i < 3; ++i) {
+      bias[i] = pick(rng) == 0 ? 0.0 : u(rng) * 1e-4;
+      scale[i] = pick(rng) == 0 ? 0.0 : u(rng) * 1e-4;
+    }
+    const double* params[4] = {q_k, q_k1, bias, scale};
+    double r_fast[3], r_ref[3];
+    double j_fast[4][12] = {}, j_ref[4][12] = {};  // blocks 2, 3: 9 used
+    double* jf[4] = {j_fast[0], j_fast[1], j_fast[2], j_fast[3]};
+    double* jr[4] = {j_ref[0], j_ref[1], j_ref[2], j_ref[3]};
+    ASSERT_TRUE(fast->Evaluate(params, r_fast, jf));
+    ASSERT_TRUE(reference.Evaluate(params, r_ref, jr));
+    EXPECT_EQ(std::memcmp(r_fast, r_ref, sizeof(r_fast)), 0) << trial;
+    EXPECT_EQ(std::memcmp(j_fast, j_ref, sizeof(j_fast)), 0) << trial;
+    // Without Jacobians (the double path).
+    ASSERT_TRUE(fast->Evaluate(params, r_fast, nullptr));
+    ASSERT_TRUE(reference.Evaluate(params, r_ref, nullptr));
+    EXPECT_EQ(std::memcmp(r_fast, r_ref, sizeof(r_fast)), 0) << trial;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2000);
 }
 
 TEST(BatchFactors, GyroStaticGradient) {
