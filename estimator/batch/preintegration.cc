@@ -28,6 +28,31 @@ Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& phi) {
          ((t - std::sin(t)) / (t_sq * t)) * K * K;
 }
 
+namespace {
+
+// ExpSO3(phi) and RightJacobianSO3(phi) with the angle, its sine and
+// cosine computed once for both (one sincos per sample instead of two);
+// each matrix by its own function's expression, so the same bits.
+void ExpAndRightJacobianSO3(const Eigen::Vector3d& phi, Eigen::Matrix3d* exp,
+                            Eigen::Matrix3d* jr) {
+  const double t_sq = phi.squaredNorm();
+  const Eigen::Matrix3d K = Skew(phi);
+  if (t_sq < 1e-10) {
+    *exp = Eigen::Matrix3d::Identity() + K + 0.5 * K * K;
+    *jr = Eigen::Matrix3d::Identity() - 0.5 * K + (1.0 / 6.0) * K * K;
+    return;
+  }
+  const double t = std::sqrt(t_sq);
+  const double sin_t = std::sin(t);
+  const double cos_t = std::cos(t);
+  *exp = Eigen::Matrix3d::Identity() + (sin_t / t) * K +
+         ((1.0 - cos_t) / t_sq) * K * K;
+  *jr = Eigen::Matrix3d::Identity() - ((1.0 - cos_t) / t_sq) * K +
+        ((t - sin_t) / (t_sq * t)) * K * K;
+}
+
+}  // namespace
+
 PreintegratedRotation Preintegrate(const std::vector<ImuSample>& samples,
                                    std::size_t begin, std::size_t end,
                                    double rate_hz,
@@ -49,8 +74,8 @@ PreintegratedRotation Preintegrate(const std::vector<ImuSample>& samples,
     const Eigen::Vector3d omega_c = (samples[i].omega_ib_c_rad_s - bias_c_rad_s)
                                         .cwiseProduct(inv_one_plus_s);
     const Eigen::Vector3d phi_b = C_b_c * omega_c * dt;
-    const Eigen::Matrix3d dR = ExpSO3(phi_b);
-    const Eigen::Matrix3d Jr = RightJacobianSO3(phi_b);
+    Eigen::Matrix3d dR, Jr;
+    ExpAndRightJacobianSO3(phi_b, &dR, &Jr);
     // d phi_b / d b_c = -dt C_b_c diag(1/(1+s));
     // d phi_b / d s   = -dt C_b_c diag(omega_c / (1+s)).
     const Eigen::Matrix3d dphi_db =
