@@ -6,7 +6,10 @@
 #define AZT_MODELS_ROTATION_H_
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -235,6 +238,38 @@ Matrix3<T> EulerRateMatrixInverse(const T& roll_rad, const T& pitch_rad) {
   Einv << T(1), T(0), -sc, T(0), ce, se * cc, T(0), -se, ce * cc;
   return Einv;
 }
+
+// The navigation frame's rotation over one sample, Exp(-[omega_in_n]x dt)
+// = ExpSO3(-omega_in_n * dt), remembered for a few (omega, dt): a log's
+// time steps take only a few distinct values (the rounding of its time
+// stamps), so most samples reuse a matrix instead of a sine and cosine.
+// Of() returns exactly ExpSO3(Eigen::Vector3d(-omega_in_n * dt)) for the
+// same bits of omega_in_n and dt.
+class NavigationFrameSteps {
+ public:
+  const Eigen::Matrix3d& Of(const Eigen::Vector3d& omega_in_n, double dt) {
+    std::uint64_t dt_bits;
+    std::memcpy(&dt_bits, &dt, sizeof dt_bits);
+    Entry& e = entries_[(dt_bits * 0x9E3779B97F4A7C15ull) >> 60];
+    if (!e.used || std::memcmp(&e.dt, &dt, sizeof dt) != 0 ||
+        std::memcmp(e.omega.data(), omega_in_n.data(), sizeof e.omega) != 0) {
+      e.used = true;
+      e.dt = dt;
+      e.omega = omega_in_n;
+      e.rotation = ExpSO3(Eigen::Vector3d(-omega_in_n * dt));
+    }
+    return e.rotation;
+  }
+
+ private:
+  struct Entry {
+    bool used = false;
+    double dt = 0.0;
+    Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d rotation;
+  };
+  std::array<Entry, 16> entries_;
+};
 
 }  // namespace azt
 

@@ -191,12 +191,13 @@ class SetStateBuilder {
 
   void Propagate(std::size_t a, std::size_t z,
                  const Eigen::Vector3d& omega_in_n) {
+    NavigationFrameSteps frame_steps;
     for (std::size_t i = a; i < z; ++i) {
       const double dt = SampleDtS(s_.samples, i, s_.rate_hz);
       const Eigen::Vector3d w_c =
           (s_.samples[i].omega_ib_c_rad_s - b0_)
               .cwiseQuotient(Eigen::Vector3d::Ones() + scale0_);
-      C_ = ExpSO3(Eigen::Vector3d(-omega_in_n * dt)) * C_ *
+      C_ = frame_steps.Of(omega_in_n, dt) * C_ *
            ExpSO3(Eigen::Vector3d(CaseToBody() * w_c * dt));
     }
   }

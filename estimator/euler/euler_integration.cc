@@ -119,6 +119,7 @@ HeadingTrack Attitude3d(const std::vector<ImuSample>& samples,
   const Eigen::Matrix3d C_b_c = CaseToBody();
   Eigen::Vector3d angles(attitude0.roll_rad, attitude0.pitch_rad,
                          attitude0.yaw_rad);
+  NavigationFrameSteps frame_steps;
   for (std::size_t j = 0, next_record = 0, r = 0; j < n; ++j) {
     const ImuSample& s = samples[begin + j];
     if (j == next_record) {
@@ -137,7 +138,7 @@ HeadingTrack Attitude3d(const std::vector<ImuSample>& samples,
       const Eigen::Vector3d omega_ib_b =
           C_b_c * s.omega_ib_c_rad_s - gyro_bias_b_rad_s;
       const Eigen::Matrix3d C_n_b =
-          ExpSO3(Eigen::Vector3d(-omega_in_n * dt)) *
+          frame_steps.Of(omega_in_n, dt) *
           EulerToRotation(angles(0), angles(1), angles(2)) *
           ExpSO3(Eigen::Vector3d(omega_ib_b * dt));
       const EulerZyx e = RotationToEuler(C_n_b);
