@@ -978,7 +978,12 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
                          size_t min_parallel_bytes) {
   KvhCsvReader first(options);
   first.Open(path);
-  std::vector<ImuSample> samples;
+  // The two parts' sample vectors on cache lines of their own (each
+  // vector's end is written at every row by its thread).
+  struct alignas(128) Samples {
+    std::vector<ImuSample> v;
+  } first_part, second_part;
+  std::vector<ImuSample>& samples = first_part.v;
   samples.reserve(first.EstimatedRows());
   AdviseHugePagesOfCapacity(samples);
 
@@ -1001,7 +1006,7 @@ ImuLog ReadKvhCsvInParts(const std::string& path,
   first.LimitTo(split);
   KvhCsvReader second(options);
   second.OpenPart(first, split);
-  std::vector<ImuSample> second_samples;
+  std::vector<ImuSample>& second_samples = second_part.v;
   std::exception_ptr second_error;
   const double second_share = static_cast<double>(file_bytes - split) /
                               static_cast<double>(file_bytes - data_begin);

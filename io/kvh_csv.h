@@ -70,7 +70,10 @@
 
 namespace azt {
 
-class KvhCsvReader {
+// Cache-line aligned: the readers of a file's two parts run on two threads
+// and write their position and statistics at every row; sharing a line,
+// they would make it bounce between the cores.
+class alignas(128) KvhCsvReader {
  public:
   explicit KvhCsvReader(const ImuReadOptions& options = ImuReadOptions());
   ~KvhCsvReader();

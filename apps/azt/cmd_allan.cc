@@ -194,8 +194,17 @@ bool FeedCsvInTwoParts(const std::string& path, const ImuReadOptions& options,
   if (split < 0) return false;
   first.LimitTo(split);
   const double rate_hz = first.nominal_rate_hz();
-  AllanAccumulator allan1(3), allan2(3);
-  RowFeed part1(&allan1, rate_hz), part2(&allan2, rate_hz);
+  // Each thread's accumulator and feed on cache lines of their own: both
+  // are written at every row, and a line written by two threads bounces
+  // between the cores (this false sharing was 15 % of azt allan).
+  struct alignas(128) Part {
+    explicit Part(double rate_hz) : allan(3), feed(&allan, rate_hz) {}
+    AllanAccumulator allan;
+    RowFeed feed;
+  };
+  Part p1(rate_hz), p2(rate_hz);
+  AllanAccumulator &allan1 = p1.allan, &allan2 = p2.allan;
+  RowFeed &part1 = p1.feed, &part2 = p2.feed;
   ImuSample s;
   if (!first.Next(&s)) return false;
   part1.Row(s);
