@@ -3,12 +3,11 @@
 #include <ceres/crs_matrix.h>
 #include <glog/logging.h>
 
-#include <map>
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "estimator/batch/normal_matrix.h"

@@ -36,9 +36,11 @@ void JacobianFromCrs(const ceres::CRSMatrix& crs,
     if (std::is_sorted(col + b, col + e)) continue;
     row.clear();
     for (int p = b; p < e; ++p) row.emplace_back(col[p], value[p]);
-    std::sort(row.begin(), row.end(),
-              [](const std::pair<int, double>& x,
-                 const std::pair<int, double>& y) { return x.first < y.first; });
+    std::sort(
+        row.begin(), row.end(),
+        [](const std::pair<int, double>& x, const std::pair<int, double>& y) {
+          return x.first < y.first;
+        });
     for (int p = b; p < e; ++p) {
       col[p] = row[p - b].first;
       value[p] = row[p - b].second;
@@ -76,10 +78,12 @@ void NormalMatrix(const Eigen::SparseMatrix<double, Eigen::RowMajor>& J,
   // An upper bound of N's entries (each row k adds at most nnz_k^2).
   std::size_t bound = 0;
   for (int r = 0; r < rows; ++r) {
-    const std::size_t m = static_cast<std::size_t>(row_start[r + 1] - row_start[r]);
+    const std::size_t m =
+        static_cast<std::size_t>(row_start[r + 1] - row_start[r]);
     bound += m * m;
   }
-  bound = std::min(bound, static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  bound = std::min(bound,
+                   static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
 
   // Column j of N: the rows k of J's column j in increasing order, each
   // adding J(k, i) J(k, j) to the rows i of J's row k; the first product

@@ -155,8 +155,7 @@ HeadingTrack Attitude3d(const std::vector<ImuSample>& samples,
 HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
                                  std::size_t begin,
                                  const Eigen::Vector3d& gyro_bias_b_rad_s,
-                                 const EulerZyx& attitude0,
-                                 double latitude_rad,
+                                 const EulerZyx& attitude0, double latitude_rad,
                                  std::size_t record_step) {
   const Eigen::Vector3d omega_ie_n = EarthRateNed(latitude_rad);
   return Attitude3d(

@@ -96,8 +96,7 @@ Eigen::Vector3d IntegrateAxes1d(const std::vector<ImuSample>& samples,
 HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,
                                  std::size_t begin,
                                  const Eigen::Vector3d& gyro_bias_b_rad_s,
-                                 const EulerZyx& attitude0,
-                                 double latitude_rad,
+                                 const EulerZyx& attitude0, double latitude_rad,
                                  std::size_t record_step = 1);
 // The same with the navigation frame's rate omega_in_n of each step.
 HeadingTrack IntegrateAttitude3d(const std::vector<ImuSample>& samples,

@@ -1,11 +1,11 @@
 #include "models/rotation.h"
 
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstring>
 #include <random>
-
-#include <ceres/jet.h>
-#include <gtest/gtest.h>
 
 #include "models/angle.h"
 #include "models/conventions.h"
@@ -40,14 +40,18 @@ TEST(Rotation, NavigationFrameStepsAreExpSO3BitForBit) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> few(0, 5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double rounded[6] = {0.003999999999990678, 0.004000000000019099,
-                             0.0040000000000048885, 0.003999999999997783,
-                             0.0, -0.0};
+  const double rounded[6] = {0.003999999999990678,
+                             0.004000000000019099,
+                             0.0040000000000048885,
+                             0.003999999999997783,
+                             0.0,
+                             -0.0};
   NavigationFrameSteps steps;
   Eigen::Vector3d omega(7.29e-5, -1e-6, 5.4e-5);
   int checked = 0;
   for (int k = 0; k < 20000; ++k) {
-    if (k % 5000 == 4999) omega = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-4;
+    if (k % 5000 == 4999)
+      omega = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-4;
     const double dt =
         (k / 1000) % 2 == 0 ? rounded[few(rng)] : 0.004 + 1e-9 * u(rng);
     const Eigen::Matrix3d expected = ExpSO3(Eigen::Vector3d(-omega * dt));

@@ -121,8 +121,8 @@ void GyroResidual(const PreintegratedRotation& pre,
     // Jets: the constants' products without their zero derivatives, the
     // same bits as T(c) * x (detail::TimesConstant).
     const Vector3<T> correction =
-        detail::ConstantTimes(pre.d_bias,
-                              Vector3<T>(bias_c - pre.bias_lin_c_rad_s.cast<T>())) +
+        detail::ConstantTimes(
+            pre.d_bias, Vector3<T>(bias_c - pre.bias_lin_c_rad_s.cast<T>())) +
         detail::ConstantTimes(pre.d_scale,
                               Vector3<T>(scale - pre.scale_lin.cast<T>()));
     const Eigen::Quaternion<T> q_meas =

@@ -12,10 +12,10 @@
 
 #include "estimator/batch/factors/ac_factor.h"
 #include "estimator/batch/factors/gyro_factor.h"
-#include "estimator/batch/preintegration.h"
 #include "estimator/batch/factors/prior_factor.h"
 #include "estimator/batch/factors/so3_manifold.h"
 #include "estimator/batch/factors/static_accel_factor.h"
+#include "estimator/batch/preintegration.h"
 #include "models/angle.h"
 #include "models/conventions.h"
 #include "models/earth.h"
@@ -245,9 +245,9 @@ TEST(BatchFactors, GyroResidualKeepsTheBitsOfJetConstants) {
             1.0 / sigma});
     // Parameters near the measurement (small residuals) or anywhere.
     const Eigen::Quaterniond qa = RandomAttitude(&rng);
-    const Eigen::Quaterniond qb =
-        trial % 2 == 0 ? Eigen::Quaterniond(qa * pre.delta_q_b)
-                       : RandomAttitude(&rng);
+    const Eigen::Quaterniond qb = trial % 2 == 0
+                                      ? Eigen::Quaterniond(qa * pre.delta_q_b)
+                                      : RandomAttitude(&rng);
     double q_k[4] = {qa.x(), qa.y(), qa.z(), qa.w()};
     double q_k1[4] = {qb.x() * 1.3, qb.y() * 1.3, qb.z() * 1.3, qb.w() * 1.3};
     double bias[3], scale[3];

@@ -4,9 +4,10 @@
 // block-structured Jacobians like the adjustment's, with values over
 // sixteen orders of magnitude, exact and negative zeros, rows whose columns
 // Ceres would not have sorted, columns no row touches and empty rows.
-#include <gtest/gtest.h>
+#include "estimator/batch/normal_matrix.h"
 
 #include <ceres/crs_matrix.h>
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -15,8 +16,6 @@
 #include <cstring>
 #include <random>
 #include <vector>
-
-#include "estimator/batch/normal_matrix.h"
 
 namespace azt {
 namespace batch {
@@ -123,8 +122,8 @@ TEST(NormalMatrix, IsEigensProductBitForBit) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {
     const ceres::CRSMatrix crs =
-        RandomCrs(&rng, 20 + 10 * trial, trial % 3, 30 + 15 * trial,
-                  trial % 2, /*shuffle=*/false);
+        RandomCrs(&rng, 20 + 10 * trial, trial % 3, 30 + 15 * trial, trial % 2,
+                  /*shuffle=*/false);
     RowMajorMatrix Jr;
     detail::JacobianFromCrs(crs, &Jr);
     const Eigen::SparseMatrix<double> J(Jr);
@@ -140,8 +139,7 @@ TEST(NormalMatrix, IsEigensProductBitForBit) {
       for (int r = crs.num_rows - 1; r >= 0; --r)
         for (int a = crs.rows[r]; a < crs.rows[r + 1]; ++a)
           for (int b = crs.rows[r]; b < crs.rows[r + 1]; ++b)
-            reversed(crs.cols[a], crs.cols[b]) +=
-                crs.values[a] * crs.values[b];
+            reversed(crs.cols[a], crs.cols[b]) += crs.values[a] * crs.values[b];
       int differing = 0;
       for (Eigen::Index j = 0; j < N.outerSize(); ++j)
         for (Eigen::SparseMatrix<double>::InnerIterator it(N, j); it; ++it)

@@ -95,11 +95,11 @@ TEST(EulerIntegration, RecordStepKeepsEveryStepthSampleOfTheFullTrack) {
   const HeadingTrack full =
       IntegrateAttitude3d(log.samples, begin, bias, tilt, kLatitudeRad);
   ASSERT_EQ(full.time_s.size(), log.samples.size() - begin);
-  for (std::size_t step : {std::size_t{0}, std::size_t{1}, std::size_t{7},
-                           std::size_t{25}, full.time_s.size() - 1,
-                           full.time_s.size() + 5}) {
-    const HeadingTrack part = IntegrateAttitude3d(log.samples, begin, bias,
-                                                  tilt, kLatitudeRad, step);
+  for (std::size_t step :
+       {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{25},
+        full.time_s.size() - 1, full.time_s.size() + 5}) {
+    const HeadingTrack part =
+        IntegrateAttitude3d(log.samples, begin, bias, tilt, kLatitudeRad, step);
     const std::size_t s = std::max<std::size_t>(step, 1);
     ASSERT_EQ(part.time_s.size(), (full.time_s.size() + s - 1) / s) << step;
     ASSERT_EQ(part.heading_rad.size(), part.time_s.size());
