@@ -322,6 +322,13 @@ struct SetEstimate {
   std::vector<double> track_heading_rad;
 };
 
+// The heading track of set s from its estimate e, as SetEstimate holds it
+// (above), into *time_s and *heading_rad; both empty where s has no static
+// period or e no attitude.
+void HeadingTrackOf(const SetData& s, const SetEstimate& e, double latitude_rad,
+                    std::vector<double>* time_s,
+                    std::vector<double>* heading_rad);
+
 struct BatchResult {
   std::vector<StationEstimate> stations;    // joint adjustment
   std::vector<TransferResult> transfers;    // per-ride (per-occupation solve)

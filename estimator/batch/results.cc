@@ -330,16 +330,9 @@ void HeadingTracks(const CampaignData& c, std::future<PerRideSolve>* early,
                    BatchResult* res) {
   const std::size_t n = std::min(c.sets.size(), res->sets.size());
   auto track = [&c, res](std::size_t si) {
-    const SetData& s = c.sets[si];
     SetEstimate& e = res->sets[si];
-    if (s.static_periods.empty() || e.static_attitudes.empty()) return;
-    const std::size_t step = std::max<std::size_t>(
-        1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
-    HeadingTrack t = IntegrateAttitude3d(
-        s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
-        e.static_attitudes[0], c.site.latitude_rad, step);
-    e.track_time_s = std::move(t.time_s);
-    e.track_heading_rad = std::move(t.heading_rad);
+    HeadingTrackOf(c.sets[si], e, c.site.latitude_rad, &e.track_time_s,
+                   &e.track_heading_rad);
   };
   std::size_t next = 0;
   while (next < n && early->valid() &&
@@ -351,5 +344,21 @@ void HeadingTracks(const CampaignData& c, std::future<PerRideSolve>* early,
 }
 
 }  // namespace detail
+
+void HeadingTrackOf(const SetData& s, const SetEstimate& e, double latitude_rad,
+                    std::vector<double>* time_s,
+                    std::vector<double>* heading_rad) {
+  time_s->clear();
+  heading_rad->clear();
+  if (s.static_periods.empty() || e.static_attitudes.empty()) return;
+  const std::size_t step = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
+  HeadingTrack t = IntegrateAttitude3d(
+      s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
+      e.static_attitudes[0], latitude_rad, step);
+  *time_s = std::move(t.time_s);
+  *heading_rad = std::move(t.heading_rad);
+}
+
 }  // namespace batch
 }  // namespace azt

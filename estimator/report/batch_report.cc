@@ -167,23 +167,18 @@ void AlignmentAndTrack(const CampaignData& data, const SetData& s,
     sr->alignment.heading_rad = e.static_attitudes[0].yaw_rad;
   }
   sr->alignment.heading_source = "batch adjustment";
-  // Heading track for the plots only (paper Fig. 5, left): eq. (1)
-  // integrated from the first static period's adjusted attitude with
-  // the adjusted bias (scale factors left out), decimated to ~10 Hz as
-  // the Euler pipeline does. The transfers come from the adjustment.
-  if (s.static_periods.empty() || e.static_attitudes.empty()) return;
-  if (!e.track_time_s.empty()) {  // BatchOptions::heading_tracks
+  // Heading track for the plots (paper Fig. 5, left) and the transfers'
+  // heading changes (batch::HeadingTrackOf, ~10 Hz as the Euler pipeline
+  // keeps it); the batch's own where it computed them
+  // (BatchOptions::heading_tracks). The transfers come from the
+  // adjustment.
+  if (!e.track_time_s.empty()) {
     sr->track_time_s = e.track_time_s;
     sr->track_heading_rad = e.track_heading_rad;
     return;
   }
-  const std::size_t step = std::max<std::size_t>(
-      1, static_cast<std::size_t>(std::lround(s.rate_hz / 10.0)));
-  HeadingTrack track = IntegrateAttitude3d(
-      s.samples, s.static_periods[0].begin, CaseToBody() * e.bias_c_rad_s,
-      e.static_attitudes[0], data.site.latitude_rad, step);
-  sr->track_time_s = std::move(track.time_s);
-  sr->track_heading_rad = std::move(track.heading_rad);
+  HeadingTrackOf(s, e, data.site.latitude_rad, &sr->track_time_s,
+                 &sr->track_heading_rad);
 }
 
 // The transfers of set s (in RunBatch order, from index `first`) with
