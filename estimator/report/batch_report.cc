@@ -9,7 +9,6 @@
 
 #include "estimator/batch/model_tests.h"
 #include "estimator/combination_tests.h"
-#include "estimator/euler/euler_integration.h"
 #include "estimator/pipeline.h"
 #include "io/parallel.h"
 #include "io/text_format.h"
