@@ -28,11 +28,6 @@ Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& phi) {
          ((t - std::sin(t)) / (t_sq * t)) * K * K;
 }
 
-namespace {
-
-// ExpSO3(phi) and RightJacobianSO3(phi) with the angle, its sine and
-// cosine computed once for both (one sincos per sample instead of two);
-// each matrix by its own function's expression, so the same bits.
 void ExpAndRightJacobianSO3(const Eigen::Vector3d& phi, Eigen::Matrix3d* exp,
                             Eigen::Matrix3d* jr) {
   const double t_sq = phi.squaredNorm();
@@ -50,8 +45,6 @@ void ExpAndRightJacobianSO3(const Eigen::Vector3d& phi, Eigen::Matrix3d* exp,
   *jr = Eigen::Matrix3d::Identity() - ((1.0 - cos_t) / t_sq) * K +
         ((t - sin_t) / (t_sq * t)) * K * K;
 }
-
-}  // namespace
 
 PreintegratedRotation Preintegrate(const std::vector<ImuSample>& samples,
                                    std::size_t begin, std::size_t end,

@@ -70,6 +70,13 @@ PreintegratedRotation Preintegrate(const std::vector<ImuSample>& samples,
 // + (t - sin t)/t^3 [phi]x^2, t = |phi| (Chirikjian 2011; Forster eq. 8).
 Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& phi);
 
+// ExpSO3(phi) and RightJacobianSO3(phi) with the angle, its sine and
+// cosine computed once for both (Preintegrate: one sincos per sample
+// instead of two); each matrix by its own function's expression, so the
+// same bits.
+void ExpAndRightJacobianSO3(const Eigen::Vector3d& phi, Eigen::Matrix3d* exp,
+                            Eigen::Matrix3d* jr);
+
 }  // namespace batch
 }  // namespace azt
 

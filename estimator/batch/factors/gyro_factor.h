@@ -43,12 +43,17 @@ namespace detail {
 // c x for a constant c, in the bits of ceres::Jet's product of the
 // constant Jet T(c) (no derivative part) and x, which is
 // (c x.a, c x.v + 0 x.a): the zero term is kept, so that even the sign of
-// a zero derivative is the same, with half the multiplications.
-inline double TimesConstant(double c, double x) { return c * x; }
+// a zero derivative is the same, with half the multiplications. Either
+// operand may be the constant.
+inline double Times(double x, double y) { return x * y; }
 template <int N>
-ceres::Jet<double, N> TimesConstant(double c, const ceres::Jet<double, N>& x) {
+ceres::Jet<double, N> Times(double c, const ceres::Jet<double, N>& x) {
   return ceres::Jet<double, N>(
       c * x.a, c * x.v + Eigen::Matrix<double, N, 1>::Constant(0.0 * x.a));
+}
+template <int N>
+ceres::Jet<double, N> Times(const ceres::Jet<double, N>& x, double c) {
+  return Times(c, x);
 }
 
 // M v for a constant 3x3 M, summed as Eigen sums the lazy product of
@@ -57,39 +62,25 @@ template <typename T>
 Vector3<T> ConstantTimes(const Eigen::Matrix3d& M, const Vector3<T>& v) {
   Vector3<T> r;
   for (int i = 0; i < 3; ++i) {
-    r(i) = TimesConstant(M(i, 0), v(0)) +
-           (TimesConstant(M(i, 1), v(1)) + TimesConstant(M(i, 2), v(2)));
+    r(i) = Times(M(i, 0), v(0)) + (Times(M(i, 1), v(1)) + Times(M(i, 2), v(2)));
   }
   return r;
 }
 
-// a b with a constant a (left) or b (right), in the order of Eigen's
-// generic quaternion product (quat_product) of the cast quaternion.
-template <typename T>
-Eigen::Quaternion<T> ConstantTimes(const Eigen::Quaterniond& a,
-                                   const Eigen::Quaternion<T>& b) {
-  return Eigen::Quaternion<T>(
-      TimesConstant(a.w(), b.w()) - TimesConstant(a.x(), b.x()) -
-          TimesConstant(a.y(), b.y()) - TimesConstant(a.z(), b.z()),
-      TimesConstant(a.w(), b.x()) + TimesConstant(a.x(), b.w()) +
-          TimesConstant(a.y(), b.z()) - TimesConstant(a.z(), b.y()),
-      TimesConstant(a.w(), b.y()) + TimesConstant(a.y(), b.w()) +
-          TimesConstant(a.z(), b.x()) - TimesConstant(a.x(), b.z()),
-      TimesConstant(a.w(), b.z()) + TimesConstant(a.z(), b.w()) +
-          TimesConstant(a.x(), b.y()) - TimesConstant(a.y(), b.x()));
-}
-template <typename T>
-Eigen::Quaternion<T> TimesConstant(const Eigen::Quaternion<T>& a,
-                                   const Eigen::Quaterniond& b) {
-  return Eigen::Quaternion<T>(
-      TimesConstant(b.w(), a.w()) - TimesConstant(b.x(), a.x()) -
-          TimesConstant(b.y(), a.y()) - TimesConstant(b.z(), a.z()),
-      TimesConstant(b.x(), a.w()) + TimesConstant(b.w(), a.x()) +
-          TimesConstant(b.z(), a.y()) - TimesConstant(b.y(), a.z()),
-      TimesConstant(b.y(), a.w()) + TimesConstant(b.w(), a.y()) +
-          TimesConstant(b.x(), a.z()) - TimesConstant(b.z(), a.x()),
-      TimesConstant(b.z(), a.w()) + TimesConstant(b.w(), a.z()) +
-          TimesConstant(b.y(), a.x()) - TimesConstant(b.x(), a.y()));
+// a b where one of them is constant (double), in the order of Eigen's
+// generic quaternion product (quat_product) of the cast quaternions.
+template <typename A, typename B>
+auto QuaternionProduct(const Eigen::Quaternion<A>& a,
+                       const Eigen::Quaternion<B>& b) {
+  using T = decltype(Times(a.w(), b.w()));
+  return Eigen::Quaternion<T>(Times(a.w(), b.w()) - Times(a.x(), b.x()) -
+                                  Times(a.y(), b.y()) - Times(a.z(), b.z()),
+                              Times(a.w(), b.x()) + Times(a.x(), b.w()) +
+                                  Times(a.y(), b.z()) - Times(a.z(), b.y()),
+                              Times(a.w(), b.y()) + Times(a.y(), b.w()) +
+                                  Times(a.z(), b.x()) - Times(a.x(), b.z()),
+                              Times(a.w(), b.z()) + Times(a.z(), b.w()) +
+                                  Times(a.x(), b.y()) - Times(a.y(), b.x()));
 }
 
 }  // namespace detail
@@ -119,20 +110,21 @@ void GyroResidual(const PreintegratedRotation& pre,
     for (int i = 0; i < 3; ++i) residual[i] = T(sqrt_info) * r(i);
   } else {
     // Jets: the constants' products without their zero derivatives, the
-    // same bits as T(c) * x (detail::TimesConstant).
+    // same bits as T(c) * x (detail::Times).
     const Vector3<T> correction =
         detail::ConstantTimes(
             pre.d_bias, Vector3<T>(bias_c - pre.bias_lin_c_rad_s.cast<T>())) +
         detail::ConstantTimes(pre.d_scale,
                               Vector3<T>(scale - pre.scale_lin.cast<T>()));
     const Eigen::Quaternion<T> q_meas =
-        detail::ConstantTimes(pre.delta_q_b, ExpQuaternion(correction));
+        detail::QuaternionProduct(pre.delta_q_b, ExpQuaternion(correction));
     const Eigen::Quaternion<T> q_pred =
-        detail::TimesConstant(q_k.conjugate(), q_earth) * q_k1;
+        detail::QuaternionProduct(Eigen::Quaternion<T>(q_k.conjugate()),
+                                  q_earth) *
+        q_k1;
     const Vector3<T> r =
         LogQuaternion(Eigen::Quaternion<T>(q_meas.conjugate() * q_pred));
-    for (int i = 0; i < 3; ++i)
-      residual[i] = detail::TimesConstant(sqrt_info, r(i));
+    for (int i = 0; i < 3; ++i) residual[i] = detail::Times(sqrt_info, r(i));
   }
 }
 

@@ -465,63 +465,23 @@ TEST(BatchPreintegration, MatchesExactHistoryWithEarthRotation) {
   }
 }
 
-// Preintegrate as it was written with ExpSO3 and RightJacobianSO3 called
-// one after the other (each with its own sine and cosine).
-PreintegratedRotation ReferencePreintegrate(
-    const std::vector<ImuSample>& samples, std::size_t begin, std::size_t end,
-    double rate_hz, const Eigen::Vector3d& bias_c_rad_s,
-    const Eigen::Vector3d& scale) {
-  PreintegratedRotation p;
-  p.begin = begin;
-  p.end = end;
-  p.bias_lin_c_rad_s = bias_c_rad_s;
-  p.scale_lin = scale;
-  const Eigen::Matrix3d C_b_c = CaseToBody();
-  const Eigen::Vector3d inv_one_plus_s =
-      (Eigen::Vector3d::Ones() + scale).cwiseInverse();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  for (std::size_t i = begin; i < end; ++i) {
-    const double dt = SampleDtS(samples, i, rate_hz);
-    const Eigen::Vector3d omega_c = (samples[i].omega_ib_c_rad_s - bias_c_rad_s)
-                                        .cwiseProduct(inv_one_plus_s);
-    const Eigen::Vector3d phi_b = C_b_c * omega_c * dt;
-    const Eigen::Matrix3d dR = ExpSO3(phi_b);
-    const Eigen::Matrix3d Jr = RightJacobianSO3(phi_b);
-    const Eigen::Matrix3d dphi_db =
-        -dt * C_b_c * inv_one_plus_s.asDiagonal().toDenseMatrix();
-    const Eigen::Matrix3d dphi_ds =
-        -dt * C_b_c *
-        omega_c.cwiseProduct(inv_one_plus_s).asDiagonal().toDenseMatrix();
-    p.d_bias = dR.transpose() * p.d_bias + Jr * dphi_db;
-    p.d_scale = dR.transpose() * p.d_scale + Jr * dphi_ds;
-    R = R * dR;
-    p.dt_s += dt;
-  }
-  p.delta_q_b = RotationToQuaternion(Matrix3<double>(R)).normalized();
-  return p;
-}
-
 TEST(BatchPreintegration, SharedSineAndCosineKeepTheBits) {
-  // Rates from 1e-9 rad per sample (the small-angle branches) to 0.1 rad.
+  // ExpAndRightJacobianSO3 (Preintegrate's) against ExpSO3 and
+  // RightJacobianSO3 called one after the other, each with its own sine
+  // and cosine: angles from 1e-9 rad (the small-angle branches) to 1 rad.
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<ImuSample> samples(4000);
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const double size = std::pow(10.0, -7.0 + 7.0 * (i % 97) / 96.0);
-    samples[i].time_s = 0.004 * static_cast<double>(i) + 1e-7 * u(rng);
-    samples[i].omega_ib_c_rad_s =
-        Eigen::Vector3d(u(rng), u(rng), u(rng)) * size;
-  }
-  const Eigen::Vector3d bias(1e-6, -2e-6, 5e-7), scale(1e-4, -3e-4, 2e-4);
-  for (std::size_t a = 0; a + 500 <= samples.size(); a += 350) {
-    const PreintegratedRotation p =
-        Preintegrate(samples, a, a + 500, 250.0, bias, scale);
-    const PreintegratedRotation q =
-        ReferencePreintegrate(samples, a, a + 500, 250.0, bias, scale);
-    EXPECT_EQ(p.dt_s, q.dt_s);
-    EXPECT_EQ(p.delta_q_b.coeffs(), q.delta_q_b.coeffs()) << a;
-    EXPECT_EQ(p.d_bias, q.d_bias) << a;
-    EXPECT_EQ(p.d_scale, q.d_scale) << a;
+  for (int k = 0; k < 20000; ++k) {
+    const double size = std::pow(10.0, -9.0 + 9.0 * (k % 97) / 96.0);
+    const Eigen::Vector3d phi =
+        Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * size;
+    Eigen::Matrix3d exp, jr;
+    ExpAndRightJacobianSO3(phi, &exp, &jr);
+    const Eigen::Matrix3d exp_expected = ExpSO3(phi);
+    const Eigen::Matrix3d jr_expected = RightJacobianSO3(phi);
+    ASSERT_EQ(std::memcmp(exp.data(), exp_expected.data(), sizeof(exp)), 0)
+        << k;
+    ASSERT_EQ(std::memcmp(jr.data(), jr_expected.data(), sizeof(jr)), 0) << k;
   }
 }
 
