@@ -123,8 +123,10 @@ struct Context {
 // when none.
 constexpr std::size_t kConfirmWindows = 2;
 
+constexpr std::size_t kLongestEdgeWindows = 8;
+
 bool StartPasses(const Context& c, std::size_t s, std::size_t e, double q) {
-  for (std::size_t mult = 1; mult <= 8; mult *= 2) {
+  for (std::size_t mult = 1; mult <= kLongestEdgeWindows; mult *= 2) {
     const std::size_t mj = mult * c.m;
     if (s + 2 * mj > e) break;
     if (!c.SameMeans(s, s + mj, s + mj, e, q)) return false;
@@ -133,7 +135,7 @@ bool StartPasses(const Context& c, std::size_t s, std::size_t e, double q) {
 }
 
 bool EndPasses(const Context& c, std::size_t b, std::size_t t, double q) {
-  for (std::size_t mult = 1; mult <= 8; mult *= 2) {
+  for (std::size_t mult = 1; mult <= kLongestEdgeWindows; mult *= 2) {
     const std::size_t mj = mult * c.m;
     if (t < b + 2 * mj) break;
     if (!c.SameMeans(t - mj, t, b, t - mj, q)) return false;
@@ -455,14 +457,25 @@ class DeadReckoning {
       elapsed_s_ += dt;
     }
   }
-  // After Advance(b): is b less than 3 windows after the rest, with the
-  // attitude back within 4 sigma of the gap's angle random walk (1.2 mgon
-  // over 3 s for the KVH 1750) and the velocity within its threshold?
-  bool SameAttitude(std::size_t b) const {
+  // After Advance(b): was the change test unsteady for at most 3 windows
+  // (`unsteady_samples`, between the steady runs), with the attitude back
+  // within 4 sigma of the angle random walk since the rest (1.2 mgon over
+  // 3 s for the KVH 1750) and the velocity within its threshold?
+  // - The time since the rest is longer than the unsteady gap where the
+  //   edge test took the noise next to a false alarm off both pieces
+  //   (seen: 5.7 s for a gap of 0.01 s); it may reach the edge test's
+  //   longest window on either side.
+  // - The angle is compared at the change test's resolution, one window
+  //   at least: a false alarm is a noise excursion of its windows, which
+  //   a gap of a fraction of a window holds too (seen: 4.1 sigma of the
+  //   angle random walk over a 0.2 s gap).
+  bool SameAttitude(std::size_t b, std::size_t unsteady_samples) const {
     const double sw = std::sqrt(c_.var_w / c_.rate_hz);
-    return elapsed_s_ <= 3.0 * static_cast<double>(c_.m) / c_.rate_hz &&
+    const double window_s = static_cast<double>(c_.m) / c_.rate_hz;
+    return unsteady_samples <= 3 * c_.m &&
+           elapsed_s_ <= (3.0 + 2.0 * kLongestEdgeWindows) * window_s &&
            b < c_.samples.size() &&
-           theta_rad_ <= 4.0 * sw * std::sqrt(std::max(elapsed_s_, 1e-3)) &&
+           theta_rad_ <= 4.0 * sw * std::sqrt(std::max(elapsed_s_, window_s)) &&
            v_r_m_s_.norm() <= c_.o.velocity_threshold_m_s;
   }
 
@@ -636,6 +649,7 @@ std::vector<StaticPeriod> DetectStaticPeriods(
   // Stage 2 and 3.
   std::vector<StaticPeriod> periods;
   std::unique_ptr<DeadReckoning> dr;
+  std::size_t rest_e0 = 0;  // end of the last rest's steady run
   // A steady candidate that gives no rest but touches the next one (a
   // false alarm of the change test, or a short jolt, split one steady
   // run, and the piece before the split still held the settle) joins that
@@ -645,6 +659,8 @@ std::vector<StaticPeriod> DetectStaticPeriods(
   std::size_t pending_b0 = n;  // n: none
   std::size_t pending_e0 = 0;
   auto drop = [&](std::size_t b0, std::size_t e0) {
+    // A steady piece that touches the last rest's run is no unsteady gap.
+    if (!periods.empty() && b0 <= rest_e0) rest_e0 = std::max(rest_e0, e0);
     if (steady != nullptr && !steady->empty() && b0 <= steady->back().end) {
       steady->back() = MakePeriod(samples, steady->back().begin,
                                   std::max(e0, steady->back().end));
@@ -685,7 +701,8 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       pending_b0 = n;  // a cruise: nothing before it belongs to a rest
       continue;
     }
-    if (dr && !periods.empty() && dr->SameAttitude(b)) {
+    if (dr && !periods.empty() &&
+        dr->SameAttitude(b, b0 > rest_e0 ? b0 - rest_e0 : 0)) {
       // A short unsteady gap (a false alarm of the change test, or a jolt
       // that came back) after which the platform is where and as it was,
       // within the angle noise of the gap: one rest.
@@ -697,6 +714,7 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       if (steady != nullptr) {
         steady->back() = MakePeriod(samples, steady->back().begin, e0);
       }
+      rest_e0 = e0;
       pending_b0 = n;
       continue;
     }
@@ -715,6 +733,7 @@ std::vector<StaticPeriod> DetectStaticPeriods(
       steady->push_back(MakePeriod(samples, from, e0));
     }
     pending_b0 = n;
+    rest_e0 = e0;
     dr = std::make_unique<DeadReckoning>(c, b, e);
   }
   return periods;
