@@ -122,7 +122,7 @@ struct Context {
 // noise of one window cancelling what is left of a settle). Returns e
 // when none.
 constexpr std::size_t kConfirmWindows = 2;
-
+// The longest T_j.
 constexpr std::size_t kLongestEdgeWindows = 8;
 
 bool StartPasses(const Context& c, std::size_t s, std::size_t e, double q) {

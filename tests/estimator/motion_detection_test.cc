@@ -6,6 +6,7 @@
 
 #include "models/angle.h"
 #include "models/imu_noise.h"
+#include "tests/estimator/batch_synthetic.h"
 #include "tests/estimator/synthetic.h"
 
 namespace azt {
@@ -101,6 +102,40 @@ TEST(MotionDetection, ManualIntervals) {
   EXPECT_FALSE(
       StaticPeriodsFromIntervals(log.samples, {{{200, 300}}}, &p, &err));
   EXPECT_NE(err.find("no IMU sample"), std::string::npos);
+}
+
+// A false alarm of the change test inside a rest splits its steady run;
+// the edge test then trims the noise next to it off both pieces. The split
+// is mended when the platform is back at the same attitude: seed 1110 of
+// the synthetic shaft split its first rest at 47.5 s with 5.7 s trimmed
+// around a gap of 0.01 s, seed 1372 at 60.6 s with a 0.2 s gap whose angle
+// was 4.1 sigma of its random walk. Of 2000 runs of
+// SettleModelLong.HonestOnAnIndependentGenerator, 11 without the settles and 8 with them
+// lost a rest so before; none and 1 since.
+TEST(MotionDetection, FalseAlarmSplitsOfARestAreMended) {
+  for (unsigned seed : {1110u, 1372u}) {
+    test::SyntheticConfig c;
+    c.back_to_top = true;
+    c.seed = seed;
+    const CampaignData cd = test::MakeSyntheticCampaign(c);
+    const SetData& d = cd.sets[0];
+    std::vector<StaticPeriod> steady;
+    const std::vector<StaticPeriod> rests = DetectStaticPeriods(
+        d.samples, d.rate_hz,
+        MotionOptionsForImu(MotionDetectionOptions(), cd.imu), &steady);
+    ASSERT_EQ(rests.size(), 3u) << "seed " << seed;
+    EXPECT_EQ(steady.size(), 3u) << "seed " << seed;
+    // Each the simulated rest, nearly whole (70 s, the edge guard and the
+    // ride's smooth start and end off).
+    const double t0[3] = {0.0, 100.0, 200.0};
+    for (int p = 0; p < 3; ++p) {
+      EXPECT_GE(rests[p].t0_s, t0[p]) << "seed " << seed << " rest " << p;
+      EXPECT_LE(rests[p].t1_s, t0[p] + 70.0)
+          << "seed " << seed << " rest " << p;
+      EXPECT_GT(rests[p].t1_s - rests[p].t0_s, 60.0)
+          << "seed " << seed << " rest " << p;
+    }
+  }
 }
 
 }  // namespace

@@ -335,40 +335,6 @@ TEST(SettleModel, CleanRestsHaveNoSettle) {
   }
 }
 
-// A false alarm of the change test inside a rest splits its steady run;
-// the edge test then trims the noise next to it off both pieces. The split
-// is mended when the platform is back at the same attitude: seed 1110 of
-// the synthetic shaft split its first rest at 47.5 s with 5.7 s trimmed
-// around a gap of 0.01 s, seed 1372 at 60.6 s with a 0.2 s gap whose angle
-// was 4.1 sigma of its random walk. Of 2000 runs of
-// HonestOnAnIndependentGenerator, 11 without the settles and 8 with them
-// lost a rest so before; none and 1 since.
-TEST(RestDetection, FalseAlarmSplitsOfARestAreMended) {
-  for (unsigned seed : {1110u, 1372u}) {
-    test::SyntheticConfig c;
-    c.back_to_top = true;
-    c.seed = seed;
-    const CampaignData cd = test::MakeSyntheticCampaign(c);
-    const SetData& d = cd.sets[0];
-    std::vector<StaticPeriod> steady;
-    const std::vector<StaticPeriod> rests = DetectStaticPeriods(
-        d.samples, d.rate_hz,
-        MotionOptionsForImu(MotionDetectionOptions(), cd.imu), &steady);
-    ASSERT_EQ(rests.size(), 3u) << "seed " << seed;
-    EXPECT_EQ(steady.size(), 3u) << "seed " << seed;
-    // Each the simulated rest, nearly whole (70 s, the edge guard and the
-    // ride's smooth start and end off).
-    const double t0[3] = {0.0, 100.0, 200.0};
-    for (int p = 0; p < 3; ++p) {
-      EXPECT_GE(rests[p].t0_s, t0[p]) << "seed " << seed << " rest " << p;
-      EXPECT_LE(rests[p].t1_s, t0[p] + 70.0)
-          << "seed " << seed << " rest " << p;
-      EXPECT_GT(rests[p].t1_s - rests[p].t0_s, 60.0)
-          << "seed " << seed << " rest " << p;
-    }
-  }
-}
-
 // The settle model's sigma on data from another generator than the
 // simulator the model was built against: the batch tests' synthetic shaft
 // (tests/estimator/batch_synthetic.h: exact body increments of an attitude
@@ -377,9 +343,10 @@ TEST(RestDetection, FalseAlarmSplitsOfARestAreMended) {
 // run (1.5 to 3 s) and from the simulator's 2 s, and whose ride ends in a
 // stop of its roll rate. Rests detected as in azt process (a reading in
 // the fitted decay tied to its rest); hardly a run may lose a rest to a
-// split, every other run must give both transfers, nearly every settle
-// must be modelled, the transfers' spread must match
-// their sigma and the estimated tau's errors their sigma_tau.
+// split (MotionDetection.FalseAlarmSplitsOfARestAreMended), every other
+// run must give both transfers, nearly every settle must be modelled, the
+// transfers' spread must match their sigma and the estimated tau's errors
+// their sigma_tau.
 // AZT_SETTLE_MC_RUNS for the big count (docs/rests.md).
 TEST(SettleModelLong, HonestOnAnIndependentGenerator) {
   const char* env = std::getenv("AZT_SETTLE_MC_RUNS");
@@ -406,8 +373,8 @@ TEST(SettleModelLong, HonestOnAnIndependentGenerator) {
       d.static_periods =
           DetectStaticPeriods(d.samples, d.rate_hz, motion, &steady);
       if (d.static_periods.size() != 3u) {
-        // A rest split by a false alarm that was not mended (FalseAlarm-
-        // SplitsOfARestAreMended): counted, and bounded below.
+        // A rest split by a false alarm that was not mended: counted, and
+        // bounded below.
         std::printf("run %d: %zu rests detected, 3 simulated\n", run,
                     d.static_periods.size());
         split = true;
