@@ -104,6 +104,40 @@ TEST(MotionDetection, ManualIntervals) {
   EXPECT_NE(err.find("no IMU sample"), std::string::npos);
 }
 
+// The mend both ways: a 0.5 s nudge of 10 mgon in yaw inside a rest is
+// motion the change test sees (60 sigma of the window means), and leaves
+// the platform turned by some 8 times the 4 sigma the mend allows: two
+// rests. The same nudge turned back 0.5 s later leaves it where it was:
+// one rest, with the gap.
+TEST(MotionDetection, NudgeThatStaysSplitsARestOneTurnedBackDoesNot) {
+  const double sigma = WhiteRateSigmaPerSampleRadPerS(0.55, kRateHz);
+  const double accel_sigma = MgToMPerS2(0.12) * std::sqrt(kRateHz);
+  const Eigen::Vector3d nudge(0.0, 0.0, MgonToRad(10.0) / 0.5);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const test::SyntheticLog stays = test::MakeLog(
+        EulerZyx{},
+        {test::Rest(40), test::Turn(0.5, nudge), test::Rest(40)}, kRateHz,
+        kLat, sigma, Eigen::Vector3d::Zero(), seed, 9.806, accel_sigma);
+    const std::vector<StaticPeriod> two =
+        DetectStaticPeriods(stays.samples, kRateHz, {});
+    ASSERT_EQ(two.size(), 2u) << "seed " << seed;
+    EXPECT_LE(two[0].t1_s, 40.0) << "seed " << seed;
+    EXPECT_GE(two[1].t0_s, 40.5) << "seed " << seed;
+
+    const test::SyntheticLog back = test::MakeLog(
+        EulerZyx{},
+        {test::Rest(40), test::Turn(0.5, nudge), test::Turn(0.5, -nudge),
+         test::Rest(40)},
+        kRateHz, kLat, sigma, Eigen::Vector3d::Zero(), seed, 9.806,
+        accel_sigma);
+    const std::vector<StaticPeriod> one =
+        DetectStaticPeriods(back.samples, kRateHz, {});
+    ASSERT_EQ(one.size(), 1u) << "seed " << seed;
+    EXPECT_LT(one[0].t0_s, 1.0) << "seed " << seed;
+    EXPECT_GT(one[0].t1_s, 80.0) << "seed " << seed;
+  }
+}
+
 // A false alarm of the change test inside a rest splits its steady run;
 // the edge test then trims the noise next to it off both pieces. The split
 // is mended when the platform is back at the same attitude: seed 1110 of
